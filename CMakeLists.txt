@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.18)
+project(regolith VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(REGOLITH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(REGOLITH_BUILD_TESTS "Build the test suite" ON)
+option(REGOLITH_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(Threads REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(REGOLITH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# One library per layer keeps the one-way dependency explicit: a layer can only link what is
+# below it (cli -> model -> integrate).
+add_library(regolith_integrate
+  src/integrate/trajectory.cpp)
+target_include_directories(regolith_integrate PUBLIC include)
+target_link_libraries(regolith_integrate PUBLIC Boost::headers)
+
+add_library(regolith_model
+  src/model/parameters.cpp
+  src/model/eq12_closed_form.cpp
+  src/model/eq12_duration.cpp
+  src/model/drag_law.cpp
+  src/model/table1_laws.cpp
+  src/model/prediction.cpp)
+target_include_directories(regolith_model PUBLIC include)
+target_link_libraries(regolith_model PUBLIC regolith_integrate Boost::headers)
+
+add_library(regolith_cli
+  src/cli/format.cpp
+  src/cli/predict_command.cpp
+  src/cli/csv.cpp)
+target_include_directories(regolith_cli PUBLIC include)
+target_link_libraries(regolith_cli PUBLIC regolith_model Boost::program_options Threads::Threads)
+
+add_executable(regolith src/cli/main.cpp)
+target_link_libraries(regolith PRIVATE regolith_cli)
+
+if(REGOLITH_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(REGOLITH_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,22 @@
+// Durations of the Eq. 12 law in scaled time t sqrt(g/D) (MODEL-NOTES "Duration").
+//
+// Phase 1 (linear friction, 0 <= z <= min(Z1, z_stop)) is t = int dz / sqrt(u(z)) by tanh-sinh
+// quadrature, which is made for the integrable 1/sqrt end singularities (at z_stop in regime I, at
+// z = 0 when Fr = 0). The stretch next to the end of the branch is integrated in the backward form
+// of scaled_kinetics.h, where u has full relative precision as u -> 0. Phase 2 of regime II
+// (constant friction) has the closed form t_2 = atan(v_1 sqrt(H/(F-1))) / sqrt(H (F-1)).
+#pragma once
+
+#include "regolith/model/parameters.h"
+
+namespace regolith::model {
+
+// First instant of v = 0. Infinity for no arrest.
+double duration_scaled(const ScaledDrag& d, double froude);
+
+// First instant after the speed peak where v / sqrt(g D) < vstar (paper Appendix B criterion,
+// what telemetry and the DEM measure). When the peak speed itself is below vstar this is the
+// instant of the peak. Infinity for no arrest.
+double duration_vstar_scaled(const ScaledDrag& d, double froude, double vstar = 1e-2);
+
+}  // namespace regolith::model

@@ -1,0 +1,85 @@
+// Inputs of the collision model (Sunday et al. 2022, Eqs. 2, 6, 10-12) and their reduction to the
+// three dimensionless numbers that, with the Froude number, fix every Eq. 12 result.
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace regolith::model {
+
+// A projectile. The cross-section defaults to a sphere's, pi D^2 / 4, and the bulk density to
+// m / (pi D^3 / 6); a lander gives both explicitly (D is then the effective diameter
+// D' = 2 sqrt(A / pi) of paper Sect. 4.3 when only the area is known).
+struct Projectile {
+  double mass_kg = 0.0;
+  double diameter_m = 0.0;
+  std::optional<double> area_m2;               // cross-section facing the surface
+  std::optional<double> density_kgpm3;         // projectile bulk density rho_p
+
+  double area() const;                          // [m^2]
+  double density() const;                       // [kg/m^3]
+};
+
+struct Material {
+  double friction_angle_rad = 0.0;              // internal friction angle phi
+  double bulk_density_kgpm3 = 0.0;              // rho_g
+};
+
+// Physical scaling of Eqs. 10-12: f_o = alpha mu sqrt(rho_p rho_g) g A z_1, h = eta mu rho_g A,
+// z_1 = z1_ratio D. Defaults are the values printed in the paper's Eq. 12.
+struct ScalingConstants {
+  double alpha = 19.6;
+  double eta = 3.7;
+  double z1_ratio = 0.4;
+};
+
+// Fit constants of the Froude form (paper Sect. 3.1): f_o = f0_prime g, h = h_prime / D,
+// z_1 = z1_ratio D. Defaults are the paper's glass-bead fit for a 1 kg, 10 cm sphere.
+struct FitConstants {
+  double f0_prime_kg = 4.07;
+  double h_prime_kg = 1.66;
+  double z1_ratio = 0.4;
+};
+
+// The Eq. 12 drag law in SI units for one projectile at one gravity.
+struct Eq12Drag {
+  double mass_kg = 0.0;
+  double diameter_m = 0.0;
+  double gravity_mps2 = 0.0;
+  double f_o_N = 0.0;        // saturated quasi-static friction
+  double h_kgpm = 0.0;       // inertial drag coefficient
+  double z_1_m = 0.0;        // depth where friction saturates
+};
+
+// Dimensionless form: lengths in D, times in sqrt(D/g), speeds in sqrt(g D), forces in m g.
+//   dv/dt = 1 - F min(z / Z1, 1) - H v^2
+struct ScaledDrag {
+  double F = 0.0;    // f_o / (m g)       = f'_o / m
+  double H = 0.0;    // h D / m           = h' / m
+  double Z1 = 0.0;   // z_1 / D           = z'_1
+};
+
+Eq12Drag physical_drag(const Projectile& p, const Material& mat, double gravity_mps2,
+                       const ScalingConstants& c = {});
+Eq12Drag fit_drag(const Projectile& p, double gravity_mps2, const FitConstants& c = {});
+ScaledDrag scaled(const Eq12Drag& d);
+
+double froude_number(double speed_mps, double gravity_mps2, double diameter_m);
+
+// alpha and eta that reproduce a given drag for a projectile and material (paper Sect. 4.1).
+struct AlphaEta {
+  double alpha = 0.0;
+  double eta = 0.0;
+};
+AlphaEta alpha_eta_from_drag(const Eq12Drag& d, const Projectile& p, const Material& mat);
+
+// Checks of user-facing numbers. Each returns a message naming the field, its value and the
+// accepted range, or nothing when the value is acceptable.
+std::optional<std::string> check_positive_finite(const std::string& field, double value,
+                                                 const std::string& unit);
+std::optional<std::string> check_non_negative_finite(const std::string& field, double value,
+                                                     const std::string& unit);
+std::optional<std::string> check_friction_angle_deg(const std::string& field, double value_deg);
+std::optional<std::string> check_projectile(const Projectile& p);
+
+}  // namespace regolith::model

@@ -1,0 +1,70 @@
+// A forward prediction of one impact, in SI units, by the cheapest method that is exact for the
+// question: the closed forms for the Eq. 12 law, the adaptive ODE for time histories and for the
+// other drag laws. Every result says which method made it.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "regolith/integrate/trajectory.h"
+#include "regolith/model/drag_law.h"
+#include "regolith/model/eq12_closed_form.h"
+#include "regolith/model/parameters.h"
+
+namespace regolith::model {
+
+enum class Method { automatic, closed, ode };
+
+struct PredictOptions {
+  Method method = Method::automatic;
+  integrate::Options ode;          // scaled units; defaults meet 1e-9 against the closed forms
+  double vstar_threshold = 1e-2;   // end criterion of t_stop_vstar (paper Appendix B)
+  double no_arrest_depth_limit = 1e3;   // [D] where an ODE run with no arrest is stopped
+};
+
+// Keys follow DESIGN.md. Quantities the physics leaves unbounded are +infinity (written inf in
+// CSV, null in JSON); quantities a law does not define are empty optionals (null / empty cell).
+struct Prediction {
+  double froude = 0.0;
+  std::string regime;            // "I", "II", "no_arrest" (Eq. 12); other laws: see docs
+  double z_stop_m = 0.0;
+  double t_stop_s = 0.0;
+  double t_stop_vstar_s = 0.0;
+  double z_stop_over_d = 0.0;
+  double t_stop_scaled = 0.0;    // t_stop / sqrt(D / g)
+  double a_peak_mps2 = 0.0;      // peak deceleration, positive
+  double z_h_m = 0.0;            // friction = inertial drag
+  std::optional<double> fr_transition;
+  std::optional<double> f_o_N, h_kgpm, z_1_m;
+  std::string method;            // "closed" or "ode"
+  std::string law;               // "sunday2022" or a Table 1 law name
+  std::vector<std::string> warnings;
+};
+
+// Eq. 12 law. `auto` and `closed` use the closed forms; `ode` integrates the same law.
+Prediction predict_eq12(const Eq12Drag& d, double froude, const PredictOptions& opt = {});
+
+// Any Table 1 law, by the ODE (method must not be `closed`).
+Prediction predict_law(const DragLaw& law, const LawContext& ctx, double froude,
+                       const PredictOptions& opt = {});
+
+// A time history in SI units (t, z, v, a with z, v, a positive downward, a kinematic) with
+// `samples` points evenly spaced over the collision, from the ODE. For no arrest it runs to
+// PredictOptions::no_arrest_depth_limit diameters.
+struct Trajectory {
+  std::vector<integrate::Sample> samples;   // SI
+  integrate::Termination status = integrate::Termination::stopped;
+};
+Trajectory trajectory_eq12(const Eq12Drag& d, double froude, int samples,
+                           const PredictOptions& opt = {});
+Trajectory trajectory_law(const DragLaw& law, const LawContext& ctx, double froude, int samples,
+                          const PredictOptions& opt = {});
+
+// Warnings for inputs outside the range the model was calibrated on (paper Sect. 3-4): Fr > 10,
+// projectile density far from the tested sphere's, friction angle or bulk density far from
+// glass beads'. Never errors.
+std::vector<std::string> calibration_warnings(const Projectile& p, const std::optional<Material>& m,
+                                              double froude);
+
+}  // namespace regolith::model

@@ -1,0 +1,1 @@
+// Table 1 laws: see drag_law.h.

@@ -1,0 +1,15 @@
+include(GoogleTest)
+
+function(regolith_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE regolith_cli GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+regolith_test(model_tests
+  model/eq12_closed_form_test.cpp
+  model/eq12_duration_test.cpp
+  model/parameters_test.cpp)
+regolith_test(integrate_tests
+  integrate/trajectory_test.cpp)

@@ -1,0 +1,109 @@
+#include "regolith/integrate/trajectory.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace regolith::integrate {
+namespace {
+
+TEST(Trajectory, ConstantDecelerationHasExactStop) {
+  // z'' = -2 from v0 = 3: stops at t = 1.5, z = 2.25.
+  auto accel = [](double, double) { return -2.0; };
+  const auto r = trajectory(accel, 3.0, {}, Options{});
+  ASSERT_EQ(r.status, Termination::stopped);
+  EXPECT_NEAR(r.t_end, 1.5, 1e-12);    // polynomial solution: dopri5 is exact, event to 1e-12
+  EXPECT_NEAR(r.z_end, 2.25, 1e-12);
+}
+
+TEST(Trajectory, RestartsAtKinkAndStopsOnDensePrecision) {
+  // a = 1 - 4 min(z/0.4, 1): the Eq. 12 law without drag. Linear branch is harmonic.
+  auto accel = [](double z, double) { return 1.0 - 4.0 * std::min(z / 0.4, 1.0); };
+  const double v0 = 2.0;
+  const auto r = trajectory(accel, v0, {0.4}, Options{});
+  ASSERT_EQ(r.status, Termination::stopped);
+  EXPECT_EQ(r.restarts, 1);
+  // Energy balance per unit mass: v0^2/2 + z = friction work = 4 * 0.4 / 2 + 4 (z - 0.4).
+  const double z_expected = (v0 * v0 / 2.0 + 4.0 * 0.4 - 0.8) / 3.0;
+  EXPECT_NEAR(r.z_end, z_expected, 1e-10);   // per-step rtol 1e-12, accumulated over ~100 steps
+}
+
+TEST(Trajectory, NeverMovedWhenHeldAtRest) {
+  auto accel = [](double, double) { return -1.0; };
+  const auto r = trajectory(accel, 0.0, {}, Options{});
+  EXPECT_EQ(r.status, Termination::never_moved);
+}
+
+TEST(Trajectory, DepthLimitWhenNoArrest) {
+  auto accel = [](double, double v) { return 0.5 - v * v; };
+  Options o;
+  o.z_max = 10.0;
+  const auto r = trajectory(accel, 1.0, {}, o);
+  EXPECT_EQ(r.status, Termination::depth_limit);
+  EXPECT_NEAR(r.z_end, 10.0, 0.0);
+}
+
+TEST(Trajectory, StepCapGivesStatusNotHang) {
+  auto accel = [](double, double) { return 0.0; };
+  Options o;
+  o.max_steps = 5;
+  const auto r = trajectory(accel, 1.0, {}, o);
+  EXPECT_EQ(r.status, Termination::step_cap);
+  EXPECT_EQ(r.steps, 5);
+}
+
+TEST(Trajectory, NonFiniteRightHandSideIsRejectedNotAccepted) {
+  // The RHS is NaN beyond z = 0.5: steps that reach there must be rejected, shrinking until the
+  // step-size adjustment gives up, never accepted with a NaN state.
+  auto accel = [](double z, double) { return z > 0.5 ? std::nan("") : -0.1; };
+  const auto r = trajectory(accel, 1.0, {}, Options{});
+  EXPECT_TRUE(r.status == Termination::step_failure || r.status == Termination::non_finite);
+  EXPECT_TRUE(std::isfinite(r.z_end));
+  EXPECT_LE(r.z_end, 0.5);
+}
+
+TEST(Trajectory, WatchedCrossingLocated) {
+  // Harmonic: z'' = -z from v0 = 1: z = sin t, v = cos t. Watch z - 0.5: t = pi/6.
+  auto accel = [](double z, double) { return -z; };
+  auto watch = [](double z, double) { return std::array<double, 1>{z - 0.5}; };
+  const auto r = trajectory(accel, 1.0, {}, Options{}, watch, {}, [](const Sample&) {});
+  ASSERT_EQ(r.status, Termination::stopped);
+  EXPECT_NEAR(r.t_end, M_PI / 2, 1e-11);
+  EXPECT_NEAR(r.watch_t[0], M_PI / 6, 1e-11);
+  EXPECT_NEAR(r.peak_deceleration, 1.0, 1e-11);   // at z = 1
+}
+
+TEST(Trajectory, SamplesAtRequestedTimes) {
+  auto accel = [](double z, double) { return -z; };
+  std::vector<double> times{0.0, 0.5, 1.0};
+  std::vector<Sample> got;
+  trajectory(accel, 1.0, {}, Options{}, NoWatch{}, times, [&](const Sample& s) { got.push_back(s); });
+  ASSERT_EQ(got.size(), 4u);   // three requested, one at the stop
+  EXPECT_NEAR(got[1].z, std::sin(0.5), 1e-10);   // dense output is 4th order; steps are small
+  EXPECT_NEAR(got[2].v, std::cos(1.0), 1e-10);
+  EXPECT_NEAR(got[3].t, M_PI / 2, 1e-11);
+}
+
+// Order: with a fixed step (tolerances so loose that no step is rejected), halving the step
+// divides the global error of a 5th-order method by about 2^5.
+TEST(Trajectory, ConvergenceOrderOfStepper) {
+  using State = detail::State;
+  auto rhs = [](const State& x, State& dxdt, double) {
+    dxdt[0] = x[1];
+    dxdt[1] = -x[0];
+  };
+  auto run = [&](int n) {
+    detail::Dopri st;
+    State x{0.0, 1.0};
+    const double h = 1.0 / n;
+    for (int i = 0; i < n; ++i) st.do_step(rhs, x, i * h, h);
+    return std::fabs(x[0] - std::sin(1.0));
+  };
+  const double e1 = run(8), e2 = run(16), e3 = run(32);
+  EXPECT_NEAR(std::log2(e1 / e2), 5.0, 0.3);   // asymptotic regime reached at h = 1/16
+  EXPECT_NEAR(std::log2(e2 / e3), 5.0, 0.2);
+}
+
+}  // namespace
+}  // namespace regolith::integrate
