@@ -17,6 +17,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(REGOLITH_SANITIZE)
@@ -42,11 +43,13 @@ target_include_directories(regolith_model PUBLIC include)
 target_link_libraries(regolith_model PUBLIC regolith_integrate Boost::headers)
 
 add_library(regolith_cli
-  src/cli/format.cpp
+  src/cli/output.cpp
   src/cli/predict_command.cpp
+  src/cli/predict_case.cpp
   src/cli/csv.cpp)
 target_include_directories(regolith_cli PUBLIC include)
-target_link_libraries(regolith_cli PUBLIC regolith_model Boost::program_options Threads::Threads)
+target_link_libraries(regolith_cli PUBLIC regolith_model Boost::program_options Threads::Threads
+  nlohmann_json::nlohmann_json)
 
 add_executable(regolith src/cli/main.cpp)
 target_link_libraries(regolith PRIVATE regolith_cli)

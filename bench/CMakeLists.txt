@@ -1,1 +1,12 @@
-# Benchmarks: see docs/performance.md.
+# Benchmarks (Google Benchmark) and the work-precision table; see docs/performance.md.
+# Built when REGOLITH_BUILD_BENCHMARKS=ON (the top-level CMakeLists.txt finds `benchmark`).
+#
+# One binary, so that every peer is measured in the same run:
+#   regolith_bench [--benchmark_filter=...]     closed forms, ODE trajectories and their peers
+#   regolith_bench --work-precision=FILE.csv    the table behind docs/figures/work-precision.png
+add_executable(regolith_bench
+  bench_main.cpp
+  bench_closed_form.cpp
+  bench_ode.cpp
+  work_precision.cpp)
+target_link_libraries(regolith_bench PRIVATE regolith_model benchmark::benchmark)

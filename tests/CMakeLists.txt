@@ -10,6 +10,8 @@ endfunction()
 regolith_test(model_tests
   model/eq12_closed_form_test.cpp
   model/eq12_duration_test.cpp
-  model/parameters_test.cpp)
+  model/parameters_test.cpp
+  model/eq12_accuracy_sweep_test.cpp
+  model/eq12_robustness_test.cpp)
 regolith_test(integrate_tests
   integrate/trajectory_test.cpp)

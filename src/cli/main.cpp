@@ -1,1 +1,49 @@
-int main(){}
+// regolith: one executable, one subcommand per job (DESIGN.md "Command-line contract").
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "regolith/cli/errors.h"
+#include "regolith/cli/predict_command.h"
+
+namespace {
+
+const char* kUsage =
+    "Usage: regolith COMMAND [OPTIONS]   (regolith COMMAND --help for each)\n\n"
+    "Reads a granular surface from a slow impact (Sunday et al. 2022, A&A, \"A gravity-scaled\n"
+    "collision model for slow interactions\").\n\n"
+    "Commands:\n"
+    "  predict   depth, duration and peak deceleration of one impact, or a --batch of them\n"
+    "  demo      the paper's 1 kg, 10 cm sphere on glass beads at Earth and Phobos gravity\n\n"
+    "Example:\n"
+    "  regolith predict --mass 1 --diameter 0.1 --gravity 9.81 --velocity 1 \\\n"
+    "                   --friction-angle 22 --bulk-density 1400\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace regolith::cli;
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return kExitBadInput;
+  }
+  const std::string cmd = argv[1];
+  const std::vector<std::string> args(argv + 2, argv + argc);
+  try {
+    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+      std::cout << kUsage;
+      return kExitOk;
+    }
+    if (cmd == "predict") return predict_command(args, std::cout, std::cerr);
+    if (cmd == "demo") return demo_command(args, std::cout, std::cerr);
+    std::cerr << "regolith: command = " << cmd << " is unknown; commands: predict, demo\n";
+    return kExitBadInput;
+  } catch (const InputError& e) {
+    std::cerr << "regolith " << cmd << ": " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "regolith " << cmd << ": internal error: " << e.what() << '\n';
+    return kExitInternal;
+  }
+}

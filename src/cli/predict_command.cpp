@@ -1,1 +1,541 @@
+#include "regolith/cli/predict_command.h"
 
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "regolith/cli/csv.h"
+#include "regolith/cli/errors.h"
+#include "regolith/cli/output.h"
+
+namespace regolith::cli {
+
+namespace po = boost::program_options;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+// The result keys of DESIGN.md, in order, for every output format.
+template <class Visitor>
+void visit_fields(const model::Prediction& p, Visitor&& v) {
+  v.num("froude", p.froude);
+  v.str("regime", p.regime);
+  v.num("z_stop", p.z_stop_m);
+  v.num("t_stop", p.t_stop_s);
+  v.num("t_stop_vstar", p.t_stop_vstar_s);
+  v.num("z_stop_over_d", p.z_stop_over_d);
+  v.num("t_stop_scaled", p.t_stop_scaled);
+  v.opt("fr_transition", p.fr_transition);
+  v.num("a_peak", p.a_peak_mps2);
+  v.num("z_h", p.z_h_m);
+  v.opt("f_o", p.f_o_N);
+  v.opt("h", p.h_kgpm);
+  v.opt("z_1", p.z_1_m);
+  v.str("method", p.method);
+  v.list("warnings", p.warnings);
+}
+
+struct JsonFields {
+  Json& j;
+  void num(const char* k, double x) { j[k] = std::isinf(x) ? Json(nullptr) : Json(x); }
+  void opt(const char* k, const std::optional<double>& x) {
+    if (x) num(k, *x);
+    else j[k] = nullptr;
+  }
+  void str(const char* k, const std::string& s) { j[k] = s; }
+  void list(const char* k, const std::vector<std::string>& l) { j[k] = l; }
+};
+
+struct CsvHeader {
+  std::vector<std::string>& keys;
+  void num(const char* k, double) { keys.push_back(k); }
+  void opt(const char* k, const std::optional<double>&) { keys.push_back(k); }
+  void str(const char* k, const std::string&) { keys.push_back(k); }
+  void list(const char* k, const std::vector<std::string>&) { keys.push_back(k); }
+};
+
+// Appends the cells of the keys not in `skip` (keys that repeat an input column).
+struct CsvCells {
+  std::string& out;
+  const std::vector<std::string>& skip;
+  bool skipped(const char* k) const { return std::find(skip.begin(), skip.end(), k) != skip.end(); }
+  void sep() { out += ','; }
+  void num(const char* k, double x) {
+    if (skipped(k)) return;
+    sep();
+    append_exact_number(out, x);
+  }
+  void opt(const char* k, const std::optional<double>& x) {
+    if (skipped(k)) return;
+    if (x) num(k, *x);
+    else sep();
+  }
+  void str(const char* k, const std::string& s) {
+    if (skipped(k)) return;
+    sep();
+    out += csv_field(s);
+  }
+  void list(const char* k, const std::vector<std::string>& l) {
+    if (skipped(k)) return;
+    std::string joined;
+    for (std::size_t i = 0; i < l.size(); ++i) joined += (i ? ";" : "") + l[i];
+    sep();
+    out += csv_field(joined);
+  }
+};
+
+Json to_json(const model::Prediction& p) {
+  Json j;
+  JsonFields f{j};
+  visit_fields(p, f);
+  j["law"] = p.law;
+  j["path"] = p.path;
+  return j;
+}
+
+std::vector<std::string> result_keys() {
+  std::vector<std::string> keys;
+  visit_fields(model::Prediction{}, CsvHeader{keys});
+  return keys;
+}
+
+std::string describe(const model::Prediction& p) {
+  auto m = [](double v) { return rounded_number(v, 4); };
+  std::ostringstream os;
+  os << "Impact prediction: law " << p.law << (p.path.empty() ? "" : " (" + p.path + " path)")
+     << ", method " << p.method << "\n";
+  std::vector<std::vector<std::string>> rows;
+  rows.push_back({"Froude number", "Fr", m(p.froude), ""});
+  std::string regime = p.regime;
+  if (p.fr_transition)
+    regime += "  (Fr_t = " + m(*p.fr_transition) + ")";
+  rows.push_back({"regime", "", regime, ""});
+  if (p.regime == "no_arrest") {
+    rows.push_back({"penetration depth", "z_stop", "unbounded", "no arrest: the projectile does not stop"});
+    rows.push_back({"duration", "t_stop", "unbounded", ""});
+  } else {
+    rows.push_back({"penetration depth", "z_stop", m(p.z_stop_m) + " m", m(p.z_stop_over_d) + " D"});
+    rows.push_back({"duration to v = 0", "t_stop", m(p.t_stop_s) + " s",
+                    m(p.t_stop_scaled) + " sqrt(D/g)"});
+    rows.push_back({"duration to v* < 1e-2", "t_stop_vstar", m(p.t_stop_vstar_s) + " s",
+                    "paper Appendix B criterion"});
+  }
+  rows.push_back({"peak deceleration", "a_peak", m(p.a_peak_mps2) + " m/s^2", ""});
+  rows.push_back({"friction = inertial drag at", "z_h",
+                  std::isinf(p.z_h_m) ? "never" : m(p.z_h_m) + " m", ""});
+  if (p.f_o_N) rows.push_back({"saturated friction", "f_o", m(*p.f_o_N) + " N", ""});
+  if (p.h_kgpm) rows.push_back({"inertial drag coefficient", "h", m(*p.h_kgpm) + " kg/m", ""});
+  if (p.z_1_m) rows.push_back({"friction saturation depth", "z_1", m(*p.z_1_m) + " m", ""});
+  os << render_table({"quantity", "key", "value", "note"}, rows, false);
+  for (const auto& w : p.warnings) os << "warning: " << w << "\n";
+  return os.str();
+}
+
+// Flags of one case, by their dashed names.
+const std::vector<std::pair<std::string, std::optional<double> PredictInput::*>>& case_fields() {
+  static const std::vector<std::pair<std::string, std::optional<double> PredictInput::*>> f{
+      {"mass", &PredictInput::mass},
+      {"diameter", &PredictInput::diameter},
+      {"gravity", &PredictInput::gravity},
+      {"velocity", &PredictInput::velocity},
+      {"froude", &PredictInput::froude},
+      {"friction-angle", &PredictInput::friction_angle},
+      {"bulk-density", &PredictInput::bulk_density},
+      {"alpha", &PredictInput::alpha},
+      {"eta", &PredictInput::eta},
+      {"z1-ratio", &PredictInput::z1_ratio},
+      {"f0-prime", &PredictInput::f0_prime},
+      {"h-prime", &PredictInput::h_prime},
+      {"projectile-density", &PredictInput::projectile_density},
+      {"area", &PredictInput::area},
+  };
+  return f;
+}
+
+double parse_flag_number(const std::string& flag, const std::string& text) {
+  double v = 0.0;
+  const char* b = text.data();
+  const char* e = b + text.size();
+  if (!text.empty() && *b == '+') ++b;
+  const auto r = std::from_chars(b, e, v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != e)
+    throw InputError("--" + flag + " = '" + text + "' is not a number");
+  return v;
+}
+
+// Columns a batch may carry without their being case fields.
+bool is_label_column(const std::string& c) {
+  return c == "id" || c == "label" || c == "name" || c == "site" || c == "note";
+}
+
+std::string usage() {
+  std::ostringstream os;
+  os << "Usage: regolith predict --mass KG --diameter M --gravity M/S2 (--velocity M/S | --froude FR)\n"
+        "         (--friction-angle DEG --bulk-density KG/M3 [--alpha A --eta E --z1-ratio Z]\n"
+        "          | --f0-prime KG --h-prime KG --z1-ratio Z)\n"
+        "         [--projectile-density KG/M3] [--area M2] [--law NAME [--law-param KEY=VALUE ...]]\n"
+        "         [--method auto|closed|ode] [--trajectory FILE.csv [--samples N]]\n"
+        "         [--batch CASES.csv [--keep-going]] [--format table|markdown|json|csv]\n\n"
+        "Predicts depth z_stop [m], duration t_stop [s], peak deceleration a_peak [m/s^2] of a\n"
+        "projectile hitting a granular surface (Sunday et al. 2022, A&A, Eq. 12, or a Table 1 law).\n\n"
+        "Example (the paper's 1 kg, 10 cm sphere on glass beads at 1 m/s on Phobos):\n"
+        "  regolith predict --mass 1 --diameter 0.1 --gravity 0.006 --velocity 0.1 \\\n"
+        "                   --friction-angle 22 --bulk-density 1400 --format json\n\n"
+        "Batch: one case a row, columns named like the flags with '_' (mass,diameter,gravity,\n"
+        "velocity|froude,friction_angle,bulk_density or f0_prime,h_prime,z1_ratio; optional\n"
+        "projectile_density, area, alpha, eta; label columns id,label,name,site,note pass through).\n"
+        "Output repeats the input columns and appends every result key.\n\n";
+  return os.str();
+}
+
+std::string law_help() {
+  std::ostringstream os;
+  os << "Drag laws (--law NAME, constants with --law-param KEY=VALUE; see docs/drag-laws.md):\n";
+  for (const auto& l : model::law_catalogue()) {
+    os << "  " << l.name << ": " << l.reference << (l.needs_material ? " [needs --friction-angle, --bulk-density]" : "") << "\n";
+    if (!l.forces.empty()) os << "      " << l.forces << "\n";
+    for (const auto& p : l.parameters)
+      os << "      " << p.key << " [" << p.unit << "]"
+         << (p.default_value ? " default " + rounded_number(*p.default_value, 6) : " required")
+         << ": " << p.meaning << "\n";
+  }
+  return os.str();
+}
+
+struct BatchOutcome {
+  std::string csv;                            // rows, in order, already formatted
+  std::vector<Json> json;
+  std::vector<std::vector<std::string>> table;
+  std::optional<std::pair<std::size_t, std::string>> first_error;   // row index, message
+};
+
+int run_batch(const std::string& path, const PredictSetup& setup, bool keep_going, Format fmt,
+              std::ostream& out) {
+  const CsvTable t = read_csv_file(path);
+  std::vector<std::pair<int, std::optional<double> PredictInput::*>> columns;
+  for (std::size_t c = 0; c < t.header.size(); ++c) {
+    const std::string& h = t.header[c];
+    if (is_label_column(h)) continue;
+    bool known = false;
+    for (const auto& [dashed, member] : case_fields()) {
+      if (FieldNamer{"", false}(dashed) == h) {
+        columns.emplace_back(static_cast<int>(c), member);
+        known = true;
+      }
+    }
+    if (!known) {
+      std::string names;
+      for (const auto& f : case_fields()) names += (names.empty() ? "" : ", ") + FieldNamer{"", false}(f.first);
+      throw InputError(path + ": column '" + h + "' is not a case field; accepted: " + names +
+                       " (and label columns id, label, name, site, note)");
+    }
+  }
+  const std::vector<std::string> keys = result_keys();
+  std::vector<std::string> skip;   // result keys that repeat an input column (froude)
+  for (const auto& k : keys)
+    if (t.column(k) >= 0) skip.push_back(k);
+
+  const std::size_t n = t.rows.size();
+  const unsigned threads = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
+  std::vector<BatchOutcome> parts(threads);
+  auto work = [&](unsigned part) {
+    BatchOutcome& o = parts[part];
+    const std::size_t lo = n * part / threads, hi = n * (part + 1) / threads;
+    for (std::size_t r = lo; r < hi; ++r) {
+      const FieldNamer name{t.source + " line " + std::to_string(t.line_numbers[r]) + ": ", false};
+      std::string line;
+      for (std::size_t c = 0; c < t.header.size(); ++c) line += (c ? "," : "") + csv_field(t.rows[r][c]);
+      try {
+        PredictInput in;
+        for (const auto& [col, member] : columns)
+          if (!t.rows[r][col].empty()) in.*member = parse_number_cell(t, r, col);
+        const model::Prediction p = predict_case(in, setup, name);
+        if (fmt == Format::csv) {
+          CsvCells cells{line, skip};
+          visit_fields(p, cells);
+          if (keep_going) line += ',';
+          o.csv += line + '\n';
+        } else if (fmt == Format::json) {
+          Json j;
+          for (std::size_t c = 0; c < t.header.size(); ++c) j[t.header[c]] = t.rows[r][c];
+          JsonFields f{j};
+          visit_fields(p, f);
+          j["law"] = p.law;
+          j["path"] = p.path;
+          o.json.push_back(std::move(j));
+        } else {
+          o.table.push_back({std::to_string(t.line_numbers[r]), rounded_number(p.froude), p.regime,
+                             rounded_number(p.z_stop_m), rounded_number(p.t_stop_s),
+                             rounded_number(p.a_peak_mps2), p.method});
+        }
+      } catch (const InputError& e) {
+        if (!keep_going) {
+          o.first_error = std::make_pair(r, std::string(e.what()));
+          return;
+        }
+        if (fmt == Format::csv) {
+          for (std::size_t k = 0; k < keys.size() - skip.size(); ++k) line += ',';
+          o.csv += line + ',' + csv_field(e.what()) + '\n';
+        } else if (fmt == Format::json) {
+          Json j;
+          for (std::size_t c = 0; c < t.header.size(); ++c) j[t.header[c]] = t.rows[r][c];
+          j["error"] = e.what();
+          o.json.push_back(std::move(j));
+        } else {
+          o.table.push_back({std::to_string(t.line_numbers[r]), "", "error", "", "", "", e.what()});
+        }
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned i = 1; i < threads; ++i) pool.emplace_back(work, i);
+  work(0);
+  for (auto& th : pool) th.join();
+  for (const auto& part : parts)
+    if (part.first_error) throw InputError(part.first_error->second);   // parts are in row order
+
+  if (fmt == Format::csv) {
+    std::string header;
+    for (std::size_t c = 0; c < t.header.size(); ++c) header += (c ? "," : "") + csv_field(t.header[c]);
+    for (const auto& k : keys)
+      if (std::find(skip.begin(), skip.end(), k) == skip.end()) header += "," + k;
+    if (keep_going) header += ",error";
+    out << header << '\n';
+    for (const auto& part : parts) out << part.csv;
+  } else if (fmt == Format::json) {
+    Json arr = Json::array();
+    for (auto& part : parts)
+      for (auto& j : part.json) arr.push_back(std::move(j));
+    out << arr.dump(2) << '\n';
+  } else {
+    std::vector<std::vector<std::string>> rows;
+    for (auto& part : parts)
+      for (auto& r : part.table) rows.push_back(std::move(r));
+    out << render_table({"line", "Fr", "regime", "z_stop [m]", "t_stop [s]", "a_peak [m/s^2]", "method"},
+                        rows, fmt == Format::markdown);
+  }
+  return kExitOk;
+}
+
+std::string trace_file(const model::Trajectory& tr, const PredictInput& in,
+                       const model::Prediction& p, double diameter_m) {
+  std::string s;
+  s += "# regolith trace v1\n";
+  s += "# source = regolith predict (law " + p.law + ", ode, " +
+       integrate::termination_name(tr.status) + ")\n";
+  s += "# gravity_mps2 = " + exact_number(*in.gravity) + "\n";
+  s += "# diameter_m = " + exact_number(diameter_m) + "\n";
+  s += "# mass_kg = " + exact_number(*in.mass) + "\n";
+  s += "# froude = " + exact_number(p.froude) + "\n";
+  s += "# signal = kinematic; z, v, a positive downward; z from first contact\n";
+  s += "t,z,v,a\n";
+  for (const auto& x : tr.samples) {
+    append_exact_number(s, x.t);
+    s += ',';
+    append_exact_number(s, x.z);
+    s += ',';
+    append_exact_number(s, x.v);
+    s += ',';
+    append_exact_number(s, x.a);
+    s += '\n';
+  }
+  return s;
+}
+
+model::Method parse_method(const std::string& m) {
+  if (m == "auto") return model::Method::automatic;
+  if (m == "closed") return model::Method::closed;
+  if (m == "ode") return model::Method::ode;
+  throw InputError("--method = " + m + " is not accepted: use auto, closed or ode");
+}
+
+}  // namespace
+
+int predict_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  po::options_description desc("Options (SI units; angles in degrees)");
+  desc.add_options()("help", "show this help");
+  const std::map<std::string, std::string> units{
+      {"mass", "projectile mass [kg]"},
+      {"diameter", "projectile diameter [m] (effective diameter for a lander)"},
+      {"gravity", "gravity [m/s^2]"},
+      {"velocity", "impact speed at first contact [m/s]"},
+      {"froude", "Froude number v / sqrt(g D), instead of --velocity"},
+      {"friction-angle", "regolith internal friction angle [deg], in (0, 90)"},
+      {"bulk-density", "regolith bulk density [kg/m^3]"},
+      {"alpha", "friction scaling constant of Eq. 10 (default 19.6)"},
+      {"eta", "inertial drag scaling constant of Eq. 11 (default 3.7)"},
+      {"z1-ratio", "z_1 / D, depth where friction saturates (default 0.4)"},
+      {"f0-prime", "fit path: f'_o = f_o / g [kg]"},
+      {"h-prime", "fit path: h' = h D [kg]"},
+      {"projectile-density", "projectile bulk density [kg/m^3] (default: m / sphere volume)"},
+      {"area", "projectile cross-section [m^2] (default: pi D^2 / 4)"}};
+  for (const auto& [dashed, member] : case_fields())
+    desc.add_options()(dashed.c_str(), po::value<std::string>(), units.at(dashed).c_str());
+  desc.add_options()
+      ("law", po::value<std::string>()->default_value("sunday2022"), "drag law (see below)")
+      ("law-param", po::value<std::vector<std::string>>()->composing(), "KEY=VALUE constant of the law (repeatable)")
+      ("method", po::value<std::string>()->default_value("auto"),
+       "auto (closed form where exact), closed, ode")
+      ("rtol", po::value<std::string>(), "ODE relative tolerance per step (default 1e-12)")
+      ("trajectory", po::value<std::string>(), "write the time history t,z,v,a to FILE.csv (ODE)")
+      ("samples", po::value<std::string>()->default_value("2000"), "rows of --trajectory, evenly spaced in time")
+      ("batch", po::value<std::string>(), "CASES.csv: one case a row")
+      ("keep-going", "in --batch, write bad rows with an error column instead of stopping")
+      ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv");
+
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(desc).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    err << "regolith predict: " << e.what() << " (see regolith predict --help; negative numbers as --flag=-1)\n";
+    return kExitBadInput;
+  }
+  if (vm.count("help")) {
+    out << usage() << desc << "\n" << law_help();
+    return kExitOk;
+  }
+
+  try {
+    const Format fmt = parse_format(vm["format"].as<std::string>());
+    PredictSetup setup;
+    setup.law = vm["law"].as<std::string>();
+    if (setup.law != "sunday2022" && !model::find_law(setup.law)) {
+      std::string names;
+      for (const auto& l : model::law_catalogue()) names += (names.empty() ? "" : ", ") + l.name;
+      throw InputError("--law = " + setup.law + " is unknown; known laws: " + names);
+    }
+    if (vm.count("law-param")) {
+      if (setup.law == "sunday2022")
+        throw InputError("--law-param is for the Table 1 laws; law sunday2022 takes its constants "
+                         "from --alpha, --eta, --z1-ratio or --f0-prime, --h-prime, --z1-ratio");
+      for (const auto& kv : vm["law-param"].as<std::vector<std::string>>()) {
+        const auto eq = kv.find('=');
+        if (eq == std::string::npos || eq == 0)
+          throw InputError("--law-param = " + kv + " is not KEY=VALUE");
+        setup.law_params[kv.substr(0, eq)] = parse_flag_number("law-param " + kv.substr(0, eq), kv.substr(eq + 1));
+      }
+    }
+    setup.options.method = parse_method(vm["method"].as<std::string>());
+    if (vm.count("rtol")) {
+      const double rtol = parse_flag_number("rtol", vm["rtol"].as<std::string>());
+      if (!(rtol >= 1e-14 && rtol <= 1e-2))
+        throw InputError("--rtol = " + exact_number(rtol) + " is out of range: must lie in [1e-14, 1e-2]");
+      setup.options.ode.rtol = rtol;
+      setup.options.ode.atol = rtol * 1e-3;
+    }
+
+    if (vm.count("batch")) {
+      if (vm.count("trajectory")) throw InputError("--trajectory cannot be combined with --batch");
+      for (const auto& [dashed, member] : case_fields())
+        if (vm.count(dashed))
+          throw InputError("--" + dashed + " cannot be combined with --batch: give it as a column");
+      return run_batch(vm["batch"].as<std::string>(), setup, vm.count("keep-going") > 0, fmt, out);
+    }
+    if (vm.count("keep-going")) throw InputError("--keep-going only applies to --batch");
+
+    PredictInput in;
+    for (const auto& [dashed, member] : case_fields())
+      if (vm.count(dashed)) in.*member = parse_flag_number(dashed, vm[dashed].as<std::string>());
+    const FieldNamer name{"", true};
+    model::Prediction p = predict_case(in, setup, name);
+
+    std::optional<std::string> trace;
+    if (vm.count("trajectory")) {
+      const double samples = parse_flag_number("samples", vm["samples"].as<std::string>());
+      if (!(samples >= 2 && samples <= 1e7 && samples == std::floor(samples)))
+        throw InputError("--samples = " + vm["samples"].as<std::string>() +
+                         " is out of range: must be an integer in [2, 10000000]");
+      const double diameter = in.diameter ? *in.diameter : 2.0 * std::sqrt(*in.area / M_PI);
+      model::Projectile proj{*in.mass, diameter, in.area, in.projectile_density};
+      model::Trajectory tr;
+      if (setup.law == "sunday2022") {
+        // Rebuild the drag exactly as predict_case did (it validated every field).
+        model::Eq12Drag drag;
+        if (in.f0_prime)
+          drag = model::fit_drag(proj, *in.gravity, {*in.f0_prime, *in.h_prime, *in.z1_ratio});
+        else
+          drag = model::physical_drag(
+              proj, {*in.friction_angle * M_PI / 180.0, *in.bulk_density}, *in.gravity,
+              {in.alpha.value_or(19.6), in.eta.value_or(3.7), in.z1_ratio.value_or(0.4)});
+        tr = model::trajectory_eq12(drag, p.froude, static_cast<int>(samples), setup.options);
+      } else {
+        std::optional<model::Material> mat;
+        if (in.friction_angle) mat = model::Material{*in.friction_angle * M_PI / 180.0, *in.bulk_density};
+        model::LawContext ctx{proj, mat, *in.gravity};
+        const auto law = model::make_law(setup.law, setup.law_params, ctx);
+        tr = model::trajectory_law(*law, ctx, p.froude, static_cast<int>(samples), setup.options);
+      }
+      trace = trace_file(tr, in, p, diameter);
+      write_file_atomically(vm["trajectory"].as<std::string>(), *trace, "--trajectory");
+    }
+
+    switch (fmt) {
+      case Format::json:
+        out << to_json(p).dump(2) << '\n';
+        break;
+      case Format::csv: {
+        std::string header, row;
+        const auto keys = result_keys();
+        for (std::size_t i = 0; i < keys.size(); ++i) header += (i ? "," : "") + keys[i];
+        CsvCells cells{row, {}};
+        visit_fields(p, cells);
+        out << header << '\n' << row.substr(1) << '\n';
+        break;
+      }
+      case Format::table:
+      case Format::markdown:
+        out << describe(p);
+        break;
+    }
+    return kExitOk;
+  } catch (const InputError& e) {
+    err << "regolith predict: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+}
+
+int demo_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (!args.empty() && args[0] != "--help") {
+    err << "regolith demo: takes no arguments (got " << args[0] << ")\n";
+    return kExitBadInput;
+  }
+  if (!args.empty()) {
+    out << "Usage: regolith demo\n\nPredicts the paper's 1 kg, 10 cm sphere on glass beads "
+           "(22 deg, 1400 kg/m^3) at Earth (9.81 m/s^2) and Phobos (0.006 m/s^2, paper Table 2) "
+           "gravity for Fr 0, 1, 3, 10.\n";
+    return kExitOk;
+  }
+  PredictSetup setup;
+  std::vector<std::vector<std::string>> rows;
+  for (double g : {9.81, 0.006}) {
+    for (double fr : {0.0, 1.0, 3.0, 10.0}) {
+      PredictInput in;
+      in.mass = 1.0;
+      in.diameter = 0.1;
+      in.gravity = g;
+      in.velocity = fr * std::sqrt(g * 0.1);
+      in.friction_angle = 22.0;
+      in.bulk_density = 1400.0;
+      const model::Prediction p = predict_case(in, setup, FieldNamer{});
+      rows.push_back({rounded_number(g), rounded_number(*in.velocity), rounded_number(p.froude),
+                      p.regime, rounded_number(p.z_stop_m * 100.0), rounded_number(p.z_stop_over_d),
+                      rounded_number(p.t_stop_s), rounded_number(p.t_stop_scaled),
+                      rounded_number(p.a_peak_mps2), p.method});
+    }
+  }
+  out << "1 kg, 10 cm sphere on glass beads (phi 22 deg, rho_g 1400 kg/m^3), Sunday et al. 2022 Eq. 12\n";
+  out << render_table({"g [m/s^2]", "v_c [m/s]", "Fr", "regime", "z_stop [cm]", "z_stop/D",
+                       "t_stop [s]", "t_stop/sqrt(D/g)", "a_peak [m/s^2]", "method"},
+                      rows, false);
+  out << "Same Fr, same z_stop/D and t_stop/sqrt(D/g) at both gravities: the Froude scaling.\n";
+  return kExitOk;
+}
+
+}  // namespace regolith::cli

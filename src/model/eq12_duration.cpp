@@ -14,7 +14,7 @@ namespace regolith::model {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kQuadratureTolerance = 1e-14;   // duration is held to 1e-10 relative
+constexpr double kQuadratureTolerance = 1e-12;   // duration is held to 1e-10 relative
 
 
 template <class F>
@@ -69,6 +69,44 @@ double constant_friction_time(const ScaledDrag& d, double v_a, double v_b) {
 }
 }  // namespace
 
+Durations durations_scaled(const ScaledDrag& d, double froude, double vstar) {
+  if (d.F <= 1.0) return {kInf, kInf};
+  double u1 = 0.0;
+  const LinearBranch br = branch_of(d, froude, &u1);
+  const double z_mid = br.z_mid();
+  const double t_fwd = br.forward_time(0.0, z_mid);
+  const double t_branch = t_fwd + br.backward_time(0.0, br.s_b);
+  Durations out;
+  out.t_stop = u1 > 0.0 ? t_branch + constant_friction_time(d, std::sqrt(u1), 0.0) : t_branch;
+
+  const double vs2 = vstar * vstar;
+  const double z_peak = std::min(speed_peak_depth_scaled(d, froude), br.z_end);
+  const double u_peak = z_peak == 0.0 ? froude * froude : br.u_fwd(z_peak);
+  if (u_peak <= vs2) {
+    out.t_vstar = br.forward_time(0.0, z_peak);
+  } else if (u1 >= vs2) {
+    // The speed falls through vstar under constant friction, past Z1.
+    out.t_vstar = t_branch + constant_friction_time(d, std::sqrt(u1), vstar);
+  } else {
+    // The crossing lies in the linear branch, where u decreases from z_peak to z_end.
+    boost::math::tools::eps_tolerance<double> tol(52);
+    boost::uintmax_t iters = 200;
+    if (z_mid <= z_peak || br.u_bwd(br.s_b) >= vs2) {
+      const double s_hi = std::min(br.s_b, br.z_end - z_peak);
+      auto f = [&](double s) { return br.u_bwd(s) - vs2; };
+      const auto r =
+          boost::math::tools::toms748_solve(f, 0.0, s_hi, br.u_end - vs2, f(s_hi), tol, iters);
+      out.t_vstar = t_fwd + br.backward_time(0.5 * (r.first + r.second), br.s_b);
+    } else {
+      auto f = [&](double z) { return br.u_fwd(z) - vs2; };
+      const auto r =
+          boost::math::tools::toms748_solve(f, z_peak, z_mid, u_peak - vs2, f(z_mid), tol, iters);
+      out.t_vstar = br.forward_time(0.0, 0.5 * (r.first + r.second));
+    }
+  }
+  return out;
+}
+
 double duration_scaled(const ScaledDrag& d, double froude) {
   if (d.F <= 1.0) return kInf;
   double u1 = 0.0;
@@ -79,31 +117,7 @@ double duration_scaled(const ScaledDrag& d, double froude) {
 }
 
 double duration_vstar_scaled(const ScaledDrag& d, double froude, double vstar) {
-  if (d.F <= 1.0) return kInf;
-  double u1 = 0.0;
-  const LinearBranch br = branch_of(d, froude, &u1);
-  const double vs2 = vstar * vstar;
-  const double z_peak = std::min(speed_peak_depth_scaled(d, froude), br.z_end);
-  const double u_peak = z_peak == 0.0 ? froude * froude : br.u_fwd(z_peak);
-  if (u_peak <= vs2) return br.forward_time(0.0, z_peak);
-  if (u1 >= vs2) {
-    // The speed falls through vstar under constant friction, past Z1.
-    return br.total_time() + constant_friction_time(d, std::sqrt(u1), vstar);
-  }
-  // The crossing lies in the linear branch, where u decreases from z_peak to z_end.
-  boost::math::tools::eps_tolerance<double> tol(52);
-  boost::uintmax_t iters = 200;
-  const double z_mid = br.z_mid();
-  if (z_mid <= z_peak || br.u_bwd(br.s_b) >= vs2) {
-    const double s_hi = std::min(br.s_b, br.z_end - z_peak);
-    auto f = [&](double s) { return br.u_bwd(s) - vs2; };
-    const auto r = boost::math::tools::toms748_solve(f, 0.0, s_hi, br.u_end - vs2, f(s_hi), tol, iters);
-    const double s_v = 0.5 * (r.first + r.second);
-    return br.forward_time(0.0, z_mid) + br.backward_time(s_v, br.s_b);
-  }
-  auto f = [&](double z) { return br.u_fwd(z) - vs2; };
-  const auto r = boost::math::tools::toms748_solve(f, z_peak, z_mid, u_peak - vs2, f(z_mid), tol, iters);
-  return br.forward_time(0.0, 0.5 * (r.first + r.second));
+  return durations_scaled(d, froude, vstar).t_vstar;
 }
 
 }  // namespace regolith::model

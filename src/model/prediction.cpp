@@ -138,8 +138,9 @@ Prediction predict_eq12(const Eq12Drag& d, double froude, const PredictOptions& 
   }
   p.method = "closed";
   p.z_stop_m = depth_scaled(s, froude) * u.length_m;
-  p.t_stop_s = duration_scaled(s, froude) * u.time_s;
-  p.t_stop_vstar_s = duration_vstar_scaled(s, froude, opt.vstar_threshold) * u.time_s;
+  const Durations t = durations_scaled(s, froude, opt.vstar_threshold);
+  p.t_stop_s = t.t_stop * u.time_s;
+  p.t_stop_vstar_s = t.t_vstar * u.time_s;
   p.a_peak_mps2 = peak_deceleration_scaled(s, froude) * u.accel_mps2;
   p.z_h_m = inertial_crossover_depth_scaled(s, froude) * u.length_m;
   finish(p, u);

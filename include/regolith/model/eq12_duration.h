@@ -19,4 +19,11 @@ double duration_scaled(const ScaledDrag& d, double froude);
 // instant of the peak. Infinity for no arrest.
 double duration_vstar_scaled(const ScaledDrag& d, double froude, double vstar = 1e-2);
 
+// Both at once, sharing the quadrature of the linear branch.
+struct Durations {
+  double t_stop = 0.0;
+  double t_vstar = 0.0;
+};
+Durations durations_scaled(const ScaledDrag& d, double froude, double vstar = 1e-2);
+
 }  // namespace regolith::model

@@ -39,6 +39,7 @@ struct Prediction {
   std::optional<double> f_o_N, h_kgpm, z_1_m;
   std::string method;            // "closed" or "ode"
   std::string law;               // "sunday2022" or a Table 1 law name
+  std::string path;              // sunday2022: "physical" (alpha, eta, z1') or "fit" (f'_o, h', z'_1)
   std::vector<std::string> warnings;
 };
 

@@ -13,58 +13,63 @@
 
 namespace regolith::model::kinetics {
 
-// phi1(x) = (1 - e^{-x}) / x
-inline double phi1(double x) {
-  if (x < 1e-8) return 1.0 - 0.5 * x;
-  return -std::expm1(-x) / x;
+// Series of sum_{n>=0} (sign x)^n / (n+2)!, for |x| < 0.1: 9 terms reach 1e-18.
+inline double phi2_series(double sx) {
+  return 0.5 + sx * (1.0 / 6 + sx * (1.0 / 24 + sx * (1.0 / 120 + sx * (1.0 / 720 +
+         sx * (1.0 / 5040 + sx * (1.0 / 40320 + sx * (1.0 / 362880 + sx / 3628800)))))));
 }
 
-// phi2(x) = (e^{-x} - 1 + x) / x^2, by its Taylor series where the closed form cancels
-// (relative error of the closed form ~ eps / x; the series at x <= 0.5 needs 18 terms).
-inline double phi2(double x) {
-  if (x < 0.5) {
-    double term = 0.5, sum = 0.5;
-    for (int n = 1; n < 24; ++n) {
-      term *= -x / (n + 2);
-      sum += term;
-      if (std::fabs(term) < 1e-17 * sum) break;
-    }
-    return sum;
+// phi1(x) = (1 - e^{-x}) / x and phi2(x) = (e^{-x} - 1 + x) / x^2 from one expm1. The closed form
+// of phi2 has relative error ~ eps / x, so below x = 0.1 it is replaced by its series.
+struct Phi {
+  double e;      // e^{-x}
+  double phi1;
+  double phi2;
+};
+inline Phi phi(double x) {
+  // One transcendental: expm1 where e^{-x} is near 1, exp where e^{-x} - 1 is far from 0 (and
+  // e^{-x} itself may be tiny, where 1 + expm1 would lose its relative precision).
+  if (x >= 0.3) {
+    const double e = std::exp(-x);
+    const double em = e - 1.0;
+    return {e, -em / x, (em + x) / (x * x)};
   }
-  return (std::expm1(-x) + x) / (x * x);
-}
-
-// psi1(y) = (e^{y} - 1) / y
-inline double psi1(double y) {
-  if (y < 1e-8) return 1.0 + 0.5 * y;
-  return std::expm1(y) / y;
-}
-
-// psi2(y) = (e^{y} - 1 - y) / y^2
-inline double psi2(double y) {
-  if (y < 0.5) {
-    double term = 0.5, sum = 0.5;
-    for (int n = 1; n < 24; ++n) {
-      term *= y / (n + 2);
-      sum += term;
-      if (term < 1e-17 * sum) break;
-    }
-    return sum;
+  const double em = std::expm1(-x);
+  if (x < 0.1) {
+    const double p2 = phi2_series(-x);
+    return {1.0 + em, 1.0 - x * p2, p2};   // phi1 = 1 - x phi2 holds exactly
   }
-  return (std::expm1(y) - y) / (y * y);
+  return {1.0 + em, -em / x, (em + x) / (x * x)};
+}
+inline double phi1(double x) { return phi(x).phi1; }
+inline double phi2(double x) { return phi(x).phi2; }
+
+// psi1(y) = (e^{y} - 1) / y and psi2(y) = (e^{y} - 1 - y) / y^2, likewise.
+struct Psi {
+  double e;      // e^{y}
+  double psi1;
+  double psi2;
+};
+inline Psi psi(double y) {
+  const double em = std::expm1(y);
+  if (y < 0.1) {
+    const double p2 = phi2_series(y);
+    return {1.0 + em, 1.0 + y * p2, p2};
+  }
+  return {1.0 + em, em / y, (em - y) / (y * y)};
 }
 
 // Forward form, valid for 0 <= z <= Z1. fr2 = Fr^2, k = F / Z1.
 inline double u_forward(double z, double fr2, double k, double H) {
-  const double x = 2.0 * H * z;
-  return fr2 * std::exp(-x) + 2.0 * z * phi1(x) - 2.0 * k * z * z * phi2(x);
+  const Phi p = phi(2.0 * H * z);
+  return fr2 * p.e + 2.0 * z * (p.phi1 - k * z * p.phi2);
 }
 
 // Backward form from z_e (u(z_e) = u_e, c0 = k z_e - 1), valid for z_e - s in [0, Z1].
 // Accurate while y = 2 H s stays O(1); beyond, its terms grow like e^y and cancel.
 inline double u_backward(double s, double u_e, double c0, double k, double H) {
-  const double y = 2.0 * H * s;
-  return u_e * std::exp(y) + 2.0 * c0 * s * psi1(y) - 2.0 * k * s * s * psi2(y);
+  const Psi p = psi(2.0 * H * s);
+  return u_e * p.e + 2.0 * s * (c0 * p.psi1 - k * s * p.psi2);
 }
 
 }  // namespace regolith::model::kinetics

@@ -1,0 +1,32 @@
+// Number formatting and file output shared by the commands.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace regolith::cli {
+
+enum class Format { table, markdown, json, csv };
+Format parse_format(const std::string& s);   // throws InputError naming --format
+
+// Shortest decimal form that reads back to the same double (what CSV and JSON carry); "inf" for
+// +infinity (CSV), "-inf" for -infinity. Never called with NaN (asserted).
+std::string exact_number(double v);
+void append_exact_number(std::string& out, double v);
+
+// A rounded form for people: `digits` significant digits, "inf" spelled as given.
+std::string rounded_number(double v, int digits = 4);
+
+// CSV field: quoted when it holds a comma, quote or line break.
+std::string csv_field(const std::string& s);
+
+// Writes `content` to `path` through a temporary file in the same folder and a rename, so that
+// no reader ever sees a half-written file. Throws InputError when the folder cannot be written.
+void write_file_atomically(const std::string& path, const std::string& content,
+                           const std::string& field);
+
+// Plain text table with aligned columns; markdown when `markdown` is set.
+std::string render_table(const std::vector<std::string>& header,
+                         const std::vector<std::vector<std::string>>& rows, bool markdown);
+
+}  // namespace regolith::cli

@@ -1,0 +1,48 @@
+// `regolith predict`: one impact from flags, or one impact a row with --batch.
+#pragma once
+
+#include <iosfwd>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "regolith/model/prediction.h"
+
+namespace regolith::cli {
+
+// One case, fields named like the flags (SI units; the friction angle in degrees).
+struct PredictInput {
+  std::optional<double> mass, diameter, gravity, velocity, froude;
+  std::optional<double> friction_angle, bulk_density, alpha, eta, z1_ratio;
+  std::optional<double> f0_prime, h_prime;
+  std::optional<double> projectile_density, area;
+};
+
+// What is common to every case of a run.
+struct PredictSetup {
+  std::string law = "sunday2022";
+  std::map<std::string, double> law_params;
+  model::PredictOptions options;
+};
+
+// How fields are named in messages: "--friction-angle" on the command line,
+// "cases.csv line 7: friction_angle" in a batch.
+struct FieldNamer {
+  std::string prefix;      // "" or "cases.csv line 7: "
+  bool flag_style = true;  // --friction-angle or friction_angle
+  std::string operator()(const std::string& dashed) const;
+};
+
+// Validates and predicts one case. Throws InputError with one line naming the field, its value
+// and the accepted range.
+model::Prediction predict_case(const PredictInput& in, const PredictSetup& setup,
+                               const FieldNamer& name);
+
+// The whole command; returns the exit status (0, 1 or 2).
+int predict_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+// Built-in default: the paper's 1 kg, 10 cm sphere on glass beads at Earth and Phobos gravity.
+int demo_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+}  // namespace regolith::cli

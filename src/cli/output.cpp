@@ -1,0 +1,105 @@
+#include "regolith/cli/output.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cassert>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "regolith/cli/errors.h"
+
+namespace regolith::cli {
+
+Format parse_format(const std::string& s) {
+  if (s == "table") return Format::table;
+  if (s == "markdown") return Format::markdown;
+  if (s == "json") return Format::json;
+  if (s == "csv") return Format::csv;
+  throw InputError("--format = " + s + " is not accepted: use table, markdown, json or csv");
+}
+
+void append_exact_number(std::string& out, double v) {
+  assert(!std::isnan(v));
+  if (std::isinf(v)) {
+    out += v > 0 ? "inf" : "-inf";
+    return;
+  }
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);   // shortest round-trip form
+  out.append(buf, r.ptr);
+}
+
+std::string exact_number(double v) {
+  std::string s;
+  append_exact_number(s, v);
+  return s;
+}
+
+std::string rounded_number(double v, int digits) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + "\"";
+}
+
+void write_file_atomically(const std::string& path, const std::string& content,
+                           const std::string& field) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw InputError(field + " = " + path + " cannot be written (folder missing or read-only)");
+    f << content;
+    f.flush();
+    if (!f) {
+      std::remove(tmp.c_str());
+      throw InputError(field + " = " + path + " could not be written completely");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw InputError(field + " = " + path + " cannot be written");
+  }
+}
+
+std::string render_table(const std::vector<std::string>& header,
+                         const std::vector<std::vector<std::string>>& rows, bool markdown) {
+  std::vector<std::size_t> width(header.size());
+  for (std::size_t c = 0; c < header.size(); ++c) width[c] = header[c].size();
+  for (const auto& r : rows)
+    for (std::size_t c = 0; c < r.size() && c < width.size(); ++c)
+      width[c] = std::max(width[c], r[c].size());
+  std::ostringstream os;
+  auto line = [&](const std::vector<std::string>& cells) {
+    if (markdown) os << "| ";
+    for (std::size_t c = 0; c < width.size(); ++c) {
+      const std::string& cell = c < cells.size() ? cells[c] : std::string();
+      os << cell << std::string(width[c] - cell.size(), ' ');
+      if (c + 1 < width.size()) os << (markdown ? " | " : "  ");
+    }
+    os << (markdown ? " |\n" : "\n");
+  };
+  line(header);
+  if (markdown) {
+    os << "|";
+    for (std::size_t c = 0; c < width.size(); ++c) os << std::string(width[c] + 2, '-') << "|";
+    os << "\n";
+  }
+  for (const auto& r : rows) line(r);
+  return os.str();
+}
+
+}  // namespace regolith::cli
