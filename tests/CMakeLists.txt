@@ -12,6 +12,9 @@ regolith_test(model_tests
   model/eq12_duration_test.cpp
   model/parameters_test.cpp
   model/eq12_accuracy_sweep_test.cpp
-  model/eq12_robustness_test.cpp)
+  model/eq12_robustness_test.cpp
+  model/prediction_test.cpp)
 regolith_test(integrate_tests
   integrate/trajectory_test.cpp)
+regolith_test(cli_tests
+  cli/predict_command_test.cpp)
