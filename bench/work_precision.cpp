@@ -14,9 +14,9 @@
 #include <boost/multiprecision/cpp_bin_float.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <functional>
 #include <limits>
 #include <string>
@@ -69,29 +69,34 @@ struct Row {
          err_ref_mean = 0.0, err_ref_max = 0.0;
 };
 
-// Median over 5 repetitions of the time per case, each repetition running the four cases
-// enough times to last >= 40 ms.
+// This thread's CPU time [s] (other processes on a shared machine do not count against it).
+double thread_cpu_s() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+// Median over 7 repetitions of the CPU time per case, each repetition running the four cases
+// enough times to last >= 30 ms.
 double time_per_case_us(const std::function<double(std::size_t)>& one, std::size_t n_cases) {
-  using clock = std::chrono::steady_clock;
   volatile double sink = 0.0;
   long reps = 1;
   while (true) {
-    const auto t0 = clock::now();
+    const double t0 = thread_cpu_s();
     for (long r = 0; r < reps; ++r)
       for (std::size_t i = 0; i < n_cases; ++i) sink = sink + one(i);
-    const double s = std::chrono::duration<double>(clock::now() - t0).count();
-    if (s >= 0.04) break;
+    if (thread_cpu_s() - t0 >= 0.03) break;
     reps *= 2;
   }
   std::vector<double> t;
-  for (int k = 0; k < 5; ++k) {
-    const auto t0 = clock::now();
+  for (int k = 0; k < 7; ++k) {
+    const double t0 = thread_cpu_s();
     for (long r = 0; r < reps; ++r)
       for (std::size_t i = 0; i < n_cases; ++i) sink = sink + one(i);
-    t.push_back(std::chrono::duration<double>(clock::now() - t0).count() / (reps * n_cases));
+    t.push_back((thread_cpu_s() - t0) / (reps * n_cases));
   }
   std::sort(t.begin(), t.end());
-  return t[2] * 1e6;
+  return t[3] * 1e6;
 }
 
 }  // namespace
@@ -135,6 +140,11 @@ int write_work_precision(const std::string& path) {
     char setting[32];
     std::snprintf(setting, sizeof setting, "rtol=1e-%d", e);
     add("ours_dopri5", setting, [&](double fr) { return run_ours(fit, fr, rtol, atol); });
+  }
+  for (int e = 4; e <= 12; ++e) {
+    const double rtol = std::pow(10.0, -e), atol = 1e-3 * rtol;
+    char setting[32];
+    std::snprintf(setting, sizeof setting, "rtol=1e-%d", e);
     add("plain_dopri5", setting, [&](double fr) { return run_plain_dopri5(fit, fr, rtol, atol); });
   }
   for (int n : {8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096}) {
@@ -152,7 +162,7 @@ int write_work_precision(const std::string& path) {
                "# Work-precision of the Eq. 12 depth, paper fit ScaledDrag{4.07,1.66,0.4}, Fr "
                "0.5 1 3 10 (mean and max over the four). err_closed: |z - depth_scaled| / "
                "depth_scaled; err_ref: against a 50-digit root (cpp_bin_float_50). ODE atol = "
-               "1e-3 rtol; time per case, one core.\n");
+               "1e-3 rtol; time: median thread CPU time per case, one core.\n");
   std::fprintf(f,
                "method,setting,steps_per_case,time_us_per_case,err_closed_mean,err_closed_max,"
                "err_ref_mean,err_ref_max\n");

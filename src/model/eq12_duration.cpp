@@ -14,7 +14,10 @@ namespace regolith::model {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kQuadratureTolerance = 1e-12;   // duration is held to 1e-10 relative
+// Tanh-sinh stops when two levels differ by less than this; its true error is about the square of
+// that difference, so 1e-10 leaves the 1e-10 target met by orders of magnitude (the 50-digit
+// reference tests in tests/model check it over the whole tested box).
+constexpr double kQuadratureTolerance = 1e-10;
 
 
 template <class F>
