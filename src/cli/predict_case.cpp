@@ -31,8 +31,8 @@ std::string FieldNamer::operator()(const std::string& dashed) const {
   return s;
 }
 
-model::Prediction predict_case(const PredictInput& in, const PredictSetup& setup,
-                               const FieldNamer& name) {
+PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
+                          const FieldNamer& name) {
   auto fail = [&](const std::string& msg) { throw InputError(name.prefix + msg); };
   auto check = [&](const std::optional<std::string>& problem) {
     if (problem) fail(*problem);
@@ -89,7 +89,9 @@ model::Prediction predict_case(const PredictInput& in, const PredictSetup& setup
     else fail(name("bulk-density") + " is required with " + name("friction-angle") + " (kg/m^3)");
   }
 
-  model::Prediction p;
+  PreparedCase c;
+  c.froude = froude;
+  c.context = model::LawContext{proj, material, g};
   if (setup.law == "sunday2022") {
     const bool fit = in.f0_prime || in.h_prime;
     const bool physical = material || in.alpha || in.eta;
@@ -115,8 +117,8 @@ model::Prediction predict_case(const PredictInput& in, const PredictSetup& setup
       if (in.z1_ratio) c.z1_ratio = positive(in.z1_ratio, "z1-ratio", "dimensionless", name);
       drag = model::physical_drag(proj, *material, g, c);
     }
-    p = model::predict_eq12(drag, froude, setup.options);
-    p.path = fit ? "fit" : "physical";
+    c.eq12 = drag;
+    c.path = fit ? "fit" : "physical";
   } else {
     if (in.f0_prime || in.h_prime || in.alpha || in.eta || in.z1_ratio)
       fail("law = " + setup.law + " takes its constants as --law-param KEY=VALUE, not " +
@@ -125,18 +127,34 @@ model::Prediction predict_case(const PredictInput& in, const PredictSetup& setup
     if (setup.options.method == model::Method::closed)
       fail("--method = closed is only available for law sunday2022 (the other laws have no "
            "closed-form duration); use auto or ode");
-    model::LawContext ctx{proj, material, g};
-    std::unique_ptr<model::DragLaw> law;
     try {
-      law = model::make_law(setup.law, setup.law_params, ctx);
+      c.law = model::make_law(setup.law, setup.law_params, c.context);
     } catch (const std::invalid_argument& e) {
       fail(e.what());
     }
-    p = model::predict_law(*law, ctx, froude, setup.options);
-    p.path = "law_params";
+    c.path = "law_params";
   }
-  for (auto& w : model::calibration_warnings(proj, material, froude)) p.warnings.push_back(w);
+  return c;
+}
+
+model::Prediction predict_prepared(const PreparedCase& c, const PredictSetup& setup) {
+  model::Prediction p = c.eq12 ? model::predict_eq12(*c.eq12, c.froude, setup.options)
+                               : model::predict_law(*c.law, c.context, c.froude, setup.options);
+  p.path = c.path;
+  for (auto& w : model::calibration_warnings(c.context.projectile, c.context.material, c.froude))
+    p.warnings.push_back(w);
   return p;
+}
+
+model::Trajectory trajectory_prepared(const PreparedCase& c, const PredictSetup& setup,
+                                      int samples) {
+  return c.eq12 ? model::trajectory_eq12(*c.eq12, c.froude, samples, setup.options)
+                : model::trajectory_law(*c.law, c.context, c.froude, samples, setup.options);
+}
+
+model::Prediction predict_case(const PredictInput& in, const PredictSetup& setup,
+                               const FieldNamer& name) {
+  return predict_prepared(prepare_case(in, setup, name), setup);
 }
 
 }  // namespace regolith::cli

@@ -323,15 +323,15 @@ int run_batch(const std::string& path, const PredictSetup& setup, bool keep_goin
   return kExitOk;
 }
 
-std::string trace_file(const model::Trajectory& tr, const PredictInput& in,
-                       const model::Prediction& p, double diameter_m) {
+std::string trace_file(const model::Trajectory& tr, const PreparedCase& c,
+                       const model::Prediction& p) {
   std::string s;
   s += "# regolith trace v1\n";
   s += "# source = regolith predict (law " + p.law + ", ode, " +
        integrate::termination_name(tr.status) + ")\n";
-  s += "# gravity_mps2 = " + exact_number(*in.gravity) + "\n";
-  s += "# diameter_m = " + exact_number(diameter_m) + "\n";
-  s += "# mass_kg = " + exact_number(*in.mass) + "\n";
+  s += "# gravity_mps2 = " + exact_number(c.context.gravity_mps2) + "\n";
+  s += "# diameter_m = " + exact_number(c.context.projectile.diameter_m) + "\n";
+  s += "# mass_kg = " + exact_number(c.context.projectile.mass_kg) + "\n";
   s += "# froude = " + exact_number(p.froude) + "\n";
   s += "# signal = kinematic; z, v, a positive downward; z from first contact\n";
   s += "t,z,v,a\n";
@@ -443,37 +443,18 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
     PredictInput in;
     for (const auto& [dashed, member] : case_fields())
       if (vm.count(dashed)) in.*member = parse_flag_number(dashed, vm[dashed].as<std::string>());
-    const FieldNamer name{"", true};
-    model::Prediction p = predict_case(in, setup, name);
+    const double samples = parse_flag_number("samples", vm["samples"].as<std::string>());
+    if (!(samples >= 2 && samples <= 1e7 && samples == std::floor(samples)))
+      throw InputError("--samples = " + vm["samples"].as<std::string>() +
+                       " is out of range: must be an integer in [2, 10000000]");
+    const PreparedCase prepared = prepare_case(in, setup, FieldNamer{"", true});
+    const model::Prediction p = predict_prepared(prepared, setup);
 
-    std::optional<std::string> trace;
     if (vm.count("trajectory")) {
-      const double samples = parse_flag_number("samples", vm["samples"].as<std::string>());
-      if (!(samples >= 2 && samples <= 1e7 && samples == std::floor(samples)))
-        throw InputError("--samples = " + vm["samples"].as<std::string>() +
-                         " is out of range: must be an integer in [2, 10000000]");
-      const double diameter = in.diameter ? *in.diameter : 2.0 * std::sqrt(*in.area / M_PI);
-      model::Projectile proj{*in.mass, diameter, in.area, in.projectile_density};
-      model::Trajectory tr;
-      if (setup.law == "sunday2022") {
-        // Rebuild the drag exactly as predict_case did (it validated every field).
-        model::Eq12Drag drag;
-        if (in.f0_prime)
-          drag = model::fit_drag(proj, *in.gravity, {*in.f0_prime, *in.h_prime, *in.z1_ratio});
-        else
-          drag = model::physical_drag(
-              proj, {*in.friction_angle * M_PI / 180.0, *in.bulk_density}, *in.gravity,
-              {in.alpha.value_or(19.6), in.eta.value_or(3.7), in.z1_ratio.value_or(0.4)});
-        tr = model::trajectory_eq12(drag, p.froude, static_cast<int>(samples), setup.options);
-      } else {
-        std::optional<model::Material> mat;
-        if (in.friction_angle) mat = model::Material{*in.friction_angle * M_PI / 180.0, *in.bulk_density};
-        model::LawContext ctx{proj, mat, *in.gravity};
-        const auto law = model::make_law(setup.law, setup.law_params, ctx);
-        tr = model::trajectory_law(*law, ctx, p.froude, static_cast<int>(samples), setup.options);
-      }
-      trace = trace_file(tr, in, p, diameter);
-      write_file_atomically(vm["trajectory"].as<std::string>(), *trace, "--trajectory");
+      const model::Trajectory tr =
+          trajectory_prepared(prepared, setup, static_cast<int>(samples));
+      const std::string trace = trace_file(tr, prepared, p);
+      write_file_atomically(vm["trajectory"].as<std::string>(), trace, "--trajectory");
     }
 
     switch (fmt) {

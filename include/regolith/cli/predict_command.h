@@ -3,6 +3,7 @@
 
 #include <iosfwd>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,8 +35,23 @@ struct FieldNamer {
   std::string operator()(const std::string& dashed) const;
 };
 
-// Validates and predicts one case. Throws InputError with one line naming the field, its value
-// and the accepted range.
+// One validated case, ready for the model layer.
+struct PreparedCase {
+  double froude = 0.0;
+  model::LawContext context;
+  std::optional<model::Eq12Drag> eq12;      // law sunday2022
+  std::unique_ptr<model::DragLaw> law;      // a Table 1 law
+  std::string path;                         // "physical", "fit" or "law_params"
+};
+
+// Validates one case. Throws InputError with one line naming the field, its value and the
+// accepted range.
+PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
+                          const FieldNamer& name);
+model::Prediction predict_prepared(const PreparedCase& c, const PredictSetup& setup);
+model::Trajectory trajectory_prepared(const PreparedCase& c, const PredictSetup& setup, int samples);
+
+// prepare_case, then predict_prepared.
 model::Prediction predict_case(const PredictInput& in, const PredictSetup& setup,
                                const FieldNamer& name);
 

@@ -25,7 +25,8 @@ struct Options {
   double rtol = 1e-12;               // relative tolerance per step
   double atol = 1e-15;               // absolute tolerance per step [scaled units]
   double initial_step = 1e-4;        // [scaled time]
-  long max_steps = 1'000'000;        // accepted + rejected steps before giving up
+  long max_steps = 1'000'000;        // accepted steps before giving up (Odeint itself gives up
+                                     // after 500 rejections in a row: step_failure)
   double t_max = std::numeric_limits<double>::infinity();   // [scaled time]
   double z_max = std::numeric_limits<double>::infinity();   // [scaled depth]
 
