@@ -77,9 +77,8 @@ const char* regime_name(Regime r) {
 }
 
 double speed2_at_z1_scaled(const ScaledDrag& d, double froude) {
-  const double x1 = 2.0 * d.H * d.Z1;
-  return froude * froude * std::exp(-x1) +
-         2.0 * d.Z1 * (kinetics::phi1(x1) - d.F * kinetics::phi2(x1));
+  const kinetics::Phi p = kinetics::phi(2.0 * d.H * d.Z1);
+  return froude * froude * p.e + 2.0 * d.Z1 * (p.phi1 - d.F * p.phi2);
 }
 
 Regime regime_of(const ScaledDrag& d, double froude) {
@@ -98,11 +97,14 @@ double depth_regime1_scaled(const ScaledDrag& d, double froude) {
   if (B >= 1.0 + eps) {
     // Lambert argument >= 0: W0 of exp(ln(beta p) - beta q), safe from overflow.
     const double beta_p = B - 1.0 - eps;
-    w1 = beta_p > 0.0 ? 1.0 + w0_of_exp(std::log(beta_p) - 1.0 - eps) : 1.0;
+    const double arg = beta_p * std::exp(-1.0 - eps);
+    if (beta_p <= 0.0) w1 = 1.0;
+    else if (arg < 1e300) w1 = 1.0 + boost::math::lambert_w0(arg);   // the common case: no log
+    else w1 = 1.0 + w0_of_exp(std::log(beta_p) - 1.0 - eps);
   } else {
     // delta = 1 + e * argument = eps^2 (phi1(eps) - phi2(eps)) + B e^{-eps}, no cancellation.
-    const double delta =
-        eps * eps * (kinetics::phi1(eps) - kinetics::phi2(eps)) + B * std::exp(-eps);
+    const kinetics::Phi pe = kinetics::phi(eps);
+    const double delta = eps * eps * (pe.phi1 - pe.phi2) + B * pe.e;
     w1 = one_plus_w0_negative(delta);
   }
   const double z = 1.0 / k + w1 / (2.0 * d.H);
@@ -120,7 +122,8 @@ double depth_scaled(const ScaledDrag& d, double froude) {
 
 double log10_fr_transition(const ScaledDrag& d) {
   const double x1 = 2.0 * d.H * d.Z1;
-  const double bracket = d.F * kinetics::phi2(x1) - kinetics::phi1(x1);
+  const kinetics::Phi p = kinetics::phi(x1);
+  const double bracket = d.F * p.phi2 - p.phi1;
   if (d.F <= 1.0 || bracket <= 0.0) return -kInf;
   return 0.5 * (std::log(2.0 * d.Z1 * bracket) + x1) / std::log(10.0);
 }

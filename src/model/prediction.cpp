@@ -47,9 +47,11 @@ struct Watch3 {
 
 template <class Accel, class FMI>
 void fill_from_ode(Prediction& p, const Accel& accel, const FMI& fmi, double v0,
-                   const std::vector<double>& kinks, const Units& u, const PredictOptions& opt) {
+                   const std::vector<double>& kinks, const Units& u, const PredictOptions& opt,
+                   double depth_limit, bool never_arrests = false) {
   integrate::Options o = opt.ode;
-  o.z_max = std::min(o.z_max, opt.no_arrest_depth_limit);
+  o.z_max = std::min(o.z_max, depth_limit);
+  o.track_peak_deceleration = true;
   const Watch3<Accel, FMI> watch{accel, fmi, opt.vstar_threshold};
   const auto r = integrate::trajectory(accel, v0, kinks, o, watch, std::vector<double>{},
                                        [](const integrate::Sample&) {});
@@ -60,6 +62,17 @@ void fill_from_ode(Prediction& p, const Accel& accel, const FMI& fmi, double v0,
     p.a_peak_mps2 = -accel(0.0, 0.0) * u.accel_mps2;
     p.z_h_m = 0.0;
     p.warnings.push_back("released at rest where friction already holds the weight: no motion");
+    return;
+  }
+  if (r.status == Termination::stopped && never_arrests) {
+    // The law's own condition says it never stops: a stop found by the integrator is the speed
+    // creeping to zero at the asymptote (e.g. Bingham friction equal to the weight).
+    p.regime = "no_arrest";
+    p.z_stop_m = p.t_stop_s = p.t_stop_vstar_s = kInf;
+    p.a_peak_mps2 = std::max(r.peak_deceleration, 0.0) * u.accel_mps2;
+    p.z_h_m = fmi(0.0, v0) >= 0.0 ? 0.0 : r.watch_z[2] * u.length_m;
+    p.warnings.push_back("the law's no-arrest condition holds; the integrator's apparent stop at " +
+                         num(r.z_end) + " D is the asymptote");
     return;
   }
   if (r.status != Termination::stopped) {
@@ -131,7 +144,7 @@ Prediction predict_eq12(const Eq12Drag& d, double froude, const PredictOptions& 
       return 1.0 - F * std::min(z / Z1, 1.0) - H * v * v;
     };
     auto fmi = [F, H, Z1](double z, double v) { return F * std::min(z / Z1, 1.0) - H * v * v; };
-    fill_from_ode(p, accel, fmi, froude, {Z1}, u, opt);
+    fill_from_ode(p, accel, fmi, froude, {Z1}, u, opt, opt.no_arrest_depth_limit);
     p.regime = regime_name(regime);   // the law's regimes are defined by its closed form
     finish(p, u);
     return p;
@@ -177,7 +190,12 @@ Prediction predict_law(const DragLaw& law, const LawContext& ctx, double froude,
   };
   std::vector<double> kinks;
   for (double k : law.kinks_m()) kinks.push_back(k / D);
-  fill_from_ode(p, accel, fmi, froude, kinks, u, opt);
+  // A law that always stops may stop deeper than the no-arrest limit: extend it past its own
+  // closed-form depth where it has one.
+  double limit = opt.no_arrest_depth_limit;
+  if (const auto z = law.closed_form_depth_m(froude * u.speed_mps); z && std::isfinite(*z))
+    limit = std::max(limit, 2.0 * *z / D);
+  fill_from_ode(p, accel, fmi, froude, kinks, u, opt, limit, law.never_arrests());
   if (p.regime.empty()) {
     if (kinks.empty())
       p.regime = "arrest";

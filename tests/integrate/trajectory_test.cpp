@@ -67,7 +67,9 @@ TEST(Trajectory, WatchedCrossingLocated) {
   // Harmonic: z'' = -z from v0 = 1: z = sin t, v = cos t. Watch z - 0.5: t = pi/6.
   auto accel = [](double z, double) { return -z; };
   auto watch = [](double z, double) { return std::array<double, 1>{z - 0.5}; };
-  const auto r = trajectory(accel, 1.0, {}, Options{}, watch, {}, [](const Sample&) {});
+  Options o;
+  o.track_peak_deceleration = true;
+  const auto r = trajectory(accel, 1.0, {}, o, watch, {}, [](const Sample&) {});
   ASSERT_EQ(r.status, Termination::stopped);
   EXPECT_NEAR(r.t_end, M_PI / 2, 1e-11);
   EXPECT_NEAR(r.watch_t[0], M_PI / 6, 1e-11);
@@ -83,6 +85,25 @@ TEST(Trajectory, SamplesAtRequestedTimes) {
   EXPECT_NEAR(got[1].z, std::sin(0.5), 1e-10);   // dense output is 4th order; steps are small
   EXPECT_NEAR(got[2].v, std::cos(1.0), 1e-10);
   EXPECT_NEAR(got[3].t, M_PI / 2, 1e-11);
+}
+
+TEST(Trajectory, KinkStateKeepsTheTolerance) {
+  // a = 1 - 4 min(z/0.4, 1) - v^2 from v0 = 10 (the paper's fit at Fr 10 with H = 1): the step
+  // that straddles the kink is retaken so that it ends there; the stop then agrees with the
+  // exact regime II depth to about the tolerance, not to the straddling interpolant's ~1e-8.
+  const double F = 4.0, H = 1.0, Z1 = 0.4, fr = 10.0;
+  auto accel = [&](double z, double v) { return 1.0 - F * std::min(z / Z1, 1.0) - H * v * v; };
+  Options o;
+  o.rtol = 1e-10;
+  o.atol = 1e-13;
+  const auto r = trajectory(accel, fr, {Z1}, o);
+  ASSERT_EQ(r.status, Termination::stopped);
+  // Exact: u(Z1) from the linear-branch solution, then log1p form past Z1.
+  const double k = F / Z1, b = 2 * H;
+  const double a = 1 / H + k / (2 * H * H);
+  const double u1 = (fr * fr - a) * std::exp(-b * Z1) + a - (k / H) * Z1;
+  const double z_exact = Z1 + std::log1p(H * u1 / (F - 1)) / (2 * H);
+  EXPECT_NEAR(r.z_end / z_exact, 1.0, 1e-9);   // rtol 1e-10 per step, ~100 steps
 }
 
 // Order: with a fixed step (tolerances so loose that no step is rejected), halving the step

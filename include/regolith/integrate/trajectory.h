@@ -29,6 +29,8 @@ struct Options {
                                      // after 500 rejections in a row: step_failure)
   double t_max = std::numeric_limits<double>::infinity();   // [scaled time]
   double z_max = std::numeric_limits<double>::infinity();   // [scaled depth]
+  // Track the peak deceleration (costs a dense-output evaluation and three of a(z, v) per step).
+  bool track_peak_deceleration = false;
 
   // Empty when valid, else a message naming the field.
   std::string check() const;
@@ -55,7 +57,8 @@ struct Result {
   double t_end = 0.0, z_end = 0.0, v_end = 0.0;   // [scaled]
   long steps = 0;        // accepted steps
   long restarts = 0;     // restarts at kinks
-  double peak_deceleration = -std::numeric_limits<double>::infinity();   // max of -a [scaled]
+  // max of -a [scaled], when Options::track_peak_deceleration is set
+  double peak_deceleration = -std::numeric_limits<double>::infinity();
   // For each watched function g_i(z, v): the first time it crosses from < 0 to >= 0, and the
   // state there; infinity when it never does.
   std::array<double, N> watch_t, watch_z, watch_v;
@@ -100,6 +103,25 @@ using Dopri = boost::numeric::odeint::runge_kutta_dopri5<State, double, State, d
                                                          boost::numeric::odeint::array_algebra>;
 using Controlled = boost::numeric::odeint::controlled_runge_kutta<Dopri, NanRejectingErrorChecker>;
 using Dense = boost::numeric::odeint::dense_output_runge_kutta<Controlled>;
+
+// One Dormand-Prince step from (t0, x0) whose end lies on depth z_target, its size found by
+// Newton's method (dz/dh = v at the end) from the guess h. Returns the step size and end state.
+template <class Rhs>
+std::pair<double, State> step_to_depth(const Rhs& rhs, const State& x0, double t0, double h,
+                                       double z_target) {
+  Dopri st;
+  State dxdt0, x, dxdt;
+  rhs(x0, dxdt0, t0);
+  for (int i = 0; i < 8; ++i) {
+    st.do_step(rhs, x0, dxdt0, t0, x, dxdt, h);
+    const double g = x[0] - z_target;
+    if (std::fabs(g) <= 4.0 * std::numeric_limits<double>::epsilon() * std::fabs(z_target) ||
+        !(x[1] > 0.0))
+      break;
+    h -= g / x[1];
+  }
+  return {h, x};
+}
 
 }  // namespace detail
 
@@ -148,11 +170,12 @@ auto trajectory(const Accel& accel, double v0, std::vector<double> kinks, const 
   if (v0 == 0.0 && accel(0.0, 0.0) <= 0.0) return finish(Termination::never_moved, 0.0, x);
 
   detail::Dense stepper(detail::Controlled(detail::NanRejectingErrorChecker(opt.atol, opt.rtol)));
-  double dt = opt.initial_step;
-  stepper.initialize(x, t, dt);
+  stepper.initialize(x, t, opt.initial_step);
   double kink = next_kink(0.0);
   boost::math::tools::eps_tolerance<double> tol(std::numeric_limits<double>::digits - 2);
 
+  // Set after a step that straddled a kink was discarded: the retaken step ends on the kink.
+  bool retaking = false;
   while (true) {
     if (res.steps >= opt.max_steps) return finish(Termination::step_cap, t, x);
     std::pair<double, double> span;
@@ -177,7 +200,48 @@ auto trajectory(const Accel& accel, double v0, std::vector<double> kinks, const 
       const auto r = boost::math::tools::toms748_solve(g, t0, t1, g0, g1, tol, iters);
       return 0.5 * (r.first + r.second);
     };
-    // Watched crossings within this step (those past the end of the motion are discarded below).
+
+    // Earliest event inside (t0, t1]: stop (v falls through 0), kink, depth or time limit.
+    enum class Ev { none, stop, kink, zlim, tlim } ev = Ev::none;
+    double t_ev = t1;
+    if (x0[1] > 0.0 && x1[1] <= 0.0) {
+      t_ev = x1[1] == 0.0 ? t1 : locate([&](double ts) { return dense_at(ts)[1]; }, x0[1], x1[1]);
+      ev = Ev::stop;
+    }
+    const bool on_kink = retaking && std::fabs(x1[0] - kink) <= 1e-12 * kink;
+    retaking = false;
+    auto consider_depth = [&](double zc, Ev kind) {
+      if (x0[0] < zc && x1[0] >= zc) {
+        const double te = x1[0] == zc ? t1
+                                      : locate([&](double ts) { return dense_at(ts)[0] - zc; },
+                                               x0[0] - zc, x1[0] - zc);
+        if (te < t_ev || ev == Ev::none) {
+          t_ev = te;
+          ev = kind;
+        }
+      }
+    };
+    if (on_kink) {
+      if (ev == Ev::none) ev = Ev::kink;
+    } else {
+      consider_depth(kink, Ev::kink);
+      if (ev == Ev::kink) {
+        // The step's stages were partly evaluated past the kink, so its interpolant is off by
+        // more than the tolerance there. Discard it and take it again from t0, sized (Newton on
+        // the step size) so that it ends on the kink; nothing has read this step yet.
+        const double h = detail::step_to_depth(rhs, x0, t0, t_ev - t0, kink).first;
+        stepper.initialize(x0, t0, h);
+        retaking = true;
+        continue;
+      }
+    }
+    consider_depth(opt.z_max, Ev::zlim);
+    if (t1 >= opt.t_max && (ev == Ev::none || t_ev > opt.t_max)) {
+      t_ev = opt.t_max;
+      ev = Ev::tlim;
+    }
+
+    // Watched crossings within [t0, t_ev].
     {
       const auto w0 = watch(x0[0], x0[1]);
       const auto w1 = watch(x1[0], x1[1]);
@@ -190,6 +254,7 @@ auto trajectory(const Accel& accel, double v0, std::vector<double> kinks, const 
                                const State xs = dense_at(ts);
                                return watch(xs[0], xs[1])[i];
                              }, w0[i], w1[i]);
+          if (tw > t_ev) continue;   // past the end of the motion
           const State xw = dense_at(tw);
           res.watch_t[i] = tw;
           res.watch_z[i] = xw[0];
@@ -200,6 +265,7 @@ auto trajectory(const Accel& accel, double v0, std::vector<double> kinks, const 
     // Peak deceleration over [t0, t_ev]: the ends, and a golden-section search where the midpoint
     // rises above both (an interior maximum).
     auto track_peak = [&](double t_hi, const State& x_hi) {
+      if (!opt.track_peak_deceleration) return;
       auto decel = [&](double ts) {
         const State xs = dense_at(ts);
         return -accel(xs[0], xs[1]);
@@ -213,45 +279,18 @@ auto trajectory(const Accel& accel, double v0, std::vector<double> kinks, const 
       }
       res.peak_deceleration = std::max(res.peak_deceleration, best);
     };
-    // Earliest event inside (t0, t1]: stop (v falls through 0), kink, depth or time limit.
-    enum class Ev { none, stop, kink, zlim, tlim } ev = Ev::none;
-    double t_ev = t1;
-    if (x0[1] > 0.0 && x1[1] <= 0.0) {
-      t_ev = x1[1] == 0.0 ? t1 : locate([&](double ts) { return dense_at(ts)[1]; }, x0[1], x1[1]);
-      ev = Ev::stop;
-    }
-    auto consider_depth = [&](double zc, Ev kind) {
-      if (x0[0] < zc && x1[0] >= zc) {
-        const double te = x1[0] == zc ? t1
-                                      : locate([&](double ts) { return dense_at(ts)[0] - zc; },
-                                               x0[0] - zc, x1[0] - zc);
-        if (te < t_ev || ev == Ev::none) {
-          t_ev = te;
-          ev = kind;
-        }
-      }
-    };
-    consider_depth(kink, Ev::kink);
-    consider_depth(opt.z_max, Ev::zlim);
-    if (t1 >= opt.t_max && (ev == Ev::none || t_ev > opt.t_max)) {
-      t_ev = opt.t_max;
-      ev = Ev::tlim;
-    }
 
     if (ev == Ev::none) {
       track_peak(t1, x1);
       emit_until(t1, dense_at);
       t = t1;
       x = x1;
-      dt = stepper.current_time_step();
       continue;
     }
     emit_until(t_ev, dense_at);
-    for (std::size_t i = 0; i < N; ++i)
-      if (res.watch_t[i] > t_ev && res.watch_t[i] != std::numeric_limits<double>::infinity())
-        res.watch_t[i] = res.watch_z[i] = res.watch_v[i] = std::numeric_limits<double>::infinity();
-    State xe = dense_at(t_ev);
+    State xe = ev == Ev::kink && t_ev == t1 ? x1 : dense_at(t_ev);
     if (ev == Ev::stop) xe[1] = 0.0;
+    if (ev == Ev::kink) xe[0] = kink;   // snap: the branch switch happens exactly at the kink
     track_peak(t_ev, xe);
     switch (ev) {
       case Ev::stop:
@@ -263,7 +302,6 @@ auto trajectory(const Accel& accel, double v0, std::vector<double> kinks, const 
         return finish(Termination::time_limit, t_ev, xe);
       case Ev::kink:
       default:
-        xe[0] = kink;   // snap: the branch switch happens exactly at the kink
         t = t_ev;
         x = xe;
         ++res.restarts;

@@ -32,7 +32,9 @@ class DragLaw {
   // True when the law predicts that the projectile never stops, whatever its speed
   // (e.g. saturated friction below the weight).
   virtual bool never_arrests() const { return false; }
-  // The printed penetration-depth expression, where the law has one.
+  // Depth of arrest by the law's own closed form or a bracketed root of its energy equation
+  // (infinity when it never arrests), where one is implemented; used to check the ODE and to
+  // size its depth limit.
   virtual std::optional<double> closed_form_depth_m(double /*impact_speed_mps*/) const {
     return std::nullopt;
   }
