@@ -11,6 +11,7 @@ regolith_test(model_tests
   model/eq12_closed_form_test.cpp
   model/eq12_duration_test.cpp
   model/parameters_test.cpp
+  model/table1_laws_test.cpp
   model/eq12_accuracy_sweep_test.cpp
   model/eq12_robustness_test.cpp
   model/prediction_test.cpp)
