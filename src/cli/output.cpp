@@ -46,14 +46,25 @@ std::string rounded_number(double v, int digits) {
   return buf;
 }
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"') q += '"';
-    q += c;
+void append_csv_field(std::string& out, const std::string& s) {
+  bool plain = true;
+  for (char c : s) plain = plain && c != ',' && c != '"' && c != '\n' && c != '\r';
+  if (plain) {
+    out += s;
+    return;
   }
-  return q + "\"";
+  out += '"';
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  out += '"';
+}
+
+std::string csv_field(const std::string& s) {
+  std::string q;
+  append_csv_field(q, s);
+  return q;
 }
 
 void write_file_atomically(const std::string& path, const std::string& content,

@@ -79,14 +79,17 @@ struct CsvCells {
   void str(const char* k, const std::string& s) {
     if (skipped(k)) return;
     sep();
-    out += csv_field(s);
+    append_csv_field(out, s);
   }
   void list(const char* k, const std::vector<std::string>& l) {
     if (skipped(k)) return;
     std::string joined;
-    for (std::size_t i = 0; i < l.size(); ++i) joined += (i ? ";" : "") + l[i];
+    for (std::size_t i = 0; i < l.size(); ++i) {
+      if (i) joined += ';';
+      joined += l[i];
+    }
     sep();
-    out += csv_field(joined);
+    append_csv_field(out, joined);
   }
 };
 
@@ -250,7 +253,10 @@ int run_batch(const std::string& path, const PredictSetup& setup, bool keep_goin
     for (std::size_t r = lo; r < hi; ++r) {
       const FieldNamer name{t.source + " line " + std::to_string(t.line_numbers[r]) + ": ", false};
       std::string line;
-      for (std::size_t c = 0; c < t.header.size(); ++c) line += (c ? "," : "") + csv_field(t.rows[r][c]);
+      for (std::size_t c = 0; c < t.header.size(); ++c) {
+        if (c) line += ',';
+        append_csv_field(line, t.rows[r][c]);
+      }
       try {
         PredictInput in;
         for (const auto& [col, member] : columns)

@@ -20,6 +20,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kQuadratureTolerance = 1e-10;
 
 
+// f is called as f(x) or f(x, xc) with xc the signed distance to the nearest end (negative near a).
 template <class F>
 double tanh_sinh_integral(F f, double a, double b) {
   if (!(b > a)) return 0.0;
@@ -50,7 +51,16 @@ struct LinearBranch {
     return tanh_sinh_integral([this](double s) { return 1.0 / std::sqrt(std::max(u_bwd(s), 1e-300)); },
                               s0, s1);
   }
-  double total_time() const { return forward_time(0.0, z_mid()) + backward_time(0.0, s_b); }
+  // Time over the whole branch in one quadrature: points within s_b of its end use the
+  // backward form at s = xc, the exact distance the quadrature hands over.
+  double total_time() const {
+    return tanh_sinh_integral(
+        [this](double z, double zc) {
+          const double u = (zc > 0.0 && zc <= s_b) ? u_bwd(zc) : u_fwd(z);
+          return 1.0 / std::sqrt(std::max(u, 1e-300));
+        },
+        0.0, z_end);
+  }
 };
 
 LinearBranch branch_of(const ScaledDrag& d, double froude, double* u1_out) {
@@ -77,8 +87,7 @@ Durations durations_scaled(const ScaledDrag& d, double froude, double vstar) {
   double u1 = 0.0;
   const LinearBranch br = branch_of(d, froude, &u1);
   const double z_mid = br.z_mid();
-  const double t_fwd = br.forward_time(0.0, z_mid);
-  const double t_branch = t_fwd + br.backward_time(0.0, br.s_b);
+  const double t_branch = br.total_time();
   Durations out;
   out.t_stop = u1 > 0.0 ? t_branch + constant_friction_time(d, std::sqrt(u1), 0.0) : t_branch;
 
@@ -99,7 +108,8 @@ Durations durations_scaled(const ScaledDrag& d, double froude, double vstar) {
       auto f = [&](double s) { return br.u_bwd(s) - vs2; };
       const auto r =
           boost::math::tools::toms748_solve(f, 0.0, s_hi, br.u_end - vs2, f(s_hi), tol, iters);
-      out.t_vstar = t_fwd + br.backward_time(0.5 * (r.first + r.second), br.s_b);
+      // Close to the end: the branch time less the short tail from s_v back to the end.
+      out.t_vstar = t_branch - br.backward_time(0.0, 0.5 * (r.first + r.second));
     } else {
       auto f = [&](double z) { return br.u_fwd(z) - vs2; };
       const auto r =

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
+#include <cstdio>
 #include <stdexcept>
 
 #include "regolith/model/eq12_duration.h"
@@ -13,11 +13,10 @@ namespace regolith::model {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(4);
-  os << v;
-  return os.str();
+std::string num(double v) {   // 4 significant digits, for messages
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
 }
 
 // Scales between SI and the integrator's units for one projectile at one gravity.

@@ -19,6 +19,7 @@ std::string rounded_number(double v, int digits = 4);
 
 // CSV field: quoted when it holds a comma, quote or line break.
 std::string csv_field(const std::string& s);
+void append_csv_field(std::string& out, const std::string& s);
 
 // Writes `content` to `path` through a temporary file in the same folder and a rename, so that
 // no reader ever sees a half-written file. Throws InputError when the folder cannot be written.
