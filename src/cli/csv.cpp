@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "regolith/cli/errors.h"
+#include "regolith/cli/output.h"
 
 namespace regolith::cli {
 
@@ -92,15 +93,11 @@ CsvTable read_csv_file(const std::string& path) {
 
 double parse_number_cell(const CsvTable& t, std::size_t row, int col) {
   const std::string& cell = t.rows[row][col];
-  double v = 0.0;
-  const char* b = cell.data();
-  const char* e = b + cell.size();
-  if (!cell.empty() && *b == '+') ++b;
-  const auto r = std::from_chars(b, e, v);
-  if (cell.empty() || r.ec != std::errc() || r.ptr != e)
+  const auto v = parse_double(cell);
+  if (!v)
     throw InputError(t.source + " line " + std::to_string(t.line_numbers[row]) + ": " +
                      t.header[col] + " = '" + cell + "' is not a number");
-  return v;
+  return *v;
 }
 
 }  // namespace regolith::cli

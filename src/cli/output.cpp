@@ -22,6 +22,21 @@ Format parse_format(const std::string& s) {
   throw InputError("--format = " + s + " is not accepted: use table, markdown, json or csv");
 }
 
+std::optional<double> parse_double(const std::string& text) {
+  double v = 0.0;
+  const char* b = text.data();
+  const char* e = b + text.size();
+  if (!text.empty() && *b == '+') ++b;
+  const auto r = std::from_chars(b, e, v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != e) return std::nullopt;
+  return v;
+}
+
+double parse_flag_number(const std::string& flag, const std::string& text) {
+  if (const auto v = parse_double(text)) return *v;
+  throw InputError("--" + flag + " = '" + text + "' is not a number");
+}
+
 void append_exact_number(std::string& out, double v) {
   assert(!std::isnan(v));
   if (std::isinf(v)) {

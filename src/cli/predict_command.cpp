@@ -161,17 +161,6 @@ const std::vector<std::pair<std::string, std::optional<double> PredictInput::*>>
   return f;
 }
 
-double parse_flag_number(const std::string& flag, const std::string& text) {
-  double v = 0.0;
-  const char* b = text.data();
-  const char* e = b + text.size();
-  if (!text.empty() && *b == '+') ++b;
-  const auto r = std::from_chars(b, e, v);
-  if (text.empty() || r.ec != std::errc() || r.ptr != e)
-    throw InputError("--" + flag + " = '" + text + "' is not a number");
-  return v;
-}
-
 // Columns a batch may carry without their being case fields.
 bool is_label_column(const std::string& c) {
   return c == "id" || c == "label" || c == "name" || c == "site" || c == "note";

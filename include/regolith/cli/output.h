@@ -1,6 +1,7 @@
 // Number formatting and file output shared by the commands.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -8,6 +9,13 @@ namespace regolith::cli {
 
 enum class Format { table, markdown, json, csv };
 Format parse_format(const std::string& s);   // throws InputError naming --format
+
+// Parses a whole string as a double ("inf" and "nan" included, for the range checks to name);
+// nothing when it is not a number.
+std::optional<double> parse_double(const std::string& text);
+
+// A flag's value; throws InputError "--FLAG = 'TEXT' is not a number".
+double parse_flag_number(const std::string& flag, const std::string& text);
 
 // Shortest decimal form that reads back to the same double (what CSV and JSON carry); "inf" for
 // +infinity (CSV), "-inf" for -infinity. Never called with NaN (asserted).
