@@ -42,13 +42,19 @@ add_library(regolith_model
 target_include_directories(regolith_model PUBLIC include)
 target_link_libraries(regolith_model PUBLIC regolith_integrate Boost::headers)
 
+add_library(regolith_inversion
+  src/inversion/grid_posterior.cpp)
+target_include_directories(regolith_inversion PUBLIC include)
+target_link_libraries(regolith_inversion PUBLIC regolith_model)
+
 add_library(regolith_cli
   src/cli/output.cpp
+  src/cli/invert_command.cpp
   src/cli/predict_command.cpp
   src/cli/predict_case.cpp
   src/cli/csv.cpp)
 target_include_directories(regolith_cli PUBLIC include)
-target_link_libraries(regolith_cli PUBLIC regolith_model Boost::program_options Threads::Threads
+target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion Boost::program_options Threads::Threads
   nlohmann_json::nlohmann_json)
 
 add_executable(regolith src/cli/main.cpp)
