@@ -5,8 +5,9 @@
 //     the min() in the right-hand side (no restart);
 //   - rk4_fixed: classical RK4 (Odeint runge_kutta4) at a fixed step, v = 0 located on the cubic
 //     Hermite interpolant of the last step (for the work-precision chart).
-// Every run is the paper's fit, ScaledDrag{4.07, 1.66, 0.4}, in scaled units, and its depth is
-// compared with the closed form depth_scaled().
+// Every run is the paper's fit, ScaledDrag{4.07, 1.66, 0.4}, in scaled units (for
+// trajectory_eq12() the same law in SI, through fit_drag()), and its depth is compared with the
+// closed form depth_scaled().
 
 #include <benchmark/benchmark.h>
 
@@ -21,6 +22,7 @@
 #include "regolith/integrate/trajectory.h"
 #include "regolith/model/eq12_closed_form.h"
 #include "regolith/model/parameters.h"
+#include "regolith/model/prediction.h"
 
 namespace regolith_bench {
 
@@ -176,6 +178,37 @@ void BM_trajectory_plain_dopri5(benchmark::State& state) {
   state.SetLabel("Fr " + std::to_string(state.range(0)));
 }
 BENCHMARK(BM_trajectory_plain_dopri5)->Arg(1)->Arg(3)->Arg(10)->Unit(benchmark::kMicrosecond);
+
+// What `predict --trajectory` costs: trajectory_eq12() with 200 samples at the default ODE
+// tolerances (1 kg, 10 cm sphere, 9.81 m/s^2, fit path: the same scaled law), next to one
+// trajectory by integrate::trajectory at those tolerances.
+void BM_trajectory_ours_default_tol(benchmark::State& state) {
+  const double fr = static_cast<double>(state.range(0));
+  const regolith::integrate::Options def;
+  RunResult r;
+  for (auto _ : state) {
+    r = run_ours(kPaperFit, fr, def.rtol, def.atol);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["depth_rel_err"] = rel_err(r.z_stop, regolith::model::depth_scaled(kPaperFit, fr));
+  state.counters["steps"] = static_cast<double>(r.steps);
+  state.SetLabel("Fr " + std::to_string(state.range(0)));
+}
+BENCHMARK(BM_trajectory_ours_default_tol)->Arg(1)->Arg(3)->Arg(10)->Unit(benchmark::kMicrosecond);
+
+void BM_trajectory_eq12_200_samples(benchmark::State& state) {
+  const double fr = static_cast<double>(state.range(0));
+  regolith::model::Projectile p;
+  p.mass_kg = 1.0;
+  p.diameter_m = 0.1;
+  const regolith::model::Eq12Drag d = regolith::model::fit_drag(p, 9.81);
+  for (auto _ : state) {
+    auto tr = regolith::model::trajectory_eq12(d, fr, 200);
+    benchmark::DoNotOptimize(tr);
+  }
+  state.SetLabel("Fr " + std::to_string(state.range(0)));
+}
+BENCHMARK(BM_trajectory_eq12_200_samples)->Arg(1)->Arg(3)->Arg(10)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace regolith_bench

@@ -5,7 +5,8 @@ One Eq. 12 trajectory to v = 0 for the paper's fit (F = 4.07, H = 1.66, Z1 = 0.4
 at Fr 1, 3, 10, by scipy.integrate.solve_ivp(method="DOP853", rtol=1e-10, atol=1e-13) with a
 terminal event v = 0 (the kink at Z1 is left to the min() in the right-hand side, as in the plain
 Odeint peer). Prints us/trajectory (median of 7 repetitions) and the depth error against the
-closed form (Lambert W0 in regime I, paper Eq. 4 in regime II).
+closed form (Lambert W0 in regime I, paper Eq. 4 in regime II). Times are CPU time of
+this thread (time.thread_time), like the CPU column of the C++ benchmarks.
 
     python3 bench/scipy_peer.py [--json OURS.json]
 
@@ -69,18 +70,18 @@ def depth_closed(fr):
 def time_us(fr, reps=7):
     n = 1
     while True:
-        t0 = time.perf_counter()
+        t0 = time.thread_time()
         for _ in range(n):
             trajectory(fr)
-        if time.perf_counter() - t0 > 0.2:
+        if time.thread_time() - t0 > 0.2:
             break
         n *= 2
     samples = []
     for _ in range(reps):
-        t0 = time.perf_counter()
+        t0 = time.thread_time()
         for _ in range(n):
             trajectory(fr)
-        samples.append((time.perf_counter() - t0) / n * 1e6)
+        samples.append((time.thread_time() - t0) / n * 1e6)
     return statistics.median(samples)
 
 
