@@ -235,7 +235,7 @@ auto trajectory(const Accel& accel, double v0, std::vector<double> kinks, const 
         continue;
       }
     }
-    consider_depth(opt.z_max, Ev::zlim);
+    if (opt.z_max != std::numeric_limits<double>::infinity()) consider_depth(opt.z_max, Ev::zlim);
     if (t1 >= opt.t_max && (ev == Ev::none || t_ev > opt.t_max)) {
       t_ev = opt.t_max;
       ev = Ev::tlim;
