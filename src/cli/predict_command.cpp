@@ -239,9 +239,13 @@ int run_batch(const std::string& path, const PredictSetup& setup, bool keep_goin
   auto work = [&](unsigned part) {
     BatchOutcome& o = parts[part];
     const std::size_t lo = n * part / threads, hi = n * (part + 1) / threads;
+    // One allocation for the whole part: growing a 100 MB string by doubling costs more in page
+    // faults than the formatting itself.
+    if (fmt == Format::csv) o.csv.reserve((hi - lo) * 400);
+    std::string line;
     for (std::size_t r = lo; r < hi; ++r) {
       const FieldNamer name{t.source + " line " + std::to_string(t.line_numbers[r]) + ": ", false};
-      std::string line;
+      line.clear();
       for (std::size_t c = 0; c < t.header.size(); ++c) {
         if (c) line += ',';
         append_csv_field(line, t.rows[r][c]);
@@ -255,7 +259,8 @@ int run_batch(const std::string& path, const PredictSetup& setup, bool keep_goin
           CsvCells cells{line, skip};
           visit_fields(p, cells);
           if (keep_going) line += ',';
-          o.csv += line + '\n';
+          o.csv += line;
+          o.csv += '\n';
         } else if (fmt == Format::json) {
           Json j;
           for (std::size_t c = 0; c < t.header.size(); ++c) j[t.header[c]] = t.rows[r][c];

@@ -1,5 +1,6 @@
 #include "regolith/model/eq12_duration.h"
 
+#include <boost/math/quadrature/gauss.hpp>
 #include <boost/math/quadrature/tanh_sinh.hpp>
 #include <boost/math/tools/roots.hpp>
 
@@ -51,6 +52,19 @@ struct LinearBranch {
     return tanh_sinh_integral([this](double s) { return 1.0 / std::sqrt(std::max(u_bwd(s), 1e-300)); },
                               s0, s1);
   }
+  // Time over the last s_v of the branch, where v < v*. In regime I (u_end = 0) the substitution
+  // s = w^2 turns 1/sqrt(u) ~ 1/sqrt(2 c0 s) into the smooth 2 / sqrt(u / w^2), which a 20-point
+  // Gauss-Legendre rule integrates to rounding (u changes by under 1e-4 over the tail); tanh-sinh
+  // would spend 74 evaluations or more on it. Otherwise the general quadrature.
+  double tail_time(double s_v) const {
+    if (u_end != 0.0) return backward_time(0.0, s_v);
+    auto f = [this](double w) {
+      if (w == 0.0) return 2.0 / std::sqrt(2.0 * c0);
+      return 2.0 * w / std::sqrt(std::max(u_bwd(w * w), 1e-300));
+    };
+    return boost::math::quadrature::gauss<double, 20>::integrate(f, 0.0, std::sqrt(s_v));
+  }
+
   // Time over the whole branch in one quadrature: points within s_b of its end use the
   // backward form at s = xc, the exact distance the quadrature hands over.
   double total_time() const {
@@ -109,7 +123,7 @@ Durations durations_scaled(const ScaledDrag& d, double froude, double vstar) {
       const auto r =
           boost::math::tools::toms748_solve(f, 0.0, s_hi, br.u_end - vs2, f(s_hi), tol, iters);
       // Close to the end: the branch time less the short tail from s_v back to the end.
-      out.t_vstar = t_branch - br.backward_time(0.0, 0.5 * (r.first + r.second));
+      out.t_vstar = t_branch - br.tail_time(0.5 * (r.first + r.second));
     } else {
       auto f = [&](double z) { return br.u_fwd(z) - vs2; };
       const auto r =
