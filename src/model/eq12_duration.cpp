@@ -15,11 +15,11 @@ namespace regolith::model {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Tanh-sinh stops when two levels differ by less than this; its true error is about the square of
-// that difference, so 1e-10 leaves the 1e-10 target met by orders of magnitude (the 50-digit
-// reference tests in tests/model check it over the whole tested box).
-constexpr double kQuadratureTolerance = 1e-10;
-
+// Tanh-sinh stops when two successive levels differ by less than this relative amount; its
+// true error is then about the square of that difference, so 1e-9 still leaves the 1e-10 target
+// met by orders of magnitude (observed worst 7e-16 against the 50-digit reference of
+// tests/model over the whole tested box; 1e-8 already lets 2e-14 through).
+constexpr double kQuadratureTolerance = 1e-9;
 
 // f is called as f(x) or f(x, xc) with xc the signed distance to the nearest end (negative near a).
 template <class F>
