@@ -186,9 +186,9 @@ auto trajectory(const Accel& accel, double v0, std::vector<double> kinks, const 
     }
     ++res.steps;
     const double t0 = span.first, t1 = span.second;
-    const State x0 = stepper.previous_state();
-    const State x1 = stepper.current_state();
-    if (!std::isfinite(x1[0]) || !std::isfinite(x1[1]) || !std::isfinite(t1))
+    const State& x0 = stepper.previous_state();
+    const State& x1 = stepper.current_state();
+    if (!std::isfinite(x1[0] + x1[1] + t1))   // a NaN or infinity anywhere poisons the sum
       return finish(Termination::non_finite, t0, x0);
     auto dense_at = [&](double ts) {
       State xs;
