@@ -99,9 +99,34 @@ struct NanRejectingErrorChecker
   }
 };
 
+// Odeint's step-size controller with its formulas unchanged, but the factor error^(-1/order)
+// taken in single precision: a step factor needs three digits, and the double-precision pow
+// was 5 % of the whole integration's instructions.
+struct StepAdjuster : boost::numeric::odeint::default_step_adjuster<double, double> {
+  using Base = boost::numeric::odeint::default_step_adjuster<double, double>;
+  using Base::Base;
+  static double factor(double error, double exponent) {
+    return static_cast<double>(std::pow(static_cast<float>(error), static_cast<float>(exponent)));
+  }
+  double decrease_step(double dt, double error, int error_order) const {
+    dt *= std::max(0.9 * factor(error, -1.0 / (error_order - 1)), 0.2);
+    if (m_max_dt != 0.0) dt = boost::numeric::odeint::detail::min_abs(dt, m_max_dt);
+    return dt;
+  }
+  double increase_step(double dt, double error, int stepper_order) const {
+    if (error < 0.5) {
+      error = std::max(std::pow(5.0, -stepper_order), error);
+      dt *= 0.9 * factor(error, -1.0 / stepper_order);
+      if (m_max_dt != 0.0) dt = boost::numeric::odeint::detail::min_abs(dt, m_max_dt);
+    }
+    return dt;
+  }
+};
+
 using Dopri = boost::numeric::odeint::runge_kutta_dopri5<State, double, State, double,
                                                          boost::numeric::odeint::array_algebra>;
-using Controlled = boost::numeric::odeint::controlled_runge_kutta<Dopri, NanRejectingErrorChecker>;
+using Controlled =
+    boost::numeric::odeint::controlled_runge_kutta<Dopri, NanRejectingErrorChecker, StepAdjuster>;
 using Dense = boost::numeric::odeint::dense_output_runge_kutta<Controlled>;
 
 // One Dormand-Prince step from (t0, x0) whose end lies on depth z_target, its size found by
