@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <fstream>
-#include <optional>
-#include <thread>
 
 #include "regolith/cli/errors.h"
 #include "regolith/cli/output.h"
@@ -11,15 +9,18 @@
 namespace regolith::cli {
 
 namespace {
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+std::string_view trim(std::string_view s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && is_space(s[b])) ++b;
+  while (e > b && is_space(s[e - 1])) --e;
+  return s.substr(b, e - b);
 }
 
-std::vector<std::string> split_quoted(const std::string& line) {
-  std::vector<std::string> cells;
+// The general path: quoted cells, with "" for a quote inside them.
+void split_quoted(std::string_view line, std::vector<std::string>& scratch) {
+  scratch.clear();
   std::string cur;
   bool quoted = false;
   for (std::size_t i = 0; i < line.size(); ++i) {
@@ -36,34 +37,29 @@ std::vector<std::string> split_quoted(const std::string& line) {
     } else if (c == '"') {
       quoted = true;
     } else if (c == ',') {
-      cells.push_back(trim(cur));
+      scratch.emplace_back(trim(cur));
       cur.clear();
     } else {
       cur += c;
     }
   }
-  cells.push_back(trim(cur));
-  return cells;
+  scratch.emplace_back(trim(cur));
 }
 
-// Cells of text[b, e): a fast path for the usual unquoted line, the general one otherwise.
-std::vector<std::string> split_line(const std::string& text, std::size_t b, std::size_t e) {
-  const char* p = text.data() + b;
-  const char* end = text.data() + e;
-  if (std::find(p, end, '"') != end) return split_quoted(text.substr(b, e - b));
-  std::vector<std::string> cells;
-  auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
-  while (true) {
-    const char* comma = std::find(p, end, ',');
-    const char* lo = p;
-    const char* hi = comma;
-    while (lo < hi && is_space(*lo)) ++lo;
-    while (hi > lo && is_space(hi[-1])) --hi;
-    cells.emplace_back(lo, hi);
-    if (comma == end) break;
-    p = comma + 1;
+void split(std::string_view line, std::vector<std::string_view>& out,
+           std::vector<std::string>& scratch) {
+  out.clear();
+  if (line.find('"') != std::string_view::npos) {
+    split_quoted(line, scratch);
+    for (const auto& s : scratch) out.emplace_back(s);
+    return;
   }
-  return cells;
+  while (true) {
+    const std::size_t comma = line.find(',');
+    out.push_back(trim(line.substr(0, comma)));
+    if (comma == std::string_view::npos) return;
+    line.remove_prefix(comma + 1);
+  }
 }
 }  // namespace
 
@@ -73,60 +69,42 @@ int CsvTable::column(const std::string& name) const {
   return -1;
 }
 
-CsvTable parse_csv(const std::string& text, const std::string& source) {
+void CsvTable::cells(std::size_t r, std::vector<std::string_view>& out,
+                     std::vector<std::string>& scratch) const {
+  const Line& l = lines[r];
+  split(std::string_view(text).substr(l.begin, l.end - l.begin), out, scratch);
+  if (out.size() != header.size())
+    throw InputError(source + " line " + std::to_string(l.number) + ": has " +
+                     std::to_string(out.size()) + " cells, the header has " +
+                     std::to_string(header.size()));
+}
+
+CsvTable parse_csv(std::string text, const std::string& source) {
   CsvTable t;
   t.source = source;
-  // Line boundaries first (serial, memchr-fast), then the cells of the rows on every core: a
-  // batch of 3e5 cases must not wait on one core to split its input.
-  struct Line {
-    std::size_t begin, end;
-    int number;
-  };
-  std::vector<Line> lines;
+  t.text = std::move(text);
+  const std::string_view all(t.text);
   bool have_header = false;
   int line_no = 0;
-  for (std::size_t pos = 0; pos < text.size();) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
+  for (std::size_t pos = 0; pos < all.size();) {
+    std::size_t end = all.find('\n', pos);
+    if (end == std::string_view::npos) end = all.size();
     ++line_no;
-    std::size_t b = pos;
-    while (b < end && (text[b] == ' ' || text[b] == '\t' || text[b] == '\r')) ++b;
-    if (b < end && text[b] != '#') {
+    const std::string_view line = trim(all.substr(pos, end - pos));
+    if (!line.empty() && line[0] != '#') {
       if (!have_header) {
-        t.header = split_line(text, pos, end);
+        std::vector<std::string_view> cells;
+        std::vector<std::string> scratch;
+        split(all.substr(pos, end - pos), cells, scratch);
+        for (auto c : cells) t.header.emplace_back(c);
         have_header = true;
       } else {
-        lines.push_back({pos, end, line_no});
+        t.lines.push_back({pos, end, line_no});
       }
     }
     pos = end + 1;
   }
   if (!have_header) throw InputError(source + " is empty: expected a header line and rows");
-
-  const std::size_t n = lines.size();
-  t.rows.resize(n);
-  t.line_numbers.resize(n);
-  const unsigned threads = n < 10000 ? 1u : std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
-  std::vector<std::optional<std::string>> errors(threads);
-  auto work = [&](unsigned part) {
-    for (std::size_t r = n * part / threads; r < n * (part + 1) / threads; ++r) {
-      const Line& l = lines[r];
-      t.rows[r] = split_line(text, l.begin, l.end);
-      t.line_numbers[r] = l.number;
-      if (t.rows[r].size() != t.header.size()) {
-        errors[part] = source + " line " + std::to_string(l.number) + ": has " +
-                       std::to_string(t.rows[r].size()) + " cells, the header has " +
-                       std::to_string(t.header.size());
-        return;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned i = 1; i < threads; ++i) pool.emplace_back(work, i);
-  work(0);
-  for (auto& th : pool) th.join();
-  for (const auto& e : errors)
-    if (e) throw InputError(*e);   // parts are in line order: the first bad line is reported
   return t;
 }
 
@@ -137,15 +115,14 @@ CsvTable read_csv_file(const std::string& path) {
   f.seekg(0);
   f.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (!f) throw InputError("--batch = " + path + " cannot be read");
-  return parse_csv(text, path);
+  return parse_csv(std::move(text), path);
 }
 
-double parse_number_cell(const CsvTable& t, std::size_t row, int col) {
-  const std::string& cell = t.rows[row][col];
+double parse_number_cell(const CsvTable& t, std::size_t row, int col, std::string_view cell) {
   const auto v = parse_double(cell);
   if (!v)
-    throw InputError(t.source + " line " + std::to_string(t.line_numbers[row]) + ": " +
-                     t.header[col] + " = '" + cell + "' is not a number");
+    throw InputError(t.source + " line " + std::to_string(t.lines[row].number) + ": " +
+                     t.header[col] + " = '" + std::string(cell) + "' is not a number");
   return *v;
 }
 

@@ -22,7 +22,7 @@ Format parse_format(const std::string& s) {
   throw InputError("--format = " + s + " is not accepted: use table, markdown, json or csv");
 }
 
-std::optional<double> parse_double(const std::string& text) {
+std::optional<double> parse_double(std::string_view text) {
   double v = 0.0;
   const char* b = text.data();
   const char* e = b + text.size();
@@ -61,7 +61,7 @@ std::string rounded_number(double v, int digits) {
   return buf;
 }
 
-void append_csv_field(std::string& out, const std::string& s) {
+void append_csv_field(std::string& out, std::string_view s) {
   bool plain = true;
   for (char c : s) plain = plain && c != ',' && c != '"' && c != '\n' && c != '\r';
   if (plain) {

@@ -12,16 +12,20 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 void require(const std::optional<std::string>& problem, const FieldNamer& name) {
-  if (problem) throw InputError(name.prefix + *problem);
+  if (problem) throw InputError(name.prefix() + *problem);
 }
 
 double positive(const std::optional<double>& v, const std::string& field, const std::string& unit,
                 const FieldNamer& name) {
-  if (!v) throw InputError(name.prefix + name(field) + " is required (" + unit + ")");
-  require(model::check_positive_finite(name(field), *v, unit), FieldNamer{"", true});
+  if (!v) throw InputError(name.prefix() + name(field) + " is required (" + unit + ")");
+  require(model::check_positive_finite(name(field), *v, unit), name);
   return *v;
 }
 }  // namespace
+
+std::string FieldNamer::prefix() const {
+  return source ? *source + " line " + std::to_string(line) + ": " : std::string();
+}
 
 std::string FieldNamer::operator()(const std::string& dashed) const {
   if (flag_style) return "--" + dashed;
@@ -33,7 +37,7 @@ std::string FieldNamer::operator()(const std::string& dashed) const {
 
 PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
                           const FieldNamer& name) {
-  auto fail = [&](const std::string& msg) { throw InputError(name.prefix + msg); };
+  auto fail = [&](const std::string& msg) { throw InputError(name.prefix() + msg); };
   auto check = [&](const std::optional<std::string>& problem) {
     if (problem) fail(*problem);
   };

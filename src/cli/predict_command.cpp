@@ -216,14 +216,14 @@ int run_batch(const std::string& path, const PredictSetup& setup, bool keep_goin
     if (is_label_column(h)) continue;
     bool known = false;
     for (const auto& [dashed, member] : case_fields()) {
-      if (FieldNamer{"", false}(dashed) == h) {
+      if (FieldNamer{nullptr, 0, false}(dashed) == h) {
         columns.emplace_back(static_cast<int>(c), member);
         known = true;
       }
     }
     if (!known) {
       std::string names;
-      for (const auto& f : case_fields()) names += (names.empty() ? "" : ", ") + FieldNamer{"", false}(f.first);
+      for (const auto& f : case_fields()) names += (names.empty() ? "" : ", ") + FieldNamer{nullptr, 0, false}(f.first);
       throw InputError(path + ": column '" + h + "' is not a case field; accepted: " + names +
                        " (and label columns id, label, name, site, note)");
     }
@@ -233,7 +233,7 @@ int run_batch(const std::string& path, const PredictSetup& setup, bool keep_goin
   for (const auto& k : keys)
     if (t.column(k) >= 0) skip.push_back(k);
 
-  const std::size_t n = t.rows.size();
+  const std::size_t n = t.lines.size();
   const unsigned threads = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
   std::vector<BatchOutcome> parts(threads);
   auto work = [&](unsigned part) {
@@ -243,17 +243,31 @@ int run_batch(const std::string& path, const PredictSetup& setup, bool keep_goin
     // faults than the formatting itself.
     if (fmt == Format::csv) o.csv.reserve((hi - lo) * 400);
     std::string line;
+    std::vector<std::string_view> cells;
+    std::vector<std::string> scratch;
     for (std::size_t r = lo; r < hi; ++r) {
-      const FieldNamer name{t.source + " line " + std::to_string(t.line_numbers[r]) + ": ", false};
-      line.clear();
-      for (std::size_t c = 0; c < t.header.size(); ++c) {
-        if (c) line += ',';
-        append_csv_field(line, t.rows[r][c]);
+      const int line_number = t.lines[r].number;
+      try {
+        t.cells(r, cells, scratch);
+      } catch (const InputError& e) {   // a ragged row is a malformed file: always stop
+        o.first_error = std::make_pair(r, std::string(e.what()));
+        return;
       }
+      line.clear();
+      for (std::size_t c = 0; c < cells.size(); ++c) {
+        if (c) line += ',';
+        append_csv_field(line, cells[c]);
+      }
+      auto row_json = [&] {
+        Json j;
+        for (std::size_t c = 0; c < t.header.size(); ++c) j[t.header[c]] = std::string(cells[c]);
+        return j;
+      };
       try {
         PredictInput in;
         for (const auto& [col, member] : columns)
-          if (!t.rows[r][col].empty()) in.*member = parse_number_cell(t, r, col);
+          if (!cells[col].empty()) in.*member = parse_number_cell(t, r, col, cells[col]);
+        const FieldNamer name{&t.source, line_number, false};
         const model::Prediction p = predict_case(in, setup, name);
         if (fmt == Format::csv) {
           CsvCells cells{line, skip};
@@ -262,15 +276,14 @@ int run_batch(const std::string& path, const PredictSetup& setup, bool keep_goin
           o.csv += line;
           o.csv += '\n';
         } else if (fmt == Format::json) {
-          Json j;
-          for (std::size_t c = 0; c < t.header.size(); ++c) j[t.header[c]] = t.rows[r][c];
+          Json j = row_json();
           JsonFields f{j};
           visit_fields(p, f);
           j["law"] = p.law;
           j["path"] = p.path;
           o.json.push_back(std::move(j));
         } else {
-          o.table.push_back({std::to_string(t.line_numbers[r]), rounded_number(p.froude), p.regime,
+          o.table.push_back({std::to_string(line_number), rounded_number(p.froude), p.regime,
                              rounded_number(p.z_stop_m), rounded_number(p.t_stop_s),
                              rounded_number(p.a_peak_mps2), p.method});
         }
@@ -283,12 +296,11 @@ int run_batch(const std::string& path, const PredictSetup& setup, bool keep_goin
           for (std::size_t k = 0; k < keys.size() - skip.size(); ++k) line += ',';
           o.csv += line + ',' + csv_field(e.what()) + '\n';
         } else if (fmt == Format::json) {
-          Json j;
-          for (std::size_t c = 0; c < t.header.size(); ++c) j[t.header[c]] = t.rows[r][c];
+          Json j = row_json();
           j["error"] = e.what();
           o.json.push_back(std::move(j));
         } else {
-          o.table.push_back({std::to_string(t.line_numbers[r]), "", "error", "", "", "", e.what()});
+          o.table.push_back({std::to_string(line_number), "", "error", "", "", "", e.what()});
         }
       }
     }
@@ -447,7 +459,7 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
     if (!(samples >= 2 && samples <= 1e7 && samples == std::floor(samples)))
       throw InputError("--samples = " + vm["samples"].as<std::string>() +
                        " is out of range: must be an integer in [2, 10000000]");
-    const PreparedCase prepared = prepare_case(in, setup, FieldNamer{"", true});
+    const PreparedCase prepared = prepare_case(in, setup, FieldNamer{});
     const model::Prediction p = predict_prepared(prepared, setup);
 
     if (vm.count("trajectory")) {

@@ -207,6 +207,16 @@ TEST(PredictCommand, BatchBadRowStopsWithLineAndWritesNothing) {
   EXPECT_EQ(r.out, "");
   EXPECT_NE(r.err.find(path + " line 4: friction_angle = 95 is out of range"), std::string::npos)
       << r.err;
+  // A present but out-of-range value names its line too.
+  std::ofstream(path) << "mass,diameter,gravity,velocity,friction_angle,bulk_density\n"
+                         "1,0.1,9.81,1,22,1400\n"
+                         "-1,0.1,9.81,1,22,1400\n"
+                         "1,0.1,9.81,1,95,1400\n";
+  const Outcome m = predict({"--batch", path, "--format", "csv"});
+  EXPECT_EQ(m.rc, 2);
+  EXPECT_NE(m.err.find(path + " line 3: mass = -1 is out of range: must be a finite number > 0 (kg)"),
+            std::string::npos)
+      << m.err;
   const Outcome k = predict({"--batch", path, "--format", "csv", "--keep-going"});
   std::remove(path.c_str());
   EXPECT_EQ(k.rc, 0);

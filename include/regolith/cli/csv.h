@@ -1,29 +1,37 @@
 // A small reader for the numeric case tables of --batch: a header line naming the columns, then
-// one case per line. Written here because the rows must report their own line numbers and
-// parse fast enough for 3e5 cases a second; no Debian-packaged CSV library offers both.
+// one case per line. Written here because the rows must report their own line numbers and be
+// split on every core, straight from the file's text (3e5 cases a second); no Debian-packaged
+// CSV library offers both.
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace regolith::cli {
 
 struct CsvTable {
-  std::string source;                          // file name, for messages
+  struct Line {
+    std::size_t begin, end;   // [begin, end) in text
+    int number;               // 1-based line in the file
+  };
+  std::string source;                 // file name, for messages
+  std::string text;                   // the whole file
   std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;  // cells as written (trimmed)
-  std::vector<int> line_numbers;               // 1-based line of each row in the file
+  std::vector<Line> lines;            // data lines (blank and '#' lines skipped)
+
   int column(const std::string& name) const;   // -1 when absent
+  // The trimmed cells of data line r: views into text, or into `scratch` for a line with quoted
+  // cells ("a,b"). Throws InputError naming the line when their count differs from the header's.
+  void cells(std::size_t r, std::vector<std::string_view>& out,
+             std::vector<std::string>& scratch) const;
 };
 
-// Reads a file (throws InputError naming the file when it cannot be read, is empty, or a row has
-// a different number of cells than the header). Blank lines and lines starting with '#' are
-// skipped. Quoted cells ("a,b") are honoured.
+// Reads a file (throws InputError naming the file when it cannot be read or has no header).
 CsvTable read_csv_file(const std::string& path);
-CsvTable parse_csv(const std::string& text, const std::string& source);
+CsvTable parse_csv(std::string text, const std::string& source);
 
-// A cell as a finite or infinite double; throws InputError "<source> line N: <column> = <cell> is
-// not a number" otherwise.
-double parse_number_cell(const CsvTable& t, std::size_t row, int col);
+// A cell as a double; throws InputError "<source> line N: <column> = '<cell>' is not a number".
+double parse_number_cell(const CsvTable& t, std::size_t row, int col, std::string_view cell);
 
 }  // namespace regolith::cli

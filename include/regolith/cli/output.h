@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace regolith::cli {
@@ -12,7 +13,7 @@ Format parse_format(const std::string& s);   // throws InputError naming --forma
 
 // Parses a whole string as a double ("inf" and "nan" included, for the range checks to name);
 // nothing when it is not a number.
-std::optional<double> parse_double(const std::string& text);
+std::optional<double> parse_double(std::string_view text);
 
 // A flag's value; throws InputError "--FLAG = 'TEXT' is not a number".
 double parse_flag_number(const std::string& flag, const std::string& text);
@@ -27,7 +28,7 @@ std::string rounded_number(double v, int digits = 4);
 
 // CSV field: quoted when it holds a comma, quote or line break.
 std::string csv_field(const std::string& s);
-void append_csv_field(std::string& out, const std::string& s);
+void append_csv_field(std::string& out, std::string_view s);
 
 // Writes `content` to `path` through a temporary file in the same folder and a rename, so that
 // no reader ever sees a half-written file. Throws InputError when the folder cannot be written.

@@ -30,8 +30,10 @@ struct PredictSetup {
 // How fields are named in messages: "--friction-angle" on the command line,
 // "cases.csv line 7: friction_angle" in a batch.
 struct FieldNamer {
-  std::string prefix;      // "" or "cases.csv line 7: "
-  bool flag_style = true;  // --friction-angle or friction_angle
+  const std::string* source = nullptr;   // batch file, or none on the command line
+  int line = 0;                          // its line
+  bool flag_style = true;                // --friction-angle or friction_angle
+  std::string prefix() const;            // "" or "cases.csv line 7: ", built only for a message
   std::string operator()(const std::string& dashed) const;
 };
 
