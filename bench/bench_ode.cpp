@@ -24,20 +24,13 @@
 #include "regolith/model/parameters.h"
 #include "regolith/model/prediction.h"
 
+#include "ode_runs.h"
+
 namespace regolith_bench {
 
 using regolith::model::ScaledDrag;
 using State = std::array<double, 2>;
 
-// Shared with work_precision.cpp (which repeats these declarations).
-struct RunResult {
-  double z_stop = std::numeric_limits<double>::quiet_NaN();
-  double t_stop = std::numeric_limits<double>::quiet_NaN();
-  long steps = 0;
-};
-RunResult run_ours(const ScaledDrag& d, double froude, double rtol, double atol);
-RunResult run_plain_dopri5(const ScaledDrag& d, double froude, double rtol, double atol);
-RunResult run_rk4_fixed(const ScaledDrag& d, double froude, double dt);
 
 namespace {
 struct Eq12Accel {

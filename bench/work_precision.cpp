@@ -25,19 +25,12 @@
 #include "regolith/model/eq12_closed_form.h"
 #include "regolith/model/parameters.h"
 
+#include "ode_runs.h"
+
 namespace regolith_bench {
 
 using regolith::model::ScaledDrag;
 
-// Defined in bench_ode.cpp.
-struct RunResult {
-  double z_stop = std::numeric_limits<double>::quiet_NaN();
-  double t_stop = std::numeric_limits<double>::quiet_NaN();
-  long steps = 0;
-};
-RunResult run_ours(const ScaledDrag& d, double froude, double rtol, double atol);
-RunResult run_plain_dopri5(const ScaledDrag& d, double froude, double rtol, double atol);
-RunResult run_rk4_fixed(const ScaledDrag& d, double froude, double dt);
 
 namespace {
 

@@ -113,14 +113,7 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
       ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv");
 
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(desc).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    err << "regolith invert: " << e.what()
-        << " (see regolith invert --help; negative numbers as --flag=-1)\n";
-    return kExitBadInput;
-  }
+  if (!parse_command_line("invert", args, desc, vm, err)) return kExitBadInput;
   if (vm.count("help")) {
     out << usage() << desc << "\n";
     return kExitOk;

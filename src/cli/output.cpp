@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 
 #include "regolith/cli/errors.h"
@@ -20,6 +21,21 @@ Format parse_format(const std::string& s) {
   if (s == "json") return Format::json;
   if (s == "csv") return Format::csv;
   throw InputError("--format = " + s + " is not accepted: use table, markdown, json or csv");
+}
+
+bool parse_command_line(const std::string& command, const std::vector<std::string>& args,
+                        const boost::program_options::options_description& desc,
+                        boost::program_options::variables_map& vm, std::ostream& err) {
+  namespace po = boost::program_options;
+  try {
+    po::store(po::command_line_parser(args).options(desc).run(), vm);
+    po::notify(vm);
+    return true;
+  } catch (const po::error& e) {
+    err << "regolith " << command << ": " << e.what() << " (see regolith " << command
+        << " --help; negative numbers as --flag=-1)\n";
+    return false;
+  }
 }
 
 std::optional<double> parse_double(std::string_view text) {

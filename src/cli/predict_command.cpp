@@ -402,13 +402,7 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
       ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv");
 
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(desc).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    err << "regolith predict: " << e.what() << " (see regolith predict --help; negative numbers as --flag=-1)\n";
-    return kExitBadInput;
-  }
+  if (!parse_command_line("predict", args, desc, vm, err)) return kExitBadInput;
   if (vm.count("help")) {
     out << usage() << desc << "\n" << law_help();
     return kExitOk;

@@ -1,6 +1,9 @@
 // Number formatting and file output shared by the commands.
 #pragma once
 
+#include <boost/program_options.hpp>
+
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,6 +20,12 @@ std::optional<double> parse_double(std::string_view text);
 
 // A flag's value; throws InputError "--FLAG = 'TEXT' is not a number".
 double parse_flag_number(const std::string& flag, const std::string& text);
+
+// Parses a command's flags into vm. On a parser error (unknown flag, missing value) writes one
+// line "regolith COMMAND: ..." to err and returns false (the caller exits 2).
+bool parse_command_line(const std::string& command, const std::vector<std::string>& args,
+                        const boost::program_options::options_description& desc,
+                        boost::program_options::variables_map& vm, std::ostream& err);
 
 // Shortest decimal form that reads back to the same double (what CSV and JSON carry); "inf" for
 // +infinity (CSV), "-inf" for -infinity. Never called with NaN (asserted).
