@@ -242,14 +242,7 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
                       "\n# density in 1/" + unit + " over the support of the posterior; zero outside\n";
       const std::string col = phi_free ? "friction_angle" : "bulk_density";
       s += col + ",density,cdf\n";
-      for (const auto& x : curve) {
-        append_exact_number(s, x.x);
-        s += ',';
-        append_exact_number(s, x.density);
-        s += ',';
-        append_exact_number(s, x.cdf);
-        s += '\n';
-      }
+      for (const auto& x : curve) append_csv_row(s, {x.x, x.density, x.cdf});
       write_file_atomically(vm["posterior"].as<std::string>(), s, "--posterior");
     }
 

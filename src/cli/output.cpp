@@ -64,6 +64,16 @@ void append_exact_number(std::string& out, double v) {
   out.append(buf, r.ptr);
 }
 
+void append_csv_row(std::string& out, std::initializer_list<double> values) {
+  bool first = true;
+  for (double v : values) {
+    if (!first) out += ',';
+    append_exact_number(out, v);
+    first = false;
+  }
+  out += '\n';
+}
+
 std::string exact_number(double v) {
   std::string s;
   append_exact_number(s, v);

@@ -347,16 +347,7 @@ std::string trace_file(const model::Trajectory& tr, const PreparedCase& c,
   s += "# froude = " + exact_number(p.froude) + "\n";
   s += "# signal = kinematic; z, v, a positive downward; z from first contact\n";
   s += "t,z,v,a\n";
-  for (const auto& x : tr.samples) {
-    append_exact_number(s, x.t);
-    s += ',';
-    append_exact_number(s, x.z);
-    s += ',';
-    append_exact_number(s, x.v);
-    s += ',';
-    append_exact_number(s, x.a);
-    s += '\n';
-  }
+  for (const auto& x : tr.samples) append_csv_row(s, {x.t, x.z, x.v, x.a});
   return s;
 }
 

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 #include "regolith/model/eq12_closed_form.h"
 #include "regolith/model/eq12_duration.h"
@@ -23,12 +22,7 @@ constexpr int kAdaptivePoints = 16;
 // chi^2 with 1 degree of freedom exceeds this with probability 0.001.
 constexpr double kChi2Dof1P001 = 10.827566170662733;
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return model::message_number(v); }
 
 // The scaled Eq. 12 drag for a value x of the free parameter and a value k of the fixed one.
 model::ScaledDrag drag_of(const Problem& p, double x, double k) {

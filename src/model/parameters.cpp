@@ -1,20 +1,20 @@
 #include "regolith/model/parameters.h"
 
 #include <cmath>
-#include <sstream>
+#include <cstdio>
 
 namespace regolith::model {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-std::string format_number(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
 }  // namespace
+
+std::string message_number(double v, int digits) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
 
 double Projectile::area() const {
   return area_m2 ? *area_m2 : kPi * diameter_m * diameter_m / 4.0;
@@ -77,20 +77,20 @@ AlphaEta alpha_eta_from_drag(const Eq12Drag& d, const Projectile& p, const Mater
 std::optional<std::string> check_positive_finite(const std::string& field, double value,
                                                  const std::string& unit) {
   if (std::isfinite(value) && value > 0.0) return std::nullopt;
-  return field + " = " + format_number(value) + " is out of range: must be a finite number > 0" +
+  return field + " = " + message_number(value) + " is out of range: must be a finite number > 0" +
          (unit.empty() ? "" : " (" + unit + ")");
 }
 
 std::optional<std::string> check_non_negative_finite(const std::string& field, double value,
                                                      const std::string& unit) {
   if (std::isfinite(value) && value >= 0.0) return std::nullopt;
-  return field + " = " + format_number(value) + " is out of range: must be a finite number >= 0" +
+  return field + " = " + message_number(value) + " is out of range: must be a finite number >= 0" +
          (unit.empty() ? "" : " (" + unit + ")");
 }
 
 std::optional<std::string> check_friction_angle_deg(const std::string& field, double value_deg) {
   if (std::isfinite(value_deg) && value_deg > 0.0 && value_deg < 90.0) return std::nullopt;
-  return field + " = " + format_number(value_deg) +
+  return field + " = " + message_number(value_deg) +
          " is out of range: must lie in (0, 90) degrees";
 }
 

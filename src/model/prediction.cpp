@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <cstdio>
 #include <stdexcept>
 
 #include "regolith/model/eq12_duration.h"
@@ -13,11 +12,7 @@ namespace regolith::model {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string num(double v) {   // 4 significant digits, for messages
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
+std::string num(double v) { return message_number(v, 4); }
 
 // Scales between SI and the integrator's units for one projectile at one gravity.
 struct Units {

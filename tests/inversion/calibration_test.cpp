@@ -10,13 +10,11 @@
 #include <random>
 
 #include "regolith/inversion/grid_posterior.h"
-#include "regolith/model/eq12_closed_form.h"
-#include "regolith/model/eq12_duration.h"
+#include "inversion/forward_truth.h"
 
 namespace regolith::inversion {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kDraws = 300;
 constexpr int kFullDraws = 2000;
 
@@ -35,24 +33,8 @@ struct Setting {
   double velocity_rel_sigma;   // 0: speed known exactly
 };
 
-struct Forward {
-  double depth_m, duration_s;
-};
-
-Forward forward(const Problem& p, double x, double froude) {
-  model::Material m;
-  if (p.target == Target::friction_angle) {
-    m.friction_angle_rad = x * kPi / 180.0;
-    m.bulk_density_kgpm3 = p.known.property;
-  } else {
-    m.friction_angle_rad = p.known.property * kPi / 180.0;
-    m.bulk_density_kgpm3 = x;
-  }
-  const auto d = model::physical_drag(p.known.projectile, m, p.known.gravity_mps2, p.known.constants);
-  const auto s = model::scaled(d);
-  return {model::depth_scaled(s, froude) * d.diameter_m,
-          model::duration_vstar_scaled(s, froude) * std::sqrt(d.diameter_m / d.gravity_mps2)};
-}
+using test::Forward;
+using test::forward_truth;
 
 void run(const Setting& s, unsigned seed, int draws = kDraws) {
   Problem p;
@@ -65,7 +47,7 @@ void run(const Setting& s, unsigned seed, int draws = kDraws) {
   p.known.property = s.target == Target::friction_angle ? 1400.0 : 30.0;
   p.prior = default_prior(s.target);
   // Observation sigmas are fixed per setting (5 % of the mid-prior values), as an instrument's are.
-  const Forward mid = forward(p, 0.5 * (p.prior.lo + p.prior.hi), s.froude);
+  const Forward mid = forward_truth(p, 0.5 * (p.prior.lo + p.prior.hi), s.froude);
   const double sz = 0.05 * mid.depth_m, st = 0.05 * mid.duration_s;
 
   std::mt19937_64 rng(seed);
@@ -76,7 +58,7 @@ void run(const Setting& s, unsigned seed, int draws = kDraws) {
     const double truth = prior(rng);
     double fr = s.froude;
     if (p.known.froude_sigma > 0.0) fr = std::max(0.0, s.froude + p.known.froude_sigma * normal(rng));
-    const Forward f = forward(p, truth, fr);
+    const Forward f = forward_truth(p, truth, fr);
     Problem q = p;
     q.obs.depth_m = f.depth_m + sz * normal(rng);
     q.obs.depth_sigma_m = sz;

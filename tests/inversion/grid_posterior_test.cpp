@@ -7,8 +7,8 @@
 #include <numeric>
 #include <random>
 
+#include "inversion/forward_truth.h"
 #include "regolith/model/eq12_closed_form.h"
-#include "regolith/model/eq12_duration.h"
 
 namespace regolith::inversion {
 namespace {
@@ -31,25 +31,11 @@ Known sphere(double g, double fr, double known_property) {
 }
 
 double forward_depth(const Problem& p, double x) {
-  model::Material m;
-  if (p.target == Target::friction_angle) {
-    m.friction_angle_rad = x * kPi / 180.0;
-    m.bulk_density_kgpm3 = p.known.property;
-  } else {
-    m.friction_angle_rad = p.known.property * kPi / 180.0;
-    m.bulk_density_kgpm3 = x;
-  }
-  const auto d = model::physical_drag(p.known.projectile, m, p.known.gravity_mps2, p.known.constants);
-  return model::depth_scaled(model::scaled(d), p.known.froude) * d.diameter_m;
+  return test::forward_truth(p, x, p.known.froude).depth_m;
 }
 
 double forward_duration(const Problem& p, double x) {
-  model::Material m;
-  m.friction_angle_rad = x * kPi / 180.0;
-  m.bulk_density_kgpm3 = p.known.property;
-  const auto d = model::physical_drag(p.known.projectile, m, p.known.gravity_mps2, p.known.constants);
-  return model::duration_vstar_scaled(model::scaled(d), p.known.froude) *
-         std::sqrt(d.diameter_m / d.gravity_mps2);
+  return test::forward_truth(p, x, p.known.froude).duration_s;
 }
 
 Problem noise_free(Target t, double g, double fr, double truth, double known, double rel_sigma) {

@@ -3,6 +3,7 @@
 
 #include <boost/program_options.hpp>
 
+#include <initializer_list>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -31,6 +32,9 @@ bool parse_command_line(const std::string& command, const std::vector<std::strin
 // +infinity (CSV), "-inf" for -infinity. Never called with NaN (asserted).
 std::string exact_number(double v);
 void append_exact_number(std::string& out, double v);
+
+// One CSV data row of numbers in the exact form above, comma-separated, ending in a newline.
+void append_csv_row(std::string& out, std::initializer_list<double> values);
 
 // A rounded form for people: `digits` significant digits, "inf" spelled as given.
 std::string rounded_number(double v, int digits = 4);

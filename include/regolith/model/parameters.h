@@ -73,6 +73,10 @@ struct AlphaEta {
 };
 AlphaEta alpha_eta_from_drag(const Eq12Drag& d, const Projectile& p, const Material& mat);
 
+// A number for a message or warning: `digits` significant digits ("%g" style; inf and nan spelt
+// out).
+std::string message_number(double v, int digits = 6);
+
 // Checks of user-facing numbers. Each returns a message naming the field, its value and the
 // accepted range, or nothing when the value is acceptable.
 std::optional<std::string> check_positive_finite(const std::string& field, double value,
