@@ -33,6 +33,15 @@ struct ScalingConstants {
   double z1_ratio = 0.4;
 };
 
+// The scaling constants with their uncertainty, as `regolith calibrate` writes them to a constants
+// file (docs/calibration.md): a full 3x3 covariance in the order (alpha, eta, z1_ratio), zero
+// where a constant is taken as exact. The inversion marginalizes over it; predict uses `value`.
+struct ScalingConstantsWithCovariance {
+  ScalingConstants value;
+  double covariance[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  std::string source;      // where the numbers came from (file path, "paper Eq. 12", ...)
+};
+
 // Fit constants of the Froude form (paper Sect. 3.1): f_o = f0_prime g, h = h_prime / D,
 // z_1 = z1_ratio D. Defaults are the paper's glass-bead fit for a 1 kg, 10 cm sphere.
 struct FitConstants {
