@@ -43,9 +43,10 @@ target_include_directories(regolith_model PUBLIC include)
 target_link_libraries(regolith_model PUBLIC regolith_integrate Boost::headers)
 
 add_library(regolith_inversion
-  src/inversion/grid_posterior.cpp)
+  src/inversion/grid_posterior.cpp
+  src/inversion/joint_model.cpp)
 target_include_directories(regolith_inversion PUBLIC include)
-target_link_libraries(regolith_inversion PUBLIC regolith_model)
+target_link_libraries(regolith_inversion PUBLIC regolith_model Eigen3::Eigen)
 
 add_library(regolith_cli
   src/cli/output.cpp

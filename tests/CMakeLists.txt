@@ -22,4 +22,5 @@ regolith_test(cli_tests
   cli/invert_command_test.cpp)
 regolith_test(inversion_tests
   inversion/grid_posterior_test.cpp
-  inversion/calibration_test.cpp)
+  inversion/calibration_test.cpp
+  inversion/joint_model_test.cpp)

@@ -1,0 +1,121 @@
+// The joint posterior of the free material parameters and every nuisance parameter, for one or
+// several impacts on the same surface (a "site"). This is the one posterior all three methods
+// work on: the grid integrates the nuisances out, the ensemble sampler walks them, least squares
+// maximizes over them (docs/inversion.md).
+//
+// Coordinates: the free parameters in their own units (friction angle in degrees, bulk density in
+// kg/m^3), each nuisance standardized, u = (value - mean) / sigma, so that its prior is N(0, 1)
+// (truncated to the physical range) and every coordinate has a scale the samplers can use.
+// Correlated constants (alpha, eta, z1' with a covariance) are standardized through the Cholesky
+// factor of their covariance: (alpha, eta, z1') = mean + L u.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "regolith/inversion/grid_posterior.h"
+#include "regolith/model/parameters.h"
+
+namespace regolith::inversion {
+
+enum class FreeSet { friction_angle, bulk_density, both };
+const char* free_set_name(FreeSet f);   // "friction-angle", "bulk-density", "both"
+
+// A Gaussian quantity; sigma 0 means exactly known.
+struct Measured {
+  double value = 0.0;
+  double sigma = 0.0;
+};
+
+// One impact: its projectile, speed and what was observed.
+struct Impact {
+  std::string label;                          // for messages ("row 3", "impact 1")
+  Measured mass_kg;
+  Measured diameter_m;
+  std::optional<double> area_m2;              // explicit cross-section (else a sphere's)
+  std::optional<double> projectile_density_kgpm3;   // explicit rho_p (else m / sphere volume)
+  Measured velocity_mps;
+  Observation obs;
+};
+
+struct SiteProblem {
+  FreeSet solve_for = FreeSet::friction_angle;
+  Prior friction_angle_prior{10.0, 60.0};     // deg, used when the angle is free
+  Prior bulk_density_prior{300.0, 3500.0};    // kg/m^3, used when the density is free
+  Measured friction_angle_deg;                // the known angle when only the density is free
+  Measured bulk_density_kgpm3;                // the known density when only the angle is free
+  Measured gravity_mps2;
+  model::ScalingConstantsWithCovariance constants;
+  std::vector<Impact> impacts;                // at least one
+};
+
+// What a coordinate is, for names in output and samples files.
+struct Coordinate {
+  std::string name;     // "friction_angle_deg", "bulk_density_kgpm3", "u_velocity[0]", ...
+  double lo = 0.0;      // bounds of the coordinate (free: the prior; nuisance: -inf, +inf)
+  double hi = 0.0;
+};
+
+class JointModel {
+ public:
+  // Throws std::invalid_argument for a problem the model cannot be built from (no impacts, a
+  // covariance that is not positive semi-definite, ...).
+  explicit JointModel(SiteProblem p);
+
+  const SiteProblem& problem() const { return p_; }
+  int dimension() const { return static_cast<int>(coords_.size()); }
+  int free_dimension() const { return n_free_; }
+  int nuisance_dimension() const { return dimension() - n_free_; }
+  const std::vector<Coordinate>& coordinates() const { return coords_; }
+
+  // Residuals r such that log posterior = -|r|^2 / 2 + const inside the prior: one per nuisance
+  // (its u) and one per observed quantity ((model - obs) / sigma). False, with r untouched beyond
+  // what was written, where the posterior is zero: outside the prior, a nuisance outside its
+  // physical range, or a parameter set that does not arrest the projectile.
+  int residual_count() const { return n_residuals_; }
+  bool residuals(const double* theta, double* r) const;
+
+  // log posterior up to a constant; -inf where residuals() is false.
+  double log_density(const double* theta) const;
+  // log likelihood (observations only, nuisance prior terms excluded); -inf as above.
+  double log_likelihood(const double* theta) const;
+
+  // Noise-free forward model of impact i at coordinates theta: depth [m] and duration to v* <
+  // 1e-2 [s]; +inf when it does not arrest.
+  struct Forward {
+    double depth_m = 0.0;
+    double duration_s = 0.0;
+  };
+  Forward forward(const double* theta, std::size_t impact) const;
+
+  // The free parameters' values in a coordinate vector: friction angle [deg], bulk density
+  // [kg/m^3] (the known one filled in from its nuisance when only one is free).
+  void material(const double* theta, double& friction_angle_deg, double& bulk_density_kgpm3) const;
+
+  long evaluations() const { return evaluations_; }
+
+ private:
+  struct Slot {   // where a nuisance sits in theta; -1 when it is exact
+    int index = -1;
+  };
+  struct ImpactSlots {
+    Slot mass, diameter, velocity;
+  };
+  bool physical(const double* theta, std::size_t i, model::ScaledDrag& d, double& fr,
+                double& time_scale_s) const;
+
+  SiteProblem p_;
+  int n_free_ = 1;
+  int n_residuals_ = 0;
+  std::vector<Coordinate> coords_;
+  Slot property_, gravity_;
+  int constants_first_ = -1;                 // first of the constants' u, or -1
+  int constants_count_ = 0;
+  std::vector<int> constants_axes_;          // which of alpha, eta, z1' each u drives
+  double chol_[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};   // Cholesky factor of the covariance
+  std::vector<ImpactSlots> slots_;
+  mutable long evaluations_ = 0;
+};
+
+}  // namespace regolith::inversion

@@ -1,0 +1,191 @@
+#include "regolith/inversion/joint_model.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "regolith/model/eq12_closed_form.h"
+#include "regolith/model/eq12_duration.h"
+
+namespace regolith::inversion {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double at(const double* theta, int index, double mean, double sigma) {
+  return index < 0 ? mean : mean + sigma * theta[index];
+}
+}  // namespace
+
+const char* free_set_name(FreeSet f) {
+  switch (f) {
+    case FreeSet::friction_angle: return "friction-angle";
+    case FreeSet::bulk_density: return "bulk-density";
+    case FreeSet::both: return "both";
+  }
+  return "?";
+}
+
+JointModel::JointModel(SiteProblem p) : p_(std::move(p)) {
+  if (p_.impacts.empty()) throw std::invalid_argument("a site needs at least one impact");
+  auto add = [&](const std::string& name, double lo, double hi) {
+    coords_.push_back({name, lo, hi});
+    return static_cast<int>(coords_.size()) - 1;
+  };
+  const bool angle_free = p_.solve_for != FreeSet::bulk_density;
+  const bool density_free = p_.solve_for != FreeSet::friction_angle;
+  if (angle_free) add("friction_angle_deg", p_.friction_angle_prior.lo, p_.friction_angle_prior.hi);
+  if (density_free) add("bulk_density_kgpm3", p_.bulk_density_prior.lo, p_.bulk_density_prior.hi);
+  n_free_ = dimension();
+  if (!angle_free && p_.friction_angle_deg.sigma > 0.0)
+    property_.index = add("u_friction_angle", -kInf, kInf);
+  if (!density_free && p_.bulk_density_kgpm3.sigma > 0.0)
+    property_.index = add("u_bulk_density", -kInf, kInf);
+  if (p_.gravity_mps2.sigma > 0.0) gravity_.index = add("u_gravity", -kInf, kInf);
+
+  // Constants with a variance: the Cholesky factor of their sub-covariance.
+  const char* cname[3] = {"u_alpha", "u_eta", "u_z1_ratio"};
+  for (int a = 0; a < 3; ++a)
+    if (p_.constants.covariance[a][a] > 0.0) constants_axes_.push_back(a);
+  constants_count_ = static_cast<int>(constants_axes_.size());
+  if (constants_count_ > 0) {
+    Eigen::MatrixXd c(constants_count_, constants_count_);
+    for (int i = 0; i < constants_count_; ++i)
+      for (int j = 0; j < constants_count_; ++j)
+        c(i, j) = p_.constants.covariance[constants_axes_[i]][constants_axes_[j]];
+    const Eigen::LLT<Eigen::MatrixXd> llt(c);
+    if (llt.info() != Eigen::Success)
+      throw std::invalid_argument("the constants' covariance is not positive definite");
+    const Eigen::MatrixXd l = llt.matrixL();
+    for (int i = 0; i < constants_count_; ++i)
+      for (int j = 0; j < constants_count_; ++j) chol_[i][j] = l(i, j);
+    constants_first_ = dimension();
+    for (int i = 0; i < constants_count_; ++i) add(cname[constants_axes_[i]], -kInf, kInf);
+  }
+
+  n_residuals_ = nuisance_dimension();
+  for (std::size_t i = 0; i < p_.impacts.size(); ++i) {
+    const Impact& im = p_.impacts[i];
+    const std::string tag = "[" + std::to_string(i) + "]";
+    ImpactSlots s;
+    if (im.velocity_mps.sigma > 0.0) s.velocity.index = add("u_velocity" + tag, -kInf, kInf);
+    if (im.mass_kg.sigma > 0.0) s.mass.index = add("u_mass" + tag, -kInf, kInf);
+    if (im.diameter_m.sigma > 0.0) s.diameter.index = add("u_diameter" + tag, -kInf, kInf);
+    n_residuals_ += (s.velocity.index >= 0) + (s.mass.index >= 0) + (s.diameter.index >= 0);
+    n_residuals_ += 1 + (im.obs.duration_s ? 1 : 0);
+    slots_.push_back(s);
+  }
+}
+
+void JointModel::material(const double* theta, double& phi_deg, double& rho) const {
+  switch (p_.solve_for) {
+    case FreeSet::friction_angle:
+      phi_deg = theta[0];
+      rho = at(theta, property_.index, p_.bulk_density_kgpm3.value, p_.bulk_density_kgpm3.sigma);
+      break;
+    case FreeSet::bulk_density:
+      phi_deg = at(theta, property_.index, p_.friction_angle_deg.value, p_.friction_angle_deg.sigma);
+      rho = theta[0];
+      break;
+    case FreeSet::both:
+      phi_deg = theta[0];
+      rho = theta[1];
+      break;
+  }
+}
+
+bool JointModel::physical(const double* theta, std::size_t i, model::ScaledDrag& d, double& fr,
+                          double& time_scale_s) const {
+  double phi_deg = 0.0, rho = 0.0;
+  material(theta, phi_deg, rho);
+  if (!(phi_deg > 0.0 && phi_deg < 90.0 && rho > 0.0)) return false;
+  const double g = at(theta, gravity_.index, p_.gravity_mps2.value, p_.gravity_mps2.sigma);
+  if (!(g > 0.0)) return false;
+  model::ScalingConstants c = p_.constants.value;
+  if (constants_count_ > 0) {
+    double* axis[3] = {&c.alpha, &c.eta, &c.z1_ratio};
+    for (int r = 0; r < constants_count_; ++r) {
+      double shift = 0.0;
+      for (int k = 0; k <= r; ++k) shift += chol_[r][k] * theta[constants_first_ + k];
+      *axis[constants_axes_[r]] += shift;
+    }
+    if (!(c.alpha > 0.0 && c.eta > 0.0 && c.z1_ratio > 0.0)) return false;
+  }
+  const Impact& im = p_.impacts[i];
+  const ImpactSlots& s = slots_[i];
+  model::Projectile proj;
+  proj.mass_kg = at(theta, s.mass.index, im.mass_kg.value, im.mass_kg.sigma);
+  proj.diameter_m = at(theta, s.diameter.index, im.diameter_m.value, im.diameter_m.sigma);
+  proj.area_m2 = im.area_m2;
+  proj.density_kgpm3 = im.projectile_density_kgpm3;
+  const double v = at(theta, s.velocity.index, im.velocity_mps.value, im.velocity_mps.sigma);
+  if (!(proj.mass_kg > 0.0 && proj.diameter_m > 0.0 && v >= 0.0)) return false;
+  model::Material m;
+  m.friction_angle_rad = phi_deg * kPi / 180.0;
+  m.bulk_density_kgpm3 = rho;
+  d = model::scaled(model::physical_drag(proj, m, g, c));
+  fr = model::froude_number(v, g, proj.diameter_m);
+  time_scale_s = std::sqrt(proj.diameter_m / g);
+  return true;
+}
+
+JointModel::Forward JointModel::forward(const double* theta, std::size_t i) const {
+  model::ScaledDrag d;
+  double fr, ts;
+  if (!physical(theta, i, d, fr, ts)) return {kInf, kInf};
+  const double D = at(theta, slots_[i].diameter.index, p_.impacts[i].diameter_m.value,
+                      p_.impacts[i].diameter_m.sigma);
+  return {model::depth_scaled(d, fr) * D, model::duration_vstar_scaled(d, fr) * ts};
+}
+
+bool JointModel::residuals(const double* theta, double* r) const {
+  ++evaluations_;
+  for (int k = 0; k < n_free_; ++k)
+    if (!(theta[k] >= coords_[k].lo && theta[k] <= coords_[k].hi)) return false;
+  int out = 0;
+  for (int k = n_free_; k < dimension(); ++k) r[out++] = theta[k];
+  for (std::size_t i = 0; i < p_.impacts.size(); ++i) {
+    const Impact& im = p_.impacts[i];
+    model::ScaledDrag d;
+    double fr, ts;
+    if (!physical(theta, i, d, fr, ts)) return false;
+    const double D = at(theta, slots_[i].diameter.index, im.diameter_m.value, im.diameter_m.sigma);
+    const double z = model::depth_scaled(d, fr) * D;
+    if (!std::isfinite(z)) return false;   // no arrest: zero likelihood for a finite depth
+    r[out++] = (z - im.obs.depth_m) / im.obs.depth_sigma_m;
+    if (im.obs.duration_s) {
+      const double t = model::duration_vstar_scaled(d, fr) * ts;
+      if (!std::isfinite(t)) return false;
+      r[out++] = (t - *im.obs.duration_s) / *im.obs.duration_sigma_s;
+    }
+  }
+  return true;
+}
+
+double JointModel::log_density(const double* theta) const {
+  double r[64];
+  std::vector<double> big;
+  double* rr = r;
+  if (n_residuals_ > 64) {
+    big.resize(n_residuals_);
+    rr = big.data();
+  }
+  if (!residuals(theta, rr)) return -kInf;
+  double s = 0.0;
+  for (int k = 0; k < n_residuals_; ++k) s += rr[k] * rr[k];
+  return -0.5 * s;
+}
+
+double JointModel::log_likelihood(const double* theta) const {
+  const double lp = log_density(theta);
+  if (lp == -kInf) return lp;
+  double prior = 0.0;
+  for (int k = n_free_; k < dimension(); ++k) prior += theta[k] * theta[k];
+  return lp + 0.5 * prior;
+}
+
+}  // namespace regolith::inversion
