@@ -1,6 +1,7 @@
 #include "regolith/inversion/grid_posterior.h"
 
-#include <boost/math/quadrature/gauss.hpp>
+#include "regolith/inversion/posterior_1d.h"
+
 
 #include <algorithm>
 #include <cmath>
@@ -80,29 +81,6 @@ void nuisance_nodes(double mean, double sigma, int n, bool (*valid)(const Proble
 
 bool froude_valid(const Problem&, double fr) { return fr >= 0.0; }
 
-// Golden-section search for the maximum of f on [a, b], to the resolution of the doubles.
-template <class F>
-double golden_max(F&& f, double a, double b) {
-  const double r = 0.6180339887498949;
-  double c = b - r * (b - a), d = a + r * (b - a);
-  double fc = f(c), fd = f(d);
-  for (int it = 0; it < 200 && (b - a) > 4.0 * kEps * std::max(std::abs(a), std::abs(b)); ++it) {
-    if (fc >= fd) {
-      b = d;
-      d = c;
-      fd = fc;
-      c = b - r * (b - a);
-      fc = f(c);
-    } else {
-      a = c;
-      c = d;
-      fc = fd;
-      d = a + r * (b - a);
-      fd = f(d);
-    }
-  }
-  return fc >= fd ? c : d;
-}
 
 // x where depth(x) = z (depth decreasing in x), within [lo, hi], by bisection.
 template <class F>
@@ -365,19 +343,6 @@ double Likelihood::duration_vstar_s(double x) const {
 
 namespace {
 
-struct Quadrature {
-  const Likelihood& like;
-  double lmax;
-  double density(double x) const {
-    const double l = like.log_likelihood(x);
-    return l == -kInf ? 0.0 : std::exp(l - lmax);
-  }
-  double integral(double a, double b) const {
-    if (b <= a) return 0.0;
-    return boost::math::quadrature::gauss<double, 10>::integrate(
-        [this](double x) { return density(x); }, a, b);
-  }
-};
 
 // Posterior predictive check: the least total chi^2 over the free parameter and the nuisances,
 //   chi^2(x, u) = r_z^2 + r_t^2 + sum u_i^2   (u: nuisances in standard deviations),
@@ -484,7 +449,7 @@ double profile_chi2(const Problem& p, double x_start) {
 Posterior grid_posterior(const Problem& p, const GridOptions& opt) {
   Posterior post;
   post.target = p.target;
-  const double lo = p.prior.lo, hi = p.prior.hi, W = hi - lo;
+  const double lo = p.prior.lo, hi = p.prior.hi;
   const std::string unit = target_unit(p.target);
   const std::string name = target_name(p.target);
 
@@ -583,134 +548,24 @@ Posterior grid_posterior(const Problem& p, const GridOptions& opt) {
     post.nuisance = what.empty() ? "none" : what;
   }
 
-  // Coarse pass over the prior (log likelihood is smooth even where the posterior is a spike).
-  const int n_coarse = 65;
-  std::vector<std::pair<double, double>> pts;
-  for (int i = 0; i < n_coarse; ++i) {
-    const double x = i == n_coarse - 1 ? hi : lo + W * i / (n_coarse - 1);
-    pts.emplace_back(x, like.log_likelihood(x));
-  }
-  pts.emplace_back(x_root, like.log_likelihood(x_root));
-  std::sort(pts.begin(), pts.end());
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < pts.size(); ++i)
-    if (pts[i].second > pts[best].second) best = i;
-  if (pts[best].second == -kInf)
+  // The quadrature of the posterior itself (posterior_1d.cpp).
+  auto ll = [&](double x) { return like.log_likelihood(x); };
+  const std::optional<Summary1d> s = summarize_1d(ll, lo, hi, x_root, opt);
+  if (!s)
     throw NoPosterior("no " + name + " in the prior range " + num(lo) + ":" + num(hi) + " " +
                       unit + " gives a finite likelihood (no arrest everywhere)");
+  post.map = s->map;
+  post.median = s->median;
+  post.ci68_lo = s->ci68_lo;
+  post.ci68_hi = s->ci68_hi;
+  post.ci95_lo = s->ci95_lo;
+  post.ci95_hi = s->ci95_hi;
+  post.support_lo = s->support_lo;
+  post.support_hi = s->support_hi;
+  const double map = s->map;
 
-  // MAP: golden section between the neighbours of the best coarse point.
-  auto ll = [&](double x) { return like.log_likelihood(x); };
-  const double ba = pts[best == 0 ? 0 : best - 1].first;
-  const double bb = pts[std::min(best + 1, pts.size() - 1)].first;
-  double map = golden_max(ll, ba, bb);
-  double lmax = ll(map);
-  for (double e : {ba, bb, pts[best].first}) {   // endpoints are not sampled by golden section
-    const double le = ll(e);
-    if (le > lmax) {
-      lmax = le;
-      map = e;
-    }
-  }
-  post.map = map;
+  flag_1d(*s, lo, hi, "", unit, post.flags, post.messages);
 
-  // Support: where log posterior is within tail_log_drop of the maximum.
-  const double level = lmax - opt.tail_log_drop;
-  auto edge = [&](int dir) {
-    const double bound = dir < 0 ? lo : hi;
-    double s = 8.0 * kEps * std::max(std::abs(map), W);
-    double inside = map, outside = bound;
-    for (;;) {
-      const double x = map + dir * s;
-      if (dir < 0 ? x <= lo : x >= hi) {
-        if (ll(bound) > level) return bound;
-        outside = bound;
-        break;
-      }
-      if (ll(x) <= level) {
-        outside = x;
-        break;
-      }
-      inside = x;
-      s *= 2.0;
-    }
-    for (int it = 0; it < 16; ++it) {   // the tail edge needs no precision: 2^-16 of a step
-      const double mid = 0.5 * (inside + outside);
-      if (ll(mid) > level) inside = mid;
-      else outside = mid;
-    }
-    return outside;
-  };
-  double a = map <= lo ? lo : edge(-1);
-  double b = map >= hi ? hi : edge(+1);
-  // Mass elsewhere (a second mode): extend the support over it.
-  const double dx = W / (n_coarse - 1);
-  for (const auto& [x, l] : pts) {
-    if (l > level && (x < a || x > b)) {
-      a = std::min(a, std::max(lo, x - dx));
-      b = std::max(b, std::min(hi, x + dx));
-    }
-  }
-  post.support_lo = a;
-  post.support_hi = b;
-
-  // Gauss-Legendre panels over the support; quantiles by safeguarded Newton on the CDF.
-  const Quadrature q{like, lmax};
-  const int K = std::max(4, opt.panels);
-  std::vector<double> edges(K + 1), mass(K), cum(K + 1, 0.0);
-  for (int k = 0; k <= K; ++k) edges[k] = k == K ? b : a + (b - a) * k / K;
-  for (int k = 0; k < K; ++k) {
-    mass[k] = q.integral(edges[k], edges[k + 1]);
-    cum[k + 1] = cum[k] + mass[k];
-  }
-  const double Z = cum[K];
-  auto quantile = [&](double prob) {
-    const double target = prob * Z;
-    int k = 0;
-    while (k < K - 1 && cum[k + 1] < target) ++k;
-    const double pa = edges[k], pb = edges[k + 1];
-    if (!(mass[k] > 0.0)) return pa;
-    double l = pa, r = pb;
-    double x = pa + (pb - pa) * std::clamp((target - cum[k]) / mass[k], 0.0, 1.0);
-    for (int it = 0; it < 100; ++it) {
-      const double g = cum[k] + q.integral(pa, x) - target;
-      if (std::abs(g) <= 8.0 * kEps * Z) break;   // the CDF is met to rounding
-      if (g > 0) r = x;
-      else l = x;
-      const double fx = q.density(x);
-      if (fx > 0.0 && std::abs(g / fx) <= 1e-13 * (pb - pa)) break;   // Newton step negligible
-      double xn = fx > 0.0 ? x - g / fx : 0.5 * (l + r);
-      if (!(xn > l && xn < r)) xn = 0.5 * (l + r);
-      if (std::abs(xn - x) <= 1e-13 * (pb - pa) || r - l <= 4.0 * kEps * std::abs(x)) {
-        x = xn;
-        break;
-      }
-      x = xn;
-    }
-    return x;
-  };
-  post.median = quantile(0.5);
-  post.ci68_lo = quantile(0.15865525393145705);
-  post.ci68_hi = quantile(0.84134474606854295);
-  post.ci95_lo = quantile(0.025);
-  post.ci95_hi = quantile(0.975);
-
-  // Flags.
-  if (post.ci68_hi - post.ci68_lo > 0.5 * W) {
-    post.flags.push_back("unconstrained");
-    post.messages.push_back("unconstrained: the 68 % interval spans more than half the prior "
-                            "range; the data barely constrain " + name);
-  }
-  const double l_lo = ll(lo), l_hi = ll(hi);
-  const bool map_at_bound = map <= lo + 1e-9 * W || map >= hi - 1e-9 * W;
-  if (map_at_bound || l_lo > lmax - 2.0 || l_hi > lmax - 2.0) {
-    post.flags.push_back("at_prior_bound");
-    const bool lower = map_at_bound ? map <= lo + 1e-9 * W : l_lo > l_hi;
-    post.messages.push_back(std::string("at_prior_bound: ") +
-                            (map_at_bound ? "the MAP is at" : "the posterior is cut by") +
-                            " the " + (lower ? "lower" : "upper") + " prior bound " +
-                            num(lower ? lo : hi) + " " + unit);
-  }
   if (p.obs.duration_s) {
     const double chi2 = profile_chi2(p, map);
     post.min_chi2 = chi2;
@@ -728,25 +583,11 @@ Posterior grid_posterior(const Problem& p, const GridOptions& opt) {
 std::vector<PosteriorSample> posterior_curve(const Problem& p, const Posterior& post, int n,
                                              const GridOptions&) {
   const Likelihood like(p, post.rule);
-  n = std::max(n, 2);
-  const double a = post.support_lo, b = post.support_hi;
-  // Narrower than the doubles can resolve (a spike against a bound): a point mass.
-  if (!(b > a)) return {PosteriorSample{a, kInf, 1.0}};
-  const double lmax = like.log_likelihood(post.map);
-  const Quadrature q{like, lmax};
-  std::vector<PosteriorSample> out(n);
-  double cum = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double x = i == n - 1 ? b : a + (b - a) * i / (n - 1);
-    if (i > 0) cum += q.integral(out[i - 1].x, x);
-    out[i] = {x, q.density(x), cum};
-  }
-  const double Z = cum > 0.0 ? cum : 1.0;
-  for (auto& s : out) {
-    s.density /= Z;
-    s.cdf /= Z;
-  }
-  return out;
+  Summary1d s;
+  s.support_lo = post.support_lo;
+  s.support_hi = post.support_hi;
+  s.log_max = like.log_likelihood(post.map);
+  return curve_1d([&](double x) { return like.log_likelihood(x); }, s, n);
 }
 
 }  // namespace regolith::inversion

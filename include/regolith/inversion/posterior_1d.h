@@ -1,0 +1,40 @@
+// Deterministic adaptive quadrature of a one-dimensional posterior given its log likelihood on a
+// uniform prior [lo, hi]: MAP, support, equal-tailed quantiles and the density curve
+// (docs/inversion.md, "Grid method and its accuracy"). Shared by the single-impact grid, the
+// site grid and the marginals of the two-parameter grid.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "regolith/inversion/grid_posterior.h"
+
+namespace regolith::inversion {
+
+using LogLikelihood1d = std::function<double(double)>;
+
+struct Summary1d {
+  double map = 0.0, median = 0.0;
+  double ci68_lo = 0.0, ci68_hi = 0.0, ci95_lo = 0.0, ci95_hi = 0.0;
+  double support_lo = 0.0, support_hi = 0.0;
+  double log_max = 0.0;                 // log likelihood at the MAP
+  double log_at_lo = 0.0, log_at_hi = 0.0;   // at the prior bounds
+};
+
+// The posterior of ll on [lo, hi]; `hint` is a point near the mode (e.g. the noise-free root),
+// added to the coarse pass. Empty when ll is -inf on every coarse point.
+std::optional<Summary1d> summarize_1d(const LogLikelihood1d& ll, double lo, double hi, double hint,
+                                      const GridOptions& opt);
+
+// Normalized density and CDF on n evenly spaced points of the summary's support; a single point
+// of infinite density when the support is narrower than the doubles resolve.
+std::vector<PosteriorSample> curve_1d(const LogLikelihood1d& ll, const Summary1d& s, int n);
+
+// Flags every one-parameter summary can carry: unconstrained and at_prior_bound, with their
+// messages (`name`, `unit` for the text).
+void flag_1d(const Summary1d& s, double lo, double hi, const std::string& name,
+             const std::string& unit, std::vector<std::string>& flags,
+             std::vector<std::string>& messages);
+
+}  // namespace regolith::inversion
