@@ -45,9 +45,10 @@ target_link_libraries(regolith_model PUBLIC regolith_integrate Boost::headers)
 add_library(regolith_inversion
   src/inversion/grid_posterior.cpp
   src/inversion/joint_model.cpp
-  src/inversion/posterior_1d.cpp)
+  src/inversion/posterior_1d.cpp
+  src/inversion/site_grid.cpp)
 target_include_directories(regolith_inversion PUBLIC include)
-target_link_libraries(regolith_inversion PUBLIC regolith_model Eigen3::Eigen)
+target_link_libraries(regolith_inversion PUBLIC regolith_model Eigen3::Eigen NLopt::nlopt)
 
 add_library(regolith_cli
   src/cli/output.cpp

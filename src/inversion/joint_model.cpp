@@ -142,6 +142,43 @@ JointModel::Forward JointModel::forward(const double* theta, std::size_t i) cons
   return {model::depth_scaled(d, fr) * D, model::duration_vstar_scaled(d, fr) * ts};
 }
 
+bool JointModel::impact_chi2(const double* theta, std::size_t i, double& chi2) const {
+  ++evaluations_;
+  for (int k = 0; k < n_free_; ++k)
+    if (!(theta[k] >= coords_[k].lo && theta[k] <= coords_[k].hi)) return false;
+  const Impact& im = p_.impacts[i];
+  model::ScaledDrag d;
+  double fr, ts;
+  if (!physical(theta, i, d, fr, ts)) return false;
+  const double D = at(theta, slots_[i].diameter.index, im.diameter_m.value, im.diameter_m.sigma);
+  const double z = model::depth_scaled(d, fr) * D;
+  if (!std::isfinite(z)) return false;
+  const double rz = (z - im.obs.depth_m) / im.obs.depth_sigma_m;
+  chi2 = rz * rz;
+  if (im.obs.duration_s) {
+    const double t = model::duration_vstar_scaled(d, fr) * ts;
+    if (!std::isfinite(t)) return false;
+    const double rt = (t - *im.obs.duration_s) / *im.obs.duration_sigma_s;
+    chi2 += rt * rt;
+  }
+  return true;
+}
+
+std::vector<int> JointModel::shared_nuisances() const {
+  std::vector<int> out;
+  if (property_.index >= 0) out.push_back(property_.index);
+  if (gravity_.index >= 0) out.push_back(gravity_.index);
+  for (int k = 0; k < constants_count_; ++k) out.push_back(constants_first_ + k);
+  return out;
+}
+
+std::vector<int> JointModel::impact_nuisances(std::size_t i) const {
+  std::vector<int> out;
+  for (const Slot& s : {slots_[i].velocity, slots_[i].mass, slots_[i].diameter})
+    if (s.index >= 0) out.push_back(s.index);
+  return out;
+}
+
 bool JointModel::residuals(const double* theta, double* r) const {
   ++evaluations_;
   for (int k = 0; k < n_free_; ++k)

@@ -93,6 +93,16 @@ class JointModel {
   // [kg/m^3] (the known one filled in from its nuisance when only one is free).
   void material(const double* theta, double& friction_angle_deg, double& bulk_density_kgpm3) const;
 
+  // Observation chi^2 of impact i alone (depth and duration terms, no prior terms); false where
+  // the posterior is zero as for residuals().
+  bool impact_chi2(const double* theta, std::size_t i, double& chi2) const;
+
+  // Coordinate indices of the nuisances every impact shares (known property, gravity,
+  // constants), and of impact i's own (velocity, mass, diameter): given the shared ones, the
+  // impacts are independent, which the grid uses to integrate them one impact at a time.
+  std::vector<int> shared_nuisances() const;
+  std::vector<int> impact_nuisances(std::size_t i) const;
+
   long evaluations() const { return evaluations_; }
 
  private:

@@ -1,0 +1,63 @@
+// The grid method on a JointModel: one or two free parameters (friction angle and/or bulk
+// density), any number of impacts on the same surface, and the nuisances (known property,
+// gravity, correlated constants, each impact's speed, mass and diameter) integrated out by tensor
+// Gauss-Hermite quadrature, the shared ones outside and each impact's own inside, since the
+// impacts are independent given the shared ones (docs/inversion.md, "Sites and two parameters").
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "regolith/inversion/joint_model.h"
+#include "regolith/inversion/posterior_1d.h"
+
+namespace regolith::inversion {
+
+// Quantiles of one free parameter.
+struct ParameterSummary {
+  std::string name;      // "friction_angle" or "bulk_density"
+  std::string unit;      // "deg" or "kg/m^3"
+  double median = 0.0, map = 0.0;
+  double ci68_lo = 0.0, ci68_hi = 0.0, ci95_lo = 0.0, ci95_hi = 0.0;
+  Prior prior;
+};
+
+struct SitePosterior {
+  FreeSet solve_for = FreeSet::friction_angle;
+  std::string method = "grid";
+  std::string nuisance;                    // the quadrature used, e.g. "gauss-hermite 9 points ..."
+  std::vector<ParameterSummary> parameters;   // one per free parameter
+  std::vector<std::string> flags;
+  std::vector<std::string> messages;
+  std::optional<double> min_chi2;          // least chi^2 over all coordinates (prior terms in)
+  int chi2_dof = 0;                        // observables minus free parameters
+  long evaluations = 0;
+
+  // The density, for --posterior and --plot: 1-D on `curve`; 2-D on the tensor grid
+  // x_nodes (first parameter) by y_nodes (second), row-major in x, normalized so that its
+  // integral over the box is 1, plus each parameter's marginal.
+  std::vector<PosteriorSample> curve;
+  std::vector<double> x_nodes, y_nodes, density;
+  std::vector<std::vector<PosteriorSample>> marginals;
+};
+
+struct SiteGridOptions {
+  GridOptions grid;          // 1-D quadrature settings, shared with grid_posterior
+  int nuisance_points = 0;   // Gauss-Hermite points per nuisance; 0: chosen from the problem
+  long max_nodes = 4096;     // largest tensor rule (shared, and per impact) the grid accepts
+  int coarse_2d = 33;        // points per axis of each 2-D coarse pass
+  int panels_2d = 12;        // Gauss-Legendre panels per axis of the 2-D fine grid (8 points each)
+};
+
+// Raised when the grid cannot integrate the problem's nuisances within max_nodes: the message
+// says how many would be needed and to use --method mcmc.
+struct GridTooLarge : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Throws NoPosterior (no parameter value gives a finite likelihood) or GridTooLarge.
+SitePosterior site_grid_posterior(const JointModel& model, const SiteGridOptions& opt = {});
+
+}  // namespace regolith::inversion

@@ -1,0 +1,561 @@
+#include "regolith/inversion/site_grid.h"
+
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/quadrature/gauss.hpp>
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "regolith/model/parameters.h"
+
+namespace regolith::inversion {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kMaxPointsPerAxis = 24;
+
+std::string num(double v) { return model::message_number(v); }
+
+// A tensor Gauss-Hermite rule over a set of standardized coordinates: nodes (one vector of
+// values per node, in the order of `axes`) and log weights normalized to sum to one.
+struct TensorRule {
+  std::vector<int> axes;
+  std::vector<std::vector<double>> nodes;
+  std::vector<double> logw;
+};
+
+TensorRule tensor_rule(const std::vector<int>& axes, const std::vector<int>& points) {
+  TensorRule r;
+  r.axes = axes;
+  r.nodes.push_back({});
+  r.logw.push_back(0.0);
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    std::vector<double> x, w;
+    gauss_hermite(points[a], x, w);
+    std::vector<std::vector<double>> nodes;
+    std::vector<double> logw;
+    for (std::size_t n = 0; n < r.nodes.size(); ++n)
+      for (int j = 0; j < points[a]; ++j) {
+        auto v = r.nodes[n];
+        v.push_back(std::sqrt(2.0) * x[j]);   // weight exp(-x^2) -> standard normal
+        nodes.push_back(std::move(v));
+        logw.push_back(r.logw[n] + std::log(w[j] / std::sqrt(kPi)));
+      }
+    r.nodes = std::move(nodes);
+    r.logw = std::move(logw);
+  }
+  return r;
+}
+
+struct LogSumExp {
+  double m = -kInf, s = 0.0;
+  void add(double a) {
+    if (a == -kInf) return;
+    if (a > m) {
+      s = s * std::exp(m - a) + 1.0;
+      m = a;
+    } else {
+      s += std::exp(a - m);
+    }
+  }
+  double value() const { return m == -kInf ? -kInf : m + std::log(s); }
+};
+
+// log of the likelihood with every nuisance integrated out, at free parameters x.
+class Marginal {
+ public:
+  Marginal(const JointModel& m, TensorRule shared, std::vector<TensorRule> per_impact)
+      : m_(m), shared_(std::move(shared)), impacts_(std::move(per_impact)),
+        theta_(m.dimension(), 0.0) {}
+
+  double operator()(const double* x) const {
+    for (int k = 0; k < m_.free_dimension(); ++k) theta_[k] = x[k];
+    LogSumExp outer;
+    for (std::size_t s = 0; s < shared_.nodes.size(); ++s) {
+      for (std::size_t a = 0; a < shared_.axes.size(); ++a)
+        theta_[shared_.axes[a]] = shared_.nodes[s][a];
+      double total = shared_.logw[s];
+      for (std::size_t i = 0; i < impacts_.size() && total > -kInf; ++i) {
+        const TensorRule& r = impacts_[i];
+        LogSumExp inner;
+        for (std::size_t n = 0; n < r.nodes.size(); ++n) {
+          for (std::size_t a = 0; a < r.axes.size(); ++a) theta_[r.axes[a]] = r.nodes[n][a];
+          double chi2;
+          if (m_.impact_chi2(theta_.data(), i, chi2)) inner.add(r.logw[n] - 0.5 * chi2);
+        }
+        total += inner.value();
+      }
+      outer.add(total);
+    }
+    return outer.value();
+  }
+
+ private:
+  const JointModel& m_;
+  TensorRule shared_;
+  std::vector<TensorRule> impacts_;
+  mutable std::vector<double> theta_;
+};
+
+// Points for one nuisance whose 1-sigma shift moves the observables by `ratio` observation
+// sigmas: Gauss-Hermite nodes near the centre are about pi / sqrt(n) sigmas apart, and must
+// resolve a likelihood about 1 / ratio sigmas wide (as for the single-impact grid).
+int points_for(double ratio) {
+  if (!std::isfinite(ratio)) return kMaxPointsPerAxis;
+  const double n = std::ceil(std::pow(kPi * ratio, 2.0)) + 6.0;
+  return static_cast<int>(std::clamp(n, 8.0, double(kMaxPointsPerAxis)));
+}
+
+// Largest shift of any impact's observables, in observation sigmas, when coordinate `axis`
+// moves by +/- 1 from theta.
+double effect_ratio(const JointModel& m, std::vector<double> theta, int axis) {
+  const auto& p = m.problem();
+  double r = 0.0;
+  for (std::size_t i = 0; i < p.impacts.size(); ++i) {
+    theta[axis] = 1.0;
+    const auto up = m.forward(theta.data(), i);
+    theta[axis] = -1.0;
+    const auto dn = m.forward(theta.data(), i);
+    theta[axis] = 0.0;
+    const auto& obs = p.impacts[i].obs;
+    const double dz = std::abs(up.depth_m - dn.depth_m) / 2.0 / obs.depth_sigma_m;
+    if (std::isfinite(dz)) r = std::max(r, dz);
+    if (obs.duration_s) {
+      const double dt = std::abs(up.duration_s - dn.duration_s) / 2.0 / *obs.duration_sigma_s;
+      if (std::isfinite(dt)) r = std::max(r, dt);
+    }
+  }
+  return r;
+}
+
+std::string axis_label(const JointModel& m, int axis) {
+  std::string n = m.coordinates()[axis].name;
+  return n.rfind("u_", 0) == 0 ? n.substr(2) : n;
+}
+
+// The least chi^2 over every coordinate (nuisance prior terms included), from `start`, by
+// BOBYQA: the posterior predictive check behind observations_inconsistent.
+double least_chi2(const JointModel& m, std::vector<double> start) {
+  const int n = m.dimension();
+  std::vector<double> lo(n), hi(n);
+  for (int k = 0; k < n; ++k) {
+    lo[k] = k < m.free_dimension() ? m.coordinates()[k].lo : -8.0;
+    hi[k] = k < m.free_dimension() ? m.coordinates()[k].hi : 8.0;
+    start[k] = std::clamp(start[k], lo[k], hi[k]);
+  }
+  std::vector<double> r(m.residual_count());
+  auto f = [&](const std::vector<double>& th) {
+    if (!m.residuals(th.data(), r.data())) return 1e300;
+    double s = 0.0;
+    for (double v : r) s += v * v;
+    return s;
+  };
+  nlopt::opt o(n >= 2 ? nlopt::LN_BOBYQA : nlopt::LN_COBYLA, n);   // BOBYQA needs n >= 2
+  o.set_lower_bounds(lo);
+  o.set_upper_bounds(hi);
+  using Fn = decltype(f);
+  o.set_min_objective(
+      [](const std::vector<double>& th, std::vector<double>&, void* data) {
+        return (*static_cast<Fn*>(data))(th);
+      },
+      &f);
+  o.set_ftol_abs(1e-10);
+  o.set_xtol_rel(1e-12);
+  o.set_maxeval(20000);
+  std::vector<double> step(n);
+  for (int k = 0; k < n; ++k) step[k] = k < m.free_dimension() ? 1e-3 * (hi[k] - lo[k]) : 0.1;
+  o.set_initial_step(step);
+  double best = f(start);
+  try {
+    double v = best;
+    o.optimize(start, v);
+    best = std::min(best, v);
+  } catch (const std::exception&) {
+    // A failed polish leaves the start's chi^2, an upper bound: the check stays conservative.
+  }
+  return best;
+}
+
+struct Grid2d {
+  std::vector<double> x, y, wx, wy;   // nodes and Gauss-Legendre weights per axis
+  std::vector<double> ll;             // log marginal likelihood, row-major in x
+};
+
+// Gauss-Legendre nodes of `panels` panels of 8 points on [a, b].
+void panel_nodes(double a, double b, int panels, std::vector<double>& x, std::vector<double>& w) {
+  x.clear();
+  w.clear();
+  const auto& ab = boost::math::quadrature::gauss<double, 8>::abscissa();
+  const auto& wt = boost::math::quadrature::gauss<double, 8>::weights();
+  for (int k = 0; k < panels; ++k) {
+    const double pa = a + (b - a) * k / panels, pb = a + (b - a) * (k + 1) / panels;
+    const double c = 0.5 * (pa + pb), h = 0.5 * (pb - pa);
+    std::vector<std::pair<double, double>> pts;
+    for (std::size_t j = 0; j < ab.size(); ++j) {
+      pts.emplace_back(c - h * ab[j], h * wt[j]);
+      if (ab[j] != 0.0) pts.emplace_back(c + h * ab[j], h * wt[j]);
+    }
+    std::sort(pts.begin(), pts.end());
+    for (const auto& [xx, ww] : pts) {
+      x.push_back(xx);
+      w.push_back(ww);
+    }
+  }
+}
+
+// Quantiles of a marginal known at panel nodes: the CDF by cumulative weights, split at each
+// node halfway between neighbours, interpolated linearly (accurate to a fraction of a node
+// spacing, 1/96 of the box per axis by default).
+ParameterSummary marginal_summary(const std::vector<double>& x, const std::vector<double>& w,
+                                  const std::vector<double>& dens, double map,
+                                  std::vector<PosteriorSample>& curve) {
+  ParameterSummary s;
+  const std::size_t n = x.size();
+  std::vector<double> cum(n + 1, 0.0), edge(n + 1);
+  edge[0] = x[0] - 0.5 * w[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    cum[i + 1] = cum[i] + w[i] * dens[i];
+    edge[i + 1] = edge[i] + w[i];
+  }
+  const double Z = cum[n] > 0.0 ? cum[n] : 1.0;
+  auto q = [&](double p) {
+    const double t = p * Z;
+    std::size_t i = 0;
+    while (i < n - 1 && cum[i + 1] < t) ++i;
+    const double f = cum[i + 1] > cum[i] ? (t - cum[i]) / (cum[i + 1] - cum[i]) : 0.5;
+    return edge[i] + f * (edge[i + 1] - edge[i]);
+  };
+  s.median = q(0.5);
+  s.ci68_lo = q(0.15865525393145705);
+  s.ci68_hi = q(0.84134474606854295);
+  s.ci95_lo = q(0.025);
+  s.ci95_hi = q(0.975);
+  s.map = map;
+  curve.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    curve.push_back({x[i], dens[i] / Z, 0.5 * (cum[i] + cum[i + 1]) / Z});
+  return s;
+}
+
+}  // namespace
+
+SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& opt) {
+  const SiteProblem& p = m.problem();
+  SitePosterior post;
+  post.solve_for = p.solve_for;
+  const int nf = m.free_dimension();
+  std::vector<Prior> priors;
+  std::vector<std::string> names, units;
+  if (p.solve_for != FreeSet::bulk_density) {
+    priors.push_back(p.friction_angle_prior);
+    names.push_back("friction_angle");
+    units.push_back("deg");
+  }
+  if (p.solve_for != FreeSet::friction_angle) {
+    priors.push_back(p.bulk_density_prior);
+    names.push_back("bulk_density");
+    units.push_back("kg/m^3");
+  }
+
+  // Where the mode is, with every nuisance at its mean: the point each nuisance's effect is
+  // measured at.
+  std::vector<double> theta(m.dimension(), 0.0);
+  auto ll_nominal = [&](const double* x) {
+    for (int k = 0; k < nf; ++k) theta[k] = x[k];
+    for (int k = nf; k < m.dimension(); ++k) theta[k] = 0.0;
+    return m.log_likelihood(theta.data());
+  };
+  std::vector<double> x0(nf);
+  {
+    double best = -kInf;
+    const int n = nf == 1 ? 129 : 33;
+    std::vector<double> x(nf);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < (nf == 2 ? n : 1); ++j) {
+        x[0] = priors[0].lo + (priors[0].hi - priors[0].lo) * i / (n - 1);
+        if (nf == 2) x[1] = priors[1].lo + (priors[1].hi - priors[1].lo) * j / (n - 1);
+        const double l = ll_nominal(x.data());
+        if (l > best) {
+          best = l;
+          x0 = x;
+        }
+      }
+    if (best == -kInf) {
+      x0.assign(nf, 0.0);
+      for (int k = 0; k < nf; ++k) x0[k] = 0.5 * (priors[k].lo + priors[k].hi);
+    }
+  }
+
+  // The nuisance rule: points per axis from each axis's effect at x0.
+  std::vector<double> th0(m.dimension(), 0.0);
+  for (int k = 0; k < nf; ++k) th0[k] = x0[k];
+  auto points = [&](const std::vector<int>& axes) {
+    std::vector<int> pts;
+    for (int a : axes)
+      pts.push_back(opt.nuisance_points > 0 ? opt.nuisance_points
+                                            : points_for(effect_ratio(m, th0, a)));
+    return pts;
+  };
+  auto count = [](const std::vector<int>& pts) {
+    double c = 1.0;
+    for (int n : pts) c *= n;
+    return c;
+  };
+  std::string desc;
+  auto describe = [&](const std::vector<int>& axes, const std::vector<int>& pts) {
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      if (!desc.empty()) desc += " x ";
+      desc += std::to_string(pts[a]) + " (" + axis_label(m, axes[a]) + ")";
+    }
+  };
+  const std::vector<int> shared_axes = m.shared_nuisances();
+  const std::vector<int> shared_pts = points(shared_axes);
+  if (count(shared_pts) > double(opt.max_nodes))
+    throw GridTooLarge("the grid would need " + num(count(shared_pts)) +
+                       " Gauss-Hermite nodes for the shared nuisances (at most " +
+                       std::to_string(opt.max_nodes) + "): use --method mcmc");
+  describe(shared_axes, shared_pts);
+  std::vector<TensorRule> per_impact;
+  for (std::size_t i = 0; i < p.impacts.size(); ++i) {
+    const std::vector<int> axes = m.impact_nuisances(i);
+    const std::vector<int> pts = points(axes);
+    if (count(pts) > double(opt.max_nodes))
+      throw GridTooLarge("the grid would need " + num(count(pts)) + " Gauss-Hermite nodes for " +
+                         p.impacts[i].label + "'s nuisances (at most " +
+                         std::to_string(opt.max_nodes) + "): use --method mcmc");
+    describe(axes, pts);
+    per_impact.push_back(tensor_rule(axes, pts));
+  }
+  post.nuisance = desc.empty() ? "none" : "gauss-hermite " + desc + " points";
+  const Marginal marginal(m, tensor_rule(shared_axes, shared_pts), std::move(per_impact));
+  const long evals_before = m.evaluations();
+
+  if (nf == 1) {
+    auto ll = [&](double x) { return marginal(&x); };
+    const auto s = summarize_1d(ll, priors[0].lo, priors[0].hi, x0[0], opt.grid);
+    if (!s)
+      throw NoPosterior("no " + names[0] + " in the prior range gives a finite likelihood (no "
+                        "arrest everywhere)");
+    ParameterSummary ps;
+    ps.name = names[0];
+    ps.unit = units[0];
+    ps.prior = priors[0];
+    ps.median = s->median;
+    ps.map = s->map;
+    ps.ci68_lo = s->ci68_lo;
+    ps.ci68_hi = s->ci68_hi;
+    ps.ci95_lo = s->ci95_lo;
+    ps.ci95_hi = s->ci95_hi;
+    post.parameters.push_back(ps);
+    flag_1d(*s, priors[0].lo, priors[0].hi, names[0], units[0], post.flags, post.messages);
+    post.curve = curve_1d(ll, *s, 401);
+  } else {
+    // Zooming coarse passes: the box where log L is within tail_log_drop of its maximum, shrunk
+    // until it stops shrinking, then a Gauss-Legendre tensor grid over it.
+    double box[2][2] = {{priors[0].lo, priors[0].hi}, {priors[1].lo, priors[1].hi}};
+    double lmax = -kInf;
+    std::vector<double> xmap = x0;
+    const int nc = std::max(9, opt.coarse_2d);
+    for (int pass = 0; pass < 4; ++pass) {
+      std::vector<double> ll(nc * nc);
+      double best = -kInf;
+      double xy[2];
+      for (int i = 0; i < nc; ++i)
+        for (int j = 0; j < nc; ++j) {
+          xy[0] = box[0][0] + (box[0][1] - box[0][0]) * i / (nc - 1);
+          xy[1] = box[1][0] + (box[1][1] - box[1][0]) * j / (nc - 1);
+          ll[i * nc + j] = marginal(xy);
+          if (ll[i * nc + j] > best) {
+            best = ll[i * nc + j];
+            xmap = {xy[0], xy[1]};
+          }
+        }
+      if (best == -kInf) {
+        if (pass == 0)
+          throw NoPosterior("no (friction angle, bulk density) pair in the prior box gives a "
+                            "finite likelihood (no arrest everywhere)");
+        break;
+      }
+      lmax = std::max(lmax, best);
+      int i0 = nc, i1 = -1, j0 = nc, j1 = -1;
+      for (int i = 0; i < nc; ++i)
+        for (int j = 0; j < nc; ++j)
+          if (ll[i * nc + j] > best - opt.grid.tail_log_drop) {
+            i0 = std::min(i0, i);
+            i1 = std::max(i1, i);
+            j0 = std::min(j0, j);
+            j1 = std::max(j1, j);
+          }
+      double nb[2][2];
+      const double dx = (box[0][1] - box[0][0]) / (nc - 1), dy = (box[1][1] - box[1][0]) / (nc - 1);
+      nb[0][0] = std::max(priors[0].lo, box[0][0] + (i0 - 1) * dx);
+      nb[0][1] = std::min(priors[0].hi, box[0][0] + (i1 + 1) * dx);
+      nb[1][0] = std::max(priors[1].lo, box[1][0] + (j0 - 1) * dy);
+      nb[1][1] = std::min(priors[1].hi, box[1][0] + (j1 + 1) * dy);
+      const double shrink = ((nb[0][1] - nb[0][0]) * (nb[1][1] - nb[1][0])) /
+                            ((box[0][1] - box[0][0]) * (box[1][1] - box[1][0]));
+      std::copy(&nb[0][0], &nb[0][0] + 4, &box[0][0]);
+      if (shrink > 0.25) break;
+    }
+    Grid2d g;
+    panel_nodes(box[0][0], box[0][1], opt.panels_2d, g.x, g.wx);
+    panel_nodes(box[1][0], box[1][1], opt.panels_2d, g.y, g.wy);
+    const std::size_t nx = g.x.size(), ny = g.y.size();
+    g.ll.resize(nx * ny);
+    for (std::size_t i = 0; i < nx; ++i)
+      for (std::size_t j = 0; j < ny; ++j) {
+        const double xy[2] = {g.x[i], g.y[j]};
+        g.ll[i * ny + j] = marginal(xy);
+        if (g.ll[i * ny + j] > lmax) {
+          lmax = g.ll[i * ny + j];
+          xmap = {g.x[i], g.y[j]};
+        }
+      }
+    // MAP: polish the best node with a bounded simplex on the marginal.
+    {
+      nlopt::opt o(nlopt::LN_NELDERMEAD, 2);
+      o.set_lower_bounds({priors[0].lo, priors[1].lo});
+      o.set_upper_bounds({priors[0].hi, priors[1].hi});
+      auto neg = [&](const std::vector<double>& xy) {
+        const double l = marginal(xy.data());
+        return l == -kInf ? 1e300 : -l;
+      };
+      using Fn = decltype(neg);
+      o.set_min_objective(
+          [](const std::vector<double>& xy, std::vector<double>&, void* d) {
+            return (*static_cast<Fn*>(d))(xy);
+          },
+          &neg);
+      o.set_initial_step({(box[0][1] - box[0][0]) / 200.0, (box[1][1] - box[1][0]) / 200.0});
+      o.set_xtol_rel(1e-10);
+      o.set_maxeval(2000);
+      std::vector<double> xm = xmap;
+      double v;
+      try {
+        o.optimize(xm, v);
+        if (-v > lmax) {
+          lmax = -v;
+          xmap = xm;
+        }
+      } catch (const std::exception&) {
+        // The best node stands.
+      }
+    }
+    post.x_nodes = g.x;
+    post.y_nodes = g.y;
+    post.density.resize(nx * ny);
+    std::vector<double> mx(nx, 0.0), my(ny, 0.0);
+    double Z = 0.0;
+    for (std::size_t i = 0; i < nx; ++i)
+      for (std::size_t j = 0; j < ny; ++j) {
+        const double l = g.ll[i * ny + j];
+        const double d = l == -kInf ? 0.0 : std::exp(l - lmax);
+        post.density[i * ny + j] = d;
+        mx[i] += g.wy[j] * d;
+        my[j] += g.wx[i] * d;
+        Z += g.wx[i] * g.wy[j] * d;
+      }
+    for (double& d : post.density) d /= Z;
+    post.marginals.resize(2);
+    post.parameters.push_back(marginal_summary(g.x, g.wx, mx, xmap[0], post.marginals[0]));
+    post.parameters.push_back(marginal_summary(g.y, g.wy, my, xmap[1], post.marginals[1]));
+    for (int k = 0; k < 2; ++k) {
+      ParameterSummary& ps = post.parameters[k];
+      ps.name = names[k];
+      ps.unit = units[k];
+      ps.prior = priors[k];
+      const double W = priors[k].hi - priors[k].lo;
+      if (ps.ci68_hi - ps.ci68_lo > 0.5 * W) {
+        post.flags.push_back("unconstrained");
+        post.messages.push_back("unconstrained: the 68 % interval of " + names[k] +
+                                " spans more than half its prior range");
+      }
+      // Mass within a node spacing of a prior bound the box touches: the posterior is cut.
+      const auto& c = post.marginals[k];
+      const double peak = std::max_element(c.begin(), c.end(), [](auto& a, auto& b) {
+                            return a.density < b.density;
+                          })->density;
+      const bool lo_cut = box[k][0] <= priors[k].lo && c.front().density > std::exp(-2.0) * peak;
+      const bool hi_cut = box[k][1] >= priors[k].hi && c.back().density > std::exp(-2.0) * peak;
+      if (lo_cut || hi_cut) {
+        post.flags.push_back("at_prior_bound");
+        post.messages.push_back("at_prior_bound: the marginal of " + names[k] +
+                                " is cut by its " + (lo_cut ? "lower" : "upper") +
+                                " prior bound " + num(lo_cut ? priors[k].lo : priors[k].hi) +
+                                " " + units[k]);
+      }
+    }
+    // One depth cannot separate the pair (MODEL-NOTES "Sensitivity"); nor can observables whose
+    // gradients in (phi, rho_g) are parallel. The test: the observables' Jacobian at the MAP, in
+    // observation sigmas, and its singular values.
+    int n_obs = 0;
+    double jac[64][2];
+    std::vector<double> th(m.dimension(), 0.0);
+    for (std::size_t i = 0; i < p.impacts.size(); ++i) {
+      const bool with_t = p.impacts[i].obs.duration_s.has_value();
+      for (int k = 0; k < 2; ++k) {
+        const double h = 1e-6 * (priors[k].hi - priors[k].lo);
+        th[0] = xmap[0];
+        th[1] = xmap[1];
+        th[k] = xmap[k] + h;
+        const auto up = m.forward(th.data(), i);
+        th[k] = xmap[k] - h;
+        const auto dn = m.forward(th.data(), i);
+        if (n_obs < 63) {
+          jac[n_obs][k] = (up.depth_m - dn.depth_m) / (2 * h) / p.impacts[i].obs.depth_sigma_m;
+          if (with_t)
+            jac[n_obs + 1][k] = (up.duration_s - dn.duration_s) / (2 * h) /
+                                *p.impacts[i].obs.duration_sigma_s;
+        }
+      }
+      n_obs += with_t ? 2 : 1;
+    }
+    n_obs = std::min(n_obs, 64);
+    double a = 0, b = 0, c = 0;   // J^T J
+    for (int r = 0; r < n_obs; ++r) {
+      a += jac[r][0] * jac[r][0];
+      b += jac[r][0] * jac[r][1];
+      c += jac[r][1] * jac[r][1];
+    }
+    const double tr = a + c, det = a * c - b * b;
+    const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
+    const double e_hi = tr / 2 + disc, e_lo = std::max(0.0, tr / 2 - disc);
+    if (n_obs < 2 || !(e_lo > 1e-10 * e_hi)) {
+      post.flags.push_back("degenerate");
+      post.messages.push_back(
+          n_obs < 2
+              ? "degenerate: one depth cannot separate friction angle from bulk density (they enter "
+                "through mu sqrt(rho_g / rho_p) and mu rho_g / rho_p); the 2-D posterior is a ridge "
+                "bounded only by the prior. Add a duration or impacts at other Froude numbers"
+              : "degenerate: the observables' sensitivities to friction angle and bulk density "
+                "are parallel at the MAP; the pair is not separated (a ridge bounded by the prior)");
+    }
+  }
+
+  // Posterior predictive check over all coordinates.
+  int n_obs = 0;
+  for (const auto& im : p.impacts) n_obs += im.obs.duration_s ? 2 : 1;
+  post.chi2_dof = n_obs - nf;
+  if (post.chi2_dof >= 1) {
+    std::vector<double> start(m.dimension(), 0.0);
+    for (int k = 0; k < nf; ++k) start[k] = post.parameters[k].map;
+    const double chi2 = least_chi2(m, start);
+    post.min_chi2 = chi2;
+    const boost::math::chi_squared dist(post.chi2_dof);
+    const double crit = boost::math::quantile(boost::math::complement(dist, 0.001));
+    if (chi2 > crit) {
+      post.flags.push_back("observations_inconsistent");
+      post.messages.push_back("observations_inconsistent: the observations cannot be fitted "
+                              "together (min chi^2 = " + num(chi2) + " > " + num(crit) + ", " +
+                              std::to_string(post.chi2_dof) + " degrees of freedom, p < 0.001)");
+    }
+  }
+  post.evaluations = m.evaluations() - evals_before;
+  return post;
+}
+
+}  // namespace regolith::inversion

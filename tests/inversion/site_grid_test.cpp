@@ -1,0 +1,177 @@
+#include "regolith/inversion/site_grid.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "regolith/model/eq12_closed_form.h"
+#include "regolith/model/eq12_duration.h"
+
+namespace regolith::inversion {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+bool has_flag(const SitePosterior& p, const std::string& f) {
+  return std::find(p.flags.begin(), p.flags.end(), f) != p.flags.end();
+}
+
+// Observables of the paper's 10 cm sphere of mass `mass` at `speed` on (phi, rho), built from the
+// model layer directly so that the test does not check the inversion against itself.
+struct Truth {
+  double depth_m, duration_s;
+};
+Truth truth(double mass, double speed, double g, double phi_deg, double rho) {
+  model::Projectile proj{mass, 0.1, {}, {}};
+  model::Material mat{phi_deg * kPi / 180.0, rho};
+  const auto d = model::physical_drag(proj, mat, g);
+  const auto s = model::scaled(d);
+  const double fr = model::froude_number(speed, g, 0.1);
+  return {model::depth_scaled(s, fr) * 0.1,
+          model::duration_vstar_scaled(s, fr) * std::sqrt(0.1 / g)};
+}
+
+Impact impact(double mass, double speed, double depth, double depth_sigma) {
+  Impact im;
+  im.label = "impact";
+  im.mass_kg = {mass, 0.0};
+  im.diameter_m = {0.1, 0.0};
+  im.velocity_mps = {speed, 0.0};
+  im.obs.depth_m = depth;
+  im.obs.depth_sigma_m = depth_sigma;
+  return im;
+}
+
+constexpr double kG = 0.0057;   // Phobos, paper Table 2
+
+TEST(SiteGrid, OneImpactAgreesWithTheSingleImpactGrid) {
+  // Two implementations of the same marginal posterior (velocity nuisance by Gauss-Hermite):
+  // grid_posterior's and the site grid's, through different code.
+  const Truth t = truth(1.0, 0.1, kG, 22.0, 1400.0);
+  SiteProblem s;
+  s.bulk_density_kgpm3 = {1400.0, 0.0};
+  s.gravity_mps2 = {kG, 0.0};
+  s.impacts.push_back(impact(1.0, 0.1, t.depth_m, 0.005));
+  s.impacts[0].velocity_mps.sigma = 0.005;
+  const SitePosterior site = site_grid_posterior(JointModel(s));
+
+  Problem p;
+  p.known.projectile = {1.0, 0.1, {}, {}};
+  p.known.gravity_mps2 = kG;
+  p.known.froude = model::froude_number(0.1, kG, 0.1);
+  p.known.froude_sigma = model::froude_number(0.005, kG, 0.1);
+  p.known.property = 1400.0;
+  p.obs = s.impacts[0].obs;
+  p.prior = {10.0, 60.0};
+  const Posterior ref = grid_posterior(p);
+  ASSERT_EQ(site.parameters.size(), 1u);
+  // Both quadratures are converged to well below the 1e-3 deg the issue asks for.
+  EXPECT_NEAR(site.parameters[0].median, ref.median, 1e-3);
+  EXPECT_NEAR(site.parameters[0].ci95_lo, ref.ci95_lo, 1e-3);
+  EXPECT_NEAR(site.parameters[0].ci95_hi, ref.ci95_hi, 1e-3);
+}
+
+TEST(SiteGrid, TwoImpactsNarrowTheIntervalAndAnInconsistentPairIsFlagged) {
+  const Truth slow = truth(1.0, 0.05, kG, 30.0, 1400.0), fast = truth(1.0, 0.3, kG, 30.0, 1400.0);
+  SiteProblem s;
+  s.bulk_density_kgpm3 = {1400.0, 0.0};
+  s.gravity_mps2 = {kG, 0.0};
+  s.impacts.push_back(impact(1.0, 0.05, slow.depth_m, 0.004));
+  const SitePosterior one = site_grid_posterior(JointModel(s));
+  s.impacts.push_back(impact(1.0, 0.3, fast.depth_m, 0.004));
+  const SitePosterior two = site_grid_posterior(JointModel(s));
+  const double w1 = one.parameters[0].ci68_hi - one.parameters[0].ci68_lo;
+  const double w2 = two.parameters[0].ci68_hi - two.parameters[0].ci68_lo;
+  EXPECT_LT(w2, w1);
+  EXPECT_FALSE(has_flag(two, "observations_inconsistent"));
+  ASSERT_TRUE(two.min_chi2.has_value());
+  EXPECT_LT(*two.min_chi2, 1e-6);   // noise-free observations: fitted exactly
+
+  // The second impact's depth made on a 50 deg bed: no single angle fits both at 1 mm.
+  SiteProblem bad = s;
+  bad.impacts[0].obs.depth_sigma_m = bad.impacts[1].obs.depth_sigma_m = 0.001;
+  bad.impacts[1].obs.depth_m = truth(1.0, 0.3, kG, 50.0, 1400.0).depth_m;
+  const SitePosterior inc = site_grid_posterior(JointModel(bad));
+  EXPECT_TRUE(has_flag(inc, "observations_inconsistent"));
+  EXPECT_EQ(inc.chi2_dof, 1);
+}
+
+TEST(SiteGrid, BothFromOneDepthIsDegenerate) {
+  SiteProblem s;
+  s.solve_for = FreeSet::both;
+  s.gravity_mps2 = {kG, 0.0};
+  s.impacts.push_back(impact(1.0, 0.1, truth(1.0, 0.1, kG, 25.0, 1500.0).depth_m, 0.002));
+  const SitePosterior post = site_grid_posterior(JointModel(s));
+  EXPECT_TRUE(has_flag(post, "degenerate"));
+  ASSERT_EQ(post.parameters.size(), 2u);
+  EXPECT_FALSE(post.min_chi2.has_value());   // no degree of freedom left for a check
+}
+
+TEST(SiteGrid, BothFromDepthAndDurationRecoversThePair) {
+  // Depth and duration at two Froude numbers: four observables, two unknowns. Sigmas of 0.1 %
+  // make a posterior narrow enough that its median must sit on the truth.
+  const double phi = 25.0, rho = 1500.0;
+  SiteProblem s;
+  s.solve_for = FreeSet::both;
+  s.gravity_mps2 = {kG, 0.0};
+  for (double v : {0.03, 0.3}) {
+    const Truth t = truth(1.0, v, kG, phi, rho);
+    Impact im = impact(1.0, v, t.depth_m, 1e-3 * t.depth_m);
+    im.obs.duration_s = t.duration_s;
+    im.obs.duration_sigma_s = 1e-3 * t.duration_s;
+    s.impacts.push_back(im);
+  }
+  const SitePosterior post = site_grid_posterior(JointModel(s));
+  EXPECT_FALSE(has_flag(post, "degenerate"));
+  ASSERT_EQ(post.parameters.size(), 2u);
+  const auto& a = post.parameters[0];
+  const auto& b = post.parameters[1];
+  EXPECT_EQ(a.name, "friction_angle");
+  EXPECT_EQ(b.name, "bulk_density");
+  // The truth inside the 68 % interval (noise-free data: the posterior is centred on it, up to
+  // the quantile interpolation's fraction of a node spacing) and the MAP on it.
+  EXPECT_LT(a.ci68_lo, phi);
+  EXPECT_GT(a.ci68_hi, phi);
+  EXPECT_LT(b.ci68_lo, rho);
+  EXPECT_GT(b.ci68_hi, rho);
+  EXPECT_NEAR(a.map, phi, 0.05 * (a.ci68_hi - a.ci68_lo));
+  EXPECT_NEAR(b.map, rho, 0.05 * (b.ci68_hi - b.ci68_lo));
+  ASSERT_EQ(post.density.size(), post.x_nodes.size() * post.y_nodes.size());
+  EXPECT_GT(post.x_nodes.size(), 10u);
+}
+
+TEST(SiteGrid, ExtraNuisancesWidenTheInterval) {
+  const Truth t = truth(1.0, 0.1, kG, 22.0, 1400.0);
+  SiteProblem s;
+  s.bulk_density_kgpm3 = {1400.0, 0.0};
+  s.gravity_mps2 = {kG, 0.0};
+  s.impacts.push_back(impact(1.0, 0.1, t.depth_m, 0.002));
+  const SitePosterior exact = site_grid_posterior(JointModel(s));
+  const double w0 = exact.parameters[0].ci68_hi - exact.parameters[0].ci68_lo;
+  SiteProblem g = s;
+  g.gravity_mps2.sigma = 0.1 * kG;
+  SiteProblem c = s;
+  c.constants.covariance[0][0] = 2.0 * 2.0;   // alpha 19.6 +/- 2
+  SiteProblem mass = s;
+  mass.impacts[0].mass_kg.sigma = 0.1;
+  for (const SiteProblem* q : {&g, &c, &mass}) {
+    const SitePosterior post = site_grid_posterior(JointModel(*q));
+    EXPECT_GT(post.parameters[0].ci68_hi - post.parameters[0].ci68_lo, 1.05 * w0) << post.nuisance;
+    EXPECT_NE(post.nuisance, "none");
+  }
+}
+
+TEST(SiteGrid, RefusesARuleBeyondItsNodeBudget) {
+  SiteProblem s;
+  s.bulk_density_kgpm3 = {1400.0, 100.0};
+  s.gravity_mps2 = {kG, 1e-4};
+  for (int a = 0; a < 3; ++a) s.constants.covariance[a][a] = 0.01;
+  s.impacts.push_back(impact(1.0, 0.1, 0.07, 0.005));
+  SiteGridOptions opt;
+  opt.nuisance_points = 10;   // 10^5 shared nodes
+  EXPECT_THROW(site_grid_posterior(JointModel(s), opt), GridTooLarge);
+}
+
+}  // namespace
+}  // namespace regolith::inversion
