@@ -53,6 +53,9 @@ target_link_libraries(regolith_inversion PUBLIC regolith_model Eigen3::Eigen NLo
 add_library(regolith_cli
   src/cli/output.cpp
   src/cli/invert_command.cpp
+  src/cli/invert_inputs.cpp
+  src/cli/invert_report.cpp
+  src/cli/gnuplot.cpp
   src/cli/predict_command.cpp
   src/cli/predict_case.cpp
   src/cli/csv.cpp)

@@ -3,17 +3,21 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
-#include <charconv>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
-#include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
 
+#include "regolith/cli/csv.h"
 #include "regolith/cli/errors.h"
+#include "regolith/cli/invert_inputs.h"
+#include "regolith/cli/invert_report.h"
 #include "regolith/cli/output.h"
 #include "regolith/inversion/grid_posterior.h"
+#include "regolith/inversion/site_grid.h"
 
 namespace regolith::cli {
 
@@ -22,47 +26,35 @@ using Json = nlohmann::ordered_json;
 
 namespace {
 
-void require(const std::optional<std::string>& problem) {
-  if (problem) throw InputError(*problem);
-}
-
-// "LO:HI" inside (floor, ceiling), LO < HI.
-inversion::Prior parse_range(const std::string& flag, const std::string& text, double floor,
-                             double ceiling, const std::string& accepted) {
-  const auto colon = text.find(':');
-  if (colon == std::string::npos)
-    throw InputError("--" + flag + " = '" + text + "' is not LO:HI (" + accepted + ")");
-  double lo = 0.0, hi = 0.0;
-  try {
-    lo = parse_flag_number(flag, text.substr(0, colon));
-    hi = parse_flag_number(flag, text.substr(colon + 1));
-  } catch (const InputError&) {
-    throw InputError("--" + flag + " = '" + text + "' is not LO:HI (" + accepted + ")");
-  }
-  if (!(std::isfinite(lo) && std::isfinite(hi) && lo < hi && lo > floor && hi < ceiling))
-    throw InputError("--" + flag + " = " + text + " is out of range: must be LO:HI with " +
-                     accepted);
-  return {lo, hi};
-}
-
 std::string usage() {
   return "Usage: regolith invert --mass KG --diameter M --gravity M/S2\n"
          "         (--velocity M/S [--velocity-sigma M/S] | --froude FR)\n"
          "         --depth M --depth-sigma M [--duration S --duration-sigma S]\n"
-         "         --solve-for friction-angle|bulk-density\n"
+         "         --solve-for friction-angle|bulk-density|both\n"
          "         [--friction-angle DEG [--friction-angle-sigma DEG] | --bulk-density KG/M3\n"
          "          [--bulk-density-sigma KG/M3]]   (the property that is known)\n"
          "         [--friction-angle-range LO:HI] [--bulk-density-range LO:HI]   (uniform prior)\n"
-         "         [--alpha A --eta E --z1-ratio Z] [--projectile-density KG/M3] [--area M2]\n"
-         "         [--method grid] [--nuisance-points N] [--posterior FILE.csv]\n"
-         "         [--format table|markdown|json|csv]\n\n"
+         "         [--mass-sigma KG] [--diameter-sigma M] [--gravity-sigma M/S2]\n"
+         "         [--alpha A [--alpha-sigma S]] [--eta E [--eta-sigma S]]\n"
+         "         [--z1-ratio Z [--z1-ratio-sigma S]] [--projectile-density KG/M3] [--area M2]\n"
+         "         [--method grid] [--nuisance-points N] [--posterior FILE.csv] [--plot FILE.png]\n"
+         "         [--batch OBS.csv [--keep-going]] [--format table|markdown|json|csv]\n\n"
          "Inverts a measured penetration depth (from first contact) and optionally a collision\n"
-         "duration (compared with the model's t_stop_vstar) for the regolith's friction angle or\n"
-         "bulk density: Sunday et al. 2022 Eq. 12, Gaussian likelihood, uniform prior, posterior\n"
-         "by deterministic adaptive quadrature; uncertain speed and known property are marginalized\n"
-         "by Gauss-Hermite quadrature (adaptive where one dominates). Reports median, MAP,\n"
-         "equal-tailed 68 % and 95 % intervals and flags (docs/inversion.md). Not yet available:\n"
-         "--solve-for both, --method mcmc|lsq, --batch.\n\n"
+         "duration (compared with the model's t_stop_vstar) for the regolith's friction angle, its\n"
+         "bulk density, or both: Sunday et al. 2022 Eq. 12, Gaussian likelihood, uniform prior,\n"
+         "posterior by deterministic adaptive quadrature; every uncertain input (a --*-sigma) is a\n"
+         "nuisance marginalized by Gauss-Hermite quadrature, stated in the output. Reports median,\n"
+         "MAP, equal-tailed 68 % and 95 % intervals and flags (docs/inversion.md).\n"
+         "`both` needs a second observable (a duration, or several impacts of one --batch site):\n"
+         "from one depth alone it is flagged degenerate.\n\n"
+         "Batch: one impact a row, columns named like the flags with '_' (mass, diameter,\n"
+         "velocity|froude, depth, depth_sigma, ..., solve_for, friction_angle|bulk_density);\n"
+         "flags given on the command line fill columns a file lacks. Without a `site` column each\n"
+         "row is inverted alone and its output row repeats the input with median, map, ci68_lo,\n"
+         "ci68_hi, ci95_lo, ci95_hi, method, flags appended (for both: prefixed friction_angle_ and\n"
+         "bulk_density_). Rows sharing a `site` are one surface: one posterior and one output row\n"
+         "per site (site, impacts, lines, then the results); their gravity, known property, priors\n"
+         "and constants must agree.\n\n"
          "Example (the paper's 1 kg, 10 cm sphere at 0.1 +/- 0.005 m/s on Phobos, 7.4 +/- 0.5 cm\n"
          "deep, bulk density 1400 kg/m^3 known):\n"
          "  regolith invert --mass 1 --diameter 0.1 --gravity 0.006 --velocity 0.1 \\\n"
@@ -70,46 +62,202 @@ std::string usage() {
          "                  --solve-for friction-angle --bulk-density 1400\n\n";
 }
 
-std::string unit_label(inversion::Target t) {
-  return t == inversion::Target::friction_angle ? "deg" : "kg/m^3";
+struct Settings {
+  std::string method = "grid";
+  inversion::SiteGridOptions grid;
+};
+
+// One site's posterior by the chosen method. Throws InputError for a problem no parameter value
+// explains (message from the method).
+inversion::SitePosterior solve(const inversion::SiteProblem& site, const Settings& s) {
+  try {
+    if (s.method == "grid") {
+      if (is_single_impact_problem(site)) {
+        const inversion::Problem p = single_impact_problem(site);
+        inversion::GridOptions opt = s.grid.grid;
+        opt.nuisance_points = s.grid.nuisance_points;
+        return from_single_impact(p, inversion::grid_posterior(p, opt));
+      }
+      return inversion::site_grid_posterior(inversion::JointModel(site), s.grid);
+    }
+  } catch (const inversion::NoPosterior& e) {
+    throw InputError(e.what());
+  } catch (const inversion::GridTooLarge& e) {
+    throw InputError(std::string("--method grid: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  throw InputError("--method = " + s.method + " is not accepted: use grid");
 }
 
-Json number_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+std::string underscored(std::string s) {
+  std::replace(s.begin(), s.end(), '-', '_');
+  return s;
+}
+
+int run_batch(const std::string& path, const po::variables_map& vm, const Settings& settings,
+              bool keep_going, Format fmt, std::ostream& out) {
+  const CsvTable t = read_csv_file(path);
+  std::map<std::string, int> col;
+  for (std::size_t c = 0; c < t.header.size(); ++c) {
+    const std::string& h = t.header[c];
+    bool known = h == "site" || h == "id" || h == "label" || h == "name" || h == "note";
+    for (const auto& k : invert_input_keys()) known = known || h == underscored(k.key);
+    if (!known)
+      throw InputError(path + ": column '" + h + "' is not an input of regolith invert (see "
+                       "regolith invert --help)");
+    col[h] = static_cast<int>(c);
+  }
+  const int site_col = col.count("site") ? col["site"] : -1;
+  std::vector<std::string_view> cells;
+  std::vector<std::string> scratch;
+  // The sources of one row: its cell when present and non-empty, else the flag.
+  auto row_source = [&](std::size_t r, std::vector<std::string>& values) {
+    t.cells(r, cells, scratch);
+    values.assign(cells.begin(), cells.end());
+    const int line = t.lines[r].number;
+    FieldSource src;
+    src.get = [&, line](const std::string& key) -> std::optional<std::string> {
+      const auto it = col.find(underscored(key));
+      if (it != col.end() && !values[it->second].empty()) return values[it->second];
+      if (vm.count(key)) return vm[key].as<std::string>();
+      return std::nullopt;
+    };
+    src.name = [&, line](const std::string& key) {
+      return col.count(underscored(key)) ? path + " line " + std::to_string(line) + ": " +
+                                               underscored(key)
+                                         : "--" + key;
+    };
+    return src;
+  };
+
+  // Group rows into sites (each row its own without a site column), keeping file order.
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<std::size_t>> groups;
+  for (std::size_t r = 0; r < t.lines.size(); ++r) {
+    std::string key = "#" + std::to_string(r);
+    if (site_col >= 0) {
+      t.cells(r, cells, scratch);
+      key = std::string(cells[site_col]);
+      if (key.empty())
+        throw InputError(path + " line " + std::to_string(t.lines[r].number) +
+                         ": site is empty (every row of a file with a site column names its site)");
+    }
+    if (!groups.count(key)) order.push_back(key);
+    groups[key].push_back(r);
+  }
+
+  std::string csv;
+  Json arr = Json::array();
+  std::optional<inversion::FreeSet> free_set;
+  for (const auto& key : order) {
+    const auto& rows = groups[key];
+    std::vector<std::string> first_values;
+    std::string lines;
+    for (std::size_t r : rows) lines += (lines.empty() ? "" : ";") + std::to_string(t.lines[r].number);
+    try {
+      inversion::SiteProblem site;
+      std::vector<std::string> values;
+      for (std::size_t n = 0; n < rows.size(); ++n) {
+        const FieldSource src = row_source(rows[n], values);
+        if (n == 0) {
+          site = read_site(src);
+          first_values = values;
+        } else {
+          // Site-level fields must agree with the site's first row.
+          for (const auto& k : invert_input_keys()) {
+            if (!k.site_level) continue;
+            const auto it = col.find(underscored(k.key));
+            if (it == col.end() || values[it->second] == first_values[it->second]) continue;
+            throw InputError(src.name(k.key) + " = '" + values[it->second] + "' differs from '" +
+                             first_values[it->second] + "' on line " +
+                             std::to_string(t.lines[rows[0]].number) + " of site " + key +
+                             " (a site shares gravity, known property, priors and constants)");
+          }
+        }
+        site.impacts.push_back(read_impact(src, "line " + std::to_string(t.lines[rows[n]].number),
+                                           site.gravity_mps2.value));
+      }
+      if (free_set && *free_set != site.solve_for)
+        throw InputError(path + " line " + std::to_string(t.lines[rows[0]].number) +
+                         ": solve_for differs from earlier rows (one batch solves for one set)");
+      free_set = site.solve_for;
+      const inversion::SitePosterior post = solve(site, settings);
+      if (fmt == Format::json) {
+        Json j;
+        if (site_col >= 0) j["site"] = key;
+        j["lines"] = lines;
+        std::ostringstream os;
+        print_posterior(post, Format::json, os);
+        for (auto& [k, v] : Json::parse(os.str()).items()) j[k] = v;
+        arr.push_back(j);
+      } else {
+        std::string row;
+        if (site_col >= 0) {
+          append_csv_field(row, key);
+          row += "," + std::to_string(rows.size()) + ",";
+          append_csv_field(row, lines);
+        } else {
+          const auto& line = t.lines[rows[0]];
+          row.append(t.text, line.begin, line.end - line.begin);
+        }
+        append_batch_result(row, post);
+        if (keep_going) row += ",";
+        csv += row + '\n';
+      }
+    } catch (const InputError& e) {
+      if (!keep_going) throw;
+      if (fmt == Format::json) {
+        arr.push_back(Json{{"site", key}, {"lines", lines}, {"error", e.what()}});
+      } else {
+        std::string row;
+        if (site_col >= 0) {
+          append_csv_field(row, key);
+          row += "," + std::to_string(rows.size()) + ",";
+          append_csv_field(row, lines);
+        } else {
+          const auto& line = t.lines[rows[0]];
+          row.append(t.text, line.begin, line.end - line.begin);
+        }
+        for (std::size_t k = 0; k < batch_result_columns(free_set.value_or(
+                                        inversion::FreeSet::friction_angle)).size(); ++k)
+          row += ',';
+        csv += row + "," + csv_field(e.what()) + '\n';
+      }
+    }
+  }
+  if (fmt == Format::json) {
+    out << arr.dump(2) << '\n';
+    return kExitOk;
+  }
+  std::string header;
+  if (site_col >= 0) {
+    header = "site,impacts,lines";
+  } else {
+    for (std::size_t c = 0; c < t.header.size(); ++c) header += (c ? "," : "") + csv_field(t.header[c]);
+  }
+  for (const auto& c : batch_result_columns(free_set.value_or(inversion::FreeSet::friction_angle)))
+    header += "," + c;
+  if (keep_going) header += ",error";
+  out << header << '\n' << csv;
+  return kExitOk;
+}
 
 }  // namespace
 
 int invert_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   po::options_description desc("Options (SI units; angles in degrees)");
-  const std::vector<std::pair<std::string, std::string>> numeric{
-      {"mass", "projectile mass [kg]"},
-      {"diameter", "projectile diameter [m]"},
-      {"gravity", "gravity [m/s^2]"},
-      {"velocity", "impact speed at first contact [m/s]"},
-      {"velocity-sigma", "1-sigma uncertainty of --velocity [m/s] (marginalized)"},
-      {"froude", "Froude number v / sqrt(g D), instead of --velocity"},
-      {"depth", "measured penetration depth from first contact [m]"},
-      {"depth-sigma", "1-sigma uncertainty of --depth [m]"},
-      {"duration", "measured collision duration [s] (v* < 1e-2 criterion, t_stop_vstar)"},
-      {"duration-sigma", "1-sigma uncertainty of --duration [s]"},
-      {"friction-angle", "known friction angle [deg] (when solving for bulk density)"},
-      {"friction-angle-sigma", "1-sigma uncertainty of --friction-angle [deg] (marginalized)"},
-      {"bulk-density", "known bulk density [kg/m^3] (when solving for the friction angle)"},
-      {"bulk-density-sigma", "1-sigma uncertainty of --bulk-density [kg/m^3] (marginalized)"},
-      {"alpha", "friction scaling constant of Eq. 10 (default 19.6)"},
-      {"eta", "inertial drag scaling constant of Eq. 11 (default 3.7)"},
-      {"z1-ratio", "z_1 / D (default 0.4)"},
-      {"projectile-density", "projectile bulk density [kg/m^3] (default: m / sphere volume)"},
-      {"area", "projectile cross-section [m^2] (default: pi D^2 / 4)"},
-      {"nuisance-points", "Gauss-Hermite points per nuisance (default: chosen from the data)"}};
   desc.add_options()("help", "show this help");
-  for (const auto& [flag, text] : numeric)
-    desc.add_options()(flag.c_str(), po::value<std::string>(), text.c_str());
+  for (const auto& k : invert_input_keys())
+    desc.add_options()(k.key, po::value<std::string>(), k.help);
   desc.add_options()
-      ("solve-for", po::value<std::string>(), "friction-angle or bulk-density")
-      ("friction-angle-range", po::value<std::string>(), "prior LO:HI [deg] (default 10:60)")
-      ("bulk-density-range", po::value<std::string>(), "prior LO:HI [kg/m^3] (default 300:3500)")
-      ("method", po::value<std::string>()->default_value("grid"), "grid (mcmc, lsq: not yet)")
+      ("method", po::value<std::string>()->default_value("grid"), "grid")
+      ("nuisance-points", po::value<std::string>(),
+       "Gauss-Hermite points per nuisance (default: chosen from the data)")
       ("posterior", po::value<std::string>(), "write the posterior density to FILE.csv")
+      ("plot", po::value<std::string>(), "draw the posterior with its bands to FILE.png")
+      ("batch", po::value<std::string>(), "invert every row (or site) of OBS.csv")
+      ("keep-going", "with --batch: report a bad row in an error column and go on")
       ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv");
 
   po::variables_map vm;
@@ -121,186 +269,54 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
 
   try {
     const Format fmt = parse_format(vm["format"].as<std::string>());
-    const std::string method = vm["method"].as<std::string>();
-    if (method == "mcmc" || method == "lsq")
-      throw InputError("--method = " + method + " is not available yet in this version: use grid");
-    if (method != "grid") throw InputError("--method = " + method + " is not accepted: use grid");
-
-    if (!vm.count("solve-for"))
-      throw InputError("--solve-for is required: friction-angle or bulk-density");
-    const std::string solve = vm["solve-for"].as<std::string>();
-    inversion::Target target;
-    if (solve == "friction-angle") target = inversion::Target::friction_angle;
-    else if (solve == "bulk-density") target = inversion::Target::bulk_density;
-    else if (solve == "both")
-      throw InputError("--solve-for = both is not available yet in this version: use "
-                       "friction-angle or bulk-density");
-    else
-      throw InputError("--solve-for = " + solve + " is not accepted: use friction-angle or "
-                       "bulk-density");
-
-    std::map<std::string, double> v;
-    for (const auto& [flag, text] : numeric)
-      if (vm.count(flag)) v[flag] = parse_flag_number(flag, vm[flag].as<std::string>());
-    auto has = [&](const std::string& f) { return v.count(f) > 0; };
-    auto positive = [&](const std::string& f, const std::string& unit) {
-      if (!has(f)) throw InputError("--" + f + " is required (" + unit + ")");
-      require(model::check_positive_finite("--" + f, v[f], unit));
-      return v[f];
-    };
-
-    inversion::Problem p;
-    p.target = target;
-    p.known.projectile.mass_kg = positive("mass", "kg");
-    p.known.projectile.diameter_m = positive("diameter", "m");
-    if (has("area")) p.known.projectile.area_m2 = positive("area", "m^2");
-    if (has("projectile-density"))
-      p.known.projectile.density_kgpm3 = positive("projectile-density", "kg/m^3");
-    p.known.gravity_mps2 = positive("gravity", "m/s^2");
-    const double speed_scale = std::sqrt(p.known.gravity_mps2 * p.known.projectile.diameter_m);
-    if (has("velocity") && has("froude")) throw InputError("give --velocity or --froude, not both");
-    if (has("velocity")) {
-      require(model::check_non_negative_finite("--velocity", v["velocity"], "m/s"));
-      p.known.froude = v["velocity"] / speed_scale;
-    } else if (has("froude")) {
-      require(model::check_non_negative_finite("--froude", v["froude"], ""));
-      p.known.froude = v["froude"];
-    } else {
-      throw InputError("--velocity (m/s) or --froude is required");
-    }
-    if (has("velocity-sigma")) {
-      if (!has("velocity")) throw InputError("--velocity-sigma needs --velocity");
-      p.known.froude_sigma = positive("velocity-sigma", "m/s") / speed_scale;
-    }
-
-    p.obs.depth_m = positive("depth", "m");
-    p.obs.depth_sigma_m = positive("depth-sigma", "m");
-    if (has("duration") != has("duration-sigma"))
-      throw InputError(has("duration") ? "--duration-sigma is required with --duration (s)"
-                                       : "--duration-sigma needs --duration");
-    if (has("duration")) {
-      p.obs.duration_s = positive("duration", "s");
-      p.obs.duration_sigma_s = positive("duration-sigma", "s");
-    }
-
-    const bool phi_free = target == inversion::Target::friction_angle;
-    const std::string free = phi_free ? "friction-angle" : "bulk-density";
-    const std::string fixed = phi_free ? "bulk-density" : "friction-angle";
-    if (has(free))
-      throw InputError("--" + free + " cannot be given with --solve-for " + free +
-                       ": it is the unknown (its prior is --" + free + "-range)");
-    if (has(free + "-sigma"))
-      throw InputError("--" + free + "-sigma cannot be given with --solve-for " + free);
-    if (vm.count(fixed + "-range"))
-      throw InputError("--" + fixed + "-range applies only with --solve-for " + fixed);
-    if (!has(fixed))
-      throw InputError("--" + fixed + " is required with --solve-for " + free + " (" +
-                       (phi_free ? "kg/m^3" : "degrees") + ")");
-    if (phi_free) {
-      p.known.property = positive("bulk-density", "kg/m^3");
-    } else {
-      require(model::check_friction_angle_deg("--friction-angle", v["friction-angle"]));
-      p.known.property = v["friction-angle"];
-    }
-    if (has(fixed + "-sigma"))
-      p.known.property_sigma = positive(fixed + "-sigma", phi_free ? "kg/m^3" : "deg");
-
-    p.prior = inversion::default_prior(target);
-    if (phi_free && vm.count("friction-angle-range"))
-      p.prior = parse_range("friction-angle-range", vm["friction-angle-range"].as<std::string>(),
-                            0.0, 90.0, "0 < LO < HI < 90 (degrees)");
-    if (!phi_free && vm.count("bulk-density-range"))
-      p.prior = parse_range("bulk-density-range", vm["bulk-density-range"].as<std::string>(), 0.0,
-                            std::numeric_limits<double>::infinity(),
-                            "0 < LO < HI, finite (kg/m^3)");
-
-    if (has("alpha")) p.known.constants.alpha = positive("alpha", "dimensionless");
-    if (has("eta")) p.known.constants.eta = positive("eta", "dimensionless");
-    if (has("z1-ratio")) p.known.constants.z1_ratio = positive("z1-ratio", "dimensionless");
-
-    inversion::GridOptions opt;
-    if (has("nuisance-points")) {
-      const double n = v["nuisance-points"];
+    Settings settings;
+    settings.method = vm["method"].as<std::string>();
+    if (settings.method != "grid")
+      throw InputError("--method = " + settings.method + " is not accepted: use grid");
+    if (vm.count("nuisance-points")) {
+      const double n = parse_flag_number("nuisance-points", vm["nuisance-points"].as<std::string>());
       if (!(n >= 1 && n <= 64 && n == std::floor(n)))
         throw InputError("--nuisance-points = " + vm["nuisance-points"].as<std::string>() +
                          " is out of range: must be an integer in [1, 64]");
-      opt.nuisance_points = static_cast<int>(n);
+      settings.grid.nuisance_points = static_cast<int>(n);
     }
 
-    inversion::Posterior post;
-    try {
-      post = inversion::grid_posterior(p, opt);
-    } catch (const inversion::NoPosterior& e) {
-      throw InputError(e.what());
+    if (vm.count("batch")) {
+      for (const char* f : {"posterior", "plot"})
+        if (vm.count(f))
+          throw InputError(std::string("--") + f + " applies to one inversion, not to --batch");
+      std::ostringstream os;
+      run_batch(vm["batch"].as<std::string>(), vm, settings, vm.count("keep-going") > 0, fmt, os);
+      out << os.str();
+      return kExitOk;
     }
+    if (vm.count("keep-going")) throw InputError("--keep-going applies only with --batch");
 
-    const std::string unit = unit_label(target);
+    FieldSource flags;
+    flags.get = [&](const std::string& key) -> std::optional<std::string> {
+      if (!vm.count(key)) return std::nullopt;
+      return vm[key].as<std::string>();
+    };
+    flags.name = [](const std::string& key) { return "--" + key; };
+    inversion::SiteProblem site = read_site(flags);
+    site.impacts.push_back(read_impact(flags, "the impact", site.gravity_mps2.value));
+    const inversion::SitePosterior post = solve(site, settings);
+
+    std::ostringstream os;
+    print_posterior(post, fmt, os);
+    // The figure first: if the posterior file then cannot be written, the figure goes too, so
+    // that a failed command leaves no output behind.
+    if (vm.count("plot")) plot_posterior(post, vm["plot"].as<std::string>(), "--plot");
     if (vm.count("posterior")) {
-      const auto curve = inversion::posterior_curve(p, post, 401, opt);
-      std::string s = "# regolith posterior v1\n# solve_for = " + free + "\n# unit = " + unit +
-                      "\n# method = grid; nuisance: " + post.nuisance +
-                      "\n# density in 1/" + unit + " over the support of the posterior; zero outside\n";
-      const std::string col = phi_free ? "friction_angle" : "bulk_density";
-      s += col + ",density,cdf\n";
-      for (const auto& x : curve) append_csv_row(s, {x.x, x.density, x.cdf});
-      write_file_atomically(vm["posterior"].as<std::string>(), s, "--posterior");
-    }
-
-    std::string flags_joined;
-    for (std::size_t i = 0; i < post.flags.size(); ++i) flags_joined += (i ? ";" : "") + post.flags[i];
-    switch (fmt) {
-      case Format::json: {
-        Json j;
-        j["solve_for"] = free;
-        j["unit"] = unit;
-        j["median"] = post.median;
-        j["map"] = post.map;
-        j["ci68"] = {post.ci68_lo, post.ci68_hi};
-        j["ci95"] = {post.ci95_lo, post.ci95_hi};
-        j["method"] = post.method;
-        j["nuisance"] = post.nuisance;
-        j["flags"] = post.flags;
-        j["messages"] = post.messages;
-        j["prior"] = {p.prior.lo, p.prior.hi};
-        j["reachable_depth"] = {number_or_null(post.reachable_depth_lo_m),
-                                number_or_null(post.reachable_depth_hi_m)};
-        j["min_chi2"] = post.min_chi2 ? Json(*post.min_chi2) : Json(nullptr);
-        j["evaluations"] = post.evaluations;
-        out << j.dump(2) << '\n';
-        break;
-      }
-      case Format::csv: {
-        std::string row;
-        out << "solve_for,unit,median,map,ci68_lo,ci68_hi,ci95_lo,ci95_hi,method,nuisance,flags\n";
-        row += free + "," + csv_field(unit);
-        for (double x : {post.median, post.map, post.ci68_lo, post.ci68_hi, post.ci95_lo, post.ci95_hi}) {
-          row += ',';
-          append_exact_number(row, x);
-        }
-        row += "," + post.method + "," + csv_field(post.nuisance) + "," + csv_field(flags_joined);
-        out << row << '\n';
-        break;
-      }
-      case Format::table:
-      case Format::markdown: {
-        auto m = [](double x) { return rounded_number(x, 5); };
-        std::ostringstream os;
-        os << "Inversion for " << free << " [" << unit << "]: method grid, nuisance: "
-           << post.nuisance << ", uniform prior " << m(p.prior.lo) << ":" << m(p.prior.hi) << " "
-           << unit << "\n";
-        std::vector<std::vector<std::string>> rows{
-            {"median", m(post.median) + " " + unit},
-            {"MAP", m(post.map) + " " + unit},
-            {"68 % interval", "[" + m(post.ci68_lo) + ", " + m(post.ci68_hi) + "] " + unit},
-            {"95 % interval", "[" + m(post.ci95_lo) + ", " + m(post.ci95_hi) + "] " + unit},
-            {"flags", flags_joined.empty() ? "none" : flags_joined}};
-        if (post.min_chi2) rows.push_back({"min chi^2 (depth + duration)", m(*post.min_chi2)});
-        os << render_table({"quantity", "value"}, rows, fmt == Format::markdown);
-        for (const auto& msg : post.messages) os << "note: " << msg << "\n";
-        out << os.str();
-        break;
+      try {
+        write_file_atomically(vm["posterior"].as<std::string>(), posterior_csv(post),
+                              "--posterior");
+      } catch (const InputError&) {
+        if (vm.count("plot")) std::remove(vm["plot"].as<std::string>().c_str());
+        throw;
       }
     }
+    out << os.str();
     return kExitOk;
   } catch (const InputError& e) {
     err << "regolith invert: " << e.what() << '\n';

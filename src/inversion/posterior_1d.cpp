@@ -164,6 +164,11 @@ std::optional<Summary1d> summarize_1d(const LogLikelihood1d& ll, double lo, doub
     }
     return x;
   };
+  post.log_integral = lmax + std::log(Z);
+  if (!opt.quantiles) {
+    post.log_max = lmax;
+    return post;
+  }
   post.median = quantile(0.5);
   post.ci68_lo = quantile(0.15865525393145705);
   post.ci68_hi = quantile(0.84134474606854295);

@@ -207,38 +207,18 @@ void panel_nodes(double a, double b, int panels, std::vector<double>& x, std::ve
   }
 }
 
-// Quantiles of a marginal known at panel nodes: the CDF by cumulative weights, split at each
-// node halfway between neighbours, interpolated linearly (accurate to a fraction of a node
-// spacing, 1/96 of the box per axis by default).
-ParameterSummary marginal_summary(const std::vector<double>& x, const std::vector<double>& w,
-                                  const std::vector<double>& dens, double map,
-                                  std::vector<PosteriorSample>& curve) {
-  ParameterSummary s;
-  const std::size_t n = x.size();
-  std::vector<double> cum(n + 1, 0.0), edge(n + 1);
-  edge[0] = x[0] - 0.5 * w[0];
-  for (std::size_t i = 0; i < n; ++i) {
-    cum[i + 1] = cum[i] + w[i] * dens[i];
-    edge[i + 1] = edge[i] + w[i];
-  }
-  const double Z = cum[n] > 0.0 ? cum[n] : 1.0;
-  auto q = [&](double p) {
-    const double t = p * Z;
-    std::size_t i = 0;
-    while (i < n - 1 && cum[i + 1] < t) ++i;
-    const double f = cum[i + 1] > cum[i] ? (t - cum[i]) / (cum[i + 1] - cum[i]) : 0.5;
-    return edge[i] + f * (edge[i + 1] - edge[i]);
-  };
-  s.median = q(0.5);
-  s.ci68_lo = q(0.15865525393145705);
-  s.ci68_hi = q(0.84134474606854295);
-  s.ci95_lo = q(0.025);
-  s.ci95_hi = q(0.975);
-  s.map = map;
+// A marginal known at panel nodes, normalized, with its CDF at the nodes (for the figure).
+void marginal_curve(const std::vector<double>& x, const std::vector<double>& w,
+                    const std::vector<double>& dens, std::vector<PosteriorSample>& curve) {
+  double Z = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) Z += w[i] * dens[i];
+  if (!(Z > 0.0)) Z = 1.0;
   curve.clear();
-  for (std::size_t i = 0; i < n; ++i)
-    curve.push_back({x[i], dens[i] / Z, 0.5 * (cum[i] + cum[i + 1]) / Z});
-  return s;
+  double cum = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    cum += w[i] * dens[i];
+    curve.push_back({x[i], dens[i] / Z, (cum - 0.5 * w[i] * dens[i]) / Z});
+  }
 }
 
 }  // namespace
@@ -460,34 +440,44 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
         Z += g.wx[i] * g.wy[j] * d;
       }
     for (double& d : post.density) d /= Z;
+    // Marginal curves for the figure from the tensor grid; quantiles from nested adaptive
+    // quadrature: the log marginal of one parameter at x is the 1-D integral over the other
+    // (support found per x, so a ridge narrower than the tensor grid's nodes is still resolved),
+    // and that smooth function gets the same 1-D quadrature as a single-parameter posterior.
     post.marginals.resize(2);
-    post.parameters.push_back(marginal_summary(g.x, g.wx, mx, xmap[0], post.marginals[0]));
-    post.parameters.push_back(marginal_summary(g.y, g.wy, my, xmap[1], post.marginals[1]));
+    marginal_curve(g.x, g.wx, mx, post.marginals[0]);
+    marginal_curve(g.y, g.wy, my, post.marginals[1]);
+    GridOptions inner = opt.grid;
+    inner.panels = 8;   // an integral to ~1e-6 relative; no quantiles needed
+    inner.quantiles = false;
+    GridOptions outer = opt.grid;
+    outer.panels = 16;
     for (int k = 0; k < 2; ++k) {
-      ParameterSummary& ps = post.parameters[k];
+      const int o = 1 - k;
+      auto ll_k = [&](double v) {
+        auto ll_other = [&](double w) {
+          double xy[2];
+          xy[k] = v;
+          xy[o] = w;
+          return marginal(xy);
+        };
+        const auto s = summarize_1d(ll_other, priors[o].lo, priors[o].hi, xmap[o], inner);
+        return s ? s->log_integral : -kInf;
+      };
+      const auto s = summarize_1d(ll_k, priors[k].lo, priors[k].hi, xmap[k], outer);
+      if (!s) throw NoPosterior("the marginal of " + names[k] + " has no mass in its prior range");
+      ParameterSummary ps;
       ps.name = names[k];
       ps.unit = units[k];
       ps.prior = priors[k];
-      const double W = priors[k].hi - priors[k].lo;
-      if (ps.ci68_hi - ps.ci68_lo > 0.5 * W) {
-        post.flags.push_back("unconstrained");
-        post.messages.push_back("unconstrained: the 68 % interval of " + names[k] +
-                                " spans more than half its prior range");
-      }
-      // Mass within a node spacing of a prior bound the box touches: the posterior is cut.
-      const auto& c = post.marginals[k];
-      const double peak = std::max_element(c.begin(), c.end(), [](auto& a, auto& b) {
-                            return a.density < b.density;
-                          })->density;
-      const bool lo_cut = box[k][0] <= priors[k].lo && c.front().density > std::exp(-2.0) * peak;
-      const bool hi_cut = box[k][1] >= priors[k].hi && c.back().density > std::exp(-2.0) * peak;
-      if (lo_cut || hi_cut) {
-        post.flags.push_back("at_prior_bound");
-        post.messages.push_back("at_prior_bound: the marginal of " + names[k] +
-                                " is cut by its " + (lo_cut ? "lower" : "upper") +
-                                " prior bound " + num(lo_cut ? priors[k].lo : priors[k].hi) +
-                                " " + units[k]);
-      }
+      ps.median = s->median;
+      ps.map = xmap[k];
+      ps.ci68_lo = s->ci68_lo;
+      ps.ci68_hi = s->ci68_hi;
+      ps.ci95_lo = s->ci95_lo;
+      ps.ci95_hi = s->ci95_hi;
+      post.parameters.push_back(ps);
+      flag_1d(*s, priors[k].lo, priors[k].hi, names[k], units[k], post.flags, post.messages);
     }
     // One depth cannot separate the pair (MODEL-NOTES "Sensitivity"); nor can observables whose
     // gradients in (phi, rho_g) are parallel. The test: the observables' Jacobian at the MAP, in

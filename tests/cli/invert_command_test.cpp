@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
@@ -141,17 +142,13 @@ TEST(InvertCommand, BadInputIsOneLineNamingTheFieldAndExit2) {
       {base_with({"--duration", "2.3"}), "--duration-sigma is required with --duration (s)"},
       {base_with({"--duration", "2.3", "--duration-sigma", "0"}),
        "--duration-sigma = 0 is out of range: must be a finite number > 0 (s)"},
-      {base_with({"--method", "mcmc"}),
-       "--method = mcmc is not available yet in this version: use grid"},
-      {base_with({"--method", "lsq"}),
-       "--method = lsq is not available yet in this version: use grid"},
       {base_with({"--method", "anneal"}), "--method = anneal is not accepted: use grid"},
       {base_with({"--format", "xml"}), "--format = xml is not accepted"},
       {with(kBase, {"--solve-for", "both", "--bulk-density", "1400"}),
-       "--solve-for = both is not available yet in this version: use friction-angle or bulk-density"},
+       "--bulk-density cannot be given with --solve-for both: it is an unknown"},
       {with(kBase, {"--solve-for", "porosity"}),
-       "--solve-for = porosity is not accepted: use friction-angle or bulk-density"},
-      {kBase, "--solve-for is required: friction-angle or bulk-density"},
+       "--solve-for = porosity is not accepted: use friction-angle, bulk-density or both"},
+      {kBase, "--solve-for is required: friction-angle, bulk-density or both"},
       {with(kBase, {"--solve-for", "friction-angle"}),
        "--bulk-density is required with --solve-for friction-angle (kg/m^3)"},
       {with(kBase, {"--solve-for", "bulk-density", "--friction-angle", "90"}),
@@ -178,6 +175,140 @@ TEST(InvertCommand, BadInputIsOneLineNamingTheFieldAndExit2) {
     EXPECT_NE(r.err.find(b.message), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream is(text);
+  for (std::string l; std::getline(is, l);) out.push_back(l);
+  return out;
+}
+
+TEST(InvertCommand, BothFromOneDepthIsFlaggedDegenerate) {
+  const Outcome r = invert(with(kBase, {"--solve-for", "both", "--format", "json"}));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["solve_for"], "both");
+  for (const char* k : {"friction_angle_median", "friction_angle_ci95", "bulk_density_median",
+                        "bulk_density_ci68"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  const auto flags = j["flags"].get<std::vector<std::string>>();
+  EXPECT_NE(std::find(flags.begin(), flags.end(), "degenerate"), flags.end()) << r.out;
+}
+
+TEST(InvertCommand, ExtraNuisanceGoesToTheSiteGridAndIsStated) {
+  const Outcome r = invert(with(kBase, {"--solve-for", "friction-angle", "--bulk-density", "1400",
+                                        "--gravity-sigma", "0.0003", "--alpha-sigma", "1",
+                                        "--format", "json"}));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const std::string n = j["nuisance"];
+  EXPECT_NE(n.find("(gravity)"), std::string::npos) << n;
+  EXPECT_NE(n.find("(alpha)"), std::string::npos) << n;
+}
+
+TEST(InvertCommand, BatchRowsAppendTheResultColumns) {
+  const std::string path = temp_path("obs.csv");
+  write_text(path,
+             "id,mass,diameter,velocity,depth,depth_sigma\n"
+             "a,1,0.1,0.1,0.07389602834437785,0.005\n"
+             "b,1,0.1,0.1,0.07389602834437785,0.010\n");
+  const Outcome r = invert({"--batch", path, "--gravity", "0.006", "--solve-for", "friction-angle",
+                            "--bulk-density", "1400", "--format", "csv"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto l = lines_of(r.out);
+  ASSERT_EQ(l.size(), 3u) << r.out;
+  EXPECT_EQ(l[0], "id,mass,diameter,velocity,depth,depth_sigma,median,map,ci68_lo,ci68_hi,"
+                  "ci95_lo,ci95_hi,method,flags");
+  EXPECT_EQ(l[1].rfind("a,1,0.1,0.1,0.07389602834437785,0.005,", 0), 0u) << l[1];
+  // The same row inverted alone gives the same numbers.
+  const Outcome one = invert(with(kBase, {"--solve-for", "friction-angle", "--bulk-density",
+                                          "1400", "--format", "csv"}));
+  const auto lo = lines_of(one.out);
+  const std::string median_alone = lo[1].substr(lo[1].find("deg,") + 4);
+  const std::string tail = l[1].substr(std::string("a,1,0.1,0.1,0.07389602834437785,0.005,").size());
+  EXPECT_EQ(tail.substr(0, tail.find(',')), median_alone.substr(0, median_alone.find(',')));
+  std::remove(path.c_str());
+}
+
+TEST(InvertCommand, BatchSitesCombineImpactsIntoOnePosterior) {
+  const std::string path = temp_path("site.csv");
+  write_text(path,
+             "site,mass,diameter,velocity,depth,depth_sigma\n"
+             "north,1,0.1,0.05,0.03,0.004\n"
+             "north,1,0.1,0.3,0.12,0.004\n"
+             "south,1,0.1,0.1,0.06,0.004\n");
+  const Outcome r = invert({"--batch", path, "--gravity", "0.0057", "--solve-for",
+                            "friction-angle", "--bulk-density", "1400"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto l = lines_of(r.out);
+  ASSERT_EQ(l.size(), 3u) << r.out;
+  EXPECT_EQ(l[0].rfind("site,impacts,lines,median,", 0), 0u) << l[0];
+  EXPECT_EQ(l[1].rfind("north,2,2;3,", 0), 0u) << l[1];
+  EXPECT_EQ(l[2].rfind("south,1,4,", 0), 0u) << l[2];
+
+  // A site whose rows disagree on gravity is rejected, naming the line and column.
+  write_text(path,
+             "site,gravity,mass,diameter,velocity,depth,depth_sigma\n"
+             "x,0.0057,1,0.1,0.05,0.03,0.004\n"
+             "x,0.006,1,0.1,0.3,0.12,0.004\n");
+  const Outcome bad = invert({"--batch", path, "--solve-for", "friction-angle", "--bulk-density",
+                              "1400"});
+  EXPECT_EQ(bad.rc, 2);
+  EXPECT_NE(bad.err.find("line 3: gravity = '0.006' differs from '0.0057'"), std::string::npos)
+      << bad.err;
+  EXPECT_EQ(bad.out, "");
+  std::remove(path.c_str());
+}
+
+TEST(InvertCommand, BatchBadRowNamesItsLineOrIsReportedWithKeepGoing) {
+  const std::string path = temp_path("badrow.csv");
+  write_text(path,
+             "mass,diameter,velocity,depth,depth_sigma\n"
+             "1,0.1,0.1,0.0739,0.005\n"
+             "1,0.1,0.1,0.0739,-1\n");
+  const std::vector<std::string> common{"--batch", path, "--gravity", "0.006", "--solve-for",
+                                        "friction-angle", "--bulk-density", "1400"};
+  const Outcome r = invert(common);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("line 3: depth_sigma = -1 is out of range"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+  const Outcome k = invert(with(common, {"--keep-going"}));
+  ASSERT_EQ(k.rc, 0) << k.err;
+  const auto l = lines_of(k.out);
+  ASSERT_EQ(l.size(), 3u);
+  EXPECT_NE(l[0].find(",error"), std::string::npos);
+  EXPECT_NE(l[2].find("depth_sigma = -1 is out of range"), std::string::npos) << l[2];
+  std::remove(path.c_str());
+}
+
+TEST(InvertCommand, PlotIsAPngOrAClearError) {
+  const std::string png = temp_path("post.png");
+  std::remove(png.c_str());
+  const Outcome r = invert(with(kBase, {"--solve-for", "friction-angle", "--bulk-density", "1400",
+                                        "--plot", png}));
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
+    EXPECT_EQ(r.rc, 2);
+    EXPECT_NE(r.err.find("needs gnuplot"), std::string::npos);
+    return;
+  }
+  ASSERT_EQ(r.rc, 0) << r.err;
+  std::ifstream f(png, std::ios::binary);
+  char sig[8] = {};
+  f.read(sig, 8);
+  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+  std::remove(png.c_str());
+  const std::string png2 = temp_path("post2.png");
+  const Outcome two = invert(with(kBase, {"--solve-for", "both", "--duration", "2.31",
+                                          "--duration-sigma", "0.05", "--plot", png2}));
+  ASSERT_EQ(two.rc, 0) << two.err;
+  EXPECT_TRUE(exists(png2));
+  std::remove(png2.c_str());
 }
 
 TEST(InvertCommand, HelpHasAnExample) {

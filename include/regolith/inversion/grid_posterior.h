@@ -67,6 +67,7 @@ struct GridOptions {
   int panels = 32;             // Gauss-Legendre panels over the support of the posterior
   int nuisance_points = 0;     // Gauss-Hermite points per nuisance; 0: chosen from the problem
   double tail_log_drop = 40;   // support ends where log posterior is this far below its maximum
+  bool quantiles = true;       // false: only the MAP, support and integral (nested marginals)
 };
 
 struct PosteriorSample {

@@ -20,6 +20,7 @@ struct Summary1d {
   double support_lo = 0.0, support_hi = 0.0;
   double log_max = 0.0;                 // log likelihood at the MAP
   double log_at_lo = 0.0, log_at_hi = 0.0;   // at the prior bounds
+  double log_integral = 0.0;             // log of the integral of exp(ll) over [lo, hi]
 };
 
 // The posterior of ll on [lo, hi]; `hint` is a point near the mode (e.g. the noise-free root),

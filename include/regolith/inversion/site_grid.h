@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "regolith/inversion/joint_model.h"
@@ -34,6 +35,11 @@ struct SitePosterior {
   std::optional<double> min_chi2;          // least chi^2 over all coordinates (prior terms in)
   int chi2_dof = 0;                        // observables minus free parameters
   long evaluations = 0;
+  // Single-impact problems: the depths the prior range reaches at nominal inputs (hi +inf when
+  // part of the prior has no arrest).
+  std::optional<double> reachable_depth_lo_m, reachable_depth_hi_m;
+  // Method-specific numbers for the report (e.g. MCMC: autocorrelation time, ESS, R-hat).
+  std::vector<std::pair<std::string, double>> diagnostics;
 
   // The density, for --posterior and --plot: 1-D on `curve`; 2-D on the tensor grid
   // x_nodes (first parameter) by y_nodes (second), row-major in x, normalized so that its
@@ -48,7 +54,7 @@ struct SiteGridOptions {
   int nuisance_points = 0;   // Gauss-Hermite points per nuisance; 0: chosen from the problem
   long max_nodes = 4096;     // largest tensor rule (shared, and per impact) the grid accepts
   int coarse_2d = 33;        // points per axis of each 2-D coarse pass
-  int panels_2d = 12;        // Gauss-Legendre panels per axis of the 2-D fine grid (8 points each)
+  int panels_2d = 16;        // Gauss-Legendre panels per axis of the figure's 2-D grid (8 points each)
 };
 
 // Raised when the grid cannot integrate the problem's nuisances within max_nodes: the message

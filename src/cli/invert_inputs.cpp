@@ -1,0 +1,233 @@
+#include "regolith/cli/invert_inputs.h"
+
+#include <cmath>
+#include <limits>
+
+#include "regolith/cli/errors.h"
+#include "regolith/cli/output.h"
+#include "regolith/model/parameters.h"
+
+namespace regolith::cli {
+
+namespace {
+
+void require(const std::optional<std::string>& problem) {
+  if (problem) throw InputError(*problem);
+}
+
+class Reader {
+ public:
+  explicit Reader(const FieldSource& s) : s_(s) {}
+  bool has(const std::string& k) const { return s_.get(k).has_value(); }
+  std::string name(const std::string& k) const { return s_.name(k); }
+  double number(const std::string& k) const {
+    const auto text = s_.get(k);
+    const auto v = parse_double(*text);
+    if (!v) throw InputError(name(k) + " = '" + *text + "' is not a number");
+    return *v;
+  }
+  double positive(const std::string& k, const std::string& unit) const {
+    if (!has(k)) throw InputError(name(k) + " is required (" + unit + ")");
+    const double v = number(k);
+    require(model::check_positive_finite(name(k), v, unit));
+    return v;
+  }
+  double non_negative(const std::string& k, const std::string& unit) const {
+    const double v = number(k);
+    require(model::check_non_negative_finite(name(k), v, unit));
+    return v;
+  }
+  // value and optional sigma ("k" and "k-sigma"); a sigma without its value is an error.
+  inversion::Measured measured(const std::string& k, const std::string& unit) const {
+    inversion::Measured m;
+    m.value = positive(k, unit);
+    if (has(k + "-sigma")) m.sigma = positive(k + "-sigma", unit);
+    return m;
+  }
+  inversion::Prior range(const std::string& k, double floor, double ceiling,
+                         const std::string& accepted) const {
+    const std::string text = *s_.get(k);
+    const auto colon = text.find(':');
+    const auto lo = colon == std::string::npos ? std::nullopt : parse_double(text.substr(0, colon));
+    const auto hi = colon == std::string::npos ? std::nullopt : parse_double(text.substr(colon + 1));
+    if (!lo || !hi) throw InputError(name(k) + " = '" + text + "' is not LO:HI (" + accepted + ")");
+    if (!(std::isfinite(*lo) && std::isfinite(*hi) && *lo < *hi && *lo > floor && *hi < ceiling))
+      throw InputError(name(k) + " = " + text + " is out of range: must be LO:HI with " + accepted);
+    return {*lo, *hi};
+  }
+
+ private:
+  const FieldSource& s_;
+};
+
+}  // namespace
+
+const std::vector<InputKey>& invert_input_keys() {
+  static const std::vector<InputKey> keys{
+      {"mass", "projectile mass [kg]", false},
+      {"mass-sigma", "1-sigma uncertainty of --mass [kg] (marginalized)", false},
+      {"diameter", "projectile diameter [m] (effective D' for a non-sphere)", false},
+      {"diameter-sigma", "1-sigma uncertainty of --diameter [m] (marginalized)", false},
+      {"area", "projectile cross-section [m^2] (default: pi D^2 / 4)", false},
+      {"projectile-density", "projectile bulk density [kg/m^3] (default: m / sphere volume)", false},
+      {"velocity", "impact speed at first contact [m/s]", false},
+      {"velocity-sigma", "1-sigma uncertainty of --velocity [m/s] (marginalized)", false},
+      {"froude", "Froude number v / sqrt(g D), instead of --velocity", false},
+      {"depth", "measured penetration depth from first contact [m]", false},
+      {"depth-sigma", "1-sigma uncertainty of --depth [m]", false},
+      {"duration", "measured collision duration [s] (v* < 1e-2 criterion, t_stop_vstar)", false},
+      {"duration-sigma", "1-sigma uncertainty of --duration [s]", false},
+      {"gravity", "gravity [m/s^2]", true},
+      {"gravity-sigma", "1-sigma uncertainty of --gravity [m/s^2] (marginalized)", true},
+      {"friction-angle", "known friction angle [deg] (when solving for bulk density)", true},
+      {"friction-angle-sigma", "1-sigma uncertainty of --friction-angle [deg] (marginalized)", true},
+      {"bulk-density", "known bulk density [kg/m^3] (when solving for the friction angle)", true},
+      {"bulk-density-sigma", "1-sigma uncertainty of --bulk-density [kg/m^3] (marginalized)", true},
+      {"friction-angle-range", "uniform prior LO:HI [deg] (default 10:60)", true},
+      {"bulk-density-range", "uniform prior LO:HI [kg/m^3] (default 300:3500)", true},
+      {"alpha", "friction scaling constant of Eq. 10 (default 19.6)", true},
+      {"alpha-sigma", "1-sigma uncertainty of alpha (marginalized)", true},
+      {"eta", "inertial drag scaling constant of Eq. 11 (default 3.7)", true},
+      {"eta-sigma", "1-sigma uncertainty of eta (marginalized)", true},
+      {"z1-ratio", "z_1 / D (default 0.4)", true},
+      {"z1-ratio-sigma", "1-sigma uncertainty of z1-ratio (marginalized)", true},
+      {"solve-for", "friction-angle, bulk-density or both", true}};
+  return keys;
+}
+
+inversion::Impact read_impact(const FieldSource& src, const std::string& label,
+                              double gravity_mps2) {
+  const Reader r(src);
+  inversion::Impact im;
+  im.label = label;
+  im.mass_kg = r.measured("mass", "kg");
+  im.diameter_m = r.measured("diameter", "m");
+  if (r.has("area")) im.area_m2 = r.positive("area", "m^2");
+  if (r.has("projectile-density"))
+    im.projectile_density_kgpm3 = r.positive("projectile-density", "kg/m^3");
+  if (r.has("velocity") && r.has("froude"))
+    throw InputError("give " + r.name("velocity") + " or " + r.name("froude") + ", not both");
+  if (r.has("velocity")) {
+    im.velocity_mps.value = r.non_negative("velocity", "m/s");
+  } else if (r.has("froude")) {
+    // A Froude number fixes the speed at the nominal gravity and diameter.
+    im.velocity_mps.value =
+        r.non_negative("froude", "") * std::sqrt(gravity_mps2 * im.diameter_m.value);
+  } else {
+    throw InputError(r.name("velocity") + " (m/s) or " + r.name("froude") + " is required");
+  }
+  if (r.has("velocity-sigma")) {
+    if (!r.has("velocity"))
+      throw InputError(r.name("velocity-sigma") + " needs " + r.name("velocity"));
+    im.velocity_mps.sigma = r.positive("velocity-sigma", "m/s");
+  }
+  im.obs.depth_m = r.positive("depth", "m");
+  im.obs.depth_sigma_m = r.positive("depth-sigma", "m");
+  if (r.has("duration") != r.has("duration-sigma"))
+    throw InputError(r.has("duration")
+                         ? r.name("duration-sigma") + " is required with " + r.name("duration") + " (s)"
+                         : r.name("duration-sigma") + " needs " + r.name("duration"));
+  if (r.has("duration")) {
+    im.obs.duration_s = r.positive("duration", "s");
+    im.obs.duration_sigma_s = r.positive("duration-sigma", "s");
+  }
+  return im;
+}
+
+inversion::SiteProblem read_site(const FieldSource& src) {
+  const Reader r(src);
+  inversion::SiteProblem s;
+  if (!r.has("solve-for"))
+    throw InputError(r.name("solve-for") + " is required: friction-angle, bulk-density or both");
+  const std::string solve = *src.get("solve-for");
+  if (solve == "friction-angle") s.solve_for = inversion::FreeSet::friction_angle;
+  else if (solve == "bulk-density") s.solve_for = inversion::FreeSet::bulk_density;
+  else if (solve == "both") s.solve_for = inversion::FreeSet::both;
+  else
+    throw InputError(r.name("solve-for") + " = " + solve +
+                     " is not accepted: use friction-angle, bulk-density or both");
+  s.gravity_mps2 = r.measured("gravity", "m/s^2");
+
+  const bool phi_free = s.solve_for != inversion::FreeSet::bulk_density;
+  const bool rho_free = s.solve_for != inversion::FreeSet::friction_angle;
+  for (const auto& [free, is_free] : {std::pair<std::string, bool>{"friction-angle", phi_free},
+                                      {"bulk-density", rho_free}}) {
+    if (is_free && r.has(free))
+      throw InputError(r.name(free) + " cannot be given with --solve-for " + solve + ": it is " +
+                       (solve == "both" ? "an" : "the") + " unknown (its prior is " +
+                       r.name(free + "-range") + ")");
+    if (is_free && r.has(free + "-sigma"))
+      throw InputError(r.name(free + "-sigma") + " cannot be given with --solve-for " + solve);
+    if (!is_free && r.has(free + "-range"))
+      throw InputError(r.name(free + "-range") + " applies only with --solve-for " + free +
+                       " or both");
+  }
+  if (!phi_free) {
+    if (!r.has("friction-angle"))
+      throw InputError(r.name("friction-angle") + " is required with --solve-for bulk-density "
+                       "(degrees)");
+    s.friction_angle_deg.value = r.number("friction-angle");
+    require(model::check_friction_angle_deg(r.name("friction-angle"), s.friction_angle_deg.value));
+    if (r.has("friction-angle-sigma"))
+      s.friction_angle_deg.sigma = r.positive("friction-angle-sigma", "deg");
+  }
+  if (!rho_free) {
+    if (!r.has("bulk-density"))
+      throw InputError(r.name("bulk-density") + " is required with --solve-for friction-angle "
+                       "(kg/m^3)");
+    s.bulk_density_kgpm3 = r.measured("bulk-density", "kg/m^3");
+  }
+  if (phi_free && r.has("friction-angle-range"))
+    s.friction_angle_prior =
+        r.range("friction-angle-range", 0.0, 90.0, "0 < LO < HI < 90 (degrees)");
+  if (rho_free && r.has("bulk-density-range"))
+    s.bulk_density_prior = r.range("bulk-density-range", 0.0,
+                                   std::numeric_limits<double>::infinity(),
+                                   "0 < LO < HI, finite (kg/m^3)");
+
+  double* value[3] = {&s.constants.value.alpha, &s.constants.value.eta,
+                      &s.constants.value.z1_ratio};
+  const char* key[3] = {"alpha", "eta", "z1-ratio"};
+  for (int a = 0; a < 3; ++a) {
+    if (r.has(key[a])) *value[a] = r.positive(key[a], "dimensionless");
+    if (r.has(std::string(key[a]) + "-sigma")) {
+      const double sd = r.positive(std::string(key[a]) + "-sigma", "dimensionless");
+      s.constants.covariance[a][a] = sd * sd;
+    }
+  }
+  s.constants.source = "command line";
+  return s;
+}
+
+bool is_single_impact_problem(const inversion::SiteProblem& s) {
+  if (s.solve_for == inversion::FreeSet::both || s.impacts.size() != 1) return false;
+  if (s.gravity_mps2.sigma > 0.0) return false;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      if (s.constants.covariance[a][b] != 0.0) return false;
+  const auto& im = s.impacts[0];
+  return !(im.mass_kg.sigma > 0.0) && !(im.diameter_m.sigma > 0.0);
+}
+
+inversion::Problem single_impact_problem(const inversion::SiteProblem& s) {
+  const auto& im = s.impacts[0];
+  inversion::Problem p;
+  const bool phi = s.solve_for == inversion::FreeSet::friction_angle;
+  p.target = phi ? inversion::Target::friction_angle : inversion::Target::bulk_density;
+  p.known.projectile.mass_kg = im.mass_kg.value;
+  p.known.projectile.diameter_m = im.diameter_m.value;
+  p.known.projectile.area_m2 = im.area_m2;
+  p.known.projectile.density_kgpm3 = im.projectile_density_kgpm3;
+  p.known.gravity_mps2 = s.gravity_mps2.value;
+  const double speed_scale = std::sqrt(s.gravity_mps2.value * im.diameter_m.value);
+  p.known.froude = im.velocity_mps.value / speed_scale;
+  p.known.froude_sigma = im.velocity_mps.sigma / speed_scale;
+  p.known.property = phi ? s.bulk_density_kgpm3.value : s.friction_angle_deg.value;
+  p.known.property_sigma = phi ? s.bulk_density_kgpm3.sigma : s.friction_angle_deg.sigma;
+  p.known.constants = s.constants.value;
+  p.obs = im.obs;
+  p.prior = phi ? s.friction_angle_prior : s.bulk_density_prior;
+  return p;
+}
+
+}  // namespace regolith::cli
