@@ -46,7 +46,8 @@ add_library(regolith_inversion
   src/inversion/grid_posterior.cpp
   src/inversion/joint_model.cpp
   src/inversion/posterior_1d.cpp
-  src/inversion/site_grid.cpp)
+  src/inversion/site_grid.cpp
+  src/inversion/coverage.cpp)
 target_include_directories(regolith_inversion PUBLIC include)
 target_link_libraries(regolith_inversion PUBLIC regolith_model Eigen3::Eigen NLopt::nlopt)
 
@@ -56,6 +57,8 @@ add_library(regolith_cli
   src/cli/invert_inputs.cpp
   src/cli/invert_report.cpp
   src/cli/gnuplot.cpp
+  src/cli/sbc_command.cpp
+  src/cli/demo_command.cpp
   src/cli/predict_command.cpp
   src/cli/predict_case.cpp
   src/cli/csv.cpp)

@@ -19,7 +19,8 @@ regolith_test(integrate_tests
   integrate/trajectory_test.cpp)
 regolith_test(cli_tests
   cli/predict_command_test.cpp
-  cli/invert_command_test.cpp)
+  cli/invert_command_test.cpp
+  cli/sbc_command_test.cpp)
 regolith_test(inversion_tests
   inversion/grid_posterior_test.cpp
   inversion/calibration_test.cpp

@@ -479,41 +479,4 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
   }
 }
 
-int demo_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  if (!args.empty() && args[0] != "--help") {
-    err << "regolith demo: takes no arguments (got " << args[0] << ")\n";
-    return kExitBadInput;
-  }
-  if (!args.empty()) {
-    out << "Usage: regolith demo\n\nPredicts the paper's 1 kg, 10 cm sphere on glass beads "
-           "(22 deg, 1400 kg/m^3) at Earth (9.81 m/s^2) and Phobos (0.006 m/s^2, paper Table 2) "
-           "gravity for Fr 0, 1, 3, 10.\n";
-    return kExitOk;
-  }
-  PredictSetup setup;
-  std::vector<std::vector<std::string>> rows;
-  for (double g : {9.81, 0.006}) {
-    for (double fr : {0.0, 1.0, 3.0, 10.0}) {
-      PredictInput in;
-      in.mass = 1.0;
-      in.diameter = 0.1;
-      in.gravity = g;
-      in.velocity = fr * std::sqrt(g * 0.1);
-      in.friction_angle = 22.0;
-      in.bulk_density = 1400.0;
-      const model::Prediction p = predict_case(in, setup, FieldNamer{});
-      rows.push_back({rounded_number(g), rounded_number(*in.velocity), rounded_number(p.froude),
-                      p.regime, rounded_number(p.z_stop_m * 100.0), rounded_number(p.z_stop_over_d),
-                      rounded_number(p.t_stop_s), rounded_number(p.t_stop_scaled),
-                      rounded_number(p.a_peak_mps2), p.method});
-    }
-  }
-  out << "1 kg, 10 cm sphere on glass beads (phi 22 deg, rho_g 1400 kg/m^3), Sunday et al. 2022 Eq. 12\n";
-  out << render_table({"g [m/s^2]", "v_c [m/s]", "Fr", "regime", "z_stop [cm]", "z_stop/D",
-                       "t_stop [s]", "t_stop/sqrt(D/g)", "a_peak [m/s^2]", "method"},
-                      rows, false);
-  out << "Same Fr, same z_stop/D and t_stop/sqrt(D/g) at both gravities: the Froude scaling.\n";
-  return kExitOk;
-}
-
 }  // namespace regolith::cli
