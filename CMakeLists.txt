@@ -44,9 +44,11 @@ target_link_libraries(regolith_model PUBLIC regolith_integrate Boost::headers)
 
 add_library(regolith_inversion
   src/inversion/grid_posterior.cpp
-  src/inversion/joint_model.cpp)
+  src/inversion/joint_model.cpp
+  src/inversion/ensemble_sampler.cpp
+  src/inversion/sample_posterior.cpp)
 target_include_directories(regolith_inversion PUBLIC include)
-target_link_libraries(regolith_inversion PUBLIC regolith_model Eigen3::Eigen)
+target_link_libraries(regolith_inversion PUBLIC regolith_model Eigen3::Eigen Ceres::ceres NLopt::nlopt)
 
 add_library(regolith_cli
   src/cli/output.cpp

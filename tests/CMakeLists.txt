@@ -23,4 +23,5 @@ regolith_test(cli_tests
 regolith_test(inversion_tests
   inversion/grid_posterior_test.cpp
   inversion/calibration_test.cpp
-  inversion/joint_model_test.cpp)
+  inversion/joint_model_test.cpp
+  inversion/ensemble_sampler_test.cpp)
