@@ -46,7 +46,8 @@ add_library(regolith_inversion
   src/inversion/grid_posterior.cpp
   src/inversion/joint_model.cpp
   src/inversion/ensemble_sampler.cpp
-  src/inversion/sample_posterior.cpp)
+  src/inversion/sample_posterior.cpp
+  src/inversion/laplace_fit.cpp)
 target_include_directories(regolith_inversion PUBLIC include)
 target_link_libraries(regolith_inversion PUBLIC regolith_model Eigen3::Eigen Ceres::ceres NLopt::nlopt)
 

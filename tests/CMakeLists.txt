@@ -24,4 +24,6 @@ regolith_test(inversion_tests
   inversion/grid_posterior_test.cpp
   inversion/calibration_test.cpp
   inversion/joint_model_test.cpp
-  inversion/ensemble_sampler_test.cpp)
+  inversion/ensemble_sampler_test.cpp
+  inversion/laplace_fit_test.cpp
+  inversion/methods_agree_test.cpp)
