@@ -4,9 +4,12 @@
 # One binary, so that every peer is measured in the same run:
 #   regolith_bench [--benchmark_filter=...]     closed forms, ODE trajectories and their peers
 #   regolith_bench --work-precision=FILE.csv    the table behind docs/figures/work-precision.png
+#   regolith_bench --inversion-accuracy=FILE.csv  the table behind docs/figures/inversion-accuracy.png
 add_executable(regolith_bench
   bench_main.cpp
   bench_closed_form.cpp
   bench_ode.cpp
-  work_precision.cpp)
-target_link_libraries(regolith_bench PRIVATE regolith_model benchmark::benchmark)
+  work_precision.cpp
+  bench_inversion.cpp
+  inversion_accuracy.cpp)
+target_link_libraries(regolith_bench PRIVATE regolith_model regolith_inversion benchmark::benchmark)

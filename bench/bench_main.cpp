@@ -1,6 +1,7 @@
 // Entry point of regolith_bench.
 //   regolith_bench [Google Benchmark flags]        runs the benchmarks (docs/performance.md)
 //   regolith_bench --work-precision=FILE.csv       writes the work-precision table and exits
+//   regolith_bench --inversion-accuracy=FILE.csv   writes the inversion accuracy-time table, exits
 
 #include <benchmark/benchmark.h>
 
@@ -10,6 +11,7 @@
 
 namespace regolith_bench {
 int write_work_precision(const std::string& path);   // work_precision.cpp
+int write_inversion_accuracy(const std::string& path);   // inversion_accuracy.cpp
 }
 
 namespace {
@@ -37,6 +39,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     if (std::strncmp(argv[i], flag, std::strlen(flag)) == 0)
       return regolith_bench::write_work_precision(argv[i] + std::strlen(flag));
+  const char* accuracy = "--inversion-accuracy=";
+  for (int i = 1; i < argc; ++i)
+    if (std::strncmp(argv[i], accuracy, std::strlen(accuracy)) == 0)
+      return regolith_bench::write_inversion_accuracy(argv[i] + std::strlen(accuracy));
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::AddCustomContext("cpu_model", cpu_model());

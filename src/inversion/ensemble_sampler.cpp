@@ -1,7 +1,10 @@
 #include "regolith/inversion/ensemble_sampler.h"
 
+#include <unsupported/Eigen/FFT>
+
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -25,12 +28,16 @@ double normal01(std::mt19937_64& rng) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);
 }
 
-// numpy's default (linear, "type 7") quantile of sorted values, as the emcee cross-check uses.
-double quantile_sorted(const std::vector<double>& v, double q) {
+// numpy's default (linear, "type 7") quantile, as the emcee cross-check uses; by selection, O(n)
+// (v is reordered).
+double quantile(std::vector<double>& v, double q) {
   const double h = (static_cast<double>(v.size()) - 1.0) * q;
   const std::size_t i = static_cast<std::size_t>(std::floor(h));
-  if (i + 1 >= v.size()) return v.back();
-  return v[i] + (h - static_cast<double>(i)) * (v[i + 1] - v[i]);
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(i), v.end());
+  const double lo = v[i];
+  if (i + 1 >= v.size()) return lo;
+  const double hi = *std::min_element(v.begin() + static_cast<long>(i) + 1, v.end());
+  return lo + (h - static_cast<double>(i)) * (hi - lo);
 }
 
 double checked(double lp) {
@@ -84,10 +91,22 @@ void step(Ensemble& e, const LogDensityFn& f, double a, std::mt19937_64& rng,
   e.accepted.push_back(acc);
 }
 
-double max_tau(const std::vector<double>& chain, long steps, int walkers, int dim, double c) {
+double tau_of(const double* chain, long n, int walkers, int dim, int coord, double c,
+              long* window);
+
+// tau and window of every coordinate; returns the largest tau.
+double max_tau(const double* chain, long steps, int walkers, int dim, double c,
+               std::vector<double>* taus = nullptr, std::vector<long>* windows = nullptr) {
   double t = 0.0;
-  for (int k = 0; k < dim; ++k)
-    t = std::max(t, integrated_autocorrelation_time(chain, steps, walkers, dim, k, c));
+  if (taus) taus->assign(dim, 0.0);
+  if (windows) windows->assign(dim, 0);
+  for (int k = 0; k < dim; ++k) {
+    long w = 0;
+    const double tk = tau_of(chain, steps, walkers, dim, k, c, &w);
+    if (taus) (*taus)[k] = tk;
+    if (windows) (*windows)[k] = w;
+    t = std::max(t, tk);
+  }
   return t;
 }
 
@@ -105,46 +124,47 @@ std::string validate(const EnsembleOptions& o) {
   return "";
 }
 
-// Direct sums rather than an FFT: the window stops the lag loop after about c tau lags, so the
-// cost is O(n c tau), and the sums are exactly emcee's zero-padded FFT estimator.
-double integrated_autocorrelation_time(const std::vector<double>& chain, long steps, int walkers,
-                                       int dim, int coord, double c, long* window) {
-  const long n = steps;
-  std::vector<std::vector<double>> series(walkers, std::vector<double>(n));
-  std::vector<double> var(walkers, 0.0);
+namespace {
+// emcee 3's estimator: each walker's autocorrelation function by FFT (zero-padded to a power of
+// two >= 2n, so it is the linear, not circular, 1/n estimator), normalized, averaged over walkers.
+double tau_of(const double* chain, long n, int walkers, int dim, int coord, double c,
+              long* window) {
+  std::size_t len = 1;
+  while (len < 2 * static_cast<std::size_t>(n)) len <<= 1;
+  Eigen::FFT<double> fft;
+  std::vector<double> x(len), acf(len), rho(n, 0.0);
+  std::vector<std::complex<double>> spectrum;
+  int used = 0;
   for (int w = 0; w < walkers; ++w) {
     double mean = 0.0;
-    for (long s = 0; s < n; ++s) {
-      const double x = chain[(static_cast<std::size_t>(s) * walkers + w) * dim + coord];
-      series[w][s] = x;
-      mean += x;
-    }
+    for (long s = 0; s < n; ++s) mean += chain[(static_cast<std::size_t>(s) * walkers + w) * dim + coord];
     mean /= static_cast<double>(n);
-    for (long s = 0; s < n; ++s) {
-      series[w][s] -= mean;
-      var[w] += series[w][s] * series[w][s];
-    }
+    std::fill(x.begin(), x.end(), 0.0);
+    for (long s = 0; s < n; ++s)
+      x[s] = chain[(static_cast<std::size_t>(s) * walkers + w) * dim + coord] - mean;
+    fft.fwd(spectrum, x);
+    for (auto& z : spectrum) z = std::norm(z);
+    fft.inv(acf, spectrum);
+    if (!(acf[0] > 0.0)) continue;   // a walker that never moved: emcee gives it NaN; skip
+    for (long t = 0; t < n; ++t) rho[t] += acf[t] / acf[0];
+    ++used;
   }
+  if (used == 0) return kInf;
   double tau = 1.0;   // tau(0) = 2 rho(0) - 1
   long m = 0;
   for (long t = 1; t < n; ++t) {
     if (static_cast<double>(m) >= c * tau) break;   // emcee: first M with M >= c tau(M)
-    double rho = 0.0;
-    int used = 0;
-    for (int w = 0; w < walkers; ++w) {
-      if (!(var[w] > 0.0)) continue;   // a walker that never moved: emcee gives it NaN; skip
-      double sum = 0.0;
-      const double* x = series[w].data();
-      for (long s = 0; s + t < n; ++s) sum += x[s] * x[s + t];
-      rho += sum / var[w];
-      ++used;
-    }
-    if (used == 0) return kInf;
-    tau += 2.0 * rho / used;
+    tau += 2.0 * rho[t] / used;
     m = t;
   }
   if (window) *window = m;
   return tau;
+}
+}  // namespace
+
+double integrated_autocorrelation_time(const std::vector<double>& chain, long steps, int walkers,
+                                       int dim, int coord, double c, long* window) {
+  return tau_of(chain.data(), steps, walkers, dim, coord, c, window);
 }
 
 double split_rhat(const std::vector<double>& chain, long steps, int walkers, int dim, int coord) {
@@ -223,18 +243,21 @@ EnsembleResult run_ensemble(const LogDensityFn& f, const std::vector<double>& st
   long target = opt.steps;
   long burn = 0;
   double tau = kInf;
+  std::vector<double> taus;
+  std::vector<long> windows;
   for (;;) {
+    e.chain.reserve(static_cast<std::size_t>(target) * e.walkers * dim);
+    e.chain_lp.reserve(static_cast<std::size_t>(target) * e.walkers);
     while (static_cast<long>(e.accepted.size()) < target) step(e, f, opt.stretch_a, rng, trial);
     const long n = static_cast<long>(e.accepted.size());
     // Burn-in from tau on the second half (nearer stationarity), at most half the run.
     const long half = n / 2;
-    std::vector<double> tail(e.chain.begin() + static_cast<long>(n - half) * e.walkers * dim,
-                             e.chain.end());
-    const double tau_tail = max_tau(tail, half, e.walkers, dim, opt.window_c);
+    const std::size_t row = static_cast<std::size_t>(e.walkers) * dim;
+    const double tau_tail =
+        max_tau(e.chain.data() + (n - half) * row, half, e.walkers, dim, opt.window_c);
     burn = std::min(half, static_cast<long>(std::ceil(opt.burn_in_tau * tau_tail)));
-    std::vector<double> kept(e.chain.begin() + static_cast<long>(burn) * e.walkers * dim,
-                             e.chain.end());
-    tau = max_tau(kept, n - burn, e.walkers, dim, opt.window_c);
+    tau = max_tau(e.chain.data() + burn * row, n - burn, e.walkers, dim, opt.window_c, &taus,
+                  &windows);
     const double needed = opt.tau_multiple * tau;
     if (static_cast<double>(n - burn) >= needed || !opt.extend) break;
     if (n >= opt.max_steps) {
@@ -274,17 +297,16 @@ EnsembleResult run_ensemble(const LogDensityFn& f, const std::vector<double>& st
     double ss = 0.0;
     for (double x : v) ss += (x - c.mean) * (x - c.mean);
     c.sd = std::sqrt(ss / static_cast<double>(count > 1 ? count - 1 : 1));
-    std::sort(v.begin(), v.end());
-    c.median = quantile_sorted(v, 0.5);
-    c.ci68_lo = quantile_sorted(v, 0.15865525393145707);   // Phi(-1)
-    c.ci68_hi = quantile_sorted(v, 0.8413447460685429);
-    c.ci95_lo = quantile_sorted(v, 0.025);
-    c.ci95_hi = quantile_sorted(v, 0.975);
-    c.min = v.front();
-    c.max = v.back();
+    c.min = *std::min_element(v.begin(), v.end());
+    c.max = *std::max_element(v.begin(), v.end());
+    c.median = quantile(v, 0.5);
+    c.ci68_lo = quantile(v, 0.15865525393145707);   // Phi(-1)
+    c.ci68_hi = quantile(v, 0.8413447460685429);
+    c.ci95_lo = quantile(v, 0.025);
+    c.ci95_hi = quantile(v, 0.975);
     c.map = e.best[k];
-    c.autocorrelation_time_steps = integrated_autocorrelation_time(
-        r.samples, r.kept_steps, e.walkers, dim, k, opt.window_c, &c.window_steps);
+    c.autocorrelation_time_steps = taus[k];
+    c.window_steps = windows[k];
     c.effective_sample_size = static_cast<double>(count) / c.autocorrelation_time_steps;
     c.split_rhat = split_rhat(r.samples, r.kept_steps, e.walkers, dim, k);
     r.coordinates.push_back(c);

@@ -98,17 +98,16 @@ double axis_scale(const JointModel& m, std::vector<double> x, int k, double cap)
 
 // Sampled mass against a bound: the density in the histogram bin next to the bound against the
 // histogram's peak, e^-2 as the grid's criterion (the bound cuts the 2-sigma region).
-bool piles_at(const std::vector<double>& sorted, double bound, bool lower, double bin,
-              double& ratio) {
-  const double edge = lower ? sorted.front() : sorted.back();
+bool piles_at(const std::vector<double>& v, double lo, double hi, double bound, bool lower,
+              double bin, double& ratio) {
+  const double edge = lower ? lo : hi;
   if (!(bin > 0.0) || std::abs(edge - bound) >= bin) return false;
-  const double lo = sorted.front(), hi = sorted.back();
   const int bins = std::max(1, static_cast<int>(std::ceil((hi - lo) / bin)));
   std::vector<long> count(bins, 0);
   // Bins laid from the bound so the first (or last) bin ends on it.
   const double origin = lower ? bound : bound - bins * bin;
-  for (double v : sorted) {
-    const int b = std::clamp(static_cast<int>((v - origin) / bin), 0, bins - 1);
+  for (double x : v) {
+    const int b = std::clamp(static_cast<int>((x - origin) / bin), 0, bins - 1);
     ++count[b];
   }
   const long peak = *std::max_element(count.begin(), count.end());
@@ -176,13 +175,12 @@ McmcPosterior sample_posterior(const JointModel& m, const EnsembleOptions& opt,
     }
     std::vector<double> v(count);
     for (std::size_t i = 0; i < count; ++i) v[i] = ch.samples[i * ch.dimension + k];
-    std::sort(v.begin(), v.end());
     const double bin = (c.ci95_hi - c.ci95_lo) / 20.0;
     const Coordinate& co = out.coordinates[k];
     for (int side = 0; side < 2; ++side) {
       double ratio = 0.0;
       const double bound = side == 0 ? co.lo : co.hi;
-      if (piles_at(v, bound, side == 0, bin, ratio)) {
+      if (piles_at(v, c.min, c.max, bound, side == 0, bin, ratio)) {
         if (std::find(p.flags.begin(), p.flags.end(), "at_prior_bound") == p.flags.end())
           p.flags.push_back("at_prior_bound");
         std::ostringstream msg;
