@@ -13,3 +13,7 @@ add_executable(regolith_bench
   bench_inversion.cpp
   inversion_accuracy.cpp)
 target_link_libraries(regolith_bench PRIVATE regolith_model regolith_inversion benchmark::benchmark)
+
+# The regolith side of bench/emcee_crosscheck.py: quantiles, diagnostics and timing as JSON.
+add_executable(regolith_mcmc_crosscheck mcmc_crosscheck.cpp)
+target_link_libraries(regolith_mcmc_crosscheck PRIVATE regolith_inversion)

@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   gnuplot-nox                                 # figures (docs/, tools/work-precision.sh)
+  python3-emcee python3-scipy                 # bench/emcee_crosscheck.py (peer sampler)
 )
 missing=()
 for p in "${packages[@]}"; do
