@@ -95,6 +95,7 @@ def main():
         p0 = np.column_stack([25.0 + 0.1 * rng.standard_normal(nw), 0.1 * rng.standard_normal(nw)])
         sampler = emcee.EnsembleSampler(nw, 2, log_prob, args=(c,),
                                         moves=emcee.moves.StretchMove(a=2.0))
+        sampler.random_state = np.random.RandomState(seed).get_state()   # reproducible moves
         t0 = time.perf_counter()
         sampler.run_mcmc(p0, steps, progress=False)
         seconds = time.perf_counter() - t0
