@@ -5,13 +5,15 @@
 #   regolith_bench [--benchmark_filter=...]     closed forms, ODE trajectories and their peers
 #   regolith_bench --work-precision=FILE.csv    the table behind docs/figures/work-precision.png
 #   regolith_bench --inversion-accuracy=FILE.csv  the table behind docs/figures/inversion-accuracy.png
+#   regolith_bench --method-failures=FILE.md      where each inversion method breaks (docs/inversion.md)
 add_executable(regolith_bench
   bench_main.cpp
   bench_closed_form.cpp
   bench_ode.cpp
   work_precision.cpp
   bench_inversion.cpp
-  inversion_accuracy.cpp)
+  inversion_accuracy.cpp
+  method_failures.cpp)
 target_link_libraries(regolith_bench PRIVATE regolith_model regolith_inversion benchmark::benchmark)
 
 # The regolith side of bench/emcee_crosscheck.py: quantiles, diagnostics and timing as JSON.

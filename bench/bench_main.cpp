@@ -2,6 +2,7 @@
 //   regolith_bench [Google Benchmark flags]        runs the benchmarks (docs/performance.md)
 //   regolith_bench --work-precision=FILE.csv       writes the work-precision table and exits
 //   regolith_bench --inversion-accuracy=FILE.csv   writes the inversion accuracy-time table, exits
+//   regolith_bench --method-failures=FILE.md       writes the where-methods-break table, exits
 
 #include <benchmark/benchmark.h>
 
@@ -12,6 +13,7 @@
 namespace regolith_bench {
 int write_work_precision(const std::string& path);   // work_precision.cpp
 int write_inversion_accuracy(const std::string& path);   // inversion_accuracy.cpp
+int write_method_failures(const std::string& path);      // method_failures.cpp
 }
 
 namespace {
@@ -43,6 +45,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     if (std::strncmp(argv[i], accuracy, std::strlen(accuracy)) == 0)
       return regolith_bench::write_inversion_accuracy(argv[i] + std::strlen(accuracy));
+  const char* failures = "--method-failures=";
+  for (int i = 1; i < argc; ++i)
+    if (std::strncmp(argv[i], failures, std::strlen(failures)) == 0)
+      return regolith_bench::write_method_failures(argv[i] + std::strlen(failures));
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::AddCustomContext("cpu_model", cpu_model());
