@@ -47,9 +47,12 @@ add_library(regolith_inversion
   src/inversion/joint_model.cpp
   src/inversion/posterior_1d.cpp
   src/inversion/site_grid.cpp
-  src/inversion/coverage.cpp)
+  src/inversion/coverage.cpp
+  src/inversion/ensemble_sampler.cpp
+  src/inversion/sample_posterior.cpp
+  src/inversion/laplace_fit.cpp)
 target_include_directories(regolith_inversion PUBLIC include)
-target_link_libraries(regolith_inversion PUBLIC regolith_model Eigen3::Eigen NLopt::nlopt)
+target_link_libraries(regolith_inversion PUBLIC regolith_model Eigen3::Eigen Ceres::ceres NLopt::nlopt)
 
 add_library(regolith_cli
   src/cli/output.cpp
