@@ -1,5 +1,6 @@
 #include "regolith/cli/invert_command.h"
 
+#include <boost/math/distributions/chi_squared.hpp>
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
@@ -7,8 +8,10 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <optional>
+#include <random>
 #include <sstream>
 
 #include "regolith/cli/csv.h"
@@ -16,8 +19,11 @@
 #include "regolith/cli/invert_inputs.h"
 #include "regolith/cli/invert_report.h"
 #include "regolith/cli/output.h"
+#include "regolith/inversion/ensemble_sampler.h"
 #include "regolith/inversion/grid_posterior.h"
+#include "regolith/inversion/laplace_fit.h"
 #include "regolith/inversion/site_grid.h"
+#include "regolith/model/parameters.h"
 
 namespace regolith::cli {
 
@@ -65,7 +71,134 @@ std::string usage() {
 struct Settings {
   std::string method = "grid";
   inversion::SiteGridOptions grid;
+  inversion::EnsembleOptions mcmc;
+  std::uint64_t seed = 1;
+  inversion::LaplaceOptions lsq;
+  std::string samples_path;          // --samples FILE.csv (mcmc)
 };
+
+// The chi^2 check every method reports the same way: more observables than free parameters, and
+// the least chi^2 beyond the 0.999 quantile of its distribution.
+void consistency_flag(inversion::SitePosterior& post, double min_chi2, int dof) {
+  post.chi2_dof = dof;
+  if (dof < 1) return;
+  post.min_chi2 = min_chi2;
+  const boost::math::chi_squared dist(dof);
+  const double crit = boost::math::quantile(boost::math::complement(dist, 0.001));
+  if (min_chi2 > crit) {
+    post.flags.push_back("observations_inconsistent");
+    post.messages.push_back("observations_inconsistent: the observations cannot be fitted together "
+                            "(min chi^2 = " + model::message_number(min_chi2) + " > " +
+                            model::message_number(crit) + ", " + std::to_string(dof) +
+                            " degrees of freedom, p < 0.001)");
+  }
+}
+
+int observables(const inversion::SiteProblem& site) {
+  int n = 0;
+  for (const auto& im : site.impacts) n += im.obs.duration_s ? 2 : 1;
+  return n;
+}
+
+// A sampler's or fit's per-parameter summaries in the common form; flags and messages merged.
+inversion::SitePosterior from_parameters(const inversion::SiteProblem& site,
+                                         const std::vector<inversion::Posterior>& params) {
+  inversion::SitePosterior post;
+  post.solve_for = site.solve_for;
+  for (const auto& p : params) {
+    inversion::ParameterSummary ps;
+    const bool phi = p.target == inversion::Target::friction_angle;
+    ps.name = phi ? "friction_angle" : "bulk_density";
+    ps.unit = inversion::target_unit(p.target);
+    ps.prior = phi ? site.friction_angle_prior : site.bulk_density_prior;
+    ps.median = p.median;
+    ps.map = p.map;
+    ps.ci68_lo = p.ci68_lo;
+    ps.ci68_hi = p.ci68_hi;
+    ps.ci95_lo = p.ci95_lo;
+    ps.ci95_hi = p.ci95_hi;
+    post.parameters.push_back(ps);
+    post.method = p.method;
+    post.nuisance = p.nuisance;
+    for (std::size_t k = 0; k < p.flags.size(); ++k) {
+      if (std::find(post.flags.begin(), post.flags.end(), p.flags[k]) == post.flags.end())
+        post.flags.push_back(p.flags[k]);
+    }
+    for (const auto& m : p.messages) post.messages.push_back(m);
+  }
+  return post;
+}
+
+// The density of --posterior and --plot for the sampler: a histogram of the first coordinate.
+std::vector<inversion::PosteriorSample> histogram(const std::vector<double>& samples, int dim,
+                                                  int bins) {
+  const std::size_t n = samples.size() / dim;
+  double lo = samples[0], hi = samples[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    lo = std::min(lo, samples[i * dim]);
+    hi = std::max(hi, samples[i * dim]);
+  }
+  if (!(hi > lo)) return {{lo, std::numeric_limits<double>::infinity(), 1.0}};
+  std::vector<double> count(bins, 0.0);
+  const double w = (hi - lo) / bins;
+  for (std::size_t i = 0; i < n; ++i)
+    count[std::min(bins - 1, static_cast<int>((samples[i * dim] - lo) / w))] += 1.0;
+  std::vector<inversion::PosteriorSample> out;
+  double cum = 0.0;
+  for (int b = 0; b < bins; ++b) {
+    cum += count[b] / n;
+    out.push_back({lo + (b + 0.5) * w, count[b] / (n * w), cum - 0.5 * count[b] / n});
+  }
+  return out;
+}
+
+// The Laplace approximation's density (a Gaussian of the fit's sd at the MAP) over its 95 % band
+// widened to 4 sd, clipped to the prior; renormalized there.
+std::vector<inversion::PosteriorSample> laplace_curve(const inversion::ParameterSummary& p,
+                                                      double sd) {
+  if (!(sd > 0.0) || !std::isfinite(sd)) return {};
+  const double a = std::max(p.prior.lo, p.map - 4 * sd), b = std::min(p.prior.hi, p.map + 4 * sd);
+  std::vector<inversion::PosteriorSample> out;
+  const int n = 401;
+  double z = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double x = a + (b - a) * i / (n - 1);
+    const double d = std::exp(-0.5 * std::pow((x - p.map) / sd, 2));
+    out.push_back({x, d, 0.0});
+  }
+  double cum = 0.0;
+  for (int i = 1; i < n; ++i) z += 0.5 * (out[i].density + out[i - 1].density) * (out[i].x - out[i - 1].x);
+  for (int i = 0; i < n; ++i) {
+    if (i > 0) cum += 0.5 * (out[i].density + out[i - 1].density) * (out[i].x - out[i - 1].x);
+    out[i].cdf = cum / z;
+  }
+  for (auto& o : out) o.density /= z;
+  return out;
+}
+
+// The samples file of --method mcmc: one row per kept sample (step-major), every coordinate and
+// its log density.
+std::string samples_csv(const inversion::McmcPosterior& m) {
+  std::string s = "# regolith samples v1\n# method = mcmc (affine-invariant ensemble, stretch move); " +
+                  std::to_string(m.chain.walkers) + " walkers, " +
+                  std::to_string(m.chain.kept_steps) + " kept steps after " +
+                  std::to_string(m.chain.burn_in_steps) +
+                  " burn-in; free parameters in deg or kg/m^3, nuisances standardized (u = (value - mean) / sigma)\n";
+  for (const auto& c : m.coordinates) s += c.name + ",";
+  s += "log_density\n";
+  const int d = m.chain.dimension;
+  const std::size_t n = m.chain.log_density.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < d; ++k) {
+      append_exact_number(s, m.chain.samples[i * d + k]);
+      s += ',';
+    }
+    const double ld = m.chain.log_density[i];
+    append_exact_number(s, ld);
+    s += '\n';
+  }
+  return s;
+}
 
 // One site's posterior by the chosen method. Throws InputError for a problem no parameter value
 // explains (message from the method).
@@ -80,6 +213,38 @@ inversion::SitePosterior solve(const inversion::SiteProblem& site, const Setting
       }
       return inversion::site_grid_posterior(inversion::JointModel(site), s.grid);
     }
+    if (s.method == "mcmc") {
+      std::mt19937_64 rng(s.seed);
+      const inversion::JointModel model(site);
+      const inversion::McmcPosterior m = inversion::sample_posterior(model, s.mcmc, rng);
+      inversion::SitePosterior post = from_parameters(site, m.parameters);
+      const auto& c = m.chain;
+      post.diagnostics = {{"walkers", double(c.walkers)},
+                          {"steps", double(c.steps)},
+                          {"burn_in_steps", double(c.burn_in_steps)},
+                          {"acceptance_fraction", c.acceptance_fraction},
+                          {"autocorrelation_time_steps", c.max_autocorrelation_time_steps}};
+      for (int k = 0; k < model.free_dimension(); ++k) {
+        const auto& cs = c.coordinates[k];
+        const std::string pre = post.parameters[k].name + "_";
+        post.diagnostics.push_back({pre + "effective_sample_size", cs.effective_sample_size});
+        post.diagnostics.push_back({pre + "split_rhat", cs.split_rhat});
+      }
+      post.evaluations = c.evaluations;
+      if (model.free_dimension() == 1) post.curve = histogram(c.samples, c.dimension, 60);
+      if (!s.samples_path.empty()) write_file_atomically(s.samples_path, samples_csv(m), "--samples");
+      return post;
+    }
+    if (s.method == "lsq") {
+      const inversion::JointModel model(site);
+      const inversion::LaplaceFit f = inversion::laplace_fit(model, s.lsq);
+      inversion::SitePosterior post = from_parameters(site, f.parameters);
+      post.diagnostics = {{"condition_number", f.condition_number}};
+      post.evaluations = f.evaluations;
+      consistency_flag(post, f.min_chi2, observables(site) - model.free_dimension());
+      if (model.free_dimension() == 1) post.curve = laplace_curve(post.parameters[0], f.sd[0]);
+      return post;
+    }
   } catch (const inversion::NoPosterior& e) {
     throw InputError(e.what());
   } catch (const inversion::GridTooLarge& e) {
@@ -87,7 +252,20 @@ inversion::SitePosterior solve(const inversion::SiteProblem& site, const Setting
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
-  throw InputError("--method = " + s.method + " is not accepted: use grid");
+  throw InputError("--method = " + s.method + " is not accepted: use grid, mcmc or lsq");
+}
+
+// Every method: with both free, fewer than two observables cannot separate them.
+inversion::SitePosterior solve_checked(const inversion::SiteProblem& site, const Settings& s) {
+  inversion::SitePosterior post = solve(site, s);
+  if (site.solve_for == inversion::FreeSet::both && observables(site) < 2 &&
+      std::find(post.flags.begin(), post.flags.end(), "degenerate") == post.flags.end()) {
+    post.flags.push_back("degenerate");
+    post.messages.push_back("degenerate: one depth cannot separate friction angle from bulk density "
+                            "(MODEL-NOTES \"Sensitivity\"); add a duration or impacts at other "
+                            "Froude numbers");
+  }
+  return post;
 }
 
 std::string underscored(std::string s) {
@@ -182,7 +360,7 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
         throw InputError(path + " line " + std::to_string(t.lines[rows[0]].number) +
                          ": solve_for differs from earlier rows (one batch solves for one set)");
       free_set = site.solve_for;
-      const inversion::SitePosterior post = solve(site, settings);
+      const inversion::SitePosterior post = solve_checked(site, settings);
       if (fmt == Format::json) {
         Json j;
         if (site_col >= 0) j["site"] = key;
@@ -251,7 +429,14 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
   for (const auto& k : invert_input_keys())
     desc.add_options()(k.key, po::value<std::string>(), k.help);
   desc.add_options()
-      ("method", po::value<std::string>()->default_value("grid"), "grid")
+      ("method", po::value<std::string>()->default_value("grid"),
+       "grid (deterministic quadrature), mcmc (ensemble sampler) or lsq (MAP + Laplace band)")
+      ("seed", po::value<std::string>(), "mcmc: random seed (default 1); same seed, same chain")
+      ("walkers", po::value<std::string>(), "mcmc: walkers (even; default 32)")
+      ("steps", po::value<std::string>(), "mcmc: first run, steps per walker (default 2000)")
+      ("max-steps", po::value<std::string>(),
+       "mcmc: cap on steps per walker, extensions to 50 autocorrelation times included (40000)")
+      ("samples", po::value<std::string>(), "mcmc: write the kept samples to FILE.csv")
       ("nuisance-points", po::value<std::string>(),
        "Gauss-Hermite points per nuisance (default: chosen from the data)")
       ("posterior", po::value<std::string>(), "write the posterior density to FILE.csv")
@@ -271,8 +456,29 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
     const Format fmt = parse_format(vm["format"].as<std::string>());
     Settings settings;
     settings.method = vm["method"].as<std::string>();
-    if (settings.method != "grid")
-      throw InputError("--method = " + settings.method + " is not accepted: use grid");
+    if (settings.method != "grid" && settings.method != "mcmc" && settings.method != "lsq")
+      throw InputError("--method = " + settings.method + " is not accepted: use grid, mcmc or lsq");
+    auto integer = [&](const char* flag, double lo, double hi) {
+      const std::string text = vm[flag].as<std::string>();
+      const double v = parse_flag_number(flag, text);
+      if (!(v >= lo && v <= hi && v == std::floor(v)))
+        throw InputError(std::string("--") + flag + " = " + text +
+                         " is out of range: must be an integer in [" + exact_number(lo) + ", " +
+                         exact_number(hi) + "]");
+      return static_cast<long long>(v);
+    };
+    for (const char* f : {"seed", "walkers", "steps", "max-steps", "samples"})
+      if (vm.count(f) && settings.method != "mcmc")
+        throw InputError(std::string("--") + f + " applies only with --method mcmc");
+    if (vm.count("seed")) settings.seed = static_cast<std::uint64_t>(integer("seed", 0, 9e15));
+    if (vm.count("walkers")) settings.mcmc.walkers = static_cast<int>(integer("walkers", 4, 4096));
+    if (vm.count("steps")) settings.mcmc.steps = integer("steps", 100, 1e8);
+    if (vm.count("max-steps")) settings.mcmc.max_steps = integer("max-steps", 100, 1e8);
+    if (vm.count("samples")) settings.samples_path = vm["samples"].as<std::string>();
+    {
+      const std::string bad = inversion::validate(settings.mcmc);
+      if (!bad.empty()) throw InputError(bad);
+    }
     if (vm.count("nuisance-points")) {
       const double n = parse_flag_number("nuisance-points", vm["nuisance-points"].as<std::string>());
       if (!(n >= 1 && n <= 64 && n == std::floor(n)))
@@ -282,7 +488,7 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
     }
 
     if (vm.count("batch")) {
-      for (const char* f : {"posterior", "plot"})
+      for (const char* f : {"posterior", "plot", "samples"})
         if (vm.count(f))
           throw InputError(std::string("--") + f + " applies to one inversion, not to --batch");
       std::ostringstream os;
@@ -300,7 +506,11 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
     flags.name = [](const std::string& key) { return "--" + key; };
     inversion::SiteProblem site = read_site(flags);
     site.impacts.push_back(read_impact(flags, "the impact", site.gravity_mps2.value));
-    const inversion::SitePosterior post = solve(site, settings);
+    if ((vm.count("plot") || vm.count("posterior")) && settings.method != "grid" &&
+        site.solve_for == inversion::FreeSet::both)
+      throw InputError("--plot and --posterior with --solve-for both need --method grid (for "
+                       "mcmc, --samples FILE.csv has the joint samples)");
+    const inversion::SitePosterior post = solve_checked(site, settings);
 
     std::ostringstream os;
     print_posterior(post, fmt, os);

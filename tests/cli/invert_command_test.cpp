@@ -142,7 +142,7 @@ TEST(InvertCommand, BadInputIsOneLineNamingTheFieldAndExit2) {
       {base_with({"--duration", "2.3"}), "--duration-sigma is required with --duration (s)"},
       {base_with({"--duration", "2.3", "--duration-sigma", "0"}),
        "--duration-sigma = 0 is out of range: must be a finite number > 0 (s)"},
-      {base_with({"--method", "anneal"}), "--method = anneal is not accepted: use grid"},
+      {base_with({"--method", "anneal"}), "--method = anneal is not accepted: use grid, mcmc or lsq"},
       {base_with({"--format", "xml"}), "--format = xml is not accepted"},
       {with(kBase, {"--solve-for", "both", "--bulk-density", "1400"}),
        "--bulk-density cannot be given with --solve-for both: it is an unknown"},
@@ -309,6 +309,79 @@ TEST(InvertCommand, PlotIsAPngOrAClearError) {
   ASSERT_EQ(two.rc, 0) << two.err;
   EXPECT_TRUE(exists(png2));
   std::remove(png2.c_str());
+}
+
+TEST(InvertCommand, McmcIsReproducibleForASeedAndWritesItsSamples) {
+  const std::string samples = temp_path("samples.csv");
+  const auto args = with(kBase, {"--velocity-sigma", "0.005", "--solve-for", "friction-angle",
+                                 "--bulk-density", "1400", "--method", "mcmc", "--seed", "7",
+                                 "--format", "json"});
+  const Outcome a = invert(with(args, {"--samples", samples}));
+  const Outcome b = invert(args);
+  ASSERT_EQ(a.rc, 0) << a.err;
+  EXPECT_EQ(a.out.substr(0, a.out.find("\"evaluations\"")),
+            b.out.substr(0, b.out.find("\"evaluations\"")));   // same seed, same chain
+  const auto j = nlohmann::json::parse(a.out);
+  EXPECT_EQ(j["method"], "mcmc");
+  for (const char* k : {"acceptance_fraction", "autocorrelation_time_steps",
+                        "friction_angle_effective_sample_size", "friction_angle_split_rhat"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  // Against the grid: the same posterior; 0.3 deg is several Monte Carlo errors of a median from
+  // ~2,000 effective samples of a posterior ~1.5 deg wide (sd/sqrt(ESS) ~ 0.03 deg).
+  const Outcome g = invert(with(kBase, {"--velocity-sigma", "0.005", "--solve-for",
+                                        "friction-angle", "--bulk-density", "1400", "--format",
+                                        "json"}));
+  const auto jg = nlohmann::json::parse(g.out);
+  EXPECT_NEAR(j["median"].get<double>(), jg["median"].get<double>(), 0.3);
+  const auto rows = lines_of([&] {
+    std::ifstream f(samples);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  }());
+  ASSERT_GT(rows.size(), 100u);
+  EXPECT_EQ(rows[2], "friction_angle_deg,u_velocity[0],log_density");
+  std::remove(samples.c_str());
+  const Outcome other = invert(with(kBase, {"--velocity-sigma", "0.005", "--solve-for",
+                                            "friction-angle", "--bulk-density", "1400", "--method",
+                                            "mcmc", "--seed", "8", "--format", "json"}));
+  EXPECT_NE(other.out, a.out);
+}
+
+TEST(InvertCommand, LsqReportsItsBandAndChecks) {
+  const Outcome r = invert(with(kBase, {"--solve-for", "friction-angle", "--bulk-density", "1400",
+                                        "--method", "lsq", "--format", "json"}));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["method"], "lsq");
+  EXPECT_EQ(j["median"], j["map"]);
+  EXPECT_TRUE(j.contains("condition_number"));
+  // One depth, both free: the fit's covariance is rank-deficient and the pair degenerate.
+  const Outcome both = invert(with(kBase, {"--solve-for", "both", "--method", "lsq", "--format",
+                                           "json"}));
+  ASSERT_EQ(both.rc, 0) << both.err;
+  const auto flags = nlohmann::json::parse(both.out)["flags"].get<std::vector<std::string>>();
+  EXPECT_NE(std::find(flags.begin(), flags.end(), "degenerate"), flags.end()) << both.out;
+}
+
+TEST(InvertCommand, MethodOptionsAreCheckedAndNamed) {
+  const auto base = with(kBase, {"--solve-for", "friction-angle", "--bulk-density", "1400"});
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
+      {with(base, {"--seed", "3"}), "--seed applies only with --method mcmc"},
+      {with(base, {"--method", "mcmc", "--walkers", "5"}), "walkers"},
+      {with(base, {"--method", "mcmc", "--steps", "10"}),
+       "--steps = 10 is out of range: must be an integer in [100, 1e+08]"},
+      {with(base, {"--method", "mcmc", "--seed", "-1"}),
+       "--seed = -1 is out of range: must be an integer in [0, 9e+15]"},
+      {with(kBase, {"--solve-for", "both", "--method", "mcmc", "--plot", "x.png"}),
+       "--plot and --posterior with --solve-for both need --method grid"},
+  };
+  for (const auto& [args, msg] : cases) {
+    const Outcome r = invert(args);
+    EXPECT_EQ(r.rc, 2) << msg;
+    EXPECT_NE(r.err.find(msg), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
 }
 
 TEST(InvertCommand, HelpHasAnExample) {
