@@ -18,6 +18,7 @@ find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(toml11 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(REGOLITH_SANITIZE)
@@ -47,14 +48,22 @@ add_library(regolith_inversion
 target_include_directories(regolith_inversion PUBLIC include)
 target_link_libraries(regolith_inversion PUBLIC regolith_model)
 
+add_library(regolith_cases
+  src/cases/toml_fields.cpp
+  src/cases/case_file.cpp
+  src/cases/case_table.cpp)
+target_include_directories(regolith_cases PUBLIC include)
+target_link_libraries(regolith_cases PUBLIC regolith_model PRIVATE toml11::toml11)
+
 add_library(regolith_cli
   src/cli/output.cpp
   src/cli/invert_command.cpp
   src/cli/predict_command.cpp
   src/cli/predict_case.cpp
+  src/cli/cases_command.cpp
   src/cli/csv.cpp)
 target_include_directories(regolith_cli PUBLIC include)
-target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion Boost::program_options Threads::Threads
+target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion regolith_cases Boost::program_options Threads::Threads
   nlohmann_json::nlohmann_json)
 
 add_executable(regolith src/cli/main.cpp)

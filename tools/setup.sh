@@ -8,6 +8,7 @@ packages=(
   libboost-dev libboost-program-options-dev   # Odeint, Math, Multiprecision; the CLI
   libeigen3-dev libceres-dev libnlopt-dev libnlopt-cxx-dev
   nlohmann-json3-dev
+  libtoml11-dev                               # mission-case and constants files (TOML)
   libgtest-dev libbenchmark-dev
   gnuplot-nox                                 # figures (docs/, tools/work-precision.sh)
 )

@@ -1,0 +1,198 @@
+#include "regolith/cli/cases_command.h"
+
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "regolith/cases/case_file.h"
+#include "regolith/cases/case_table.h"
+#include "regolith/cli/errors.h"
+#include "regolith/cli/output.h"
+
+namespace regolith::cli {
+
+namespace po = boost::program_options;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+// The keys of one row, in order, for JSON and CSV (SI units, angles in degrees).
+template <class Visitor>
+void visit_row(const cases::CaseRow& r, Visitor&& v) {
+  v.str("mission", r.mission);
+  v.str("event", r.event);
+  v.str("target", r.target);
+  v.str("material", r.material);
+  v.num("v_c", r.v_c_mps);
+  v.num("gravity", r.gravity_mps2);
+  v.num("d_eff", r.d_eff_m);
+  v.num("mass", r.mass_kg);
+  v.num("projectile_density", r.projectile_density_kgpm3);
+  v.num("bulk_density", r.bulk_density_kgpm3);
+  v.num("friction_angle_lo", r.phi_lo_deg);
+  v.num("friction_angle_hi", r.phi_hi_deg);
+  v.num("froude", r.froude);
+  v.str("regime", r.regime);
+  v.num("z_stop_lo", r.z_stop_lo_m);
+  v.num("z_stop_hi", r.z_stop_hi_m);
+  v.num("t_stop_lo", r.t_stop_lo_s);
+  v.num("t_stop_hi", r.t_stop_hi_s);
+  v.str("validity", r.validity);
+  v.str("method", r.method);
+  v.flag("assumptions", r.has_assumption);
+  v.str("file", r.file);
+}
+
+struct JsonRow {
+  Json& j;
+  void num(const char* k, double x) { j[k] = std::isinf(x) ? Json(nullptr) : Json(x); }
+  void str(const char* k, const std::string& s) { j[k] = s; }
+  void flag(const char* k, bool b) { j[k] = b; }
+};
+
+struct CsvRow {
+  std::string& out;
+  bool first = true;
+  void sep() {
+    if (!first) out += ',';
+    first = false;
+  }
+  void num(const char*, double x) {
+    sep();
+    append_exact_number(out, x);
+  }
+  void str(const char*, const std::string& s) {
+    sep();
+    append_csv_field(out, s);
+  }
+  void flag(const char*, bool b) {
+    sep();
+    out += b ? "true" : "false";
+  }
+};
+
+struct CsvHeader {
+  std::string& out;
+  bool first = true;
+  void key(const char* k) {
+    if (!first) out += ',';
+    first = false;
+    out += k;
+  }
+  void num(const char* k, double) { key(k); }
+  void str(const char* k, const std::string&) { key(k); }
+  void flag(const char* k, bool) { key(k); }
+};
+
+std::string band(double lo, double hi, const char* unit) {
+  if (std::isinf(hi)) return std::isinf(lo) ? "unbounded" : rounded_number(lo, 3) + "-unbounded";
+  if (lo == hi) return rounded_number(lo, 3) + " " + unit;
+  return rounded_number(lo, 3) + "-" + rounded_number(hi, 3) + " " + unit;
+}
+
+std::string usage() {
+  return "Usage: regolith cases DIR_OR_FILE... [--format table|markdown|json|csv]\n\n"
+         "Reads mission-case files (TOML, docs/mission-cases.md; a folder contributes its *.toml\n"
+         "files) and prints one row per event: impact speed v_c [m/s], gravity g [m/s^2],\n"
+         "effective diameter D' = 2 sqrt(A/pi) [m], Froude number Fr = v_c / sqrt(g D'), regime,\n"
+         "and the penetration depth z_stop [m] and duration t_stop [s] over the material's\n"
+         "friction-angle range (Eq. 12 closed forms, physical path, alpha 19.6, eta 3.7,\n"
+         "z1' 0.4). Validity: 'tested' for Fr <= 10, 'extrapolated' beyond (paper Sect. 4.2).\n\n"
+         "Example (the paper's Table 2):\n"
+         "  regolith cases mission_cases/ --format markdown\n\n";
+}
+
+}  // namespace
+
+int cases_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  po::options_description desc("Options");
+  desc.add_options()("help", "show this help")(
+      "format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv")(
+      "angle-samples", po::value<std::string>()->default_value("33"),
+      "friction angles evaluated over each material's range, ends included (2-1000)")(
+      "paths", po::value<std::vector<std::string>>(), "case files or folders");
+  po::positional_options_description pos;
+  pos.add("paths", -1);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(desc).positional(pos).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    err << "regolith cases: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+  if (vm.count("help")) {
+    out << usage() << desc << '\n';
+    return kExitOk;
+  }
+  try {
+    const Format fmt = parse_format(vm["format"].as<std::string>());
+    if (!vm.count("paths")) throw InputError("a case file or folder is required (e.g. mission_cases/)");
+    cases::TableOptions opt;
+    const double samples = parse_flag_number("angle-samples", vm["angle-samples"].as<std::string>());
+    if (!(samples >= 2 && samples <= 1000 && samples == std::floor(samples)))
+      throw InputError("--angle-samples = " + vm["angle-samples"].as<std::string>() +
+                       " is out of range: must be an integer in [2, 1000]");
+    opt.angle_samples = static_cast<int>(samples);
+
+    std::vector<cases::CaseRow> rows;
+    try {
+      for (const auto& f : cases::case_files(vm["paths"].as<std::vector<std::string>>()))
+        rows.push_back(cases::evaluate_case(cases::read_case_file(f), opt));
+    } catch (const cases::CaseFileError& e) {
+      throw InputError(e.what());
+    }
+
+    switch (fmt) {
+      case Format::json: {
+        Json arr = Json::array();
+        for (const auto& r : rows) {
+          Json j;
+          visit_row(r, JsonRow{j});
+          arr.push_back(std::move(j));
+        }
+        out << arr.dump(2) << '\n';
+        break;
+      }
+      case Format::csv: {
+        std::string s;
+        visit_row(cases::CaseRow{}, CsvHeader{s});
+        s += '\n';
+        for (const auto& r : rows) {
+          visit_row(r, CsvRow{s});
+          s += '\n';
+        }
+        out << s;
+        break;
+      }
+      case Format::table:
+      case Format::markdown: {
+        std::vector<std::vector<std::string>> cells;
+        for (const auto& r : rows)
+          cells.push_back({r.mission, r.event, r.target, rounded_number(r.v_c_mps, 3),
+                           rounded_number(r.gravity_mps2, 3), rounded_number(r.d_eff_m, 3),
+                           rounded_number(r.froude, 3), r.regime,
+                           band(r.z_stop_lo_m, r.z_stop_hi_m, "m"),
+                           band(r.t_stop_lo_s, r.t_stop_hi_s, "s"),
+                           rounded_number(r.phi_lo_deg, 3) + (r.phi_lo_deg == r.phi_hi_deg ? "" : "-" + rounded_number(r.phi_hi_deg, 3)),
+                           r.validity + (r.has_assumption ? " *" : "")});
+        out << render_table({"mission", "event", "target", "v_c [m/s]", "g [m/s^2]", "D' [m]",
+                             "Fr", "regime", "z_stop", "t_stop", "phi [deg]", "validity"},
+                            cells, fmt == Format::markdown);
+        out << (fmt == Format::markdown ? "\n" : "")
+            << "Method: Eq. 12 closed forms (physical path, alpha 19.6, eta 3.7, z1' 0.4); bands over "
+               "the friction-angle range. * some input is an assumption (see the case file).\n";
+        break;
+      }
+    }
+    return kExitOk;
+  } catch (const InputError& e) {
+    err << "regolith cases: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+}
+
+}  // namespace regolith::cli

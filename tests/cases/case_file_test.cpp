@@ -1,0 +1,216 @@
+// Mission-case files: the shipped Table 2 cases reproduce the paper's Froude numbers, the band is
+// the closed form at the range's ends, and every kind of bad file is rejected with its file, line
+// and field.
+#include "regolith/cases/case_file.h"
+#include "regolith/cases/case_table.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+#include "regolith/model/eq12_closed_form.h"
+#include "regolith/model/eq12_duration.h"
+
+namespace regolith::cases {
+namespace {
+
+const std::string kCases = std::string(REGOLITH_SOURCE_DIR) + "/mission_cases/";
+
+struct Table2Row {
+  const char* file;
+  double d_eff_m;   // printed D'
+  double froude;    // printed ~Fr
+};
+// Sunday et al. 2022, Table 2.
+const Table2Row kTable2[] = {
+    {"hayabusa2-mascot.toml", 0.32, 18},
+    {"osiris-rex-tagsam.toml", 0.30, 24},
+    {"mmx-rover.toml", 0.44, 10},
+    {"mmx-sampler.toml", 0.02, 0.1},
+    {"hera-juventas.toml", 0.16, 35},
+};
+
+TEST(MissionCases, Table2FroudeNumbersReproduced) {
+  for (const auto& row : kTable2) {
+    const MissionCase c = read_case_file(kCases + row.file);
+    const CaseRow r = evaluate_case(c);
+    // Table 2 prints D' to two decimals and Fr to one or two significant figures from rounded
+    // inputs: 0.005 m and 10 % cover the rounding (0.0913 prints as ~0.1, 9.73 as ~10).
+    EXPECT_NEAR(r.d_eff_m, row.d_eff_m, 0.005) << row.file;
+    EXPECT_NEAR(r.froude, row.froude, 0.1 * row.froude) << row.file;
+    EXPECT_STREQ(r.validity.c_str(), r.froude <= 10 ? "tested" : "extrapolated") << row.file;
+    // Masses are not in the paper: every one must be marked as an assumption.
+    EXPECT_TRUE(c.projectile.mass_kg.assumption) << row.file;
+    EXPECT_FALSE(c.projectile.mass_kg.source.empty()) << row.file;
+  }
+}
+
+TEST(MissionCases, EveryShippedFileReads) {
+  const auto files = case_files({kCases});
+  EXPECT_GE(files.size(), 6u);
+  for (const auto& f : files) EXPECT_NO_THROW(read_case_file(f)) << f;
+  for (const char* m : {"glass-beads", "ryugu", "bennu", "phobos", "didymos"})
+    EXPECT_NO_THROW(read_material_file(kCases + "materials/" + m + ".toml")) << m;
+}
+
+TEST(MissionCases, EffectiveDiameterFromArea) {
+  const MissionCase c = read_case_file(kCases + "hayabusa2-mascot.toml");
+  const double a = 0.295 * 0.275;
+  EXPECT_DOUBLE_EQ(c.projectile.area(), a);
+  EXPECT_DOUBLE_EQ(c.projectile.effective_diameter(), 2.0 * std::sqrt(a / M_PI));
+  EXPECT_DOUBLE_EQ(c.projectile.density(), 9.8 / (0.295 * 0.275 * 0.195));
+}
+
+// The band is the closed form at the ends of the angle range (the depth falls with the angle),
+// ordered, and the duration band contains the ends' durations.
+TEST(MissionCases, BandIsTheClosedFormAtTheRangeEnds) {
+  for (const auto& f : case_files({kCases})) {
+    const MissionCase c = read_case_file(f);
+    const CaseRow r = evaluate_case(c);
+    EXPECT_LE(r.z_stop_lo_m, r.z_stop_hi_m) << f;
+    EXPECT_LE(r.t_stop_lo_s, r.t_stop_hi_s) << f;
+    model::Projectile p{c.projectile.mass_kg.value, c.projectile.effective_diameter(),
+                        c.projectile.area(), c.projectile.density()};
+    auto at = [&](double phi_deg) {
+      const model::Material m{phi_deg * M_PI / 180.0, c.material.bulk_density_kgpm3.value};
+      return model::scaled(model::physical_drag(p, m, c.gravity_mps2.value));
+    };
+    const double D = p.diameter_m, T = std::sqrt(D / c.gravity_mps2.value);
+    const auto lo = at(c.material.friction_angle_deg.max), hi = at(c.material.friction_angle_deg.min);
+    EXPECT_EQ(r.z_stop_lo_m, model::depth_scaled(lo, r.froude) * D) << f;
+    EXPECT_EQ(r.z_stop_hi_m, model::depth_scaled(hi, r.froude) * D) << f;
+    EXPECT_LE(r.t_stop_lo_s, model::duration_scaled(lo, r.froude) * T) << f;
+    EXPECT_GE(r.t_stop_hi_s, model::duration_scaled(hi, r.froude) * T) << f;
+    EXPECT_FALSE(std::isnan(r.z_stop_lo_m + r.z_stop_hi_m + r.t_stop_lo_s + r.t_stop_hi_s)) << f;
+  }
+}
+
+TEST(MissionCases, ValidityBoundaryIsFroudeTen) {
+  EXPECT_STREQ(validity_of(10.0), "tested");
+  EXPECT_STREQ(validity_of(std::nextafter(10.0, 11.0)), "extrapolated");
+  EXPECT_STREQ(validity_of(0.0), "tested");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad files.
+
+const char* kGood = R"(schema = "regolith-case-1"
+mission = "M"
+event = "E"
+target = "T"
+
+[projectile]
+shape = "box"
+mass = { value = 10, unit = "kg", source = "s", assumption = true }
+area = { value = 0.08, unit = "m^2", source = "s" }
+volume = { value = 0.016, unit = "m^3", source = "s" }
+
+[impact]
+speed = { value = 0.12, unit = "m/s", source = "s" }
+gravity = { value = 1.4e-4, unit = "m/s^2", source = "s" }
+
+[material]
+name = "regolith"
+bulk_density = { value = 1190, unit = "kg/m^3", source = "s" }
+friction_angle = { min = 30, max = 40, unit = "deg", source = "s" }
+)";
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "regolith_case_" + std::to_string(::getpid()) + "_" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+// The message of reading `text`, which must fail.
+std::string rejection(const std::string& name, const std::string& text) {
+  const std::string path = write_temp(name, text);
+  try {
+    read_case_file(path);
+  } catch (const CaseFileError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind(path + " line ", 0), 0u) << m;   // starts with the file and a line
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;   // one line
+    return m.substr(path.size() + 1);
+  }
+  ADD_FAILURE() << name << " was accepted";
+  return "";
+}
+
+TEST(CaseFileErrors, GoodFileReads) {
+  const MissionCase c = read_case_file(write_temp("good.toml", kGood));
+  EXPECT_EQ(c.material.name, "regolith");
+  EXPECT_EQ(c.material.friction_angle_deg.max, 40.0);
+  EXPECT_TRUE(c.projectile.mass_kg.assumption);
+  EXPECT_FALSE(c.projectile.area_m2->assumption);
+}
+
+TEST(CaseFileErrors, WrongUnit) {
+  EXPECT_EQ(rejection("unit.toml", replaced(kGood, "unit = \"kg\"", "unit = \"g\"")),
+            "line 8: projectile.mass.unit: unit = 'g' is not accepted; use 'kg'");
+}
+
+TEST(CaseFileErrors, UnknownKeys) {
+  EXPECT_EQ(rejection("root.toml", replaced(kGood, "target = \"T\"", "target = \"T\"\ncolour = 1")),
+            "line 5: colour: is not a known key; accepted: schema, mission, event, target, note, "
+            "projectile, impact, material");
+  EXPECT_EQ(rejection("impact.toml", replaced(kGood, "[impact]", "[impact]\nspeeed = 3")),
+            "line 13: impact.speeed: is not a known key; accepted: speed, gravity");
+  EXPECT_EQ(rejection("quantity.toml", replaced(kGood, "source = \"s\", assumption", "source = \"s\", asumption")),
+            "line 8: projectile.mass.asumption: is not a known key; accepted: value, unit, source, "
+            "assumption, note");
+}
+
+TEST(CaseFileErrors, MissingFields) {
+  EXPECT_EQ(rejection("speed.toml", replaced(kGood, "speed = { value = 0.12, unit = \"m/s\", source = \"s\" }\n", "")),
+            "line 12: impact.speed: is required");
+  EXPECT_EQ(rejection("source.toml", replaced(kGood, "unit = \"m/s^2\", source = \"s\"", "unit = \"m/s^2\"")),
+            "line 14: impact.gravity.source: is required");
+  EXPECT_EQ(rejection("area.toml", replaced(kGood, "area = { value = 0.08, unit = \"m^2\", source = \"s\" }\n", "")),
+            "line 6: projectile.area: is required (m^2), or effective_diameter (m)");
+}
+
+TEST(CaseFileErrors, WrongTypesAndRanges) {
+  EXPECT_EQ(rejection("type.toml", replaced(kGood, "value = 0.12", "value = \"fast\"")),
+            "line 13: impact.speed.value: is a string; expected a number");
+  EXPECT_EQ(rejection("neg.toml", replaced(kGood, "value = 1.4e-4", "value = -1.4e-4")),
+            "line 14: impact.gravity.value: value = -0.00014 is out of range: must be > 0");
+  EXPECT_EQ(rejection("angle.toml", replaced(kGood, "max = 40", "max = 95")),
+            "line 19: material.friction_angle.max: value = 95 is out of range: must lie in (0, 90) deg");
+  EXPECT_EQ(rejection("order.toml", replaced(kGood, "min = 30, max = 40", "min = 40, max = 30")),
+            "line 19: material.friction_angle.min: min = 40 exceeds max = 30");
+  EXPECT_EQ(rejection("both.toml", replaced(kGood, "[projectile]", "[projectile]\neffective_diameter = { value = 0.3, unit = \"m\", source = \"s\" }")),
+            "line 7: projectile.effective_diameter: give area or effective_diameter, not both "
+            "(D' = 2 sqrt(A/pi))");
+  EXPECT_EQ(rejection("schema.toml", replaced(kGood, "regolith-case-1", "regolith-case-9")),
+            "line 1: schema: schema = 'regolith-case-9' is not accepted here; expected "
+            "'regolith-case-1'");
+}
+
+TEST(CaseFileErrors, SyntaxErrorNamesItsLine) {
+  const std::string m = rejection("syntax.toml", replaced(kGood, "event = \"E\"", "event = "));
+  EXPECT_EQ(m.rfind("line 3: TOML syntax: ", 0), 0u) << m;
+}
+
+TEST(CaseFileErrors, MaterialFileAndFolder) {
+  const std::string only_file = replaced(
+      replaced(replaced(kGood, "name = \"regolith\"", "file = \"no-such.toml\""),
+               "bulk_density = { value = 1190, unit = \"kg/m^3\", source = \"s\" }\n", ""),
+      "friction_angle = { min = 30, max = 40, unit = \"deg\", source = \"s\" }\n", "");
+  EXPECT_EQ(rejection("nofile.toml", only_file).rfind("line 17: material.file: file = 'no-such.toml' does not exist", 0), 0u);
+  const std::string mixed = replaced(kGood, "name = \"regolith\"", "file = \"no-such.toml\"");
+  EXPECT_EQ(rejection("mixed.toml", mixed),
+            "line 18: material.bulk_density: is not a known key; accepted: file");
+  EXPECT_THROW(case_files({"/no/such/folder"}), CaseFileError);
+}
+
+}  // namespace
+}  // namespace regolith::cases
