@@ -51,7 +51,8 @@ target_link_libraries(regolith_inversion PUBLIC regolith_model)
 add_library(regolith_cases
   src/cases/toml_fields.cpp
   src/cases/case_file.cpp
-  src/cases/case_table.cpp)
+  src/cases/case_table.cpp
+  src/cases/constants_file.cpp)
 target_include_directories(regolith_cases PUBLIC include)
 target_link_libraries(regolith_cases PUBLIC regolith_model PRIVATE toml11::toml11)
 

@@ -20,11 +20,13 @@ regolith_test(integrate_tests
 regolith_test(cli_tests
   cli/predict_command_test.cpp
   cli/invert_command_test.cpp
-  cli/cases_command_test.cpp)
+  cli/cases_command_test.cpp
+  cli/predict_constants_test.cpp)
 target_compile_definitions(cli_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 regolith_test(inversion_tests
   inversion/grid_posterior_test.cpp
   inversion/calibration_test.cpp)
 regolith_test(cases_tests
-  cases/case_file_test.cpp)
+  cases/case_file_test.cpp
+  cases/constants_file_test.cpp)
 target_compile_definitions(cases_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -103,6 +103,9 @@ PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
       fail("give either " + name("friction-angle") + " and " + name("bulk-density") +
            " (physical path) or " + name("f0-prime") + ", " + name("h-prime") + " and " +
            name("z1-ratio") + " (fit path), not both");
+    if (fit && setup.constants)
+      fail("--constants gives the physical path's alpha, eta and z1'; it cannot be combined with " +
+           name("f0-prime") + " and " + name("h-prime"));
     if (!fit && !material)
       fail(name("friction-angle") + " and " + name("bulk-density") + " (physical path) or " +
            name("f0-prime") + ", " + name("h-prime") + " and " + name("z1-ratio") +
@@ -114,6 +117,11 @@ PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
       c.h_prime_kg = positive(in.h_prime, "h-prime", "kg", name);
       c.z1_ratio = positive(in.z1_ratio, "z1-ratio", "dimensionless", name);
       drag = model::fit_drag(proj, g, c);
+    } else if (setup.constants) {
+      if (in.alpha || in.eta || in.z1_ratio)
+        fail("give --constants or " + name("alpha") + ", " + name("eta") + " and " +
+             name("z1-ratio") + ", not both");
+      drag = model::physical_drag(proj, *material, g, *setup.constants);
     } else {
       model::ScalingConstants c;
       if (in.alpha) c.alpha = positive(in.alpha, "alpha", "dimensionless", name);

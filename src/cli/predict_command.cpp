@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "regolith/cases/constants_file.h"
 #include "regolith/cli/csv.h"
 #include "regolith/cli/errors.h"
 #include "regolith/cli/output.h"
@@ -172,7 +173,7 @@ std::string usage() {
         "         (--friction-angle DEG --bulk-density KG/M3 [--alpha A --eta E --z1-ratio Z]\n"
         "          | --f0-prime KG --h-prime KG --z1-ratio Z)\n"
         "         [--projectile-density KG/M3] [--area M2] [--law NAME [--law-param KEY=VALUE ...]]\n"
-        "         [--method auto|closed|ode] [--trajectory FILE.csv [--samples N]]\n"
+        "         [--constants FILE.toml] [--method auto|closed|ode] [--trajectory FILE.csv [--samples N]]\n"
         "         [--batch CASES.csv [--keep-going]] [--format table|markdown|json|csv]\n\n"
         "Predicts depth z_stop [m], duration t_stop [s], peak deceleration a_peak [m/s^2] of a\n"
         "projectile hitting a granular surface (Sunday et al. 2022, A&A, Eq. 12, or a Table 1 law).\n\n"
@@ -383,6 +384,8 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
   desc.add_options()
       ("law", po::value<std::string>()->default_value("sunday2022"), "drag law (see below)")
       ("law-param", po::value<std::vector<std::string>>()->composing(), "KEY=VALUE constant of the law (repeatable)")
+      ("constants", po::value<std::string>(),
+       "constants file (TOML, docs/calibration.md): alpha, eta, z1' of the physical path")
       ("method", po::value<std::string>()->default_value("auto"),
        "auto (closed form where exact), closed, ode")
       ("rtol", po::value<std::string>(), "ODE relative tolerance per step (default 1e-12)")
@@ -417,6 +420,17 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
         if (eq == std::string::npos || eq == 0)
           throw InputError("--law-param = " + kv + " is not KEY=VALUE");
         setup.law_params[kv.substr(0, eq)] = parse_flag_number("law-param " + kv.substr(0, eq), kv.substr(eq + 1));
+      }
+    }
+    if (vm.count("constants")) {
+      if (setup.law != "sunday2022")
+        throw InputError("--constants is for law sunday2022 (Eq. 12); law " + setup.law +
+                         " takes --law-param KEY=VALUE");
+      setup.constants_file = vm["constants"].as<std::string>();
+      try {
+        setup.constants = cases::read_constants_file(setup.constants_file).scaling.value;
+      } catch (const cases::CaseFileError& e) {
+        throw InputError(std::string("--constants: ") + e.what());
       }
     }
     setup.options.method = parse_method(vm["method"].as<std::string>());
@@ -455,9 +469,12 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
     }
 
     switch (fmt) {
-      case Format::json:
-        out << to_json(p).dump(2) << '\n';
+      case Format::json: {
+        Json j = to_json(p);
+        if (setup.constants) j["constants"] = setup.constants_file;
+        out << j.dump(2) << '\n';
         break;
+      }
       case Format::csv: {
         std::string header, row;
         const auto keys = result_keys();
@@ -470,6 +487,7 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
       case Format::table:
       case Format::markdown:
         out << describe(p);
+        if (setup.constants) out << "constants: " << setup.constants_file << "\n";
         break;
     }
     return kExitOk;

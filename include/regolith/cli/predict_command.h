@@ -25,6 +25,9 @@ struct PredictSetup {
   std::string law = "sunday2022";
   std::map<std::string, double> law_params;
   model::PredictOptions options;
+  // alpha, eta, z1' of the physical path from a constants file (--constants FILE).
+  std::optional<model::ScalingConstants> constants;
+  std::string constants_file;
 };
 
 // How fields are named in messages: "--friction-angle" on the command line,

@@ -1,0 +1,106 @@
+// Constants files: what is written reads back bit for bit; bad files are rejected with file, line
+// and field.
+#include "regolith/cases/constants_file.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <unistd.h>
+
+namespace regolith::cases {
+namespace {
+
+std::string temp_path(const std::string& name) {
+  return ::testing::TempDir() + "regolith_constants_" + std::to_string(::getpid()) + "_" + name;
+}
+
+ConstantsFile example() {
+  ConstantsFile c;
+  c.method = "regolith calibrate (Ceres)";
+  c.scaling.source = "data \"lab\".csv";
+  c.scaling.value = {19.612345678901234, 3.7371, 0.4012};
+  const double cs[3][3] = {{0.25, 0.01, -1e-4}, {0.01, 0.0049, 2e-5}, {-1e-4, 2e-5, 1e-6}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) c.scaling.covariance[i][j] = cs[i][j];
+  FitConstantsWithCovariance f;
+  f.value = {4.0712, 1.6634, 0.4012};
+  f.covariance[0][0] = 1e-3;
+  f.covariance[1][1] = 4e-4;
+  f.covariance[2][2] = 1e-6;
+  f.covariance[0][1] = f.covariance[1][0] = 3e-4;
+  c.fit = f;
+  c.derived_at = DerivedAt{22.0, 1400.0, 1.0, 0.1, 1909.8593171027442};
+  c.summary = FitSummary{40, 3.0, 10.0, 0.0123};
+  return c;
+}
+
+TEST(ConstantsFile, RoundTripIsExact) {
+  const std::string path = temp_path("round.toml");
+  const ConstantsFile c = example();
+  write_constants_file(path, c);
+  const ConstantsFile r = read_constants_file(path);
+  EXPECT_EQ(r.method, c.method);
+  EXPECT_EQ(r.scaling.source, c.scaling.source);
+  EXPECT_EQ(r.scaling.value.alpha, c.scaling.value.alpha);
+  EXPECT_EQ(r.scaling.value.eta, c.scaling.value.eta);
+  EXPECT_EQ(r.scaling.value.z1_ratio, c.scaling.value.z1_ratio);
+  ASSERT_TRUE(r.fit && r.derived_at && r.summary);
+  EXPECT_EQ(r.fit->value.f0_prime_kg, c.fit->value.f0_prime_kg);
+  EXPECT_EQ(r.derived_at->projectile_density_kgpm3, c.derived_at->projectile_density_kgpm3);
+  EXPECT_EQ(r.summary->points, 40);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_EQ(r.scaling.covariance[i][j], c.scaling.covariance[i][j]);
+      EXPECT_EQ(r.fit->covariance[i][j], c.fit->covariance[i][j]);
+    }
+}
+
+TEST(ConstantsFile, ShippedPaperFileReads) {
+  const ConstantsFile c = read_constants_file(std::string(REGOLITH_SOURCE_DIR) + "/constants/sunday2022-eq12.toml");
+  EXPECT_EQ(c.scaling.value.alpha, 19.6);
+  EXPECT_EQ(c.scaling.value.eta, 3.7);
+  EXPECT_EQ(c.scaling.value.z1_ratio, 0.4);
+  EXPECT_FALSE(c.fit);
+}
+
+std::string rejection(const std::string& name, const std::string& text) {
+  const std::string path = temp_path(name);
+  std::ofstream(path) << text;
+  try {
+    read_constants_file(path);
+  } catch (const CaseFileError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind(path + " line ", 0), 0u) << m;
+    return m.substr(path.size() + 1);
+  }
+  ADD_FAILURE() << name << " was accepted";
+  return "";
+}
+
+const std::string kHead = "schema = \"regolith-constants-1\"\n[scaling]\nalpha = 19.6\neta = 3.7\nz1_ratio = 0.4\n";
+
+TEST(ConstantsFile, BadFilesRejected) {
+  EXPECT_EQ(rejection("neg.toml", "schema = \"regolith-constants-1\"\n[scaling]\nalpha = -1\neta = 3.7\nz1_ratio = 0.4\n"),
+            "line 3: scaling.alpha: alpha = -1 is out of range: must be > 0");
+  EXPECT_EQ(rejection("key.toml", kHead + "beta = 2\n"),
+            "line 6: scaling.beta: is not a known key; accepted: alpha, eta, z1_ratio, covariance");
+  EXPECT_EQ(rejection("asym.toml", kHead + "covariance = [[1, 0.5, 0], [0.4, 1, 0], [0, 0, 1]]\n"),
+            "line 6: scaling.covariance: is not symmetric (element 2,1)");
+  EXPECT_EQ(rejection("corr.toml", kHead + "covariance = [[1, 2, 0], [2, 1, 0], [0, 0, 1]]\n"),
+            "line 6: scaling.covariance: element 2,1 exceeds the product of the standard "
+            "deviations (correlation beyond 1)");
+  EXPECT_EQ(rejection("shape.toml", kHead + "covariance = [[1, 0], [0, 1]]\n"),
+            "line 6: scaling.covariance: must be an array of 3 rows of 3 numbers");
+  EXPECT_EQ(rejection("fit.toml", kHead + "[fit]\nf0_prime_kg = 4.07\nh_prime_kg = 1.66\nz1_ratio = 0.4\n"),
+            "line 1: derived_at: is required with [fit]");
+  EXPECT_EQ(rejection("schema.toml", "schema = \"regolith-case-1\"\n"),
+            "line 1: schema: schema = 'regolith-case-1' is not accepted here; expected "
+            "'regolith-constants-1'");
+}
+
+TEST(ConstantsFile, UnwritableFolderIsAnError) {
+  EXPECT_THROW(write_constants_file("/no/such/folder/c.toml", example()), CaseFileError);
+}
+
+}  // namespace
+}  // namespace regolith::cases
