@@ -44,9 +44,10 @@ target_include_directories(regolith_model PUBLIC include)
 target_link_libraries(regolith_model PUBLIC regolith_integrate Boost::headers)
 
 add_library(regolith_inversion
-  src/inversion/grid_posterior.cpp)
+  src/inversion/grid_posterior.cpp
+  src/inversion/calibration_fit.cpp)
 target_include_directories(regolith_inversion PUBLIC include)
-target_link_libraries(regolith_inversion PUBLIC regolith_model)
+target_link_libraries(regolith_inversion PUBLIC regolith_model PRIVATE Ceres::ceres NLopt::nlopt)
 
 add_library(regolith_cases
   src/cases/toml_fields.cpp

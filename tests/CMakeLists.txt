@@ -25,7 +25,8 @@ regolith_test(cli_tests
 target_compile_definitions(cli_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 regolith_test(inversion_tests
   inversion/grid_posterior_test.cpp
-  inversion/calibration_test.cpp)
+  inversion/calibration_test.cpp
+  inversion/calibration_fit_test.cpp)
 regolith_test(cases_tests
   cases/case_file_test.cpp
   cases/constants_file_test.cpp)
