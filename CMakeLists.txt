@@ -63,6 +63,7 @@ add_library(regolith_cli
   src/cli/predict_command.cpp
   src/cli/predict_case.cpp
   src/cli/cases_command.cpp
+  src/cli/calibrate_command.cpp
   src/cli/csv.cpp)
 target_include_directories(regolith_cli PUBLIC include)
 target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion regolith_cases Boost::program_options Threads::Threads

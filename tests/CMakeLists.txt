@@ -21,7 +21,8 @@ regolith_test(cli_tests
   cli/predict_command_test.cpp
   cli/invert_command_test.cpp
   cli/cases_command_test.cpp
-  cli/predict_constants_test.cpp)
+  cli/predict_constants_test.cpp
+  cli/calibrate_command_test.cpp)
 target_compile_definitions(cli_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 regolith_test(inversion_tests
   inversion/grid_posterior_test.cpp

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "regolith/cli/calibrate_command.h"
 #include "regolith/cli/cases_command.h"
 #include "regolith/cli/errors.h"
 #include "regolith/cli/invert_command.h"
@@ -19,6 +20,7 @@ const char* kUsage =
     "  predict   depth, duration and peak deceleration of one impact, or a --batch of them\n"
     "  invert    friction angle or bulk density from a measured depth (and duration), with bands\n"
     "  cases     mission-case table (paper Table 2) from case files: Fr, regime, depth band\n"
+    "  calibrate fit f'_o, h', z'_1 (and alpha, eta) to (Fr, depth) data; rank the Table 1 laws\n"
     "  demo      the paper's 1 kg, 10 cm sphere on glass beads at Earth and Phobos gravity\n\n"
     "Example:\n"
     "  regolith predict --mass 1 --diameter 0.1 --gravity 9.81 --velocity 1 \\\n"
@@ -43,6 +45,7 @@ int main(int argc, char** argv) {
     if (cmd == "invert") return invert_command(args, std::cout, std::cerr);
     if (cmd == "demo") return demo_command(args, std::cout, std::cerr);
     if (cmd == "cases") return cases_command(args, std::cout, std::cerr);
+    if (cmd == "calibrate") return calibrate_command(args, std::cout, std::cerr);
     std::cerr << "regolith: command = " << cmd << " is unknown; commands: predict, invert, demo\n";
     return kExitBadInput;
   } catch (const InputError& e) {

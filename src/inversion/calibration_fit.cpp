@@ -68,6 +68,7 @@ struct CoreResult {
   std::vector<std::vector<double>> covariance_u;   // unscaled (J^T J)^-1 in u
   int local_minima = 0;
   int starts = 0;
+  bool polished = false;   // Ceres improved on the BOBYQA optimum
 };
 
 CoreResult least_squares(const Problem& pb, int starts_per_axis) {
@@ -152,9 +153,17 @@ CoreResult least_squares(const Problem& pb, int starts_per_axis) {
   so.gradient_tolerance = 1e-16;
   so.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
+  const std::vector<double> bobyqa_u = out.u;
   ceres::Solve(so, &problem, &summary);
-  out.converged = summary.IsSolutionUsable();
   out.ssr = sum_of_squares(pb, out.u.data(), data.r);
+  // A polish that cannot evaluate its difference stencil (the optimum next to a no-arrest
+  // boundary) leaves the BOBYQA optimum, which is a converged minimum in its own right.
+  out.polished = summary.IsSolutionUsable() && out.ssr <= minima_ssr[best];
+  if (!out.polished) {
+    out.u = bobyqa_u;
+    out.ssr = minima_ssr[best];
+  }
+  out.converged = true;
 
   // Ceres returns the unscaled (J^T J)^-1: the residuals carry no sigmas, so the caller scales
   // it by the residual variance s^2 = SSR / (n - k).
@@ -201,8 +210,10 @@ void finish(LawFitResult& f, const CoreResult& c) {
       for (int j = 0; j < k; ++j)
         f.covariance[i][j] = f.values[i] * f.values[j] * c.covariance_u[i][j] * s2;
   f.method = "nlopt bobyqa multi-start (" + std::to_string(c.starts) + " starts, " +
-             std::to_string(c.local_minima) + " distinct minima) + ceres levenberg-marquardt; "
-             "covariance (J^T J)^-1 s^2";
+             std::to_string(c.local_minima) + " distinct minima)" +
+             (c.polished ? " + ceres levenberg-marquardt" : " (ceres polish not possible there)") +
+             "; covariance (J^T J)^-1 s^2";
+  if (!c.covariance_ok) f.note = "covariance undetermined (rank-deficient Jacobian at the optimum)";
 }
 
 }  // namespace
@@ -303,6 +314,7 @@ std::vector<LawFitResult> fit_table1_laws(const std::vector<DepthPoint>& data,
   const double m = ctx.projectile.mass_kg, D = ctx.projectile.diameter_m, g = ctx.gravity_mps2;
   std::vector<LawFitResult> out;
   for (const auto& info : model::law_catalogue()) {
+    if (info.name == "sunday2022") continue;   // fit_eq12
     LawFitResult f;
     f.law = info.name;
     f.points = static_cast<int>(pts.size());

@@ -112,7 +112,7 @@ TEST(CalibrationFit, TableOneLawsRankedEq12DataPreferEq12OverFrictionOnlyLaws) {
   model::LawContext ctx{model::Projectile{1.0, 0.1, std::nullopt, std::nullopt},
                         model::Material{22.0 * M_PI / 180.0, 1400.0}, 9.81};
   std::vector<LawFitResult> fits = fit_table1_laws(d, {}, ctx);
-  EXPECT_EQ(fits.size(), model::law_catalogue().size());
+  EXPECT_EQ(fits.size(), model::law_catalogue().size() - 1);   // all but sunday2022 itself
   fits.push_back(fit_eq12(d, {}));
   rank_by_aic(fits);
   std::vector<std::string> order;

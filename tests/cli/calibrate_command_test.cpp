@@ -1,0 +1,104 @@
+// `regolith calibrate`: the constants file it writes reads back and drives predict; JSON keys;
+// bad input is exit 2 with one line and no file written.
+#include "regolith/cli/calibrate_command.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <unistd.h>
+
+#include "regolith/cases/constants_file.h"
+#include "regolith/model/eq12_closed_form.h"
+
+namespace regolith::cli {
+namespace {
+
+struct Outcome {
+  int rc;
+  std::string out, err;
+};
+
+Outcome calibrate(std::vector<std::string> args) {
+  std::ostringstream out, err;
+  const int rc = calibrate_command(args, out, err);
+  return {rc, out.str(), err.str()};
+}
+
+std::string temp_path(const std::string& name) {
+  return ::testing::TempDir() + "regolith_calibrate_" + std::to_string(::getpid()) + "_" + name;
+}
+
+// The paper's fit constants (1 kg sphere) at 25 Froude numbers 3-10, with 1 % of D noise.
+std::string sweep_file() {
+  const std::string path = temp_path("sweep.csv");
+  std::ofstream f(path);
+  f << "froude,z_stop_over_d,label\n";
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  const model::ScaledDrag s{4.07, 1.66, 0.4};
+  for (int i = 0; i < 25; ++i) {
+    const double fr = 3.0 + 7.0 * i / 24.0;
+    f << fr << ',' << model::depth_scaled(s, fr) + noise(rng) << ",dem\n";
+  }
+  return path;
+}
+
+TEST(CalibrateCommand, WritesAConstantsFileThatReadsBack) {
+  const std::string out = temp_path("lab.toml");
+  std::filesystem::remove(out);
+  const Outcome r = calibrate({sweep_file(), "--no-laws", "--out", out, "--format", "json"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const cases::ConstantsFile c = cases::read_constants_file(out);
+  ASSERT_TRUE(c.fit && c.derived_at && c.summary);
+  EXPECT_EQ(c.fit->value.f0_prime_kg, j["fit"]["parameters"]["f0_prime"]["value"].get<double>());
+  EXPECT_EQ(c.scaling.value.alpha, j["scaling"]["alpha"].get<double>());
+  EXPECT_EQ(c.summary->points, 25);
+  EXPECT_EQ(c.derived_at->friction_angle_deg, 22.0);
+  // The truth lies inside the reported 95 % interval for this seed (the coverage over many seeds
+  // is tested in inversion/calibration_fit_test.cpp).
+  for (const char* k : {"f0_prime", "h_prime", "z1_ratio"}) {
+    const auto ci = j["fit"]["parameters"][k]["ci95"];
+    const double truth = std::string(k) == "f0_prime" ? 4.07 : std::string(k) == "h_prime" ? 1.66 : 0.4;
+    EXPECT_LE(ci[0].get<double>(), truth) << k;
+    EXPECT_GE(ci[1].get<double>(), truth) << k;
+  }
+}
+
+TEST(CalibrateCommand, TableRanksTheLaws) {
+  const Outcome r = calibrate({sweep_file()});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("Laws ranked by AIC"), std::string::npos);
+  EXPECT_NE(r.out.find("lohse2004"), std::string::npos);
+  EXPECT_NE(r.out.find("alpha = "), std::string::npos);
+}
+
+TEST(CalibrateCommand, BadInputIsExitTwoAndWritesNothing) {
+  const std::string out = temp_path("never.toml");
+  std::filesystem::remove(out);
+  const Outcome range = calibrate({sweep_file(), "--fr-range", "20:30", "--out", out});
+  EXPECT_EQ(range.rc, 2);
+  EXPECT_NE(range.err.find("0 points lie in the Froude range 20:30"), std::string::npos) << range.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const Outcome syntax = calibrate({sweep_file(), "--fr-range", "5"});
+  EXPECT_EQ(syntax.err, "regolith calibrate: --fr-range = 5 is not LO:HI\n");
+  const std::string bad = temp_path("bad.csv");
+  std::ofstream(bad) << "fr,depth\n3,0.5\n";
+  const Outcome cols = calibrate({bad});
+  EXPECT_EQ(cols.rc, 2);
+  EXPECT_EQ(cols.err, "regolith calibrate: " + bad + ": needs columns froude,z_stop_over_d or velocity,gravity,z_stop\n");
+  const std::string neg = temp_path("neg.csv");
+  std::ofstream(neg) << "froude,z_stop_over_d\n3,0.5\n4,-0.1\n";
+  const Outcome value = calibrate({neg});
+  EXPECT_EQ(value.rc, 2);
+  EXPECT_NE(value.err.find(neg + " line 3: z_stop_over_d"), std::string::npos) << value.err;
+  EXPECT_EQ(calibrate({sweep_file(), "--friction-angle", "95"}).rc, 2);
+  EXPECT_EQ(calibrate({}).rc, 2);
+}
+
+}  // namespace
+}  // namespace regolith::cli
