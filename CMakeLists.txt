@@ -53,7 +53,8 @@ add_library(regolith_cases
   src/cases/toml_fields.cpp
   src/cases/case_file.cpp
   src/cases/case_table.cpp
-  src/cases/constants_file.cpp)
+  src/cases/constants_file.cpp
+  src/cases/sensitivity.cpp)
 target_include_directories(regolith_cases PUBLIC include)
 target_link_libraries(regolith_cases PUBLIC regolith_model PRIVATE toml11::toml11)
 
@@ -64,6 +65,7 @@ add_library(regolith_cli
   src/cli/predict_case.cpp
   src/cli/cases_command.cpp
   src/cli/calibrate_command.cpp
+  src/cli/sensitivity_command.cpp
   src/cli/csv.cpp)
 target_include_directories(regolith_cli PUBLIC include)
 target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion regolith_cases Boost::program_options Threads::Threads

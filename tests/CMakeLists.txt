@@ -22,7 +22,8 @@ regolith_test(cli_tests
   cli/invert_command_test.cpp
   cli/cases_command_test.cpp
   cli/predict_constants_test.cpp
-  cli/calibrate_command_test.cpp)
+  cli/calibrate_command_test.cpp
+  cli/sensitivity_command_test.cpp)
 target_compile_definitions(cli_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 regolith_test(inversion_tests
   inversion/grid_posterior_test.cpp
@@ -30,5 +31,6 @@ regolith_test(inversion_tests
   inversion/calibration_fit_test.cpp)
 regolith_test(cases_tests
   cases/case_file_test.cpp
-  cases/constants_file_test.cpp)
+  cases/constants_file_test.cpp
+  cases/sensitivity_test.cpp)
 target_compile_definitions(cases_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

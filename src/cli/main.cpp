@@ -9,6 +9,7 @@
 #include "regolith/cli/errors.h"
 #include "regolith/cli/invert_command.h"
 #include "regolith/cli/predict_command.h"
+#include "regolith/cli/sensitivity_command.h"
 
 namespace {
 
@@ -21,6 +22,7 @@ const char* kUsage =
     "  invert    friction angle or bulk density from a measured depth (and duration), with bands\n"
     "  cases     mission-case table (paper Table 2) from case files: Fr, regime, depth band\n"
     "  calibrate fit f'_o, h', z'_1 (and alpha, eta) to (Fr, depth) data; rank the Table 1 laws\n"
+    "  sensitivity depth against friction angle, density and Fr (paper Figs. 11-12), CSV and PNG\n"
     "  demo      the paper's 1 kg, 10 cm sphere on glass beads at Earth and Phobos gravity\n\n"
     "Example:\n"
     "  regolith predict --mass 1 --diameter 0.1 --gravity 9.81 --velocity 1 \\\n"
@@ -46,6 +48,7 @@ int main(int argc, char** argv) {
     if (cmd == "demo") return demo_command(args, std::cout, std::cerr);
     if (cmd == "cases") return cases_command(args, std::cout, std::cerr);
     if (cmd == "calibrate") return calibrate_command(args, std::cout, std::cerr);
+    if (cmd == "sensitivity") return sensitivity_command(args, std::cout, std::cerr);
     std::cerr << "regolith: command = " << cmd << " is unknown; commands: predict, invert, demo\n";
     return kExitBadInput;
   } catch (const InputError& e) {
