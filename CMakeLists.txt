@@ -18,6 +18,7 @@ find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(toml11 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(REGOLITH_SANITIZE)
@@ -50,9 +51,19 @@ add_library(regolith_inversion
   src/inversion/coverage.cpp
   src/inversion/ensemble_sampler.cpp
   src/inversion/sample_posterior.cpp
-  src/inversion/laplace_fit.cpp)
+  src/inversion/laplace_fit.cpp
+  src/inversion/calibration_fit.cpp)
 target_include_directories(regolith_inversion PUBLIC include)
 target_link_libraries(regolith_inversion PUBLIC regolith_model Eigen3::Eigen Ceres::ceres NLopt::nlopt)
+
+add_library(regolith_cases
+  src/cases/toml_fields.cpp
+  src/cases/case_file.cpp
+  src/cases/case_table.cpp
+  src/cases/constants_file.cpp
+  src/cases/sensitivity.cpp)
+target_include_directories(regolith_cases PUBLIC include)
+target_link_libraries(regolith_cases PUBLIC regolith_model PRIVATE toml11::toml11)
 
 add_library(regolith_cli
   src/cli/output.cpp
@@ -64,9 +75,12 @@ add_library(regolith_cli
   src/cli/demo_command.cpp
   src/cli/predict_command.cpp
   src/cli/predict_case.cpp
+  src/cli/cases_command.cpp
+  src/cli/calibrate_command.cpp
+  src/cli/sensitivity_command.cpp
   src/cli/csv.cpp)
 target_include_directories(regolith_cli PUBLIC include)
-target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion Boost::program_options Threads::Threads
+target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion regolith_cases Boost::program_options Threads::Threads
   nlohmann_json::nlohmann_json)
 
 add_executable(regolith src/cli/main.cpp)

@@ -20,7 +20,12 @@ regolith_test(integrate_tests
 regolith_test(cli_tests
   cli/predict_command_test.cpp
   cli/invert_command_test.cpp
-  cli/sbc_command_test.cpp)
+  cli/sbc_command_test.cpp
+  cli/cases_command_test.cpp
+  cli/predict_constants_test.cpp
+  cli/calibrate_command_test.cpp
+  cli/sensitivity_command_test.cpp)
+target_compile_definitions(cli_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 regolith_test(inversion_tests
   inversion/grid_posterior_test.cpp
   inversion/calibration_test.cpp
@@ -28,4 +33,10 @@ regolith_test(inversion_tests
   inversion/site_grid_test.cpp
   inversion/ensemble_sampler_test.cpp
   inversion/laplace_fit_test.cpp
-  inversion/methods_agree_test.cpp)
+  inversion/methods_agree_test.cpp
+  inversion/calibration_fit_test.cpp)
+regolith_test(cases_tests
+  cases/case_file_test.cpp
+  cases/constants_file_test.cpp
+  cases/sensitivity_test.cpp)
+target_compile_definitions(cases_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
