@@ -14,6 +14,7 @@
 #include <random>
 #include <sstream>
 
+#include "regolith/cases/constants_file.h"
 #include "regolith/cli/csv.h"
 #include "regolith/cli/errors.h"
 #include "regolith/cli/invert_inputs.h"
@@ -42,8 +43,10 @@ std::string usage() {
          "         [--friction-angle-range LO:HI] [--bulk-density-range LO:HI]   (uniform prior)\n"
          "         [--mass-sigma KG] [--diameter-sigma M] [--gravity-sigma M/S2]\n"
          "         [--alpha A [--alpha-sigma S]] [--eta E [--eta-sigma S]]\n"
-         "         [--z1-ratio Z [--z1-ratio-sigma S]] [--projectile-density KG/M3] [--area M2]\n"
-         "         [--method grid] [--nuisance-points N] [--posterior FILE.csv] [--plot FILE.png]\n"
+         "         [--z1-ratio Z [--z1-ratio-sigma S]] [--constants FILE.toml]\n"
+         "         [--projectile-density KG/M3] [--area M2]\n"
+         "         [--method grid|mcmc|lsq] [--nuisance-points N] [--seed S] [--samples FILE.csv]\n"
+         "         [--posterior FILE.csv] [--plot FILE.png]\n"
          "         [--batch OBS.csv [--keep-going]] [--format table|markdown|json|csv]\n\n"
          "Inverts a measured penetration depth (from first contact) and optionally a collision\n"
          "duration (compared with the model's t_stop_vstar) for the regolith's friction angle, its\n"
@@ -268,6 +271,21 @@ inversion::SitePosterior solve_checked(const inversion::SiteProblem& site, const
   return post;
 }
 
+// --constants FILE: the scaling constants and their covariance from a calibration, instead of
+// the paper's values; not combined with --alpha, --eta, --z1-ratio or their sigmas.
+void apply_constants_file(const po::variables_map& vm, inversion::SiteProblem& site) {
+  if (!vm.count("constants")) return;
+  for (const char* f : {"alpha", "eta", "z1-ratio", "alpha-sigma", "eta-sigma", "z1-ratio-sigma"})
+    if (vm.count(f))
+      throw InputError(std::string("--") + f + " cannot be combined with --constants (the file "
+                       "carries alpha, eta, z1' and their covariance)");
+  try {
+    site.constants = cases::read_constants_file(vm["constants"].as<std::string>()).scaling;
+  } catch (const cases::CaseFileError& e) {
+    throw InputError(std::string("--constants: ") + e.what());
+  }
+}
+
 std::string underscored(std::string s) {
   std::replace(s.begin(), s.end(), '-', '_');
   return s;
@@ -340,6 +358,7 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
         const FieldSource src = row_source(rows[n], values);
         if (n == 0) {
           site = read_site(src);
+          apply_constants_file(vm, site);
           first_values = values;
         } else {
           // Site-level fields must agree with the site's first row.
@@ -437,6 +456,9 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
       ("max-steps", po::value<std::string>(),
        "mcmc: cap on steps per walker, extensions to 50 autocorrelation times included (40000)")
       ("samples", po::value<std::string>(), "mcmc: write the kept samples to FILE.csv")
+      ("constants", po::value<std::string>(),
+       "constants file (TOML, regolith calibrate --out): alpha, eta, z1' and their covariance, "
+       "marginalized")
       ("nuisance-points", po::value<std::string>(),
        "Gauss-Hermite points per nuisance (default: chosen from the data)")
       ("posterior", po::value<std::string>(), "write the posterior density to FILE.csv")
@@ -505,6 +527,7 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
     };
     flags.name = [](const std::string& key) { return "--" + key; };
     inversion::SiteProblem site = read_site(flags);
+    apply_constants_file(vm, site);
     site.impacts.push_back(read_impact(flags, "the impact", site.gravity_mps2.value));
     if ((vm.count("plot") || vm.count("posterior")) && settings.method != "grid" &&
         site.solve_for == inversion::FreeSet::both)

@@ -384,6 +384,34 @@ TEST(InvertCommand, MethodOptionsAreCheckedAndNamed) {
   }
 }
 
+TEST(InvertCommand, ConstantsFileCovarianceWidensTheBand) {
+  const std::string path = temp_path("constants.toml");
+  write_text(path,
+             "schema = \"regolith-constants-1\"\nmethod = \"test\"\nsource = \"test\"\n"
+             "[scaling]\nalpha = 19.6\neta = 3.7\nz1_ratio = 0.4\n"
+             "covariance = [[4.0, 0.3, 0.0], [0.3, 0.25, 0.0], [0.0, 0.0, 0.0]]\n");
+  const auto args = with(kBase, {"--solve-for", "friction-angle", "--bulk-density", "1400",
+                                 "--format", "json"});
+  const Outcome exact = invert(args);
+  const Outcome cov = invert(with(args, {"--constants", path}));
+  ASSERT_EQ(cov.rc, 0) << cov.err;
+  const auto je = nlohmann::json::parse(exact.out), jc = nlohmann::json::parse(cov.out);
+  auto width = [](const nlohmann::json& j) {
+    return j["ci68"][1].get<double>() - j["ci68"][0].get<double>();
+  };
+  EXPECT_GT(width(jc), 1.05 * width(je));
+  const std::string n = jc["nuisance"];
+  EXPECT_NE(n.find("(alpha)"), std::string::npos) << n;
+  EXPECT_NE(n.find("(eta)"), std::string::npos) << n;
+  const Outcome both = invert(with(args, {"--constants", path, "--alpha", "20"}));
+  EXPECT_EQ(both.rc, 2);
+  EXPECT_NE(both.err.find("--alpha cannot be combined with --constants"), std::string::npos);
+  const Outcome missing = invert(with(args, {"--constants", path + ".none"}));
+  EXPECT_EQ(missing.rc, 2);
+  EXPECT_NE(missing.err.find("--constants"), std::string::npos) << missing.err;
+  std::remove(path.c_str());
+}
+
 TEST(InvertCommand, HelpHasAnExample) {
   const Outcome r = invert({"--help"});
   EXPECT_EQ(r.rc, 0);
