@@ -6,6 +6,8 @@
 // Cases (the paper's 1 kg, 10 cm sphere, Phobos g 0.0057 m/s^2, 0.1 m/s, 1400 kg/m^3 known):
 //  skewed      depth sigma 5 mm on 6.5 cm (25 deg), no nuisance: a skewed angle posterior;
 //  bound       depth made at 58 deg, sigma 20 %: the 60 deg prior bound cuts the posterior;
+//  spike_at_bound  depth made at 62 deg, sigma 1 %: beyond the prior, all mass in a thin layer
+//              against the 60 deg bound;
 //  ridge       angle and density both free, one depth to 1 % or 0.1 %: a narrow curved ridge
 //              (MODEL-NOTES "Sensitivity"); reference: a 4000 x 4000 tensor grid;
 //  near_mg     prior 5:60 deg, depth made at 6 deg (f_o / m g = 1.06), sigma 5 %: the depth's
@@ -144,6 +146,8 @@ int write_method_failures(const std::string& path) {
   one_d(out, "skewed", phobos_site(0.005, 0.0));
   const double z58 = depth_at(58.0, 1400.0);
   one_d(out, "bound", site_with_depth(z58, 0.2 * z58));
+  const double z62 = depth_at(62.0, 1400.0);
+  one_d(out, "spike_at_bound", site_with_depth(z62, 0.01 * z62));
   {
     const double z6 = depth_at(6.0, 1400.0);
     SiteProblem s = site_with_depth(z6, 0.05 * z6);
