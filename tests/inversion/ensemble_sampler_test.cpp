@@ -181,5 +181,31 @@ TEST(EnsembleSampler, MassPiledAgainstAPriorBoundIsFlagged) {
   EXPECT_LE(p.parameters[0].ci95_hi, 60.0);
 }
 
+TEST(EnsembleSampler, BothFreeFromTwoImpactsGivesTwoSummariesAroundTheTruth) {
+  // Two impacts at 0.1 and 2 m/s separate the angle from the density (MODEL-NOTES).
+  SiteProblem s = test::phobos_site(30.0, 0.0, 0.0, 0.01);
+  s.solve_for = FreeSet::both;
+  SiteProblem fast = test::phobos_site(30.0, 0.0, 0.0, 0.01);
+  fast.impacts[0].velocity_mps.value = 2.0;
+  const Problem gp = test::grid_problem(fast);
+  fast.impacts[0].obs.depth_m = test::forward_truth(gp, 30.0, gp.known.froude).depth_m;
+  fast.impacts[0].obs.depth_sigma_m = 0.01 * fast.impacts[0].obs.depth_m;
+  s.impacts.push_back(fast.impacts[0]);
+  const JointModel m(s);
+  const std::vector<double> start = {30.0, 1400.0};   // a supplied start
+  std::mt19937_64 rng(4);
+  const McmcPosterior p = sample_posterior(m, EnsembleOptions{}, rng, &start);
+  ASSERT_EQ(p.parameters.size(), 2u);
+  EXPECT_EQ(p.parameters[0].target, Target::friction_angle);
+  EXPECT_EQ(p.parameters[1].target, Target::bulk_density);
+  EXPECT_EQ(p.start, start);
+  EXPECT_FALSE(p.chain.chain_too_short) << p.chain.message;
+  // Noise-free depths: the truth lies inside each 95 % interval (a fixed-seed draw).
+  EXPECT_LT(p.parameters[0].ci95_lo, 30.0);
+  EXPECT_GT(p.parameters[0].ci95_hi, 30.0);
+  EXPECT_LT(p.parameters[1].ci95_lo, 1400.0);
+  EXPECT_GT(p.parameters[1].ci95_hi, 1400.0);
+}
+
 }  // namespace
 }  // namespace regolith::inversion
