@@ -45,6 +45,9 @@ target_link_libraries(regolith_model PUBLIC regolith_integrate Boost::headers)
 add_library(regolith_inversion
   src/inversion/grid_posterior.cpp
   src/inversion/joint_model.cpp
+  src/inversion/posterior_1d.cpp
+  src/inversion/site_grid.cpp
+  src/inversion/coverage.cpp
   src/inversion/ensemble_sampler.cpp
   src/inversion/sample_posterior.cpp
   src/inversion/laplace_fit.cpp)
@@ -54,6 +57,11 @@ target_link_libraries(regolith_inversion PUBLIC regolith_model Eigen3::Eigen Cer
 add_library(regolith_cli
   src/cli/output.cpp
   src/cli/invert_command.cpp
+  src/cli/invert_inputs.cpp
+  src/cli/invert_report.cpp
+  src/cli/gnuplot.cpp
+  src/cli/sbc_command.cpp
+  src/cli/demo_command.cpp
   src/cli/predict_command.cpp
   src/cli/predict_case.cpp
   src/cli/csv.cpp)

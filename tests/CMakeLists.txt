@@ -19,11 +19,13 @@ regolith_test(integrate_tests
   integrate/trajectory_test.cpp)
 regolith_test(cli_tests
   cli/predict_command_test.cpp
-  cli/invert_command_test.cpp)
+  cli/invert_command_test.cpp
+  cli/sbc_command_test.cpp)
 regolith_test(inversion_tests
   inversion/grid_posterior_test.cpp
   inversion/calibration_test.cpp
   inversion/joint_model_test.cpp
+  inversion/site_grid_test.cpp
   inversion/ensemble_sampler_test.cpp
   inversion/laplace_fit_test.cpp
   inversion/methods_agree_test.cpp)
