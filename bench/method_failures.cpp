@@ -1,5 +1,5 @@
 // Where each inversion method breaks, measured (docs/inversion.md, "Where the methods break"):
-// four stress cases on the JointModel posterior, each inverted by grid (1-D) or a uniform 2-D
+// six stress cases on the JointModel posterior, each inverted by grid (1-D) or a uniform 2-D
 // tensor grid, mcmc and lsq, the 95 % bounds compared with a converged reference, and what each
 // method reports there. Output: a markdown table.
 //
