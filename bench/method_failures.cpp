@@ -25,6 +25,7 @@
 #include "regolith/inversion/ensemble_sampler.h"
 #include "regolith/inversion/grid_posterior.h"
 #include "regolith/inversion/laplace_fit.h"
+#include "regolith/inversion/site_grid.h"
 #include "regolith/model/eq12_closed_form.h"
 
 namespace regolith_bench {
@@ -167,6 +168,16 @@ int write_method_failures(const std::string& path) {
       const std::string method = "2-D grid " + std::to_string(n) + "^2";
       row(out, name.c_str(), method.c_str(), b, ref, "-",
           "uniform tensor grid of the joint density; reference 4000^2");
+    }
+    {
+      // The site grid regolith invert --method grid uses: zoomed coarse passes, then each
+      // marginal by nested adaptive quadrature.
+      const long before = m.evaluations();
+      const SitePosterior g = site_grid_posterior(m);
+      const std::string note = "site grid (nested adaptive marginals), " +
+                               std::to_string(m.evaluations() - before) + " evaluations";
+      row(out, name.c_str(), "grid (site grid)", {g.parameters[0].ci95_lo, g.parameters[0].ci95_hi},
+          ref, join(g.flags), note);
     }
     std::mt19937_64 rng(1);
     const McmcPosterior r = sample_posterior(m, EnsembleOptions{}, rng);

@@ -544,6 +544,11 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
                               std::to_string(post.chi2_dof) + " degrees of freedom, p < 0.001)");
     }
   }
+  // One flag per kind (each marginal may raise the same one; its messages say which).
+  std::vector<std::string> unique;
+  for (const auto& f : post.flags)
+    if (std::find(unique.begin(), unique.end(), f) == unique.end()) unique.push_back(f);
+  post.flags = unique;
   post.evaluations = m.evaluations() - evals_before;
   return post;
 }
