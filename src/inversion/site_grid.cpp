@@ -526,6 +526,39 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     }
   }
 
+  // Per impact at the nominal inputs: the depths the prior box reaches (depth falls as either
+  // parameter rises, so the box's corners bound it) and whether its low corner has no arrest.
+  {
+    std::vector<double> lo_corner(m.dimension(), 0.0), hi_corner(m.dimension(), 0.0);
+    for (int k = 0; k < nf; ++k) {
+      lo_corner[k] = priors[k].lo;
+      hi_corner[k] = priors[k].hi;
+    }
+    bool no_arrest = false;
+    for (std::size_t i = 0; i < p.impacts.size(); ++i) {
+      const double z_max = m.forward(lo_corner.data(), i).depth_m;
+      const double z_min = m.forward(hi_corner.data(), i).depth_m;
+      no_arrest = no_arrest || !std::isfinite(z_max);
+      const auto& obs = p.impacts[i].obs;
+      if (obs.depth_m + 3.0 * obs.depth_sigma_m < z_min ||
+          obs.depth_m - 3.0 * obs.depth_sigma_m > z_max) {
+        if (std::find(post.flags.begin(), post.flags.end(), "observation_outside_model_range") ==
+            post.flags.end())
+          post.flags.push_back("observation_outside_model_range");
+        post.messages.push_back("observation_outside_model_range: " + p.impacts[i].label +
+                                ": depth " + num(obs.depth_m) +
+                                " m is more than 3 sigma outside the depths the prior range "
+                                "reaches, [" + num(z_min) + ", " +
+                                (std::isfinite(z_max) ? num(z_max) : "inf") + "] m (nominal inputs)");
+      }
+    }
+    if (no_arrest) {
+      post.flags.push_back("no_arrest_region");
+      post.messages.push_back("no_arrest_region: part of the prior range predicts no arrest "
+                              "(f_o <= m g) for at least one impact at the nominal inputs");
+    }
+  }
+
   // Posterior predictive check over all coordinates.
   int n_obs = 0;
   for (const auto& im : p.impacts) n_obs += im.obs.duration_s ? 2 : 1;

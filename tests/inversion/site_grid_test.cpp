@@ -162,6 +162,27 @@ TEST(SiteGrid, ExtraNuisancesWidenTheInterval) {
   }
 }
 
+TEST(SiteGrid, FlagsADepthNoPriorValueReachesAndANoArrestRegion) {
+  SiteProblem s;
+  s.bulk_density_kgpm3 = {1400.0, 0.0};
+  s.gravity_mps2 = {kG, 0.0};
+  s.impacts.push_back(impact(1.0, 0.1, truth(1.0, 0.1, kG, 30.0, 1400.0).depth_m, 0.002));
+  s.impacts.push_back(impact(1.0, 0.1, 0.0005, 0.0001));   // far shallower than 60 deg gives
+  const SitePosterior post = site_grid_posterior(JointModel(s));
+  EXPECT_TRUE(has_flag(post, "observation_outside_model_range"));
+  bool named = false;
+  for (const auto& m : post.messages) named = named || m.find("impact: depth 0.0005 m") != std::string::npos;
+  EXPECT_TRUE(named);
+  // A 100 kg/m^3 bed under 5 deg does not stop the sphere (f_o < m g).
+  SiteProblem light = s;
+  light.impacts.pop_back();
+  light.bulk_density_kgpm3.value = 100.0;
+  light.friction_angle_prior = {2.0, 60.0};
+  light.impacts[0].obs.depth_m = truth(1.0, 0.1, kG, 30.0, 100.0).depth_m;
+  light.impacts.push_back(light.impacts[0]);
+  EXPECT_TRUE(has_flag(site_grid_posterior(JointModel(light)), "no_arrest_region"));
+}
+
 TEST(SiteGrid, RefusesARuleBeyondItsNodeBudget) {
   SiteProblem s;
   s.bulk_density_kgpm3 = {1400.0, 100.0};
