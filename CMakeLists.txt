@@ -45,9 +45,13 @@ target_link_libraries(regolith_model PUBLIC regolith_integrate Boost::headers)
 
 add_library(regolith_inversion
   src/inversion/grid_posterior.cpp
+  src/inversion/joint_model.cpp
+  src/inversion/posterior_1d.cpp
+  src/inversion/site_grid.cpp
+  src/inversion/coverage.cpp
   src/inversion/calibration_fit.cpp)
 target_include_directories(regolith_inversion PUBLIC include)
-target_link_libraries(regolith_inversion PUBLIC regolith_model PRIVATE Ceres::ceres NLopt::nlopt)
+target_link_libraries(regolith_inversion PUBLIC regolith_model Eigen3::Eigen NLopt::nlopt PRIVATE Ceres::ceres)
 
 add_library(regolith_cases
   src/cases/toml_fields.cpp
@@ -61,6 +65,11 @@ target_link_libraries(regolith_cases PUBLIC regolith_model PRIVATE toml11::toml1
 add_library(regolith_cli
   src/cli/output.cpp
   src/cli/invert_command.cpp
+  src/cli/invert_inputs.cpp
+  src/cli/invert_report.cpp
+  src/cli/gnuplot.cpp
+  src/cli/sbc_command.cpp
+  src/cli/demo_command.cpp
   src/cli/predict_command.cpp
   src/cli/predict_case.cpp
   src/cli/cases_command.cpp

@@ -20,6 +20,7 @@ regolith_test(integrate_tests
 regolith_test(cli_tests
   cli/predict_command_test.cpp
   cli/invert_command_test.cpp
+  cli/sbc_command_test.cpp
   cli/cases_command_test.cpp
   cli/predict_constants_test.cpp
   cli/calibrate_command_test.cpp
@@ -28,6 +29,8 @@ target_compile_definitions(cli_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOUR
 regolith_test(inversion_tests
   inversion/grid_posterior_test.cpp
   inversion/calibration_test.cpp
+  inversion/joint_model_test.cpp
+  inversion/site_grid_test.cpp
   inversion/calibration_fit_test.cpp)
 regolith_test(cases_tests
   cases/case_file_test.cpp
