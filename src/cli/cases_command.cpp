@@ -9,6 +9,7 @@
 
 #include "regolith/cases/case_file.h"
 #include "regolith/cases/case_table.h"
+#include "regolith/cases/constants_file.h"
 #include "regolith/cli/errors.h"
 #include "regolith/cli/output.h"
 
@@ -94,13 +95,13 @@ std::string band(double lo, double hi, const char* unit) {
 }
 
 std::string usage() {
-  return "Usage: regolith cases DIR_OR_FILE... [--format table|markdown|json|csv]\n\n"
+  return "Usage: regolith cases DIR_OR_FILE... [--format table|markdown|json|csv] [--constants FILE]\n\n"
          "Reads mission-case files (TOML, docs/mission-cases.md; a folder contributes its *.toml\n"
          "files) and prints one row per event: impact speed v_c [m/s], gravity g [m/s^2],\n"
          "effective diameter D' = 2 sqrt(A/pi) [m], Froude number Fr = v_c / sqrt(g D'), regime,\n"
          "and the penetration depth z_stop [m] and duration t_stop [s] over the material's\n"
          "friction-angle range (Eq. 12 closed forms, physical path, alpha 19.6, eta 3.7,\n"
-         "z1' 0.4). Validity: 'tested' for Fr <= 10, 'extrapolated' beyond (paper Sect. 4.2).\n\n"
+         "z1' 0.4, or --constants). Validity: 'tested' for Fr <= 10, 'extrapolated' beyond (paper Sect. 4.2).\n\n"
          "Example (the paper's Table 2):\n"
          "  regolith cases mission_cases/ --format markdown\n\n";
 }
@@ -113,6 +114,8 @@ int cases_command(const std::vector<std::string>& args, std::ostream& out, std::
       "format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv")(
       "angle-samples", po::value<std::string>()->default_value("33"),
       "friction angles evaluated over each material's range, ends included (2-1000)")(
+      "constants", po::value<std::string>(),
+      "constants file (TOML, docs/calibration.md): alpha, eta, z1' (default: paper Eq. 12)")(
       "paths", po::value<std::vector<std::string>>(), "case files or folders");
   po::positional_options_description pos;
   pos.add("paths", -1);
@@ -137,6 +140,13 @@ int cases_command(const std::vector<std::string>& args, std::ostream& out, std::
       throw InputError("--angle-samples = " + vm["angle-samples"].as<std::string>() +
                        " is out of range: must be an integer in [2, 1000]");
     opt.angle_samples = static_cast<int>(samples);
+    if (vm.count("constants")) {
+      try {
+        opt.constants = cases::read_constants_file(vm["constants"].as<std::string>()).scaling.value;
+      } catch (const cases::CaseFileError& e) {
+        throw InputError(std::string("--constants: ") + e.what());
+      }
+    }
 
     std::vector<cases::CaseRow> rows;
     try {
@@ -183,8 +193,10 @@ int cases_command(const std::vector<std::string>& args, std::ostream& out, std::
                              "Fr", "regime", "z_stop", "t_stop", "phi [deg]", "validity"},
                             cells, fmt == Format::markdown);
         out << (fmt == Format::markdown ? "\n" : "")
-            << "Method: Eq. 12 closed forms (physical path, alpha 19.6, eta 3.7, z1' 0.4); bands over "
-               "the friction-angle range. * some input is an assumption (see the case file).\n";
+            << "Method: Eq. 12 closed forms (physical path, alpha " << rounded_number(opt.constants.alpha)
+            << ", eta " << rounded_number(opt.constants.eta) << ", z1' " << rounded_number(opt.constants.z1_ratio)
+            << (vm.count("constants") ? " from " + vm["constants"].as<std::string>() : std::string())
+            << "); bands over the friction-angle range. * some input is an assumption (see the case file).\n";
         break;
       }
     }

@@ -63,6 +63,17 @@ TEST(CasesCommand, TableAndMarkdownNameTheMethod) {
   }
 }
 
+TEST(CasesCommand, ConstantsFileChangesTheBandAndIsNamed) {
+  const std::string paper = std::string(REGOLITH_SOURCE_DIR) + "/constants/sunday2022-eq12.toml";
+  const Outcome a = cases({kCases, "--format", "csv"});
+  const Outcome b = cases({kCases, "--format", "csv", "--constants", paper});
+  ASSERT_EQ(b.rc, 0) << b.err;
+  EXPECT_EQ(a.out, b.out);   // the shipped file holds the defaults
+  const Outcome t = cases({kCases, "--constants", paper});
+  EXPECT_NE(t.out.find("from " + paper), std::string::npos);
+  EXPECT_EQ(cases({kCases, "--constants", "/no/such.toml"}).rc, 2);
+}
+
 TEST(CasesCommand, BadInputIsExitTwoWithOneLine) {
   const Outcome none = cases({});
   EXPECT_EQ(none.rc, 2);
