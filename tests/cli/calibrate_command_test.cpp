@@ -69,8 +69,34 @@ TEST(CalibrateCommand, WritesAConstantsFileThatReadsBack) {
   }
 }
 
+TEST(CalibrateCommand, SiColumnsGiveTheSameFit) {
+  // The same impacts as velocity [m/s], gravity [m/s^2], z_stop [m] of a 0.1 m sphere at 0.1 m/s^2.
+  const std::string si = temp_path("si.csv");
+  {
+    std::ifstream in(sweep_file());
+    std::ofstream out(si);
+    std::string line;
+    std::getline(in, line);
+    out << "velocity,gravity,z_stop\n";
+    while (std::getline(in, line)) {
+      std::stringstream row(line);
+      std::string fr, z;
+      std::getline(row, fr, ',');
+      std::getline(row, z, ',');
+      out.precision(17);
+      out << std::stod(fr) * 0.1 << ",0.1," << std::stod(z) * 0.1 << "\n";   // sqrt(g D) = 0.1
+    }
+  }
+  const Outcome a = calibrate({sweep_file(), "--no-laws", "--format", "json"});
+  const Outcome b = calibrate({si, "--no-laws", "--format", "json"});
+  ASSERT_EQ(b.rc, 0) << b.err;
+  const double fa = nlohmann::json::parse(a.out)["fit"]["parameters"]["f0_prime"]["value"];
+  const double fb = nlohmann::json::parse(b.out)["fit"]["parameters"]["f0_prime"]["value"];
+  EXPECT_NEAR(fa, fb, 1e-6 * fa);   // the conversion rounds each point in its last digits
+}
+
 TEST(CalibrateCommand, TableRanksTheLaws) {
-  const Outcome r = calibrate({sweep_file()});
+  const Outcome r = calibrate({sweep_file(), "--starts", "2"});   // 8 starts: enough for the ranking check
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("Laws ranked by AIC"), std::string::npos);
   EXPECT_NE(r.out.find("lohse2004"), std::string::npos);
