@@ -285,7 +285,13 @@ int sensitivity_command(const std::vector<std::string>& args, std::ostream& out,
            << gp_quote(prefix + "-fig12.csv") << " using " << sel << ":(ok($4)) with lines lw 1 lc rgb '" << mc[i % 6] << "' notitle";
       }
       gp << "\n";
-      run_gnuplot(gp.str());
+      try {
+        run_gnuplot(gp.str());
+      } catch (...) {
+        std::remove(tmp11.c_str());   // no half-drawn figure is left behind
+        std::remove(tmp12.c_str());
+        throw;
+      }
       std::filesystem::rename(tmp11, png11);
       std::filesystem::rename(tmp12, png12);
     }
