@@ -109,18 +109,9 @@ inversion::SitePosterior from_parameters(const inversion::SiteProblem& site,
   inversion::SitePosterior post;
   post.solve_for = site.solve_for;
   for (const auto& p : params) {
-    inversion::ParameterSummary ps;
     const bool phi = p.target == inversion::Target::friction_angle;
-    ps.name = phi ? "friction_angle" : "bulk_density";
-    ps.unit = inversion::target_unit(p.target);
-    ps.prior = phi ? site.friction_angle_prior : site.bulk_density_prior;
-    ps.median = p.median;
-    ps.map = p.map;
-    ps.ci68_lo = p.ci68_lo;
-    ps.ci68_hi = p.ci68_hi;
-    ps.ci95_lo = p.ci95_lo;
-    ps.ci95_hi = p.ci95_hi;
-    post.parameters.push_back(ps);
+    post.parameters.push_back(
+        parameter_summary(p, phi ? site.friction_angle_prior : site.bulk_density_prior));
     post.method = p.method;
     post.nuisance = p.nuisance;
     for (std::size_t k = 0; k < p.flags.size(); ++k) {
@@ -351,6 +342,19 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
     std::vector<std::string> first_values;
     std::string lines;
     for (std::size_t r : rows) lines += (lines.empty() ? "" : ";") + std::to_string(t.lines[r].number);
+    // An output row starts with the site's name, impact count and lines, or the input row itself.
+    auto row_start = [&] {
+      std::string row;
+      if (site_col >= 0) {
+        append_csv_field(row, key);
+        row += "," + std::to_string(rows.size()) + ",";
+        append_csv_field(row, lines);
+      } else {
+        const auto& line = t.lines[rows[0]];
+        row.append(t.text, line.begin, line.end - line.begin);
+      }
+      return row;
+    };
     try {
       inversion::SiteProblem site;
       std::vector<std::string> values;
@@ -389,15 +393,7 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
         for (auto& [k, v] : Json::parse(os.str()).items()) j[k] = v;
         arr.push_back(j);
       } else {
-        std::string row;
-        if (site_col >= 0) {
-          append_csv_field(row, key);
-          row += "," + std::to_string(rows.size()) + ",";
-          append_csv_field(row, lines);
-        } else {
-          const auto& line = t.lines[rows[0]];
-          row.append(t.text, line.begin, line.end - line.begin);
-        }
+        std::string row = row_start();
         append_batch_result(row, post);
         if (keep_going) row += ",";
         csv += row + '\n';
@@ -407,15 +403,7 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
       if (fmt == Format::json) {
         arr.push_back(Json{{"site", key}, {"lines", lines}, {"error", e.what()}});
       } else {
-        std::string row;
-        if (site_col >= 0) {
-          append_csv_field(row, key);
-          row += "," + std::to_string(rows.size()) + ",";
-          append_csv_field(row, lines);
-        } else {
-          const auto& line = t.lines[rows[0]];
-          row.append(t.text, line.begin, line.end - line.begin);
-        }
+        std::string row = row_start();
         for (std::size_t k = 0; k < batch_result_columns(free_set.value_or(
                                         inversion::FreeSet::friction_angle)).size(); ++k)
           row += ',';

@@ -32,23 +32,28 @@ std::string dashed(std::string s) {
 
 }  // namespace
 
+inversion::ParameterSummary parameter_summary(const inversion::Posterior& p,
+                                              const inversion::Prior& prior) {
+  inversion::ParameterSummary ps;
+  ps.name = p.target == inversion::Target::friction_angle ? "friction_angle" : "bulk_density";
+  ps.unit = inversion::target_unit(p.target);
+  ps.median = p.median;
+  ps.map = p.map;
+  ps.ci68_lo = p.ci68_lo;
+  ps.ci68_hi = p.ci68_hi;
+  ps.ci95_lo = p.ci95_lo;
+  ps.ci95_hi = p.ci95_hi;
+  ps.prior = prior;
+  return ps;
+}
+
 SitePosterior from_single_impact(const inversion::Problem& p, const inversion::Posterior& post) {
   SitePosterior s;
   const bool phi = p.target == inversion::Target::friction_angle;
   s.solve_for = phi ? FreeSet::friction_angle : FreeSet::bulk_density;
   s.method = post.method;
   s.nuisance = post.nuisance;
-  inversion::ParameterSummary ps;
-  ps.name = phi ? "friction_angle" : "bulk_density";
-  ps.unit = inversion::target_unit(p.target);
-  ps.median = post.median;
-  ps.map = post.map;
-  ps.ci68_lo = post.ci68_lo;
-  ps.ci68_hi = post.ci68_hi;
-  ps.ci95_lo = post.ci95_lo;
-  ps.ci95_hi = post.ci95_hi;
-  ps.prior = p.prior;
-  s.parameters.push_back(ps);
+  s.parameters.push_back(parameter_summary(post, p.prior));
   s.flags = post.flags;
   s.messages = post.messages;
   s.min_chi2 = post.min_chi2;

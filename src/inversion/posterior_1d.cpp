@@ -17,29 +17,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-// Golden-section search for the maximum of f on [a, b], to the resolution of the doubles.
-template <class F>
-double golden_max(F&& f, double a, double b) {
-  const double r = 0.6180339887498949;
-  double c = b - r * (b - a), d = a + r * (b - a);
-  double fc = f(c), fd = f(d);
-  for (int it = 0; it < 200 && (b - a) > 4.0 * kEps * std::max(std::abs(a), std::abs(b)); ++it) {
-    if (fc >= fd) {
-      b = d;
-      d = c;
-      fd = fc;
-      c = b - r * (b - a);
-      fc = f(c);
-    } else {
-      a = c;
-      c = d;
-      fc = fd;
-      d = a + r * (b - a);
-      fd = f(d);
-    }
-  }
-  return fc >= fd ? c : d;
-}
 struct Quadrature {
   const LogLikelihood1d& ll;
   double lmax;
@@ -78,7 +55,7 @@ std::optional<Summary1d> summarize_1d(const LogLikelihood1d& ll, double lo, doub
   // MAP: golden section between the neighbours of the best coarse point.
   const double ba = pts[best == 0 ? 0 : best - 1].first;
   const double bb = pts[std::min(best + 1, pts.size() - 1)].first;
-  double map = golden_max(ll, ba, bb);
+  double map = golden_section_max(ll, ba, bb, 4.0 * kEps);
   double lmax = ll(map);
   for (double e : {ba, bb, pts[best].first}) {   // endpoints are not sampled by golden section
     const double le = ll(e);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "regolith/inversion/ensemble_sampler.h"
+#include "regolith/inversion/posterior_1d.h"
 
 namespace regolith::inversion {
 
@@ -15,7 +16,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Golden-section refinement of coordinate k of x on [a, b] (the density is unimodal along a free
 // axis of a depth-only problem, MODEL-NOTES "Sensitivity"; elsewhere this only improves a start).
 void refine_axis(const JointModel& m, std::vector<double>& x, int k, double a, double b) {
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   auto f = [&](double v) {
     const double keep = x[k];
     x[k] = v;
@@ -23,24 +23,7 @@ void refine_axis(const JointModel& m, std::vector<double>& x, int k, double a, d
     x[k] = keep;
     return lp;
   };
-  double c = b - g * (b - a), d = a + g * (b - a);
-  double fc = f(c), fd = f(d);
-  for (int it = 0; it < 200 && (b - a) > 1e-15 * std::max(std::abs(a), std::abs(b)); ++it) {
-    if (fc >= fd) {
-      b = d;
-      d = c;
-      fd = fc;
-      c = b - g * (b - a);
-      fc = f(c);
-    } else {
-      a = c;
-      c = d;
-      fc = fd;
-      d = a + g * (b - a);
-      fd = f(d);
-    }
-  }
-  const double best = fc >= fd ? c : d;
+  const double best = golden_section_max(f, a, b, 1e-15);
   if (f(best) >= m.log_density(x.data())) x[k] = best;
 }
 

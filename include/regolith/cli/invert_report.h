@@ -13,6 +13,10 @@
 
 namespace regolith::cli {
 
+// One parameter's quantiles from a method's Posterior summary.
+inversion::ParameterSummary parameter_summary(const inversion::Posterior& p,
+                                              const inversion::Prior& prior);
+
 // The single-impact grid's result in the common form (its density curve on 401 points).
 inversion::SitePosterior from_single_impact(const inversion::Problem& p,
                                             const inversion::Posterior& post);

@@ -4,6 +4,8 @@
 // site grid and the marginals of the two-parameter grid.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -13,6 +15,32 @@
 namespace regolith::inversion {
 
 using LogLikelihood1d = std::function<double(double)>;
+
+// Golden-section search for the maximum of a unimodal f on [a, b], until the bracket is below
+// rel_tol of max(|a|, |b|) (the bracket ends are not evaluated: compare them if the maximum may be
+// there).
+template <class F>
+double golden_section_max(F&& f, double a, double b, double rel_tol) {
+  const double r = 0.6180339887498949;   // (sqrt(5) - 1) / 2
+  double c = b - r * (b - a), d = a + r * (b - a);
+  double fc = f(c), fd = f(d);
+  for (int it = 0; it < 200 && (b - a) > rel_tol * std::max(std::abs(a), std::abs(b)); ++it) {
+    if (fc >= fd) {
+      b = d;
+      d = c;
+      fd = fc;
+      c = b - r * (b - a);
+      fc = f(c);
+    } else {
+      a = c;
+      c = d;
+      fc = fd;
+      d = a + r * (b - a);
+      fd = f(d);
+    }
+  }
+  return fc >= fd ? c : d;
+}
 
 struct Summary1d {
   double map = 0.0, median = 0.0;
