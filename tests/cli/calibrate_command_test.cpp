@@ -13,20 +13,14 @@
 
 #include "regolith/cases/constants_file.h"
 #include "regolith/model/eq12_closed_form.h"
+#include "cli/command_outcome.h"
 
 namespace regolith::cli {
 namespace {
 
-struct Outcome {
-  int rc;
-  std::string out, err;
-};
+using test::Outcome;
 
-Outcome calibrate(std::vector<std::string> args) {
-  std::ostringstream out, err;
-  const int rc = calibrate_command(args, out, err);
-  return {rc, out.str(), err.str()};
-}
+Outcome calibrate(const std::vector<std::string>& args) { return test::run_command(calibrate_command, args); }
 
 std::string temp_path(const std::string& name) {
   return ::testing::TempDir() + "regolith_calibrate_" + std::to_string(::getpid()) + "_" + name;

@@ -6,21 +6,16 @@
 
 #include <sstream>
 
+#include "cli/command_outcome.h"
+
 namespace regolith::cli {
 namespace {
 
 const std::string kCases = std::string(REGOLITH_SOURCE_DIR) + "/mission_cases/";
 
-struct Outcome {
-  int rc;
-  std::string out, err;
-};
+using test::Outcome;
 
-Outcome cases(std::vector<std::string> args) {
-  std::ostringstream out, err;
-  const int rc = cases_command(args, out, err);
-  return {rc, out.str(), err.str()};
-}
+Outcome cases(const std::vector<std::string>& args) { return test::run_command(cases_command, args); }
 
 TEST(CasesCommand, JsonIsAnArrayWithTheContractKeys) {
   const Outcome r = cases({kCases, "--format", "json"});

@@ -10,19 +10,14 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "cli/command_outcome.h"
+
 namespace regolith::cli {
 namespace {
 
-struct Outcome {
-  int rc;
-  std::string out, err;
-};
+using test::Outcome;
 
-Outcome invert(std::vector<std::string> args) {
-  std::ostringstream out, err;
-  const int rc = invert_command(args, out, err);
-  return {rc, out.str(), err.str()};
-}
+Outcome invert(const std::vector<std::string>& args) { return test::run_command(invert_command, args); }
 
 // The paper's sphere at 0.1 m/s on Phobos; 0.0739 m is the model's depth at 22 deg, 1400 kg/m^3.
 const std::vector<std::string> kBase{"--mass", "1", "--diameter", "0.1", "--gravity", "0.006",

@@ -8,19 +8,14 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "cli/command_outcome.h"
+
 namespace regolith::cli {
 namespace {
 
-struct Outcome {
-  int rc;
-  std::string out, err;
-};
+using test::Outcome;
 
-Outcome predict(std::vector<std::string> args) {
-  std::ostringstream out, err;
-  const int rc = predict_command(args, out, err);
-  return {rc, out.str(), err.str()};
-}
+Outcome predict(const std::vector<std::string>& args) { return test::run_command(predict_command, args); }
 
 const std::vector<std::string> kPaperCase{"--mass", "1", "--diameter", "0.1", "--gravity", "9.81",
                                           "--friction-angle", "22", "--bulk-density", "1400"};

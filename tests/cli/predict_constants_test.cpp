@@ -7,19 +7,14 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "cli/command_outcome.h"
+
 namespace regolith::cli {
 namespace {
 
-struct Outcome {
-  int rc;
-  std::string out, err;
-};
+using test::Outcome;
 
-Outcome predict(std::vector<std::string> args) {
-  std::ostringstream out, err;
-  const int rc = predict_command(args, out, err);
-  return {rc, out.str(), err.str()};
-}
+Outcome predict(const std::vector<std::string>& args) { return test::run_command(predict_command, args); }
 
 std::string constants_file() {
   const std::string path = ::testing::TempDir() + "regolith_predict_constants_" + std::to_string(::getpid()) + ".toml";

@@ -10,19 +10,14 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "cli/command_outcome.h"
+
 namespace regolith::cli {
 namespace {
 
-struct Outcome {
-  int rc;
-  std::string out, err;
-};
+using test::Outcome;
 
-Outcome sensitivity(std::vector<std::string> args) {
-  std::ostringstream out, err;
-  const int rc = sensitivity_command(args, out, err);
-  return {rc, out.str(), err.str()};
-}
+Outcome sensitivity(const std::vector<std::string>& args) { return test::run_command(sensitivity_command, args); }
 
 const std::string kMaterials = std::string(REGOLITH_SOURCE_DIR) + "/mission_cases/materials/";
 
