@@ -47,6 +47,14 @@ add_library(regolith_inversion
 target_include_directories(regolith_inversion PUBLIC include)
 target_link_libraries(regolith_inversion PUBLIC regolith_model)
 
+# The embedded DEM (docs/dem.md): uses the model only to size its scenes.
+find_package(OpenMP REQUIRED)
+add_library(regolith_dem
+  src/dem/contact.cpp
+  src/dem/simulation.cpp)
+target_include_directories(regolith_dem PUBLIC include)
+target_link_libraries(regolith_dem PUBLIC regolith_model OpenMP::OpenMP_CXX)
+
 add_library(regolith_cli
   src/cli/output.cpp
   src/cli/invert_command.cpp

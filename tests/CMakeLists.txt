@@ -23,3 +23,7 @@ regolith_test(cli_tests
 regolith_test(inversion_tests
   inversion/grid_posterior_test.cpp
   inversion/calibration_test.cpp)
+regolith_test(dem_tests
+  dem/contact_test.cpp
+  dem/simulation_test.cpp)
+target_link_libraries(dem_tests PRIVATE regolith_dem)

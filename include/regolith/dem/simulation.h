@@ -1,0 +1,121 @@
+// The DEM engine: beads in structure-of-arrays form, one projectile kept out of the bead grid, a
+// cylindrical container wall and a flat floor, velocity-Verlet time stepping.
+//
+// Neighbours: a cell list rebuilt into a Verlet half list (pairs i < j within r_i + r_j + skin)
+// whenever a bead has moved more than skin / 2 since the last build. The projectile, ten bead
+// diameters wide, is not binned: its candidate beads come from a direct scan of the cells its
+// sphere (plus a larger skin) overlaps, redone when it has moved more than one bead skin.
+//
+// Determinism: every pair force is computed on its own (OpenMP over pairs) into a pair array, then
+// each bead sums its pairs in a fixed order (OpenMP over beads, no atomics), so a run is bitwise
+// the same for the same input whatever the thread count.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "regolith/dem/contact.h"
+
+namespace regolith::dem {
+
+struct Beads {
+  std::vector<double> x, y, z, vx, vy, vz, wx, wy, wz;   // [m], [m/s], [rad/s]
+  std::vector<double> r;                                 // radius [m]
+  std::size_t size() const { return x.size(); }
+  void add(Vec3 pos, double radius, Vec3 vel = {}, Vec3 omega = {});
+};
+
+struct Body {          // the projectile
+  Vec3 pos, vel, omega;
+  double radius_m = 0.0;
+  double mass_kg = 0.0;
+};
+
+struct Container {
+  double radius_m = std::numeric_limits<double>::infinity();   // cylinder about the z axis
+  bool floor = true;                                           // plane z = 0, beads above
+};
+
+struct SimulationOptions {
+  double gravity_mps2 = 9.81;      // along -z
+  double time_step_s = 1e-5;
+  double skin_m = 1e-3;            // Verlet skin of the bead lists
+  int threads = 0;                 // OpenMP threads; 0: the OpenMP default
+};
+
+class Simulation {
+ public:
+  Simulation(const ContactParameters& params, const Container& container, Beads beads,
+             std::optional<Body> projectile, const SimulationOptions& opt);
+
+  void step();                         // one velocity-Verlet step
+  void run(std::int64_t steps);
+
+  const Beads& beads() const { return b_; }
+  Beads& mutable_beads() { invalidate(); return b_; }   // for bed preparation (edits positions)
+  const std::optional<Body>& projectile() const { return p_; }
+  void set_projectile(std::optional<Body> p);
+  void set_gravity(double g) { opt_.gravity_mps2 = g; }
+  const SimulationOptions& options() const { return opt_; }
+  void set_time_step(double dt) { opt_.time_step_s = dt; }
+
+  double time_s() const { return t_; }
+  std::int64_t steps() const { return steps_; }
+  std::int64_t list_builds() const { return builds_; }
+  Vec3 projectile_force() const { return pf_; }          // total, gravity included [N]
+  double bead_kinetic_energy_J() const;                  // translation + rotation
+  double max_bead_speed_mps() const;
+  std::size_t bead_contacts() const;                     // touching bead-bead pairs
+  double mean_overlap_ratio() const;                     // mean delta / (r_i + r_j), touching pairs
+  double bead_mass(std::size_t i) const { return m_[i]; }
+  // Force on bead i at the last step [N] (gravity included).
+  Vec3 bead_force(std::size_t i) const { return {fx_[i], fy_[i], fz_[i]}; }
+
+ private:
+  void invalidate() { built_ = false; }
+  void sync_bead_arrays();
+  void rebuild_bead_lists();
+  void rebuild_projectile_list();
+  void compute_forces();
+
+  PairCoefficients bb_, bw_, bp_;
+  Container c_;
+  Beads b_;
+  std::optional<Body> p_;
+  SimulationOptions opt_;
+  double t_ = 0.0;
+  std::int64_t steps_ = 0, builds_ = 0;
+  bool built_ = false;
+
+  std::vector<double> m_, inv_m_, inv_i_;              // per bead
+  std::vector<double> fx_, fy_, fz_, tx_, ty_, tz_;    // per bead, last step
+  // Verlet half list in CSR form: pairs k in [start_[i], start_[i+1]) are (i, nbr_[k]), j > i.
+  std::vector<std::uint32_t> start_, nbr_;
+  std::vector<ContactHistory> hist_;
+  // Per pair results of the last force pass: force on i, n x F_t, rolling torque on i.
+  std::vector<Vec3> pair_f_, pair_c_, pair_roll_;
+  // Reverse incidence: pairs where a bead is the j, in ascending pair order.
+  std::vector<std::uint32_t> rstart_, rpair_;
+  std::vector<double> x0_, y0_, z0_;                   // positions at the last build
+  // Cell grid of the last build (beads only).
+  double cell_ = 0.0;
+  Vec3 lo_;
+  int nx_ = 0, ny_ = 0, nz_ = 0;
+  std::vector<std::uint32_t> cell_start_, cell_beads_;
+  // Wall contact histories per bead.
+  std::vector<ContactHistory> floor_hist_, wall_hist_;
+  // Projectile list: candidate beads (ascending), histories, per-contact results.
+  std::vector<std::uint32_t> pnbr_;
+  std::vector<ContactHistory> phist_;
+  std::vector<Vec3> p_f_, p_c_, p_roll_;               // force on the projectile, n x F_t, roll
+  std::vector<std::int32_t> pslot_;                    // per bead: index in pnbr_ or -1
+  Vec3 p_build_pos_;
+  Vec3 pf_, pt_;                                       // projectile force and torque
+  double r_max_ = 0.0;
+  double bead_density_ = 0.0;
+  std::size_t synced_size_ = static_cast<std::size_t>(-1);
+};
+
+}  // namespace regolith::dem

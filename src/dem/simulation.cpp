@@ -1,0 +1,427 @@
+#include "regolith/dem/simulation.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <stdexcept>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace regolith::dem {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Small loops are not worth a parallel region.
+constexpr std::size_t kParallelMin = 512;
+
+}  // namespace
+
+void Beads::add(Vec3 p, double radius, Vec3 v, Vec3 w) {
+  x.push_back(p.x), y.push_back(p.y), z.push_back(p.z);
+  vx.push_back(v.x), vy.push_back(v.y), vz.push_back(v.z);
+  wx.push_back(w.x), wy.push_back(w.y), wz.push_back(w.z);
+  r.push_back(radius);
+}
+
+Simulation::Simulation(const ContactParameters& params, const Container& container, Beads beads,
+                       std::optional<Body> projectile, const SimulationOptions& opt)
+    : c_(container), b_(std::move(beads)), p_(std::move(projectile)), opt_(opt) {
+  if (auto e = params.check(); !e.empty()) throw std::invalid_argument(e);
+  bb_ = pair_coefficients(params.bead, params.bead, params.bead_bead);
+  bw_ = pair_coefficients(params.bead, params.wall, params.bead_wall);
+  bp_ = pair_coefficients(params.bead, params.projectile, params.bead_projectile);
+  bead_density_ = params.bead.density_kgpm3;
+  if (opt_.threads <= 0) {
+#ifdef _OPENMP
+    opt_.threads = omp_get_max_threads();
+#else
+    opt_.threads = 1;
+#endif
+  }
+  compute_forces();
+}
+
+void Simulation::set_projectile(std::optional<Body> p) {
+  p_ = std::move(p);
+  pnbr_.clear();
+  phist_.clear();
+  std::fill(pslot_.begin(), pslot_.end(), -1);
+  if (built_) rebuild_projectile_list();
+  compute_forces();
+}
+
+void Simulation::sync_bead_arrays() {
+  const std::size_t n = b_.size();
+  m_.resize(n), inv_m_.resize(n), inv_i_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = b_.r[i];
+    m_[i] = bead_density_ * (4.0 / 3.0) * kPi * r * r * r;
+    inv_m_[i] = 1.0 / m_[i];
+    inv_i_[i] = 1.0 / (0.4 * m_[i] * r * r);
+  }
+  fx_.assign(n, 0.0), fy_.assign(n, 0.0), fz_.assign(n, 0.0);
+  tx_.assign(n, 0.0), ty_.assign(n, 0.0), tz_.assign(n, 0.0);
+  floor_hist_.assign(n, {}), wall_hist_.assign(n, {});
+  pslot_.assign(n, -1);
+  start_.clear(), nbr_.clear(), hist_.clear();
+  pnbr_.clear(), phist_.clear();
+  synced_size_ = n;
+}
+
+void Simulation::rebuild_bead_lists() {
+  const std::size_t n = b_.size();
+  if (n != synced_size_ || m_.size() != n) sync_bead_arrays();
+  const double skin = opt_.skin_m;
+  r_max_ = 0.0;
+  Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (std::size_t i = 0; i < n; ++i) {
+    r_max_ = std::max(r_max_, b_.r[i]);
+    lo = {std::min(lo.x, b_.x[i]), std::min(lo.y, b_.y[i]), std::min(lo.z, b_.z[i])};
+    hi = {std::max(hi.x, b_.x[i]), std::max(hi.y, b_.y[i]), std::max(hi.z, b_.z[i])};
+  }
+  if (n == 0) lo = hi = {};
+  // Cells at least one interaction range wide; coarser when a stray bead would make the grid
+  // much larger than the bead count.
+  cell_ = 2.0 * r_max_ + skin;
+  auto dims = [&](double c) {
+    nx_ = static_cast<int>((hi.x - lo.x) / c) + 1;
+    ny_ = static_cast<int>((hi.y - lo.y) / c) + 1;
+    nz_ = static_cast<int>((hi.z - lo.z) / c) + 1;
+    return static_cast<double>(nx_) * ny_ * nz_;
+  };
+  while (dims(cell_) > 4.0 * static_cast<double>(n) + 64.0) cell_ *= 1.26;
+  lo_ = lo;
+  const std::size_t ncell = static_cast<std::size_t>(nx_) * ny_ * nz_;
+  std::vector<std::uint32_t> cell_of(n);
+  cell_start_.assign(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int cx = std::min(nx_ - 1, static_cast<int>((b_.x[i] - lo.x) / cell_));
+    const int cy = std::min(ny_ - 1, static_cast<int>((b_.y[i] - lo.y) / cell_));
+    const int cz = std::min(nz_ - 1, static_cast<int>((b_.z[i] - lo.z) / cell_));
+    cell_of[i] = static_cast<std::uint32_t>((static_cast<std::size_t>(cz) * ny_ + cy) * nx_ + cx);
+    ++cell_start_[cell_of[i] + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_beads_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_beads_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  // Verlet half list: two passes (count, fill), each row then sorted by j.
+  std::vector<std::uint32_t> count(n + 1, 0);
+  auto scan = [&](std::size_t i, auto&& emit) {
+    const std::uint32_t ci = cell_of[i];
+    const int cx = static_cast<int>(ci % nx_), cy = static_cast<int>((ci / nx_) % ny_),
+              cz = static_cast<int>(ci / (static_cast<std::size_t>(nx_) * ny_));
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = cx + dx, y = cy + dy, z = cz + dz;
+          if (x < 0 || y < 0 || z < 0 || x >= nx_ || y >= ny_ || z >= nz_) continue;
+          const std::size_t c = (static_cast<std::size_t>(z) * ny_ + y) * nx_ + x;
+          for (std::uint32_t q = cell_start_[c]; q < cell_start_[c + 1]; ++q) {
+            const std::uint32_t j = cell_beads_[q];
+            if (j <= i) continue;
+            const double ddx = b_.x[i] - b_.x[j], ddy = b_.y[i] - b_.y[j], ddz = b_.z[i] - b_.z[j];
+            const double cut = b_.r[i] + b_.r[j] + skin;
+            if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) emit(j);
+          }
+        }
+  };
+  const int nt = opt_.threads;
+#pragma omp parallel for schedule(static) num_threads(nt) if (n > kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t k = 0;
+    scan(i, [&](std::uint32_t) { ++k; });
+    count[i + 1] = k;
+  }
+  std::vector<std::uint32_t> start(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) start[i + 1] = start[i] + count[i + 1];
+  std::vector<std::uint32_t> nbr(start[n]);
+  std::vector<ContactHistory> hist(start[n]);
+  const bool have_old = start_.size() == n + 1;
+#pragma omp parallel for schedule(static) num_threads(nt) if (n > kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t k = start[i];
+    scan(i, [&](std::uint32_t j) { nbr[k++] = j; });
+    std::sort(nbr.begin() + start[i], nbr.begin() + start[i + 1]);
+    if (!have_old) continue;
+    // Carry each surviving contact's spring over (both rows sorted by j: a merge).
+    std::uint32_t o = start_[i];
+    for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
+      while (o < start_[i + 1] && nbr_[o] < nbr[q]) ++o;
+      if (o < start_[i + 1] && nbr_[o] == nbr[q]) hist[q] = hist_[o];
+    }
+  }
+  start_ = std::move(start);
+  nbr_ = std::move(nbr);
+  hist_ = std::move(hist);
+  const std::size_t np = nbr_.size();
+  pair_f_.assign(np, {}), pair_c_.assign(np, {}), pair_roll_.assign(np, {});
+
+  // Reverse incidence, in ascending pair order.
+  rstart_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < np; ++k) ++rstart_[nbr_[k] + 1];
+  for (std::size_t i = 0; i < n; ++i) rstart_[i + 1] += rstart_[i];
+  rpair_.resize(np);
+  {
+    std::vector<std::uint32_t> fill(rstart_.begin(), rstart_.end() - 1);
+    for (std::size_t k = 0; k < np; ++k) rpair_[fill[nbr_[k]]++] = static_cast<std::uint32_t>(k);
+  }
+  x0_ = b_.x, y0_ = b_.y, z0_ = b_.z;
+  built_ = true;
+  ++builds_;
+  rebuild_projectile_list();
+}
+
+void Simulation::rebuild_projectile_list() {
+  for (std::uint32_t j : pnbr_) pslot_[j] = -1;
+  if (!p_ || b_.size() == 0) {
+    pnbr_.clear(), phist_.clear();
+    p_f_.clear(), p_c_.clear(), p_roll_.clear();
+    return;
+  }
+  const double skin = opt_.skin_m;
+  const double cut_extra = 2.0 * skin;   // projectile skin: twice the beads'
+  const double reach = p_->radius_m + r_max_ + cut_extra + 0.5 * skin;   // + drift since binning
+  auto cell_range = [&](double c, double l, int nc, int& a, int& b) {
+    a = std::max(0, static_cast<int>(std::floor((c - reach - l) / cell_)));
+    b = std::min(nc - 1, static_cast<int>(std::floor((c + reach - l) / cell_)));
+  };
+  int x0, x1, y0, y1, z0, z1;
+  cell_range(p_->pos.x, lo_.x, nx_, x0, x1);
+  cell_range(p_->pos.y, lo_.y, ny_, y0, y1);
+  cell_range(p_->pos.z, lo_.z, nz_, z0, z1);
+  std::vector<std::uint32_t> cand;
+  for (int z = z0; z <= z1; ++z)
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const std::size_t c = (static_cast<std::size_t>(z) * ny_ + y) * nx_ + x;
+        for (std::uint32_t q = cell_start_[c]; q < cell_start_[c + 1]; ++q) {
+          const std::uint32_t j = cell_beads_[q];
+          const double dx = p_->pos.x - b_.x[j], dy = p_->pos.y - b_.y[j], dz = p_->pos.z - b_.z[j];
+          const double cut = p_->radius_m + b_.r[j] + cut_extra;
+          if (dx * dx + dy * dy + dz * dz < cut * cut) cand.push_back(j);
+        }
+      }
+  std::sort(cand.begin(), cand.end());
+  std::vector<ContactHistory> hist(cand.size());
+  std::size_t o = 0;
+  for (std::size_t q = 0; q < cand.size(); ++q) {
+    while (o < pnbr_.size() && pnbr_[o] < cand[q]) ++o;
+    if (o < pnbr_.size() && pnbr_[o] == cand[q]) hist[q] = phist_[o];
+  }
+  pnbr_ = std::move(cand);
+  phist_ = std::move(hist);
+  for (std::size_t q = 0; q < pnbr_.size(); ++q) pslot_[pnbr_[q]] = static_cast<std::int32_t>(q);
+  p_f_.assign(pnbr_.size(), {}), p_c_.assign(pnbr_.size(), {}), p_roll_.assign(pnbr_.size(), {});
+  p_build_pos_ = p_->pos;
+}
+
+void Simulation::compute_forces() {
+  const std::size_t n = b_.size();
+  const double dt = opt_.time_step_s;
+  const double skin = opt_.skin_m;
+  const int nt = opt_.threads;
+  if (!built_ || n != synced_size_) {
+    rebuild_bead_lists();
+  } else {
+    double d2max = 0.0;
+#pragma omp parallel for schedule(static) num_threads(nt) reduction(max : d2max) if (n > kParallelMin)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double dx = b_.x[i] - x0_[i], dy = b_.y[i] - y0_[i], dz = b_.z[i] - z0_[i];
+      d2max = std::max(d2max, dx * dx + dy * dy + dz * dz);
+    }
+    if (4.0 * d2max > skin * skin) {
+      rebuild_bead_lists();
+    } else if (p_ && norm(p_->pos - p_build_pos_) > skin) {
+      rebuild_projectile_list();
+    }
+  }
+
+  // Bead-bead pairs.
+#pragma omp parallel for schedule(static) num_threads(nt) if (n > kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 xi{b_.x[i], b_.y[i], b_.z[i]}, vi{b_.vx[i], b_.vy[i], b_.vz[i]},
+        wi{b_.wx[i], b_.wy[i], b_.wz[i]};
+    const double ri = b_.r[i];
+    for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
+      const std::uint32_t j = nbr_[k];
+      const Vec3 d = xi - Vec3{b_.x[j], b_.y[j], b_.z[j]};
+      const double rs = ri + b_.r[j];
+      const double d2 = dot(d, d);
+      if (d2 >= rs * rs) {
+        hist_[k] = {};
+        pair_f_[k] = {}, pair_c_[k] = {}, pair_roll_[k] = {};
+        continue;
+      }
+      const double dist = std::sqrt(d2);
+      const Vec3 nrm = (1.0 / dist) * d;
+      const double rj = b_.r[j];
+      const double r_eff = ri * rj / rs;
+      const double m_eff = m_[i] * m_[j] / (m_[i] + m_[j]);
+      const Vec3 wj{b_.wx[j], b_.wy[j], b_.wz[j]};
+      const Vec3 v_rel = vi - Vec3{b_.vx[j], b_.vy[j], b_.vz[j]} - cross(ri * wi + rj * wj, nrm);
+      const ContactForce cf = hertz_mindlin_force(bb_, rs - dist, r_eff, m_eff, nrm, v_rel, hist_[k], dt);
+      pair_f_[k] = cf.force;
+      pair_c_[k] = cross(nrm, cf.force - cf.normal * nrm);
+      const double ii = 1.0 / inv_i_[i], ij = 1.0 / inv_i_[j];
+      pair_roll_[k] = rolling_torque(bb_, r_eff, cf.normal, wi - wj, ii * ij / (ii + ij), dt);
+    }
+  }
+
+  // Projectile-bead contacts (projectile is i, the bead j).
+  const std::size_t npc = pnbr_.size();
+  if (p_) {
+    const Body& p = *p_;
+#pragma omp parallel for schedule(static) num_threads(nt) if (npc > kParallelMin)
+    for (std::size_t q = 0; q < npc; ++q) {
+      const std::uint32_t j = pnbr_[q];
+      const Vec3 d = p.pos - Vec3{b_.x[j], b_.y[j], b_.z[j]};
+      const double rs = p.radius_m + b_.r[j];
+      const double d2 = dot(d, d);
+      if (d2 >= rs * rs) {
+        phist_[q] = {};
+        p_f_[q] = {}, p_c_[q] = {}, p_roll_[q] = {};
+        continue;
+      }
+      const double dist = std::sqrt(d2);
+      const Vec3 nrm = (1.0 / dist) * d;
+      const double rj = b_.r[j];
+      const double r_eff = p.radius_m * rj / rs;
+      const double m_eff = p.mass_kg * m_[j] / (p.mass_kg + m_[j]);
+      const Vec3 wj{b_.wx[j], b_.wy[j], b_.wz[j]};
+      const Vec3 v_rel = p.vel - Vec3{b_.vx[j], b_.vy[j], b_.vz[j]} -
+                         cross(p.radius_m * p.omega + rj * wj, nrm);
+      const ContactForce cf = hertz_mindlin_force(bp_, rs - dist, r_eff, m_eff, nrm, v_rel, phist_[q], dt);
+      p_f_[q] = cf.force;
+      p_c_[q] = cross(nrm, cf.force - cf.normal * nrm);
+      const double ip = 0.4 * p.mass_kg * p.radius_m * p.radius_m, ij = 1.0 / inv_i_[j];
+      p_roll_[q] = rolling_torque(bp_, r_eff, cf.normal, p.omega - wj, ip * ij / (ip + ij), dt);
+    }
+  }
+
+  // Per-bead sums in a fixed order, with gravity and walls.
+  const double g = opt_.gravity_mps2;
+  const double rc = c_.radius_m;
+  const bool floor = c_.floor;
+#pragma omp parallel for schedule(static) num_threads(nt) if (n > kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ri = b_.r[i];
+    Vec3 f{0.0, 0.0, -m_[i] * g}, t{};
+    for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
+      f = f + pair_f_[k];
+      t = t + (-ri) * pair_c_[k] + pair_roll_[k];
+    }
+    for (std::uint32_t q = rstart_[i]; q < rstart_[i + 1]; ++q) {
+      const std::uint32_t k = rpair_[q];
+      f = f - pair_f_[k];
+      t = t + (-ri) * pair_c_[k] - pair_roll_[k];
+    }
+    if (pslot_[i] >= 0) {
+      const std::size_t q = static_cast<std::size_t>(pslot_[i]);
+      f = f - p_f_[q];
+      t = t + (-ri) * p_c_[q] - p_roll_[q];
+    }
+    const Vec3 vi{b_.vx[i], b_.vy[i], b_.vz[i]}, wi{b_.wx[i], b_.wy[i], b_.wz[i]};
+    auto wall = [&](Vec3 nrm, double delta, ContactHistory& h) {
+      const Vec3 v_rel = vi - cross(ri * wi, nrm);
+      const ContactForce cf = hertz_mindlin_force(bw_, delta, ri, m_[i], nrm, v_rel, h, dt);
+      f = f + cf.force;
+      t = t + (-ri) * cross(nrm, cf.force - cf.normal * nrm) +
+          rolling_torque(bw_, ri, cf.normal, wi, 1.0 / inv_i_[i], dt);
+    };
+    if (floor && b_.z[i] < ri) wall({0.0, 0.0, 1.0}, ri - b_.z[i], floor_hist_[i]);
+    else floor_hist_[i] = {};
+    const double rho = std::sqrt(b_.x[i] * b_.x[i] + b_.y[i] * b_.y[i]);
+    if (rho + ri > rc && rho > 0.0) wall({-b_.x[i] / rho, -b_.y[i] / rho, 0.0}, rho + ri - rc, wall_hist_[i]);
+    else wall_hist_[i] = {};
+    fx_[i] = f.x, fy_[i] = f.y, fz_[i] = f.z;
+    tx_[i] = t.x, ty_[i] = t.y, tz_[i] = t.z;
+  }
+
+  if (p_) {
+    Vec3 f{0.0, 0.0, -p_->mass_kg * g}, t{};
+    for (std::size_t q = 0; q < npc; ++q) {
+      f = f + p_f_[q];
+      t = t + (-p_->radius_m) * p_c_[q] + p_roll_[q];
+    }
+    pf_ = f, pt_ = t;
+  } else {
+    pf_ = {}, pt_ = {};
+  }
+}
+
+void Simulation::step() {
+  const std::size_t n = b_.size();
+  const double dt = opt_.time_step_s, h = 0.5 * dt;
+  const int nt = opt_.threads;
+  auto kick = [&]() {
+#pragma omp parallel for schedule(static) num_threads(nt) if (n > kParallelMin)
+    for (std::size_t i = 0; i < n; ++i) {
+      b_.vx[i] += h * fx_[i] * inv_m_[i], b_.vy[i] += h * fy_[i] * inv_m_[i], b_.vz[i] += h * fz_[i] * inv_m_[i];
+      b_.wx[i] += h * tx_[i] * inv_i_[i], b_.wy[i] += h * ty_[i] * inv_i_[i], b_.wz[i] += h * tz_[i] * inv_i_[i];
+    }
+    if (p_) {
+      p_->vel = p_->vel + (h / p_->mass_kg) * pf_;
+      p_->omega = p_->omega + (h / (0.4 * p_->mass_kg * p_->radius_m * p_->radius_m)) * pt_;
+    }
+  };
+  kick();
+#pragma omp parallel for schedule(static) num_threads(nt) if (n > kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    b_.x[i] += dt * b_.vx[i], b_.y[i] += dt * b_.vy[i], b_.z[i] += dt * b_.vz[i];
+  }
+  if (p_) p_->pos = p_->pos + dt * p_->vel;
+  t_ += dt;
+  compute_forces();
+  kick();
+  ++steps_;
+}
+
+void Simulation::run(std::int64_t steps) {
+  for (std::int64_t s = 0; s < steps; ++s) step();
+}
+
+double Simulation::bead_kinetic_energy_J() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < b_.size(); ++i) {
+    e += 0.5 * m_[i] * (b_.vx[i] * b_.vx[i] + b_.vy[i] * b_.vy[i] + b_.vz[i] * b_.vz[i]);
+    e += 0.5 / inv_i_[i] * (b_.wx[i] * b_.wx[i] + b_.wy[i] * b_.wy[i] + b_.wz[i] * b_.wz[i]);
+  }
+  return e;
+}
+
+double Simulation::max_bead_speed_mps() const {
+  double v2 = 0.0;
+  for (std::size_t i = 0; i < b_.size(); ++i)
+    v2 = std::max(v2, b_.vx[i] * b_.vx[i] + b_.vy[i] * b_.vy[i] + b_.vz[i] * b_.vz[i]);
+  return std::sqrt(v2);
+}
+
+std::size_t Simulation::bead_contacts() const {
+  std::size_t c = 0;
+  for (std::size_t k = 0; k < pair_f_.size(); ++k) c += dot(pair_f_[k], pair_f_[k]) > 0.0 ? 1 : 0;
+  return c;
+}
+
+double Simulation::mean_overlap_ratio() const {
+  double s = 0.0;
+  std::size_t c = 0;
+  for (std::size_t i = 0; i < b_.size(); ++i)
+    for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
+      const std::uint32_t j = nbr_[k];
+      const double dx = b_.x[i] - b_.x[j], dy = b_.y[i] - b_.y[j], dz = b_.z[i] - b_.z[j];
+      const double rs = b_.r[i] + b_.r[j];
+      const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+      if (d < rs) s += (rs - d) / rs, ++c;
+    }
+  return c ? s / static_cast<double>(c) : 0.0;
+}
+
+}  // namespace regolith::dem
