@@ -51,7 +51,9 @@ target_link_libraries(regolith_inversion PUBLIC regolith_model)
 find_package(OpenMP REQUIRED)
 add_library(regolith_dem
   src/dem/contact.cpp
-  src/dem/simulation.cpp)
+  src/dem/simulation.cpp
+  src/dem/scene.cpp
+  src/dem/bed.cpp)
 target_include_directories(regolith_dem PUBLIC include)
 target_link_libraries(regolith_dem PUBLIC regolith_model OpenMP::OpenMP_CXX)
 

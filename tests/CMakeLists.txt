@@ -25,5 +25,6 @@ regolith_test(inversion_tests
   inversion/calibration_test.cpp)
 regolith_test(dem_tests
   dem/contact_test.cpp
-  dem/simulation_test.cpp)
+  dem/simulation_test.cpp
+  dem/bed_test.cpp)
 target_link_libraries(dem_tests PRIVATE regolith_dem)

@@ -63,7 +63,26 @@ PairCoefficients pair_coefficients(const Material& a, const Material& b, const P
   return pc;
 }
 
+namespace {
+DimensionlessCollision integrate_collision(double c);
+}
+
 DimensionlessCollision dimensionless_collision(double c) {
+  // Memoized: scenes ask for the same few dampings again and again.
+  static std::mutex mutex;
+  static std::map<double, DimensionlessCollision> memo;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (auto it = memo.find(c); it != memo.end()) return it->second;
+  }
+  const DimensionlessCollision r = integrate_collision(c);
+  std::lock_guard<std::mutex> lock(mutex);
+  memo[c] = r;
+  return r;
+}
+
+namespace {
+DimensionlessCollision integrate_collision(double c) {
   // Fixed-step RK4 (Boost.Odeint) with the contact end located by linear interpolation between
   // steps: with h = 5e-5 the restitution and duration are good to about 1e-8, far below what any
   // test or run needs, and one call costs about a millisecond.
@@ -101,6 +120,7 @@ DimensionlessCollision dimensionless_collision(double c) {
   }
   return {0.0, t};
 }
+}  // namespace
 
 double damping_for_restitution(double e) {
   if (e >= 1.0) return 0.0;
@@ -112,7 +132,7 @@ double damping_for_restitution(double e) {
     if (auto it = memo.find(e); it != memo.end()) return it->second;
   }
   // The restitution falls monotonically with c; bracket and solve with TOMS 748.
-  auto f = [e](double c) { return dimensionless_collision(c).restitution - e; };
+  auto f = [e](double c) { return integrate_collision(c).restitution - e; };
   double hi = 1.0;
   while (f(hi) > 0.0) hi *= 2.0;
   boost::math::tools::eps_tolerance<double> tol(36);

@@ -15,8 +15,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Small loops are not worth a parallel region.
-constexpr std::size_t kParallelMin = 512;
 
 }  // namespace
 
@@ -134,7 +132,8 @@ void Simulation::rebuild_bead_lists() {
         }
   };
   const int nt = opt_.threads;
-#pragma omp parallel for schedule(static) num_threads(nt) if (n > kParallelMin)
+  const std::size_t par_min = opt_.parallel_min_beads;
+#pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = 0;
     scan(i, [&](std::uint32_t) { ++k; });
@@ -145,7 +144,7 @@ void Simulation::rebuild_bead_lists() {
   std::vector<std::uint32_t> nbr(start[n]);
   std::vector<ContactHistory> hist(start[n]);
   const bool have_old = start_.size() == n + 1;
-#pragma omp parallel for schedule(static) num_threads(nt) if (n > kParallelMin)
+#pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = start[i];
     scan(i, [&](std::uint32_t j) { nbr[k++] = j; });
@@ -228,11 +227,12 @@ void Simulation::compute_forces() {
   const double dt = opt_.time_step_s;
   const double skin = opt_.skin_m;
   const int nt = opt_.threads;
+  const std::size_t par_min = opt_.parallel_min_beads;
   if (!built_ || n != synced_size_) {
     rebuild_bead_lists();
   } else {
     double d2max = 0.0;
-#pragma omp parallel for schedule(static) num_threads(nt) reduction(max : d2max) if (n > kParallelMin)
+#pragma omp parallel for schedule(static) num_threads(nt) reduction(max : d2max) if (n > par_min)
     for (std::size_t i = 0; i < n; ++i) {
       const double dx = b_.x[i] - x0_[i], dy = b_.y[i] - y0_[i], dz = b_.z[i] - z0_[i];
       d2max = std::max(d2max, dx * dx + dy * dy + dz * dz);
@@ -245,7 +245,7 @@ void Simulation::compute_forces() {
   }
 
   // Bead-bead pairs.
-#pragma omp parallel for schedule(static) num_threads(nt) if (n > kParallelMin)
+#pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 xi{b_.x[i], b_.y[i], b_.z[i]}, vi{b_.vx[i], b_.vy[i], b_.vz[i]},
         wi{b_.wx[i], b_.wy[i], b_.wz[i]};
@@ -279,7 +279,7 @@ void Simulation::compute_forces() {
   const std::size_t npc = pnbr_.size();
   if (p_) {
     const Body& p = *p_;
-#pragma omp parallel for schedule(static) num_threads(nt) if (npc > kParallelMin)
+#pragma omp parallel for schedule(static) num_threads(nt) if (npc > par_min)
     for (std::size_t q = 0; q < npc; ++q) {
       const std::uint32_t j = pnbr_[q];
       const Vec3 d = p.pos - Vec3{b_.x[j], b_.y[j], b_.z[j]};
@@ -310,7 +310,7 @@ void Simulation::compute_forces() {
   const double g = opt_.gravity_mps2;
   const double rc = c_.radius_m;
   const bool floor = c_.floor;
-#pragma omp parallel for schedule(static) num_threads(nt) if (n > kParallelMin)
+#pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
   for (std::size_t i = 0; i < n; ++i) {
     const double ri = b_.r[i];
     Vec3 f{0.0, 0.0, -m_[i] * g}, t{};
@@ -361,8 +361,9 @@ void Simulation::step() {
   const std::size_t n = b_.size();
   const double dt = opt_.time_step_s, h = 0.5 * dt;
   const int nt = opt_.threads;
+  const std::size_t par_min = opt_.parallel_min_beads;
   auto kick = [&]() {
-#pragma omp parallel for schedule(static) num_threads(nt) if (n > kParallelMin)
+#pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
     for (std::size_t i = 0; i < n; ++i) {
       b_.vx[i] += h * fx_[i] * inv_m_[i], b_.vy[i] += h * fy_[i] * inv_m_[i], b_.vz[i] += h * fz_[i] * inv_m_[i];
       b_.wx[i] += h * tx_[i] * inv_i_[i], b_.wy[i] += h * ty_[i] * inv_i_[i], b_.wz[i] += h * tz_[i] * inv_i_[i];
@@ -373,7 +374,7 @@ void Simulation::step() {
     }
   };
   kick();
-#pragma omp parallel for schedule(static) num_threads(nt) if (n > kParallelMin)
+#pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
   for (std::size_t i = 0; i < n; ++i) {
     b_.x[i] += dt * b_.vx[i], b_.y[i] += dt * b_.vy[i], b_.z[i] += dt * b_.vz[i];
   }

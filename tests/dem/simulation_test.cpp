@@ -175,6 +175,7 @@ Simulation gas(double skin, int threads, std::uint32_t seed = 7) {
   opt.time_step_s = 2e-6;
   opt.skin_m = skin;
   opt.threads = threads;
+  opt.parallel_min_beads = 0;   // every loop parallel, however small
   return Simulation(ContactParameters{}, Container{0.05, true}, b, p, opt);
 }
 
@@ -234,8 +235,10 @@ TEST(Neighbours, SkinDoesNotChangeTheTrajectoryBitwise) {
 }
 
 TEST(Determinism, OneAndTwoThreadsGiveTheSameBits) {
-  Simulation a = gas(1e-3, 1), b = gas(1e-3, 2), c = gas(1e-3, 2);
-  a.run(400), b.run(400), c.run(400);
+  // A thin skin, so that the lists are rebuilt within the run.
+  Simulation a = gas(2e-4, 1), b = gas(2e-4, 2), c = gas(2e-4, 2);
+  a.run(200), b.run(200), c.run(200);
+  EXPECT_GT(a.list_builds(), 1);
   EXPECT_TRUE(same_state(b, c));
   EXPECT_TRUE(same_state(a, b));
 }

@@ -43,6 +43,9 @@ struct SimulationOptions {
   double time_step_s = 1e-5;
   double skin_m = 1e-3;            // Verlet skin of the bead lists
   int threads = 0;                 // OpenMP threads; 0: the OpenMP default
+  // Below a few thousand beads a parallel region costs more than it saves (on a shared 2-core
+  // machine a barrier can wait for a descheduled thread): smaller loops run on one thread.
+  std::size_t parallel_min_beads = 2000;
 };
 
 class Simulation {

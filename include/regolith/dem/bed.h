@@ -1,0 +1,66 @@
+// Bed preparation (random insertion, settling at 1 g, relaxation to the target gravity in stages)
+// and the versioned, checksummed bed file that every impact on the bed starts from.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "regolith/dem/scene.h"
+#include "regolith/dem/simulation.h"
+
+namespace regolith::dem {
+
+struct PrepareOptions {
+  double gravity_mps2 = 9.81;          // target gravity
+  double settle_gravity_mps2 = 9.81;   // the bed is settled at 1 g first
+  std::uint64_t seed = 1;
+  // Settled when the mean bead kinetic energy falls below this fraction of m_bead g d_bead.
+  double kinetic_threshold = 1e-4;
+  double stage_factor = 3.0;           // gravity falls by at most this factor per relaxation stage
+  double max_settle_time_s = 5.0;      // simulated, per stage
+  int threads = 0;
+  std::function<void(const std::string& phase, double fraction)> progress;
+  const std::atomic<bool>* interrupt = nullptr;
+};
+
+// Bulk measures of a bed, over its inner part (away from walls, floor and surface).
+struct BedMeasures {
+  double surface_top_m = 0.0;     // highest bead top
+  double surface_mean_m = 0.0;    // mean of the column tops (columns one bead wide)
+  double packing_fraction = 0.0;  // bead volume fraction 2 d from the wall and floor, 2 d below the surface
+  double mean_overlap_ratio = 0.0;
+};
+BedMeasures measure_bed(const Scene& s, const Beads& b);
+
+struct Bed {
+  static constexpr int kVersion = 1;
+  Scene scene;
+  double gravity_mps2 = 9.81;
+  std::uint64_t seed = 1;
+  Beads beads;
+  BedMeasures measures;
+  double settle_time_s = 0.0;      // simulated, all stages
+  std::int64_t steps = 0;
+  bool settled = true;             // every stage met the kinetic threshold within its time cap
+  bool interrupted = false;
+  std::string method;              // how it was made
+  // A checkpoint of an impact carries the projectile too.
+  std::optional<Body> projectile;
+  double time_s = 0.0;             // simulated time of the checkpoint
+};
+
+Bed prepare_bed(const Scene& s, const PrepareOptions& opt);
+
+// Text file: "# regolith dem bed v1", a checksum line (FNV-1a 64 of everything after it), key =
+// value lines, then one bead a row. parse_bed throws std::runtime_error naming what is wrong
+// (version, checksum, a key) and never returns a partial bed.
+std::string serialize_bed(const Bed& b);
+Bed parse_bed(const std::string& text);
+
+std::uint64_t fnv1a64(const std::string& s);
+std::string shortest_number(double v);   // shortest round-trip decimal form
+
+}  // namespace regolith::dem

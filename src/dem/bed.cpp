@@ -1,0 +1,306 @@
+#include "regolith/dem/bed.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace regolith::dem {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Jittered lattice in the cylinder, layer after layer, until `count` beads: random radii, random
+// lateral jitter and small random velocities (seeded), no overlaps by construction.
+Beads insert_beads(const Scene& s, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const std::size_t count = s.bead_count();
+  const double d_max = s.bead_diameter_m * (1.0 + s.bead_size_spread);
+  const double a = 1.12 * d_max;                      // lattice spacing
+  const double jitter = 0.5 * (a - d_max);            // keeps neighbours apart
+  const double rc = 0.5 * s.container_diameter_m - 0.5 * a;
+  std::vector<std::pair<double, double>> sites;
+  const int nside = static_cast<int>(rc / a) + 1;
+  for (int i = -nside; i <= nside; ++i)
+    for (int j = -nside; j <= nside; ++j) {
+      const double x = i * a, y = j * a;
+      if (std::hypot(x, y) <= rc - jitter) sites.push_back({x, y});
+    }
+  if (sites.empty()) sites.push_back({0.0, 0.0});
+  Beads b;
+  double v0 = 0.05;   // [m/s] random initial speeds so the bed does not fall as a crystal
+  for (int layer = 0; b.size() < count; ++layer) {
+    const double z = 0.5 * a + layer * a;
+    for (const auto& [x, y] : sites) {
+      if (b.size() >= count) break;
+      const double r = 0.5 * s.bead_diameter_m * (1.0 + s.bead_size_spread * (2.0 * u(rng) - 1.0));
+      b.add({x + jitter * (2.0 * u(rng) - 1.0), y + jitter * (2.0 * u(rng) - 1.0),
+             z + jitter * (2.0 * u(rng) - 1.0)},
+            r, {v0 * (2.0 * u(rng) - 1.0), v0 * (2.0 * u(rng) - 1.0), v0 * (2.0 * u(rng) - 1.0)});
+    }
+  }
+  return b;
+}
+
+double mean_bead_mass(const Scene& s) {
+  const double r = 0.5 * s.bead_diameter_m;
+  return s.contact.bead.density_kgpm3 * 4.0 / 3.0 * kPi * r * r * r;
+}
+
+}  // namespace
+
+BedMeasures measure_bed(const Scene& s, const Beads& b) {
+  BedMeasures m;
+  const double d = s.bead_diameter_m, rc = 0.5 * s.container_diameter_m;
+  std::map<std::pair<int, int>, double> tops;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    m.surface_top_m = std::max(m.surface_top_m, b.z[i] + b.r[i]);
+    if (std::hypot(b.x[i], b.y[i]) > rc - d) continue;
+    const auto key = std::pair{static_cast<int>(std::floor(b.x[i] / d)), static_cast<int>(std::floor(b.y[i] / d))};
+    auto& t = tops[key];
+    t = std::max(t, b.z[i] + b.r[i]);
+  }
+  double sum = 0.0;
+  for (const auto& [k, t] : tops) sum += t;
+  m.surface_mean_m = tops.empty() ? m.surface_top_m : sum / static_cast<double>(tops.size());
+  // Packing: bead volume with centres inside the inner cylinder, over its volume.
+  const double r_in = rc - 2.0 * d, z_lo = 2.0 * d, z_hi = m.surface_mean_m - 2.0 * d;
+  if (r_in > d && z_hi > z_lo + d) {
+    double v = 0.0;
+    for (std::size_t i = 0; i < b.size(); ++i)
+      if (std::hypot(b.x[i], b.y[i]) < r_in && b.z[i] > z_lo && b.z[i] < z_hi)
+        v += 4.0 / 3.0 * kPi * b.r[i] * b.r[i] * b.r[i];
+    m.packing_fraction = v / (kPi * r_in * r_in * (z_hi - z_lo));
+  }
+  return m;
+}
+
+Bed prepare_bed(const Scene& s, const PrepareOptions& opt) {
+  if (auto e = s.check(); !e.empty()) throw std::invalid_argument(e);
+  Bed bed;
+  bed.scene = s;
+  bed.gravity_mps2 = opt.gravity_mps2;
+  bed.seed = opt.seed;
+  SimulationOptions so;
+  so.gravity_mps2 = opt.settle_gravity_mps2;
+  so.time_step_s = time_step_s(s, 1.0);
+  so.skin_m = s.skin_ratio * s.bead_diameter_m;
+  so.threads = opt.threads;
+  Simulation sim(s.contact, Container{0.5 * s.container_diameter_m, true}, insert_beads(s, opt.seed),
+                 {}, so);
+  const double m_bead = mean_bead_mass(s);
+  const std::size_t n = sim.beads().size();
+  // Gravity stages: 1 g, then down by at most stage_factor a stage to the target.
+  std::vector<double> stages{opt.settle_gravity_mps2};
+  const double ratio = opt.settle_gravity_mps2 / opt.gravity_mps2;
+  if (std::abs(std::log(ratio)) > 1e-12) {
+    const int k = std::max(1, static_cast<int>(std::ceil(std::abs(std::log(ratio)) / std::log(opt.stage_factor))));
+    for (int i = 1; i <= k; ++i) stages.push_back(opt.settle_gravity_mps2 * std::pow(ratio, -static_cast<double>(i) / k));
+  }
+  const std::int64_t chunk = 200;
+  for (std::size_t st = 0; st < stages.size(); ++st) {
+    const double g = stages[st];
+    sim.set_gravity(g);
+    const double threshold = opt.kinetic_threshold * static_cast<double>(n) * m_bead * g * s.bead_diameter_m;
+    // At least the time to fall the inserted column's height (first stage) or a few grain
+    // free-fall times (relaxation stages), so that a momentarily still bed is not taken as settled.
+    const double top = measure_bed(s, sim.beads()).surface_top_m;
+    const double t_min = st == 0 ? std::sqrt(2.0 * top / g) : 3.0 * std::sqrt(s.bead_diameter_m / g);
+    const double t0 = sim.time_s();
+    bool ok = false;
+    while (sim.time_s() - t0 < opt.max_settle_time_s) {
+      sim.run(chunk);
+      if (opt.progress)
+        opt.progress("stage " + std::to_string(st + 1) + "/" + std::to_string(stages.size()) + " g " +
+                         shortest_number(g),
+                     std::min(1.0, (sim.time_s() - t0) / std::max(t_min, 1e-9)));
+      if (opt.interrupt && opt.interrupt->load()) {
+        bed.interrupted = true;
+        break;
+      }
+      if (sim.time_s() - t0 >= t_min && sim.bead_kinetic_energy_J() < threshold) {
+        ok = true;
+        break;
+      }
+    }
+    bed.settled = bed.settled && ok;
+    if (bed.interrupted) break;
+  }
+  bed.beads = sim.beads();
+  // Velocities of a settled bed are noise at the threshold: start impacts from rest.
+  std::fill(bed.beads.vx.begin(), bed.beads.vx.end(), 0.0);
+  std::fill(bed.beads.vy.begin(), bed.beads.vy.end(), 0.0);
+  std::fill(bed.beads.vz.begin(), bed.beads.vz.end(), 0.0);
+  std::fill(bed.beads.wx.begin(), bed.beads.wx.end(), 0.0);
+  std::fill(bed.beads.wy.begin(), bed.beads.wy.end(), 0.0);
+  std::fill(bed.beads.wz.begin(), bed.beads.wz.end(), 0.0);
+  bed.settle_time_s = sim.time_s();
+  bed.steps = sim.steps();
+  bed.measures = measure_bed(s, bed.beads);
+  bed.measures.mean_overlap_ratio = sim.mean_overlap_ratio();
+  std::ostringstream m;
+  m << "jittered-lattice insertion (seed " << opt.seed << "), settled at "
+    << shortest_number(opt.settle_gravity_mps2) << " m/s^2, relaxed in " << stages.size() - 1
+    << " stage(s) to " << shortest_number(opt.gravity_mps2) << " m/s^2";
+  bed.method = m.str();
+  return bed;
+}
+
+std::string shortest_number(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::uint64_t fnv1a64(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+namespace {
+
+const char* kMagic = "# regolith dem bed v";
+
+double parse_num(const std::string& key, const std::string& text) {
+  double v = 0.0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (r.ec != std::errc() || r.ptr != text.data() + text.size())
+    throw std::runtime_error("bed file: " + key + " = '" + text + "' is not a number");
+  return v;
+}
+
+}  // namespace
+
+std::string serialize_bed(const Bed& b) {
+  std::string body;
+  auto kv = [&](const std::string& k, const std::string& v) { body += k + " = " + v + "\n"; };
+  Scene s = b.scene;
+  kv("scene", s.name);
+  kv("method", b.method);
+  kv("gravity_mps2", shortest_number(b.gravity_mps2));
+  kv("seed", std::to_string(b.seed));
+  kv("settled", b.settled ? "true" : "false");
+  kv("settle_time_s", shortest_number(b.settle_time_s));
+  kv("steps", std::to_string(b.steps));
+  kv("surface_top_m", shortest_number(b.measures.surface_top_m));
+  kv("surface_mean_m", shortest_number(b.measures.surface_mean_m));
+  kv("packing_fraction", shortest_number(b.measures.packing_fraction));
+  kv("mean_overlap_ratio", shortest_number(b.measures.mean_overlap_ratio));
+  for (auto& [k, p] : scene_fields(s)) kv(k, shortest_number(*p));
+  if (b.projectile) {
+    const Body& p = *b.projectile;
+    kv("time_s", shortest_number(b.time_s));
+    kv("projectile", shortest_number(p.pos.x) + "," + shortest_number(p.pos.y) + "," +
+                         shortest_number(p.pos.z) + "," + shortest_number(p.vel.x) + "," +
+                         shortest_number(p.vel.y) + "," + shortest_number(p.vel.z) + "," +
+                         shortest_number(p.omega.x) + "," + shortest_number(p.omega.y) + "," +
+                         shortest_number(p.omega.z) + "," + shortest_number(p.radius_m) + "," +
+                         shortest_number(p.mass_kg));
+  }
+  kv("beads", std::to_string(b.beads.size()));
+  body += "x,y,z,r,vx,vy,vz,wx,wy,wz\n";
+  const Beads& q = b.beads;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    for (double v : {q.x[i], q.y[i], q.z[i], q.r[i], q.vx[i], q.vy[i], q.vz[i], q.wx[i], q.wy[i]}) {
+      body += shortest_number(v);
+      body += ',';
+    }
+    body += shortest_number(q.wz[i]);
+    body += '\n';
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a64(body)));
+  return std::string(kMagic) + std::to_string(Bed::kVersion) + "\n# checksum = fnv1a64:" + hex + "\n" + body;
+}
+
+Bed parse_bed(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind(kMagic, 0) != 0)
+    throw std::runtime_error("not a regolith dem bed file (first line must be '" + std::string(kMagic) + "1')");
+  const std::string version = line.substr(std::string(kMagic).size());
+  if (version != std::to_string(Bed::kVersion))
+    throw std::runtime_error("bed file version " + version + " is not supported; this build reads version " +
+                             std::to_string(Bed::kVersion));
+  if (!std::getline(in, line) || line.rfind("# checksum = fnv1a64:", 0) != 0)
+    throw std::runtime_error("bed file: checksum line missing");
+  const std::string want = line.substr(std::string("# checksum = fnv1a64:").size());
+  const std::size_t body_at = static_cast<std::size_t>(in.tellg());
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a64(text.substr(body_at))));
+  if (want != hex)
+    throw std::runtime_error("bed file: checksum mismatch (file says " + want + ", content gives " + hex +
+                             "): the file is damaged or was edited");
+  Bed b;
+  std::map<std::string, std::string> kv;
+  std::size_t count = 0;
+  bool have_count = false;
+  while (std::getline(in, line)) {
+    const auto eq = line.find(" = ");
+    if (eq == std::string::npos) throw std::runtime_error("bed file: line '" + line + "' is not 'key = value'");
+    const std::string k = line.substr(0, eq), v = line.substr(eq + 3);
+    if (k == "beads") {
+      count = static_cast<std::size_t>(parse_num(k, v));
+      have_count = true;
+      break;
+    }
+    kv[k] = v;
+  }
+  if (!have_count) throw std::runtime_error("bed file: 'beads = N' line missing");
+  auto get = [&](const std::string& k) {
+    auto it = kv.find(k);
+    if (it == kv.end()) throw std::runtime_error("bed file: key " + k + " missing");
+    return it->second;
+  };
+  b.scene.name = get("scene");
+  b.method = get("method");
+  b.gravity_mps2 = parse_num("gravity_mps2", get("gravity_mps2"));
+  b.seed = static_cast<std::uint64_t>(std::stoull(get("seed")));
+  b.settled = get("settled") == "true";
+  b.settle_time_s = parse_num("settle_time_s", get("settle_time_s"));
+  b.steps = static_cast<std::int64_t>(parse_num("steps", get("steps")));
+  b.measures.surface_top_m = parse_num("surface_top_m", get("surface_top_m"));
+  b.measures.surface_mean_m = parse_num("surface_mean_m", get("surface_mean_m"));
+  b.measures.packing_fraction = parse_num("packing_fraction", get("packing_fraction"));
+  b.measures.mean_overlap_ratio = parse_num("mean_overlap_ratio", get("mean_overlap_ratio"));
+  for (auto& [k, p] : scene_fields(b.scene)) *p = parse_num(k, get(k));
+  if (kv.count("projectile")) {
+    std::vector<double> v;
+    std::istringstream ps(kv["projectile"]);
+    std::string cell;
+    while (std::getline(ps, cell, ',')) v.push_back(parse_num("projectile", cell));
+    if (v.size() != 11) throw std::runtime_error("bed file: projectile needs 11 numbers");
+    Body p;
+    p.pos = {v[0], v[1], v[2]}, p.vel = {v[3], v[4], v[5]}, p.omega = {v[6], v[7], v[8]};
+    p.radius_m = v[9], p.mass_kg = v[10];
+    b.projectile = p;
+    b.time_s = parse_num("time_s", get("time_s"));
+  }
+  if (!std::getline(in, line) || line != "x,y,z,r,vx,vy,vz,wx,wy,wz")
+    throw std::runtime_error("bed file: bead header 'x,y,z,r,vx,vy,vz,wx,wy,wz' missing");
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!std::getline(in, line)) throw std::runtime_error("bed file: " + std::to_string(count) + " beads announced, " + std::to_string(i) + " found");
+    double v[10];
+    std::size_t at = 0;
+    for (int c = 0; c < 10; ++c) {
+      const std::size_t end = c < 9 ? line.find(',', at) : line.size();
+      if (end == std::string::npos) throw std::runtime_error("bed file: bead row " + std::to_string(i + 1) + " has fewer than 10 numbers");
+      v[c] = parse_num("bead row " + std::to_string(i + 1), line.substr(at, end - at));
+      at = end + 1;
+    }
+    b.beads.add({v[0], v[1], v[2]}, v[3], {v[4], v[5], v[6]}, {v[7], v[8], v[9]});
+  }
+  if (auto e = b.scene.check(); !e.empty()) throw std::runtime_error("bed file: " + e);
+  return b;
+}
+
+}  // namespace regolith::dem

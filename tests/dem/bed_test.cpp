@@ -1,0 +1,88 @@
+#include "regolith/dem/bed.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+namespace regolith::dem {
+namespace {
+
+// A bed small enough for every CI run (about 250 beads).
+Scene tiny_scene() {
+  Scene s = small_scene();
+  s.container_diameter_m = 0.08;
+  s.bed_depth_m = 0.04;
+  return s;
+}
+
+const Bed& tiny_bed() {
+  static const Bed bed = [] {
+    PrepareOptions o;
+    o.seed = 3;
+    return prepare_bed(tiny_scene(), o);
+  }();
+  return bed;
+}
+
+TEST(PrepareBed, SettlesToARestingBedOfTheAnnouncedSize) {
+  const Bed& b = tiny_bed();
+  EXPECT_TRUE(b.settled);
+  EXPECT_EQ(b.beads.size(), tiny_scene().bead_count());
+  // The fill reaches the target depth within two bead diameters (the guess of the packing).
+  EXPECT_NEAR(b.measures.surface_mean_m, tiny_scene().bed_depth_m, 0.02);
+  EXPECT_GT(b.measures.surface_top_m, b.measures.surface_mean_m);
+  // Overlaps of a settled 1 g bed of E = 5e7 Pa beads stay far below 1 % of a diameter.
+  EXPECT_LT(b.measures.mean_overlap_ratio, 1e-2);
+  for (std::size_t i = 0; i < b.beads.size(); ++i) {
+    ASSERT_GT(b.beads.z[i], 0.0);
+    ASSERT_LT(std::hypot(b.beads.x[i], b.beads.y[i]), 0.04);
+  }
+}
+
+TEST(PrepareBed, SameSeedSameBedAndTheFileRoundTrips) {
+  PrepareOptions o;
+  o.seed = 3;
+  const Bed again = prepare_bed(tiny_scene(), o);
+  EXPECT_EQ(again.beads.z, tiny_bed().beads.z);
+  const std::string text = serialize_bed(tiny_bed());
+  const Bed back = parse_bed(text);
+  EXPECT_EQ(back.beads.x, tiny_bed().beads.x);
+  EXPECT_EQ(back.beads.r, tiny_bed().beads.r);
+  EXPECT_EQ(back.scene.contact.bead.youngs_modulus_Pa, tiny_bed().scene.contact.bead.youngs_modulus_Pa);
+  EXPECT_EQ(serialize_bed(back), text);
+}
+
+TEST(BedFile, DamageAndWrongVersionAreRejected) {
+  std::string text = serialize_bed(tiny_bed());
+  std::string damaged = text;
+  damaged[damaged.size() - 3] = damaged[damaged.size() - 3] == '1' ? '2' : '1';
+  EXPECT_THROW(
+      {
+        try {
+          parse_bed(damaged);
+        } catch (const std::runtime_error& e) {
+          EXPECT_NE(std::string(e.what()).find("checksum mismatch"), std::string::npos);
+          throw;
+        }
+      },
+      std::runtime_error);
+  std::string v2 = text;
+  v2.replace(v2.find("bed v1"), 6, "bed v2");
+  EXPECT_THROW(parse_bed(v2), std::runtime_error);
+  EXPECT_THROW(parse_bed("hello"), std::runtime_error);
+}
+
+TEST(PrepareBed, PackingFractionOfGlassBeads) {
+  // The packing fraction needs a bed deeper and wider than the CI one: REGOLITH_DEM_FULL=1.
+  if (!std::getenv("REGOLITH_DEM_FULL")) GTEST_SKIP() << "set REGOLITH_DEM_FULL=1";
+  PrepareOptions o;
+  o.seed = 5;
+  const Bed b = prepare_bed(small_scene(), o);
+  EXPECT_TRUE(b.settled);
+  // The range for poured glass beads.
+  EXPECT_GT(b.measures.packing_fraction, 0.56);
+  EXPECT_LT(b.measures.packing_fraction, 0.64);
+}
+
+}  // namespace
+}  // namespace regolith::dem
