@@ -53,7 +53,8 @@ add_library(regolith_dem
   src/dem/contact.cpp
   src/dem/simulation.cpp
   src/dem/scene.cpp
-  src/dem/bed.cpp)
+  src/dem/bed.cpp
+  src/dem/impact.cpp)
 target_include_directories(regolith_dem PUBLIC include)
 target_link_libraries(regolith_dem PUBLIC regolith_model OpenMP::OpenMP_CXX)
 
@@ -62,9 +63,10 @@ add_library(regolith_cli
   src/cli/invert_command.cpp
   src/cli/predict_command.cpp
   src/cli/predict_case.cpp
-  src/cli/csv.cpp)
+  src/cli/csv.cpp
+  src/cli/dem_command.cpp)
 target_include_directories(regolith_cli PUBLIC include)
-target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion Boost::program_options Threads::Threads
+target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion regolith_dem Boost::program_options Threads::Threads
   nlohmann_json::nlohmann_json)
 
 add_executable(regolith src/cli/main.cpp)

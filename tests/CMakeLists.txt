@@ -26,5 +26,7 @@ regolith_test(inversion_tests
 regolith_test(dem_tests
   dem/contact_test.cpp
   dem/simulation_test.cpp
-  dem/bed_test.cpp)
+  dem/bed_test.cpp
+  dem/impact_test.cpp
+  cli/dem_command_test.cpp)
 target_link_libraries(dem_tests PRIVATE regolith_dem)

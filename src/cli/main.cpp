@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "regolith/cli/dem_command.h"
 #include "regolith/cli/errors.h"
 #include "regolith/cli/invert_command.h"
 #include "regolith/cli/predict_command.h"
@@ -17,7 +18,8 @@ const char* kUsage =
     "Commands:\n"
     "  predict   depth, duration and peak deceleration of one impact, or a --batch of them\n"
     "  invert    friction angle or bulk density from a measured depth (and duration), with bands\n"
-    "  demo      the paper's 1 kg, 10 cm sphere on glass beads at Earth and Phobos gravity\n\n"
+    "  demo      the paper's 1 kg, 10 cm sphere on glass beads at Earth and Phobos gravity\n"
+    "  dem       embedded DEM: prepare a bed, run an impact, sweep Froude numbers (docs/dem.md)\n\n"
     "Example:\n"
     "  regolith predict --mass 1 --diameter 0.1 --gravity 9.81 --velocity 1 \\\n"
     "                   --friction-angle 22 --bulk-density 1400\n";
@@ -40,6 +42,7 @@ int main(int argc, char** argv) {
     if (cmd == "predict") return predict_command(args, std::cout, std::cerr);
     if (cmd == "invert") return invert_command(args, std::cout, std::cerr);
     if (cmd == "demo") return demo_command(args, std::cout, std::cerr);
+    if (cmd == "dem") return dem_command(args, std::cout, std::cerr);
     std::cerr << "regolith: command = " << cmd << " is unknown; commands: predict, invert, demo\n";
     return kExitBadInput;
   } catch (const InputError& e) {

@@ -1,0 +1,63 @@
+// One impact on a prepared bed: the projectile released at first contact with speed v_c, its
+// trajectory sampled at 10 kHz in the trace v1 format (docs/cli.md), stopped by the paper's
+// criterion (v* = v / sqrt(g D) < 1e-2 after the speed peak) or a time cap.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "regolith/dem/bed.h"
+
+namespace regolith::dem {
+
+struct ImpactOptions {
+  double velocity_mps = 1.0;         // v_c, downward, at first contact
+  std::uint64_t seed = 1;            // impact point within two bead diameters of the axis
+  double sample_rate_hz = 1e4;
+  double vstar_stop = 1e-2;          // paper Appendix B
+  double time_cap_s = 0.0;           // simulated; 0: 10 sqrt(D/g) or 3x the predicted duration, the longer
+  int threads = 0;
+  std::function<void(double t_s, double cap_s, double z_m, double v_mps)> progress;
+  const std::atomic<bool>* interrupt = nullptr;
+};
+
+struct TraceRow {
+  double t, z, v, a;   // [s], [m], [m/s], [m/s^2]; z, v, a downward, z from first contact
+};
+
+// z_stop, t_stop and a_peak of a trace by the v* criterion (DESIGN.md t_stop_vstar): t_stop is the
+// first sample after the speed peak with |v| / sqrt(g D) < vstar, z_stop the depth there; a_peak
+// the largest deceleration (max of -a, positive). `stopped` is false when no sample qualifies
+// (then z_stop and t_stop are the last sample's).
+struct TraceSummary {
+  double z_stop_m = 0.0, t_stop_s = 0.0, a_peak_mps2 = 0.0;
+  bool stopped = false;
+};
+TraceSummary summarize_trace(const std::vector<TraceRow>& trace, double gravity_mps2,
+                             double diameter_m, double vstar = 1e-2);
+
+struct ImpactResult {
+  std::vector<TraceRow> trace;
+  TraceSummary summary;
+  std::string status;                 // "stopped", "time_cap", "interrupted"
+  double velocity_mps = 0.0, froude = 0.0;
+  double gravity_mps2 = 0.0, diameter_m = 0.0, mass_kg = 0.0;
+  double impact_x_m = 0.0, impact_y_m = 0.0;   // impact point
+  double first_contact_z_m = 0.0;     // projectile bottom at first contact, height above the floor
+  double surface_mean_m = 0.0;        // the bed's mean surface height (reference: first contact)
+  double time_step_s = 0.0, time_cap_s = 0.0;
+  std::size_t particles = 0;          // beads + projectile
+  std::int64_t steps = 0;
+  double wall_s = 0.0, particle_steps_per_s = 0.0;
+  Bed checkpoint;                     // the state at the end (with the projectile)
+};
+
+ImpactResult run_impact(const Bed& bed, const ImpactOptions& opt);
+
+// The trace v1 text (docs/cli.md): "# regolith trace v1", metadata lines, "t,z,v,a", rows.
+std::string trace_csv(const ImpactResult& r);
+
+}  // namespace regolith::dem

@@ -1,0 +1,585 @@
+#include "regolith/cli/dem_command.h"
+
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "regolith/cli/errors.h"
+#include "regolith/cli/output.h"
+#include "regolith/dem/bed.h"
+#include "regolith/dem/impact.h"
+#include "regolith/model/parameters.h"
+#include "regolith/model/prediction.h"
+
+namespace regolith::cli {
+
+namespace po = boost::program_options;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+constexpr int kExitInterrupted = 130;
+constexpr double kPi = 3.14159265358979323846;
+
+std::atomic<bool> g_interrupt{false};
+extern "C" void on_sigint(int) { g_interrupt.store(true); }
+
+// SIGINT sets a flag that the run checks between samples; the handler is restored on exit.
+struct InterruptGuard {
+  void (*previous)(int);
+  InterruptGuard() {
+    g_interrupt.store(false);
+    previous = std::signal(SIGINT, on_sigint);
+  }
+  ~InterruptGuard() { std::signal(SIGINT, previous); }
+};
+
+// A one-line progress bar on stderr, redrawn at most five times a second.
+class ProgressBar {
+ public:
+  ProgressBar(std::ostream& err, bool enabled) : err_(err), on_(enabled) {}
+  void update(double fraction, const std::string& label) {
+    if (!on_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (drawn_ && now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now, drawn_ = true;
+    fraction = std::min(1.0, std::max(0.0, fraction));
+    const int w = 30, k = static_cast<int>(fraction * w);
+    err_ << "\r[" << std::string(k, '#') << std::string(w - k, '.') << "] "
+         << static_cast<int>(100.0 * fraction) << "% " << label << "        " << std::flush;
+  }
+  void finish() {
+    if (on_ && drawn_) err_ << '\n';
+    drawn_ = false;
+  }
+
+ private:
+  std::ostream& err_;
+  bool on_;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point last_;
+};
+
+double number(const po::variables_map& vm, const std::string& flag) {
+  return parse_flag_number(flag, vm[flag].as<std::string>());
+}
+
+double positive(const po::variables_map& vm, const std::string& flag, const std::string& unit) {
+  const double v = number(vm, flag);
+  if (!(v > 0.0) || !std::isfinite(v))
+    throw InputError("--" + flag + " = " + vm[flag].as<std::string>() + " is out of range: must be > 0 " +
+                     unit + " and finite");
+  return v;
+}
+
+int threads_flag(const po::variables_map& vm) {
+  const double t = number(vm, "threads");
+  if (!(t >= 0 && t <= 256 && t == std::floor(t)))
+    throw InputError("--threads = " + vm["threads"].as<std::string>() + " is out of range: an integer in [0, 256] (0: all cores)");
+  return static_cast<int>(t);
+}
+
+std::uint64_t seed_flag(const po::variables_map& vm) {
+  const double s = number(vm, "seed");
+  if (!(s >= 0 && s <= 9.007199254740992e15 && s == std::floor(s)))
+    throw InputError("--seed = " + vm["seed"].as<std::string>() + " is out of range: an integer in [0, 2^53]");
+  return static_cast<std::uint64_t>(s);
+}
+
+Format format_flag(const po::variables_map& vm) {
+  const Format f = parse_format(vm["format"].as<std::string>());
+  if (f == Format::csv || f == Format::markdown)
+    throw InputError("--format = " + vm["format"].as<std::string>() + " is not offered here: table or json");
+  return f;
+}
+
+std::string read_file(const std::string& path, const std::string& flag) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(flag + " = " + path + " cannot be read");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+dem::Bed load_bed(const std::string& path) {
+  try {
+    return dem::parse_bed(read_file(path, "--bed"));
+  } catch (const std::runtime_error& e) {
+    if (dynamic_cast<const InputError*>(&e)) throw;
+    throw InputError("--bed = " + path + ": " + e.what());
+  }
+}
+
+// --- scenes ---------------------------------------------------------------------------------
+
+void add_scene_options(po::options_description& d) {
+  d.add_options()
+      ("scene", po::value<std::string>()->default_value("auto"),
+       "auto (sized from the predicted regime), small (CI-sized, 4 cm sphere), paper (45 cm, 22 cm, 1 kg 10 cm)")
+      ("froude-max", po::value<std::string>()->default_value("10"), "auto scene: largest Froude number the bed must take")
+      ("container-diameter", po::value<std::string>(), "override: container diameter [m]")
+      ("bed-depth", po::value<std::string>(), "override: fill height [m]")
+      ("projectile-diameter", po::value<std::string>(), "projectile diameter D [m] (auto default 0.1)")
+      ("projectile-mass", po::value<std::string>(), "projectile mass [kg] (auto default 1)")
+      ("bead-diameter", po::value<std::string>(), "mean bead diameter [m] (default 0.01)")
+      ("youngs-modulus", po::value<std::string>(), "bead, wall and projectile Young's modulus [Pa] (default 5e7)")
+      ("contact-time", po::value<std::string>(), "instead: bead-bead contact time at 1 m/s [s], sets the Young's modulus")
+      ("restitution", po::value<std::string>(), "restitution of every pair (default 0.5)")
+      ("friction", po::value<std::string>(), "sliding friction of every pair (default 0.5)")
+      ("rolling-friction", po::value<std::string>(), "rolling friction of every pair (default 0.1)");
+}
+
+struct SceneChoice {
+  dem::Scene scene;
+  std::optional<dem::SceneSizing> sizing;
+};
+
+SceneChoice scene_from_flags(const po::variables_map& vm, double gravity) {
+  const std::string name = vm["scene"].as<std::string>();
+  SceneChoice c;
+  if (name == "small") c.scene = dem::small_scene();
+  else if (name == "paper") c.scene = dem::paper_scene();
+  else if (name == "auto") {
+    c.scene = dem::paper_scene();
+    c.scene.name = "auto";
+  } else {
+    throw InputError("--scene = " + name + " is unknown: auto, small or paper");
+  }
+  dem::Scene& s = c.scene;
+  if (vm.count("projectile-diameter")) s.projectile_diameter_m = positive(vm, "projectile-diameter", "m");
+  if (vm.count("projectile-mass")) s.projectile_mass_kg = positive(vm, "projectile-mass", "kg");
+  s.contact.projectile.density_kgpm3 = s.projectile_mass_kg / (kPi / 6.0 * std::pow(s.projectile_diameter_m, 3));
+  if (vm.count("bead-diameter")) s.bead_diameter_m = positive(vm, "bead-diameter", "m");
+  auto all_laws = [&](auto member, double v) {
+    s.contact.bead_bead.*member = v, s.contact.bead_wall.*member = v, s.contact.bead_projectile.*member = v;
+  };
+  if (vm.count("restitution")) {
+    const double e = number(vm, "restitution");
+    if (!(e >= 0.05 && e <= 1.0)) throw InputError("--restitution = " + vm["restitution"].as<std::string>() + " is out of range: [0.05, 1]");
+    all_laws(&dem::PairLaw::restitution, e);
+  }
+  if (vm.count("friction")) {
+    const double f = number(vm, "friction");
+    if (!(f >= 0.0 && f <= 10.0)) throw InputError("--friction = " + vm["friction"].as<std::string>() + " is out of range: [0, 10]");
+    all_laws(&dem::PairLaw::friction, f);
+  }
+  if (vm.count("rolling-friction")) {
+    const double f = number(vm, "rolling-friction");
+    if (!(f >= 0.0 && f <= 10.0)) throw InputError("--rolling-friction = " + vm["rolling-friction"].as<std::string>() + " is out of range: [0, 10]");
+    all_laws(&dem::PairLaw::rolling_friction, f);
+  }
+  if (vm.count("youngs-modulus") && vm.count("contact-time"))
+    throw InputError("--youngs-modulus and --contact-time both set the stiffness: give one");
+  double E = s.contact.bead.youngs_modulus_Pa;
+  if (vm.count("youngs-modulus")) E = positive(vm, "youngs-modulus", "Pa");
+  if (vm.count("contact-time")) {
+    const double tc = positive(vm, "contact-time", "s");
+    const double r = 0.5 * s.bead_diameter_m;
+    const double m = s.contact.bead.density_kgpm3 * 4.0 / 3.0 * kPi * r * r * r;
+    E = dem::youngs_modulus_for_contact_time(tc, s.contact.bead_bead.restitution, s.contact.bead.poisson_ratio,
+                                             0.5 * r, 0.5 * m, 1.0);
+  }
+  s.contact.bead.youngs_modulus_Pa = s.contact.wall.youngs_modulus_Pa = s.contact.projectile.youngs_modulus_Pa = E;
+  if (name == "auto") {
+    const double fr_max = number(vm, "froude-max");
+    if (!(fr_max >= 0.0 && fr_max <= 20.0))
+      throw InputError("--froude-max = " + vm["froude-max"].as<std::string>() + " is out of range: [0, 20]");
+    c.sizing = dem::size_scene(s, gravity, fr_max);
+    s.container_diameter_m = c.sizing->container_diameter_m;
+    s.bed_depth_m = c.sizing->bed_depth_m;
+  }
+  if (vm.count("container-diameter")) s.container_diameter_m = positive(vm, "container-diameter", "m");
+  if (vm.count("bed-depth")) s.bed_depth_m = positive(vm, "bed-depth", "m");
+  if (auto e = s.check(); !e.empty()) throw InputError("scene: " + e);
+  return c;
+}
+
+// Simulated time a preparation needs at least: the inserted column's fall, then three grain
+// free-fall times per relaxation stage.
+double prepare_time_estimate_s(const dem::Scene& s, const dem::PrepareOptions& o) {
+  const double column = 1.7 * s.bed_depth_m;   // the lattice is ~0.36 full, the bed ~0.6
+  double t = std::sqrt(2.0 * column / o.settle_gravity_mps2) + 0.15;
+  const double ratio = o.settle_gravity_mps2 / o.gravity_mps2;
+  if (std::abs(std::log(ratio)) > 1e-12) {
+    const int k = std::max(1, static_cast<int>(std::ceil(std::abs(std::log(ratio)) / std::log(o.stage_factor))));
+    for (int i = 1; i <= k; ++i)
+      t += 3.0 * std::sqrt(s.bead_diameter_m / (o.settle_gravity_mps2 * std::pow(ratio, -double(i) / k)));
+  }
+  return t;
+}
+
+std::string mb(std::size_t bytes) { return rounded_number(static_cast<double>(bytes) / 1048576.0, 3) + " MB"; }
+
+void announce(std::ostream& err, const dem::Scene& s, std::size_t beads, double sim_s, double dt, int threads,
+              const std::string& what) {
+  const double ps = static_cast<double>(beads) * sim_s / dt;
+  err << "regolith dem " << what << ": scene " << s.name << ", " << beads << " beads, container "
+      << rounded_number(s.container_diameter_m, 3) << " m, bed " << rounded_number(s.bed_depth_m, 3)
+      << " m, memory ~" << mb(dem::memory_estimate_bytes(beads)) << ", dt " << rounded_number(dt, 3)
+      << " s; ~" << rounded_number(sim_s, 3) << " s simulated, estimate ~"
+      << rounded_number(dem::run_time_estimate_s(ps, threads), 2) << " s of run time\n";
+}
+
+// --- prepare --------------------------------------------------------------------------------
+
+std::string prepare_usage() {
+  return "Usage: regolith dem prepare --gravity M/S2 [--scene auto|small|paper] --out BED\n"
+         "         [--froude-max FR] [--container-diameter M] [--bed-depth M] [--projectile-diameter M]\n"
+         "         [--projectile-mass KG] [--youngs-modulus PA | --contact-time S] [--restitution E]\n"
+         "         [--friction MU] [--rolling-friction MU_R] [--seed N] [--threads N] [--format table|json]\n\n"
+         "Prepares a bed of 1 cm +/- 5 % glass beads (embedded DEM, docs/dem.md): random insertion\n"
+         "(seeded), settling at 9.81 m/s^2 until the kinetic energy is below 1e-4 m g d a bead, then\n"
+         "relaxation to the target gravity in stages of at most a factor 3. The auto scene is sized\n"
+         "from the forward model's regime at --froude-max: container 3 D in regime I, 4.5 D in\n"
+         "regime II; bed depth = predicted z_stop + max(D/2, 5 d) + d. Writes a versioned,\n"
+         "checksummed bed file. Bead count, memory and a run-time estimate go to stderr first.\n\n"
+         "Example:\n"
+         "  regolith dem prepare --gravity 9.81 --scene small --out small.bed\n\n";
+}
+
+int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  po::options_description desc("Options");
+  desc.add_options()("help,h", "this help")
+      ("gravity", po::value<std::string>(), "target gravity g [m/s^2]")
+      ("out", po::value<std::string>(), "bed file to write")
+      ("seed", po::value<std::string>()->default_value("1"), "insertion seed")
+      ("threads", po::value<std::string>()->default_value("0"), "OpenMP threads (0: all cores)")
+      ("quiet", "no progress bar")
+      ("format", po::value<std::string>()->default_value("table"), "table or json");
+  add_scene_options(desc);
+  po::variables_map vm;
+  if (!parse_command_line("dem prepare", args, desc, vm, err)) return kExitBadInput;
+  if (vm.count("help")) {
+    out << prepare_usage() << desc << "\n";
+    return kExitOk;
+  }
+  if (!vm.count("gravity")) throw InputError("--gravity is required (target gravity [m/s^2], > 0)");
+  if (!vm.count("out")) throw InputError("--out is required (the bed file to write)");
+  const double g = positive(vm, "gravity", "m/s^2");
+  if (g > 100.0) throw InputError("--gravity = " + vm["gravity"].as<std::string>() + " is out of range: (0, 100] m/s^2");
+  const Format fmt = format_flag(vm);
+  const SceneChoice sc = scene_from_flags(vm, g);
+  dem::PrepareOptions o;
+  o.gravity_mps2 = g;
+  o.seed = seed_flag(vm);
+  o.threads = threads_flag(vm);
+  const dem::Scene& s = sc.scene;
+  const double dt = dem::time_step_s(s, 1.0);
+  announce(err, s, s.bead_count(), prepare_time_estimate_s(s, o), dt, o.threads ? o.threads : 2, "prepare");
+  ProgressBar bar(err, !vm.count("quiet"));
+  o.progress = [&](const std::string& phase, double f) { bar.update(f, phase); };
+  InterruptGuard guard;
+  o.interrupt = &g_interrupt;
+  const auto t0 = std::chrono::steady_clock::now();
+  const dem::Bed bed = dem::prepare_bed(s, o);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  bar.finish();
+  write_file_atomically(vm["out"].as<std::string>(), dem::serialize_bed(bed), "--out");
+
+  Json j;
+  j["out"] = vm["out"].as<std::string>();
+  j["scene"] = s.name;
+  j["gravity_mps2"] = g;
+  j["beads"] = bed.beads.size();
+  j["container_diameter_m"] = s.container_diameter_m;
+  j["bed_depth_m"] = s.bed_depth_m;
+  j["surface_mean_m"] = bed.measures.surface_mean_m;
+  j["surface_top_m"] = bed.measures.surface_top_m;
+  // 0 when the bed is too small for an inner region two beads clear of every boundary.
+  j["packing_fraction"] = bed.measures.packing_fraction > 0 ? Json(bed.measures.packing_fraction) : Json(nullptr);
+  j["mean_overlap_ratio"] = bed.measures.mean_overlap_ratio;
+  j["settled"] = bed.settled;
+  j["interrupted"] = bed.interrupted;
+  j["settle_time_s"] = bed.settle_time_s;
+  j["steps"] = bed.steps;
+  j["wall_s"] = wall;
+  j["particle_steps_per_s"] = wall > 0 ? static_cast<double>(bed.steps) * bed.beads.size() / wall : 0.0;
+  if (sc.sizing) {
+    j["sizing"] = {{"regime", sc.sizing->regime},
+                   {"z_stop_pred", std::isfinite(sc.sizing->z_stop_pred_m) ? Json(sc.sizing->z_stop_pred_m) : Json(nullptr)},
+                   {"froude_max", number(vm, "froude-max")},
+                   {"method", sc.sizing->method}};
+  }
+  j["method"] = "embedded DEM bed: " + bed.method;
+  if (fmt == Format::json) {
+    out << j.dump(2) << '\n';
+  } else {
+    std::vector<std::vector<std::string>> rows;
+    for (auto& [k, v] : j.items())
+      if (!v.is_object()) rows.push_back({k, v.is_string() ? v.get<std::string>() : v.dump()});
+    out << render_table({"quantity", "value"}, rows, false);
+  }
+  if (bed.interrupted) {
+    err << "regolith dem prepare: interrupted; the bed written is the consistent state at the interruption (settled = false)\n";
+    return kExitInterrupted;
+  }
+  if (!bed.settled) err << "warning: a stage reached its time cap before the kinetic-energy threshold\n";
+  return kExitOk;
+}
+
+// --- impact ---------------------------------------------------------------------------------
+
+std::string impact_usage() {
+  return "Usage: regolith dem impact --bed BED (--velocity M/S | --froude FR) [--trace FILE.csv]\n"
+         "         [--seed N] [--threads N] [--time-cap S] [--checkpoint FILE] [--format table|json]\n\n"
+         "One impact on a prepared bed (embedded DEM): the projectile released at first contact\n"
+         "with speed v_c, stopped when v* = v / sqrt(g D) < 1e-2 after the speed peak (paper\n"
+         "Appendix B) or at the time cap. Depth z from first contact [m], t [s], a [m/s^2] kinematic,\n"
+         "positive downward; the trace (10 kHz) is trace v1 (docs/cli.md). Keys: z_stop [m], t_stop\n"
+         "[s], a_peak [m/s^2, peak deceleration], particles, steps, wall_s, particle_steps_per_s.\n"
+         "The same seed and thread count give a bitwise identical trace. SIGINT stops at a sample:\n"
+         "the trace so far and a checkpoint (bed file with the projectile) are written, exit 130.\n\n"
+         "Example:\n"
+         "  regolith dem impact --bed small.bed --froude 1 --trace impact.csv --format json\n\n";
+}
+
+Json impact_json(const dem::ImpactResult& r, const dem::Bed& bed) {
+  Json j;
+  j["z_stop"] = r.summary.z_stop_m;
+  j["t_stop"] = r.summary.t_stop_s;
+  j["a_peak"] = r.summary.a_peak_mps2;
+  j["particles"] = r.particles;
+  j["steps"] = r.steps;
+  j["wall_s"] = r.wall_s;
+  j["particle_steps_per_s"] = r.particle_steps_per_s;
+  j["status"] = r.status;
+  j["froude"] = r.froude;
+  j["velocity_mps"] = r.velocity_mps;
+  j["gravity_mps2"] = r.gravity_mps2;
+  j["z_stop_over_d"] = r.summary.z_stop_m / r.diameter_m;
+  j["t_stop_scaled"] = r.summary.t_stop_s / std::sqrt(r.diameter_m / r.gravity_mps2);
+  j["time_step_s"] = r.time_step_s;
+  j["time_cap_s"] = r.time_cap_s;
+  j["impact_point_m"] = {r.impact_x_m, r.impact_y_m};
+  j["first_contact_above_mean_surface_m"] = r.first_contact_z_m - r.surface_mean_m;
+  j["depth_reference"] = "first contact";
+  j["scene"] = bed.scene.name;
+  j["method"] = "embedded DEM (Hertz-Mindlin, rolling resistance; end: v* < 1e-2 after the speed peak)";
+  return j;
+}
+
+int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  po::options_description desc("Options");
+  desc.add_options()("help,h", "this help")
+      ("bed", po::value<std::string>(), "bed file from regolith dem prepare")
+      ("velocity", po::value<std::string>(), "impact speed v_c at first contact [m/s]")
+      ("froude", po::value<std::string>(), "instead: Froude number v_c / sqrt(g D)")
+      ("trace", po::value<std::string>(), "write the trace t,z,v,a (trace v1) to FILE.csv")
+      ("seed", po::value<std::string>()->default_value("1"), "impact-point seed (within 2 bead diameters)")
+      ("threads", po::value<std::string>()->default_value("0"), "OpenMP threads (0: all cores)")
+      ("time-cap", po::value<std::string>(), "simulated time cap [s] (default max(10 sqrt(D/g), 3x predicted))")
+      ("checkpoint", po::value<std::string>(), "write the final state (bed file with the projectile) here")
+      ("quiet", "no progress bar")
+      ("format", po::value<std::string>()->default_value("table"), "table or json");
+  po::variables_map vm;
+  if (!parse_command_line("dem impact", args, desc, vm, err)) return kExitBadInput;
+  if (vm.count("help")) {
+    out << impact_usage() << desc << "\n";
+    return kExitOk;
+  }
+  if (!vm.count("bed")) throw InputError("--bed is required (a bed file from regolith dem prepare)");
+  if (vm.count("velocity") == vm.count("froude"))
+    throw InputError("give exactly one of --velocity [m/s] and --froude");
+  const Format fmt = format_flag(vm);
+  dem::ImpactOptions o;
+  o.seed = seed_flag(vm);
+  o.threads = threads_flag(vm);
+  const dem::Bed bed = load_bed(vm["bed"].as<std::string>());
+  const double g = bed.gravity_mps2, D = bed.scene.projectile_diameter_m;
+  if (vm.count("velocity")) {
+    o.velocity_mps = number(vm, "velocity");
+    if (!(o.velocity_mps >= 0.0 && o.velocity_mps <= 50.0))
+      throw InputError("--velocity = " + vm["velocity"].as<std::string>() + " is out of range: [0, 50] m/s");
+  } else {
+    const double fr = number(vm, "froude");
+    if (!(fr >= 0.0 && fr <= 20.0)) throw InputError("--froude = " + vm["froude"].as<std::string>() + " is out of range: [0, 20]");
+    o.velocity_mps = fr * std::sqrt(g * D);
+  }
+  if (vm.count("time-cap")) o.time_cap_s = positive(vm, "time-cap", "s");
+  const double dt = dem::time_step_s(bed.scene, o.velocity_mps);
+  const double cap_guess = o.time_cap_s > 0 ? o.time_cap_s : 10.0 * std::sqrt(D / g);
+  announce(err, bed.scene, bed.beads.size(), cap_guess, dt, o.threads ? o.threads : 2, "impact (at most)");
+  ProgressBar bar(err, !vm.count("quiet"));
+  o.progress = [&](double t, double cap, double z, double v) {
+    bar.update(t / cap, "t " + rounded_number(t, 3) + " s, z " + rounded_number(z, 3) + " m, v " + rounded_number(v, 3) + " m/s");
+  };
+  InterruptGuard guard;
+  o.interrupt = &g_interrupt;
+  const dem::ImpactResult r = dem::run_impact(bed, o);
+  bar.finish();
+  if (vm.count("trace")) write_file_atomically(vm["trace"].as<std::string>(), dem::trace_csv(r), "--trace");
+  std::string checkpoint;
+  if (vm.count("checkpoint")) checkpoint = vm["checkpoint"].as<std::string>();
+  else if (r.status == "interrupted") checkpoint = vm["bed"].as<std::string>() + ".checkpoint";
+  if (!checkpoint.empty()) write_file_atomically(checkpoint, dem::serialize_bed(r.checkpoint), "--checkpoint");
+  Json j = impact_json(r, bed);
+  if (fmt == Format::json) {
+    out << j.dump(2) << '\n';
+  } else {
+    std::vector<std::vector<std::string>> rows;
+    for (auto& [k, v] : j.items()) rows.push_back({k, v.is_string() ? v.get<std::string>() : v.dump()});
+    out << render_table({"quantity", "value"}, rows, false);
+  }
+  if (r.status == "interrupted") {
+    err << "regolith dem impact: interrupted at t = " << rounded_number(r.checkpoint.time_s, 4)
+        << " s; trace and checkpoint " << checkpoint << " hold the state there\n";
+    return kExitInterrupted;
+  }
+  if (r.status == "time_cap") err << "warning: the time cap was reached before v* < 1e-2; z_stop and t_stop are the last sample's\n";
+  return kExitOk;
+}
+
+// --- sweep ----------------------------------------------------------------------------------
+
+std::vector<double> parse_range(const std::string& flag, const std::string& text) {
+  // LO:HI:N
+  const auto a = text.find(':'), b = text.rfind(':');
+  if (a == std::string::npos || a == b)
+    throw InputError("--" + flag + " = " + text + " is not LO:HI:N");
+  const double lo = parse_flag_number(flag, text.substr(0, a));
+  const double hi = parse_flag_number(flag, text.substr(a + 1, b - a - 1));
+  const double n = parse_flag_number(flag, text.substr(b + 1));
+  if (!(lo >= 0.0 && hi >= lo && hi <= 20.0) || !(n >= 1 && n <= 1000 && n == std::floor(n)))
+    throw InputError("--" + flag + " = " + text + " is out of range: 0 <= LO <= HI <= 20, N an integer in [1, 1000]");
+  std::vector<double> v;
+  for (int i = 0; i < static_cast<int>(n); ++i) v.push_back(n == 1 ? lo : lo + (hi - lo) * i / (n - 1));
+  return v;
+}
+
+std::vector<double> parse_list(const std::string& flag, const std::string& text) {
+  std::vector<double> v;
+  std::istringstream in(text);
+  std::string cell;
+  while (std::getline(in, cell, ',')) {
+    const double g = parse_flag_number(flag, cell);
+    if (!(g > 0.0 && g <= 100.0)) throw InputError("--" + flag + " = " + cell + " is out of range: (0, 100] m/s^2");
+    v.push_back(g);
+  }
+  if (v.empty()) throw InputError("--" + flag + " is empty: give G1,G2,...");
+  return v;
+}
+
+int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  po::options_description desc("Options");
+  desc.add_options()("help,h", "this help")
+      ("froude", po::value<std::string>()->default_value("0:10:11"), "Froude numbers LO:HI:N")
+      ("gravity", po::value<std::string>()->default_value("9.81"), "gravities G1,G2,... [m/s^2]: one bed each")
+      ("out", po::value<std::string>(), "CSV file to write (default: stdout)")
+      ("bed-dir", po::value<std::string>(), "keep each gravity's bed file in this folder")
+      ("seed", po::value<std::string>()->default_value("1"), "bed seed; impact i uses seed + i")
+      ("threads", po::value<std::string>()->default_value("0"), "OpenMP threads (0: all cores)")
+      ("quiet", "no progress bar");
+  add_scene_options(desc);
+  po::variables_map vm;
+  if (!parse_command_line("dem sweep", args, desc, vm, err)) return kExitBadInput;
+  if (vm.count("help")) {
+    out << "Usage: regolith dem sweep --froude LO:HI:N --gravity G1,G2 [--scene auto|small|paper] [--out FILE.csv]\n\n"
+           "Prepares one bed per gravity (auto: sized for the largest Fr) and runs one impact per Froude\n"
+           "number on it. CSV columns: fr, z_stop_over_d, gravity_mps2, t_stop_scaled, z_stop [m],\n"
+           "t_stop [s], a_peak [m/s^2], velocity_mps, diameter_m, mass_kg, status, seed, beads, method;\n"
+           "ready for calibration against the forward model.\n\n"
+           "Example:\n"
+           "  regolith dem sweep --froude 0:10:11 --gravity 9.81,0.1 --scene small --out sweep.csv\n\n"
+        << desc << "\n";
+    return kExitOk;
+  }
+  const std::vector<double> frs = parse_range("froude", vm["froude"].as<std::string>());
+  const std::vector<double> gs = parse_list("gravity", vm["gravity"].as<std::string>());
+  const std::uint64_t seed = seed_flag(vm);
+  const int threads = threads_flag(vm);
+  std::string csv = "fr,z_stop_over_d,gravity_mps2,t_stop_scaled,z_stop,t_stop,a_peak,velocity_mps,diameter_m,mass_kg,status,seed,beads,method\n";
+  ProgressBar bar(err, !vm.count("quiet"));
+  InterruptGuard guard;
+  for (double g : gs) {
+    // Auto scenes are sized for the sweep's largest Froude number.
+    SceneChoice sc = scene_from_flags(vm, g);
+    if (sc.sizing) {
+      const dem::SceneSizing sz = dem::size_scene(sc.scene, g, frs.back());
+      if (!vm.count("container-diameter")) sc.scene.container_diameter_m = sz.container_diameter_m;
+      if (!vm.count("bed-depth")) sc.scene.bed_depth_m = sz.bed_depth_m;
+    }
+    dem::PrepareOptions po_;
+    po_.gravity_mps2 = g;
+    po_.seed = seed;
+    po_.threads = threads;
+    po_.interrupt = &g_interrupt;
+    po_.progress = [&](const std::string& phase, double f) { bar.update(f, "bed g " + rounded_number(g, 3) + ": " + phase); };
+    announce(err, sc.scene, sc.scene.bead_count(), prepare_time_estimate_s(sc.scene, po_), dem::time_step_s(sc.scene, 1.0),
+             threads ? threads : 2, "sweep bed");
+    const dem::Bed bed = dem::prepare_bed(sc.scene, po_);
+    bar.finish();
+    if (bed.interrupted) break;
+    if (vm.count("bed-dir"))
+      write_file_atomically(vm["bed-dir"].as<std::string>() + "/bed_g" + exact_number(g) + ".bed",
+                            dem::serialize_bed(bed), "--bed-dir");
+    for (std::size_t i = 0; i < frs.size(); ++i) {
+      dem::ImpactOptions o;
+      o.velocity_mps = frs[i] * std::sqrt(g * sc.scene.projectile_diameter_m);
+      o.seed = seed + i;
+      o.threads = threads;
+      o.interrupt = &g_interrupt;
+      o.progress = [&](double t, double cap, double, double) {
+        bar.update(t / cap, "g " + rounded_number(g, 3) + ", Fr " + rounded_number(frs[i], 3));
+      };
+      const dem::ImpactResult r = dem::run_impact(bed, o);
+      bar.finish();
+      if (r.status == "interrupted") break;
+      const double D = r.diameter_m;
+      std::string row;
+      append_exact_number(row, r.froude);
+      for (double v : {r.summary.z_stop_m / D, g, r.summary.t_stop_s / std::sqrt(D / g), r.summary.z_stop_m,
+                       r.summary.t_stop_s, r.summary.a_peak_mps2, r.velocity_mps, D, r.mass_kg}) {
+        row += ',';
+        append_exact_number(row, v);
+      }
+      row += "," + r.status + "," + std::to_string(o.seed) + "," + std::to_string(bed.beads.size()) +
+             ",embedded DEM scene " + sc.scene.name + "\n";
+      csv += row;
+    }
+    if (g_interrupt.load()) break;
+  }
+  if (vm.count("out")) write_file_atomically(vm["out"].as<std::string>(), csv, "--out");
+  else out << csv;
+  if (g_interrupt.load()) {
+    err << "regolith dem sweep: interrupted; the rows written are the impacts that finished\n";
+    return kExitInterrupted;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int dem_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  const char* usage =
+      "Usage: regolith dem prepare|impact|sweep [OPTIONS]   (regolith dem SUBCOMMAND --help)\n\n"
+      "Embedded soft-sphere DEM for validation scenes (docs/dem.md):\n"
+      "  prepare   settle a bed of glass beads at 1 g, relax it to the target gravity, write a bed file\n"
+      "  impact    one impact on a bed: z_stop, t_stop, a_peak and a trace (trace v1)\n"
+      "  sweep     beds at several gravities, impacts over a Froude range: a CSV for calibration\n\n"
+      "Example:\n"
+      "  regolith dem prepare --gravity 9.81 --scene small --out small.bed\n"
+      "  regolith dem impact --bed small.bed --froude 1 --trace impact.csv --format json\n";
+  if (args.empty()) {
+    err << usage;
+    return kExitBadInput;
+  }
+  const std::string sub = args[0];
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (sub == "--help" || sub == "-h" || sub == "help") {
+    out << usage;
+    return kExitOk;
+  }
+  if (sub == "prepare") return prepare(rest, out, err);
+  if (sub == "impact") return impact(rest, out, err);
+  if (sub == "sweep") return sweep(rest, out, err);
+  throw InputError("dem subcommand = " + sub + " is unknown: prepare, impact or sweep");
+}
+
+}  // namespace regolith::cli

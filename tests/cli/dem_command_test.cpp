@@ -1,0 +1,134 @@
+#include "regolith/cli/dem_command.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "regolith/cli/errors.h"
+
+namespace regolith::cli {
+namespace {
+
+struct Outcome {
+  int rc;
+  std::string out, err;
+};
+
+// As main() does: bad input is exit 2 with its message.
+Outcome dem(std::vector<std::string> args) {
+  std::ostringstream out, err;
+  try {
+    const int rc = dem_command(args, out, err);
+    return {rc, out.str(), err.str()};
+  } catch (const InputError& e) {
+    return {kExitBadInput, out.str(), e.what()};
+  }
+}
+
+std::string temp_path(const std::string& name) {
+  return "/tmp/regolith_dem_test_" + std::to_string(::getpid()) + "_" + name;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+const std::vector<std::string> kTinyScene{"--scene", "small", "--container-diameter", "0.08",
+                                          "--bed-depth", "0.04", "--quiet"};
+
+std::vector<std::string> with(std::vector<std::string> base, std::vector<std::string> extra) {
+  base.insert(base.end(), extra.begin(), extra.end());
+  return base;
+}
+
+const std::string& tiny_bed_path() {
+  static const std::string path = [] {
+    const std::string p = temp_path("tiny.bed");
+    const Outcome o = dem(with({"prepare", "--gravity", "9.81", "--out", p, "--format", "json"}, kTinyScene));
+    EXPECT_EQ(o.rc, 0) << o.err;
+    const auto j = nlohmann::json::parse(o.out);
+    EXPECT_EQ(j["beads"].get<int>(), 230);
+    EXPECT_TRUE(j["settled"].get<bool>());
+    // Bead count, memory and a run-time estimate are announced before the run.
+    EXPECT_NE(o.err.find("230 beads"), std::string::npos) << o.err;
+    EXPECT_NE(o.err.find("memory ~"), std::string::npos);
+    EXPECT_NE(o.err.find("estimate ~"), std::string::npos);
+    return p;
+  }();
+  return path;
+}
+
+TEST(DemCommand, ImpactJsonCarriesTheContractKeysAndTheTraceIsV1) {
+  const std::string trace = temp_path("trace.csv");
+  const Outcome o = dem({"impact", "--bed", tiny_bed_path(), "--froude", "1", "--trace", trace, "--format",
+                         "json", "--quiet"});
+  ASSERT_EQ(o.rc, 0) << o.err;
+  const auto j = nlohmann::json::parse(o.out);
+  for (const char* k : {"z_stop", "t_stop", "a_peak", "particles", "steps", "wall_s", "particle_steps_per_s"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["status"], "stopped");
+  EXPECT_EQ(j["particles"].get<int>(), 231);
+  EXPECT_DOUBLE_EQ(j["froude"].get<double>(), 1.0);
+  const std::string t = slurp(trace);
+  EXPECT_EQ(t.rfind("# regolith trace v1\n", 0), 0u);
+  EXPECT_NE(t.find("\n# gravity_mps2 = 9.81\n"), std::string::npos);
+  EXPECT_NE(t.find("\n# diameter_m = 0.04\n"), std::string::npos);
+  EXPECT_NE(t.find("\n# froude = 1\n"), std::string::npos);
+  EXPECT_NE(t.find("\nt,z,v,a\n0,0,"), std::string::npos);
+  std::remove(trace.c_str());
+}
+
+TEST(DemCommand, BadInputNamesTheField) {
+  Outcome o = dem(with({"prepare", "--gravity", "-1", "--out", temp_path("x.bed")}, kTinyScene));
+  EXPECT_EQ(o.rc, kExitBadInput);
+  EXPECT_NE(o.err.find("--gravity = -1 is out of range"), std::string::npos) << o.err;
+  o = dem({"impact", "--bed", tiny_bed_path(), "--froude", "1", "--velocity", "1"});
+  EXPECT_EQ(o.rc, kExitBadInput);
+  EXPECT_NE(o.err.find("exactly one of --velocity"), std::string::npos);
+  o = dem({"impact", "--bed", tiny_bed_path(), "--froude", "30"});
+  EXPECT_NE(o.err.find("--froude = 30 is out of range"), std::string::npos) << o.err;
+  o = dem(with({"prepare", "--gravity", "1", "--restitution", "0", "--out", temp_path("x.bed")}, kTinyScene));
+  EXPECT_NE(o.err.find("--restitution = 0 is out of range"), std::string::npos) << o.err;
+  o = dem({"frobnicate"});
+  EXPECT_EQ(o.rc, kExitBadInput);
+  // Nothing was written for the rejected preparations.
+  EXPECT_EQ(slurp(temp_path("x.bed")), "");
+}
+
+TEST(DemCommand, DamagedBedIsRejectedWithTheReason) {
+  std::string text = slurp(tiny_bed_path());
+  text[text.size() - 2] = text[text.size() - 2] == '0' ? '1' : '0';
+  const std::string p = temp_path("damaged.bed");
+  std::ofstream(p) << text;
+  const Outcome o = dem({"impact", "--bed", p, "--froude", "1"});
+  EXPECT_EQ(o.rc, kExitBadInput);
+  EXPECT_NE(o.err.find("checksum mismatch"), std::string::npos) << o.err;
+  std::remove(p.c_str());
+}
+
+TEST(DemCommand, SweepWritesACalibrationTable) {
+  const std::string csv = temp_path("sweep.csv");
+  const Outcome o = dem(with({"sweep", "--froude", "0.5:1:2", "--gravity", "9.81", "--out", csv}, kTinyScene));
+  ASSERT_EQ(o.rc, 0) << o.err;
+  std::istringstream in(slurp(csv));
+  std::string header, row;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("fr,z_stop_over_d,gravity_mps2,t_stop_scaled,z_stop,t_stop,a_peak", 0), 0u);
+  int rows = 0;
+  while (std::getline(in, row)) {
+    ++rows;
+    EXPECT_NE(row.find(",stopped,"), std::string::npos) << row;
+  }
+  EXPECT_EQ(rows, 2);
+  std::remove(csv.c_str());
+}
+
+}  // namespace
+}  // namespace regolith::cli

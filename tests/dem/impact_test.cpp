@@ -1,0 +1,128 @@
+#include "regolith/dem/impact.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+namespace regolith::dem {
+namespace {
+
+TEST(SummarizeTrace, VstarCriterionAfterThePeakOnASyntheticTrace) {
+  // Speeds up under gravity, then decelerates linearly: v = 1 + 10 t up to t = 0.1, then 2 - 20 (t - 0.1).
+  std::vector<TraceRow> tr;
+  const double g = 9.81, D = 0.1, scale = std::sqrt(g * D);
+  for (int k = 0; k <= 2000; ++k) {
+    const double t = k * 1e-4;
+    const double v = t <= 0.1 ? 1.0 + 10.0 * t : std::max(0.0, 2.0 - 20.0 * (t - 0.1));
+    const double a = t <= 0.1 ? 10.0 : (v > 0 ? -20.0 : 0.0);
+    tr.push_back({t, 0.5 * t, v, a});
+  }
+  const TraceSummary s = summarize_trace(tr, g, D);
+  ASSERT_TRUE(s.stopped);
+  // First sample with v < 1e-2 sqrt(g D) after the peak: v = 2 - 20 (t - 0.1) < 0.00990 at
+  // t > 0.19950...; samples every 1e-4 s, so t = 0.1996 (exact up to the sample grid's rounding).
+  EXPECT_NEAR(s.t_stop_s, 0.1996, 1e-12);
+  EXPECT_LT(2.0 - 20.0 * (s.t_stop_s - 0.1), 1e-2 * scale);
+  EXPECT_NEAR(s.z_stop_m, 0.5 * 0.1996, 1e-12);
+  EXPECT_EQ(s.a_peak_mps2, 20.0);   // the largest deceleration, exactly
+  // A trace that never slows enough is not stopped: its last sample is reported.
+  tr.resize(1500);
+  const TraceSummary u = summarize_trace(tr, g, D);
+  EXPECT_FALSE(u.stopped);
+  EXPECT_EQ(u.t_stop_s, tr.back().t);
+}
+
+const Bed& tiny_bed() {
+  static const Bed bed = [] {
+    Scene s = small_scene();
+    s.container_diameter_m = 0.08;
+    s.bed_depth_m = 0.04;
+    PrepareOptions o;
+    o.seed = 11;
+    return prepare_bed(s, o);
+  }();
+  return bed;
+}
+
+TEST(Impact, StopsInsideTheBedAndWritesTraceV1) {
+  ImpactOptions o;
+  o.velocity_mps = 0.6;
+  const ImpactResult r = run_impact(tiny_bed(), o);
+  EXPECT_EQ(r.status, "stopped");
+  EXPECT_TRUE(r.summary.stopped);
+  EXPECT_GT(r.summary.z_stop_m, 0.0);
+  EXPECT_LT(r.summary.z_stop_m, tiny_bed().scene.bed_depth_m);
+  EXPECT_GT(r.summary.a_peak_mps2, 9.81);   // a bed stops a falling sphere harder than gravity
+  EXPECT_EQ(r.particles, tiny_bed().beads.size() + 1);
+  // Released exactly touching the bed: z = 0 and v = v_c at t = 0, samples at 10 kHz.
+  EXPECT_EQ(r.trace.front().z, 0.0);
+  EXPECT_EQ(r.trace.front().v, 0.6);
+  EXPECT_DOUBLE_EQ(r.trace[1].t, 1e-4);
+  const std::string csv = trace_csv(r);
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "# regolith trace v1");
+  std::vector<std::string> keys;
+  while (std::getline(in, line) && line[0] == '#') keys.push_back(line.substr(2, line.find(" = ") - 2));
+  EXPECT_EQ(keys, (std::vector<std::string>{"source", "gravity_mps2", "diameter_m", "mass_kg", "froude", "signal"}));
+  EXPECT_EQ(line, "t,z,v,a");
+  // The first contact lies above the mean surface (DESIGN.md conventions), by less than a bead.
+  const double above = r.first_contact_z_m - r.surface_mean_m;
+  EXPECT_GT(above, 0.0);
+  EXPECT_LT(above, tiny_bed().scene.bead_diameter_m);
+}
+
+TEST(Impact, SameSeedAndThreadsGiveABitwiseIdenticalTrace) {
+  ImpactOptions o;
+  o.velocity_mps = 0.8;
+  o.seed = 4;
+  o.threads = 2;
+  o.time_cap_s = 0.02;
+  const std::string a = trace_csv(run_impact(tiny_bed(), o));
+  const std::string b = trace_csv(run_impact(tiny_bed(), o));
+  EXPECT_EQ(a, b);
+  o.seed = 5;   // another impact point
+  EXPECT_NE(trace_csv(run_impact(tiny_bed(), o)), a);
+}
+
+TEST(Impact, InterruptStopsAtASampleWithAConsistentCheckpoint) {
+  std::atomic<bool> stop{true};
+  ImpactOptions o;
+  o.velocity_mps = 0.6;
+  o.interrupt = &stop;
+  const ImpactResult r = run_impact(tiny_bed(), o);
+  EXPECT_EQ(r.status, "interrupted");
+  EXPECT_EQ(r.trace.size(), 2u);   // t = 0 and the first sample
+  ASSERT_TRUE(r.checkpoint.projectile.has_value());
+  // The checkpoint is a bed file that reads back to the same state.
+  const Bed back = parse_bed(serialize_bed(r.checkpoint));
+  EXPECT_EQ(back.projectile->pos.z, r.checkpoint.projectile->pos.z);
+  EXPECT_EQ(back.beads.z, r.checkpoint.beads.z);
+  EXPECT_EQ(back.time_s, r.checkpoint.time_s);
+}
+
+TEST(Impact, FroudeCollapseBetweenEarthAndLowGravity) {
+  // Two beds and two impacts of ~1,000 beads, minutes of CPU: REGOLITH_DEM_FULL=1.
+  if (!std::getenv("REGOLITH_DEM_FULL")) GTEST_SKIP() << "set REGOLITH_DEM_FULL=1";
+  double depth[2];
+  const double gs[2] = {9.81, 0.1};
+  for (int i = 0; i < 2; ++i) {
+    PrepareOptions p;
+    p.gravity_mps2 = gs[i];
+    p.seed = 2;
+    const Bed bed = prepare_bed(small_scene(), p);
+    ImpactOptions o;
+    o.velocity_mps = 1.0 * std::sqrt(gs[i] * bed.scene.projectile_diameter_m);
+    const ImpactResult r = run_impact(bed, o);
+    ASSERT_EQ(r.status, "stopped");
+    depth[i] = r.summary.z_stop_m / bed.scene.projectile_diameter_m;
+  }
+  // The bound: z_stop / D at equal Fr within 10 % across gravities.
+  EXPECT_NEAR(depth[1] / depth[0], 1.0, 0.10) << depth[0] << " " << depth[1];
+}
+
+}  // namespace
+}  // namespace regolith::dem
