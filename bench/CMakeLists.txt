@@ -8,5 +8,6 @@ add_executable(regolith_bench
   bench_main.cpp
   bench_closed_form.cpp
   bench_ode.cpp
-  work_precision.cpp)
-target_link_libraries(regolith_bench PRIVATE regolith_model benchmark::benchmark)
+  work_precision.cpp
+  bench_dem.cpp)
+target_link_libraries(regolith_bench PRIVATE regolith_model regolith_dem benchmark::benchmark)

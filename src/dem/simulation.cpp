@@ -362,26 +362,28 @@ void Simulation::step() {
   const double dt = opt_.time_step_s, h = 0.5 * dt;
   const int nt = opt_.threads;
   const std::size_t par_min = opt_.parallel_min_beads;
-  auto kick = [&]() {
-#pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
-    for (std::size_t i = 0; i < n; ++i) {
-      b_.vx[i] += h * fx_[i] * inv_m_[i], b_.vy[i] += h * fy_[i] * inv_m_[i], b_.vz[i] += h * fz_[i] * inv_m_[i];
-      b_.wx[i] += h * tx_[i] * inv_i_[i], b_.wy[i] += h * ty_[i] * inv_i_[i], b_.wz[i] += h * tz_[i] * inv_i_[i];
-    }
-    if (p_) {
-      p_->vel = p_->vel + (h / p_->mass_kg) * pf_;
-      p_->omega = p_->omega + (h / (0.4 * p_->mass_kg * p_->radius_m * p_->radius_m)) * pt_;
-    }
-  };
-  kick();
+  // Half kick and drift in one pass.
 #pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
   for (std::size_t i = 0; i < n; ++i) {
+    b_.vx[i] += h * fx_[i] * inv_m_[i], b_.vy[i] += h * fy_[i] * inv_m_[i], b_.vz[i] += h * fz_[i] * inv_m_[i];
+    b_.wx[i] += h * tx_[i] * inv_i_[i], b_.wy[i] += h * ty_[i] * inv_i_[i], b_.wz[i] += h * tz_[i] * inv_i_[i];
     b_.x[i] += dt * b_.vx[i], b_.y[i] += dt * b_.vy[i], b_.z[i] += dt * b_.vz[i];
   }
+  auto kick_projectile = [&]() {
+    if (!p_) return;
+    p_->vel = p_->vel + (h / p_->mass_kg) * pf_;
+    p_->omega = p_->omega + (h / (0.4 * p_->mass_kg * p_->radius_m * p_->radius_m)) * pt_;
+  };
+  kick_projectile();
   if (p_) p_->pos = p_->pos + dt * p_->vel;
   t_ += dt;
   compute_forces();
-  kick();
+#pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
+  for (std::size_t i = 0; i < n; ++i) {
+    b_.vx[i] += h * fx_[i] * inv_m_[i], b_.vy[i] += h * fy_[i] * inv_m_[i], b_.vz[i] += h * fz_[i] * inv_m_[i];
+    b_.wx[i] += h * tx_[i] * inv_i_[i], b_.wy[i] += h * ty_[i] * inv_i_[i], b_.wz[i] += h * tz_[i] * inv_i_[i];
+  }
+  kick_projectile();
   ++steps_;
 }
 
