@@ -201,8 +201,8 @@ SceneChoice scene_from_flags(const po::variables_map& vm, double gravity) {
   return c;
 }
 
-// Simulated time a preparation needs at least: the inserted column's fall, then three grain
-// free-fall times per relaxation stage.
+// Simulated time a preparation is expected to need: the inserted column's fall, then about five
+// grain free-fall times per relaxation stage.
 double prepare_time_estimate_s(const dem::Scene& s, const dem::PrepareOptions& o) {
   const double column = 1.7 * s.bed_depth_m;   // the lattice is ~0.36 full, the bed ~0.6
   double t = std::sqrt(2.0 * column / o.settle_gravity_mps2) + 0.15;
@@ -210,7 +210,8 @@ double prepare_time_estimate_s(const dem::Scene& s, const dem::PrepareOptions& o
   if (std::abs(std::log(ratio)) > 1e-12) {
     const int k = std::max(1, static_cast<int>(std::ceil(std::abs(std::log(ratio)) / std::log(o.stage_factor))));
     for (int i = 1; i <= k; ++i)
-      t += 3.0 * std::sqrt(s.bead_diameter_m / (o.settle_gravity_mps2 * std::pow(ratio, -double(i) / k)));
+      // Measured: a stage to the 1e-6 threshold lasts about 5 grain free-fall times.
+      t += 5.0 * std::sqrt(s.bead_diameter_m / (o.settle_gravity_mps2 * std::pow(ratio, -double(i) / k)));
   }
   return t;
 }
@@ -236,7 +237,8 @@ std::string prepare_usage() {
          "         [--friction MU] [--rolling-friction MU_R] [--seed N] [--threads N] [--format table|json]\n\n"
          "Prepares a bed of 1 cm +/- 5 % glass beads (embedded DEM, docs/dem.md): random insertion\n"
          "(seeded), settling at 9.81 m/s^2 until the kinetic energy is below 1e-4 m g d a bead, then\n"
-         "relaxation to the target gravity in stages of at most a factor 3. The auto scene is sized\n"
+         "relaxation to the target gravity in stages of at most a factor 3 (each to 1e-6 m g d a\n"
+         "bead at its gravity). The auto scene is sized\n"
          "from the forward model's regime at --froude-max: container 3 D in regime I, 4.5 D in\n"
          "regime II; bed depth = predicted z_stop + max(D/2, 5 d) + d. Writes a versioned,\n"
          "checksummed bed file. Bead count, memory and a run-time estimate go to stderr first.\n\n"
@@ -251,6 +253,10 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       ("out", po::value<std::string>(), "bed file to write")
       ("seed", po::value<std::string>()->default_value("1"), "insertion seed")
       ("threads", po::value<std::string>()->default_value("0"), "OpenMP threads (0: all cores)")
+      ("kinetic-threshold", po::value<std::string>()->default_value("1e-4"),
+       "settling at 1 g ends when the mean bead kinetic energy < this x m_bead g d_bead")
+      ("relax-threshold", po::value<std::string>()->default_value("1e-6"),
+       "the same for each relaxation stage at its own gravity")
       ("quiet", "no progress bar")
       ("format", po::value<std::string>()->default_value("table"), "table or json");
   add_scene_options(desc);
@@ -270,6 +276,12 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   o.gravity_mps2 = g;
   o.seed = seed_flag(vm);
   o.threads = threads_flag(vm);
+  o.kinetic_threshold = number(vm, "kinetic-threshold");
+  if (!(o.kinetic_threshold >= 1e-12 && o.kinetic_threshold <= 1.0))
+    throw InputError("--kinetic-threshold = " + vm["kinetic-threshold"].as<std::string>() + " is out of range: [1e-12, 1]");
+  o.relax_kinetic_threshold = number(vm, "relax-threshold");
+  if (!(o.relax_kinetic_threshold >= 1e-12 && o.relax_kinetic_threshold <= 1.0))
+    throw InputError("--relax-threshold = " + vm["relax-threshold"].as<std::string>() + " is out of range: [1e-12, 1]");
   const dem::Scene& s = sc.scene;
   const double dt = dem::time_step_s(s, 1.0);
   announce(err, s, s.bead_count(), prepare_time_estimate_s(s, o), dt, o.threads ? o.threads : 2, "prepare");

@@ -106,7 +106,8 @@ Bed prepare_bed(const Scene& s, const PrepareOptions& opt) {
   for (std::size_t st = 0; st < stages.size(); ++st) {
     const double g = stages[st];
     sim.set_gravity(g);
-    const double threshold = opt.kinetic_threshold * static_cast<double>(n) * m_bead * g * s.bead_diameter_m;
+    const double threshold = (st == 0 ? opt.kinetic_threshold : opt.relax_kinetic_threshold) *
+                             static_cast<double>(n) * m_bead * g * s.bead_diameter_m;
     // At least the time to fall the inserted column's height (first stage) or a few grain
     // free-fall times (relaxation stages), so that a momentarily still bed is not taken as settled.
     const double top = measure_bed(s, sim.beads()).surface_top_m;

@@ -19,6 +19,10 @@ struct PrepareOptions {
   std::uint64_t seed = 1;
   // Settled when the mean bead kinetic energy falls below this fraction of m_bead g d_bead.
   double kinetic_threshold = 1e-4;
+  // The same for the relaxation stages at lower gravity: stricter, because a bed left moving at
+  // 1e-4 of m g d lets a projectile at 0.1 m/s^2 creep on at v* ~ 0.03 long after it has stopped
+  // in a fully relaxed bed (docs/dem.md).
+  double relax_kinetic_threshold = 1e-6;
   double stage_factor = 3.0;           // gravity falls by at most this factor per relaxation stage
   double max_settle_time_s = 5.0;      // simulated, per stage
   int threads = 0;
