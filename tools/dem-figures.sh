@@ -3,6 +3,8 @@
 #   docs/figures/dem-froude-collapse.png   depth traces at Fr 1, g = 9.81 and 0.1 m/s^2, scaled
 #   docs/figures/dem-sweep.png             z_stop / D against Fr, DEM at both gravities and the
 #                                          forward model (regolith predict) for the same sphere
+#   docs/figures/dem-paper-sweep.png       the paper's 1 kg, 10 cm sphere (auto scene, 30 cm
+#                                          container, 9,471 beads) at 9.81 m/s^2 against the model
 #
 #   tools/dem-figures.sh [WORK_DIR]      WORK_DIR keeps beds and traces (default /tmp/regolith-dem)
 #
@@ -25,6 +27,9 @@ done
 [[ -f "$W/small_sweep.csv" ]] || "$R" dem sweep --froude 0:4:9 --gravity 9.81,0.1 --scene small --seed 2 \
   --quiet --out "$W/small_sweep.csv"
 cp "$W/small_sweep.csv" "$fig/dem-sweep.csv"
+[[ -f "$W/paper_sweep.csv" ]] || "$R" dem sweep --froude 0:3:4 --gravity 9.81 --scene auto \
+  --container-diameter 0.3 --seed 3 --threads 1 --quiet --out "$W/paper_sweep.csv"
+cp "$W/paper_sweep.csv" "$fig/dem-paper-sweep.csv"
 
 # The forward model for the small scene's sphere on glass beads (phi 22 deg, rho_g 1500 kg/m^3,
 # the scene sizing's material; docs/dem.md).
@@ -37,6 +42,14 @@ mass=$(sed -n 's/^# mass_kg = //p' "$W/tr_9.81_1.csv")
       python3 -c 'import json,sys; j=json.load(sys.stdin); print(f"{j[\"froude\"]},{j[\"z_stop_over_d\"]}")'
   done
 } > "$fig/dem-model.csv"
+{
+  echo "fr,z_stop_over_d"
+  for fr in $(seq 0 0.1 3.5); do
+    "$R" predict --mass 1 --diameter 0.1 --gravity 9.81 --froude "$fr" --friction-angle 22 \
+      --bulk-density 1500 --format json |
+      python3 -c 'import json,sys; j=json.load(sys.stdin); print(f"{j[\"froude\"]},{j[\"z_stop_over_d\"]}")'
+  done
+} > "$fig/dem-paper-model.csv"
 
 gnuplot <<GP
 set terminal pngcairo size 900,560 font ",11"
@@ -58,5 +71,9 @@ set key top left
 plot "$fig/dem-model.csv" every ::1 using 1:2 with lines lw 2 title "regolith predict (phi 22 deg, rho_g 1500)", \
      "$fig/dem-sweep.csv" every ::1 using (\$3 > 1 ? \$1 : 1/0):2 with points pt 7 ps 1.3 title "DEM, g = 9.81", \
      "$fig/dem-sweep.csv" every ::1 using (\$3 < 1 ? \$1 : 1/0):2 with points pt 5 ps 1.3 title "DEM, g = 0.1"
+set output "$fig/dem-paper-sweep.png"
+set title "The paper's 1 kg, 10 cm sphere at 9.81 m/s^2: embedded DEM (9,471 beads) and the forward model"
+plot "$fig/dem-paper-model.csv" every ::1 using 1:2 with lines lw 2 title "regolith predict (phi 22 deg, rho_g 1500)", \
+     "$fig/dem-paper-sweep.csv" every ::1 using 1:2 with points pt 7 ps 1.5 title "embedded DEM, 30 cm container"
 GP
 echo "wrote $fig/dem-froude-collapse.png and $fig/dem-sweep.png"

@@ -79,7 +79,7 @@ TEST(PrepareBed, PackingFractionOfGlassBeads) {
   o.seed = 5;
   const Bed b = prepare_bed(small_scene(), o);
   EXPECT_TRUE(b.settled);
-  // The range for poured glass beads.
+  // The required range for poured glass beads (about 0.58-0.64), widened by 0.02 for a 12-bead-wide container's wall layer.
   EXPECT_GT(b.measures.packing_fraction, 0.56);
   EXPECT_LT(b.measures.packing_fraction, 0.64);
 }

@@ -105,22 +105,26 @@ TEST(Impact, InterruptStopsAtASampleWithAConsistentCheckpoint) {
 }
 
 TEST(Impact, FroudeCollapseBetweenEarthAndLowGravity) {
-  // Two beds and two impacts of ~1,000 beads, minutes of CPU: REGOLITH_DEM_FULL=1.
+  // Two beds of ~800 beads and six impacts, a quarter of an hour of CPU: REGOLITH_DEM_FULL=1.
   if (!std::getenv("REGOLITH_DEM_FULL")) GTEST_SKIP() << "set REGOLITH_DEM_FULL=1";
-  double depth[2];
+  double depth[2] = {0.0, 0.0};
   const double gs[2] = {9.81, 0.1};
+  const int points = 3;   // single impacts on the small scene scatter by 10-30 %: average
   for (int i = 0; i < 2; ++i) {
     PrepareOptions p;
     p.gravity_mps2 = gs[i];
     p.seed = 2;
     const Bed bed = prepare_bed(small_scene(), p);
-    ImpactOptions o;
-    o.velocity_mps = 1.0 * std::sqrt(gs[i] * bed.scene.projectile_diameter_m);
-    const ImpactResult r = run_impact(bed, o);
-    ASSERT_EQ(r.status, "stopped");
-    depth[i] = r.summary.z_stop_m / bed.scene.projectile_diameter_m;
+    for (int k = 0; k < points; ++k) {
+      ImpactOptions o;
+      o.velocity_mps = 1.0 * std::sqrt(gs[i] * bed.scene.projectile_diameter_m);
+      o.seed = 1 + k;
+      const ImpactResult r = run_impact(bed, o);
+      ASSERT_EQ(r.status, "stopped");
+      depth[i] += r.summary.z_stop_m / bed.scene.projectile_diameter_m / points;
+    }
   }
-  // The bound: z_stop / D at equal Fr within 10 % across gravities.
+  // The required bound: z_stop / D at equal Fr within 10 % across gravities.
   EXPECT_NEAR(depth[1] / depth[0], 1.0, 0.10) << depth[0] << " " << depth[1];
 }
 

@@ -70,7 +70,7 @@ TEST(TwoSphereCollision, UndampedContactTimeIsHertzAndEnergyIsKept) {
   const double m_eff = 0.5 * sphere_mass(cp.bead.density_kgpm3, r);
   const double k = (4.0 / 3.0) * pc.e_eff_Pa * std::sqrt(0.5 * r);
   const double hertz = hertz_dimensionless_contact_time() * std::pow(m_eff * v * v / k, 0.4) / v;
-  // 2 % is the bound; at 500 steps per contact the step count resolves 0.2 %.
+  // 2 % is the required bound; at 500 steps per contact the step count resolves 0.2 %.
   EXPECT_NEAR(c.contact_time_s / hertz, 1.0, 0.02);
   // Velocity Verlet keeps the energy of a smooth collision to O(dt^2): 1e-4 is the bound.
   EXPECT_NEAR(c.energy_ratio, 1.0, 1e-4);
@@ -82,7 +82,7 @@ TEST(TwoSphereCollision, RestitutionAndContactTimeAsSet) {
   cp.bead_bead = {0.5, 0.5, 0.1};
   for (double v : {0.1, 1.0, 3.0}) {
     const Collision c = collide(cp, v);
-    // The bounds: restitution within 1 %, duration within 2 % of the set values.
+    // The required bounds: restitution within 1 %, duration within 2 % of the set values.
     EXPECT_NEAR(c.restitution / 0.5, 1.0, 0.01) << "v = " << v;
     const PairCoefficients pc = pair_coefficients(cp.bead, cp.bead, cp.bead_bead);
     const double r = 0.005, m = sphere_mass(cp.bead.density_kgpm3, r);
@@ -96,8 +96,8 @@ TEST(TwoSphereCollision, ParametersFromContactTimeGiveThatContactTime) {
   cp.bead.youngs_modulus_Pa = youngs_modulus_for_contact_time(2e-4, 0.7, 0.24, 0.5 * r, 0.5 * m, v);
   cp.bead_bead = {0.7, 0.0, 0.0};
   const Collision c = collide(cp, v);
-  EXPECT_NEAR(c.contact_time_s / 2e-4, 1.0, 0.02);   // the 2 %
-  EXPECT_NEAR(c.restitution / 0.7, 1.0, 0.01);       // the 1 %
+  EXPECT_NEAR(c.contact_time_s / 2e-4, 1.0, 0.02);   // the required 2 %
+  EXPECT_NEAR(c.restitution / 0.7, 1.0, 0.01);       // the required 1 %
 }
 
 TEST(TwoSphereCollision, ObliqueFrictionalCollisionConservesMomentum) {
@@ -146,7 +146,7 @@ TEST(Projectile, HeadOnOnABeadRestitutionAsSet) {
   Simulation sim(cp, Container{std::numeric_limits<double>::infinity(), false}, b, p, opt);
   for (int s = 0; s < 20000; ++s) sim.step();
   const double v_rel = sim.projectile()->vel.z - sim.beads().vz[0];
-  EXPECT_NEAR(v_rel / v, 0.6, 0.006);   // the 1 %
+  EXPECT_NEAR(v_rel / v, 0.6, 0.006);   // the required 1 %
   // Momentum of the pair: only round-off.
   EXPECT_NEAR(mp * sim.projectile()->vel.z + m * sim.beads().vz[0], -mp * v, 1e-12);
 }
