@@ -141,10 +141,11 @@ std::size_t memory_estimate_bytes(std::size_t beads) {
 }
 
 double run_time_estimate_s(double particle_steps, int threads) {
-  // Throughput measured on the 2-core machine of docs/dem.md (about 4e6 particle-steps/s on one
-  // thread, 1.6x that on two); an estimate, not a promise.
-  const double rate = 4e6 * (threads >= 2 ? 1.6 : 1.0);
-  return particle_steps / rate;
+  // Wall-clock throughput measured on the shared 2-core machine of docs/dem.md ("Speed"): about
+  // 5e6 particle-steps/s on one thread (2e7 per CPU second when the machine is idle); two threads
+  // gain little there. An estimate, not a promise.
+  (void)threads;
+  return particle_steps / 5e6;
 }
 
 }  // namespace regolith::dem

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "regolith/cli/errors.h"
+#include "regolith/dem/bed.h"
 
 namespace regolith::cli {
 namespace {
@@ -65,6 +66,20 @@ const std::string& tiny_bed_path() {
   return path;
 }
 
+// A valid bed file without a preparation (a few beads on a grid), for the tests of rejections.
+const std::string& quick_bed_path() {
+  static const std::string path = [] {
+    dem::Bed b;
+    b.scene = dem::small_scene();
+    for (int i = -2; i <= 2; ++i)
+      for (int j = -2; j <= 2; ++j) b.beads.add({0.011 * i, 0.011 * j, 0.005}, 0.005);
+    const std::string p = temp_path("quick.bed");
+    std::ofstream(p) << dem::serialize_bed(b);
+    return p;
+  }();
+  return path;
+}
+
 TEST(DemCommand, ImpactJsonCarriesTheContractKeysAndTheTraceIsV1) {
   const std::string trace = temp_path("trace.csv");
   const Outcome o = dem({"impact", "--bed", tiny_bed_path(), "--froude", "1", "--trace", trace, "--format",
@@ -89,10 +104,10 @@ TEST(DemCommand, BadInputNamesTheField) {
   Outcome o = dem(with({"prepare", "--gravity", "-1", "--out", temp_path("x.bed")}, kTinyScene));
   EXPECT_EQ(o.rc, kExitBadInput);
   EXPECT_NE(o.err.find("--gravity = -1 is out of range"), std::string::npos) << o.err;
-  o = dem({"impact", "--bed", tiny_bed_path(), "--froude", "1", "--velocity", "1"});
+  o = dem({"impact", "--bed", quick_bed_path(), "--froude", "1", "--velocity", "1"});
   EXPECT_EQ(o.rc, kExitBadInput);
   EXPECT_NE(o.err.find("exactly one of --velocity"), std::string::npos);
-  o = dem({"impact", "--bed", tiny_bed_path(), "--froude", "30"});
+  o = dem({"impact", "--bed", quick_bed_path(), "--froude", "30"});
   EXPECT_NE(o.err.find("--froude = 30 is out of range"), std::string::npos) << o.err;
   o = dem(with({"prepare", "--gravity", "1", "--restitution", "0", "--out", temp_path("x.bed")}, kTinyScene));
   EXPECT_NE(o.err.find("--restitution = 0 is out of range"), std::string::npos) << o.err;
@@ -103,7 +118,7 @@ TEST(DemCommand, BadInputNamesTheField) {
 }
 
 TEST(DemCommand, DamagedBedIsRejectedWithTheReason) {
-  std::string text = slurp(tiny_bed_path());
+  std::string text = slurp(quick_bed_path());
   text[text.size() - 2] = text[text.size() - 2] == '0' ? '1' : '0';
   const std::string p = temp_path("damaged.bed");
   std::ofstream(p) << text;
