@@ -53,7 +53,11 @@ TEST(PrepareBed, SameSeedSameBedAndTheFileRoundTrips) {
 }
 
 TEST(BedFile, DamageAndWrongVersionAreRejected) {
-  std::string text = serialize_bed(tiny_bed());
+  Bed quick;   // a valid bed without a preparation
+  quick.scene = tiny_scene();
+  for (int i = 0; i < 5; ++i) quick.beads.add({0.011 * i - 0.022, 0.0, 0.005}, 0.005);
+  std::string text = serialize_bed(quick);
+  EXPECT_EQ(parse_bed(text).beads.x, quick.beads.x);
   std::string damaged = text;
   damaged[damaged.size() - 3] = damaged[damaged.size() - 3] == '1' ? '2' : '1';
   EXPECT_THROW(

@@ -89,11 +89,15 @@ TEST(Impact, SameSeedAndThreadsGiveABitwiseIdenticalTrace) {
 }
 
 TEST(Impact, InterruptStopsAtASampleWithAConsistentCheckpoint) {
+  Bed quick;   // a few beads on a grid: enough for a first contact, no preparation needed
+  quick.scene = small_scene();
+  for (int i = -2; i <= 2; ++i)
+    for (int j = -2; j <= 2; ++j) quick.beads.add({0.011 * i, 0.011 * j, 0.005}, 0.005);
   std::atomic<bool> stop{true};
   ImpactOptions o;
   o.velocity_mps = 0.6;
   o.interrupt = &stop;
-  const ImpactResult r = run_impact(tiny_bed(), o);
+  const ImpactResult r = run_impact(quick, o);
   EXPECT_EQ(r.status, "interrupted");
   EXPECT_EQ(r.trace.size(), 2u);   // t = 0 and the first sample
   ASSERT_TRUE(r.checkpoint.projectile.has_value());
