@@ -39,7 +39,7 @@ mass=$(sed -n 's/^# mass_kg = //p' "$W/tr_9.81_1.csv")
   for fr in $(seq 0 0.1 4); do
     "$R" predict --mass "$mass" --diameter 0.04 --gravity 9.81 --froude "$fr" --friction-angle 22 \
       --bulk-density 1500 --format json |
-      python3 -c 'import json,sys; j=json.load(sys.stdin); print(f"{j[\"froude\"]},{j[\"z_stop_over_d\"]}")'
+      python3 -c 'import json,sys; j=json.load(sys.stdin); print(j["froude"], j["z_stop_over_d"], sep=",")'
   done
 } > "$fig/dem-model.csv"
 {
@@ -47,19 +47,19 @@ mass=$(sed -n 's/^# mass_kg = //p' "$W/tr_9.81_1.csv")
   for fr in $(seq 0 0.1 3.5); do
     "$R" predict --mass 1 --diameter 0.1 --gravity 9.81 --froude "$fr" --friction-angle 22 \
       --bulk-density 1500 --format json |
-      python3 -c 'import json,sys; j=json.load(sys.stdin); print(f"{j[\"froude\"]},{j[\"z_stop_over_d\"]}")'
+      python3 -c 'import json,sys; j=json.load(sys.stdin); print(j["froude"], j["z_stop_over_d"], sep=",")'
   done
 } > "$fig/dem-paper-model.csv"
 
 gnuplot <<GP
-set terminal pngcairo size 900,560 font ",11"
+set terminal pngcairo size 900,560 font ",11" noenhanced
 set datafile separator ","
 set output "$fig/dem-froude-collapse.png"
 set title "Embedded DEM, small scene (4 cm sphere, 1 cm beads), Fr = 1: depth against scaled time"
 set xlabel "t / sqrt(D/g)"
 set ylabel "z / D (from first contact)"
 set yrange [*:*] reverse
-set key bottom right
+set key top right
 plot "$W/tr_9.81_1.csv" every ::1 using (\$1/sqrt(0.04/9.81)):(\$2/0.04) with lines lw 2 title "g = 9.81 m/s^2", \
      "$W/tr_0.1_1.csv" every ::1 using (\$1/sqrt(0.04/0.1)):(\$2/0.04) with lines lw 2 dt 2 title "g = 0.1 m/s^2"
 set output "$fig/dem-sweep.png"
