@@ -18,6 +18,7 @@ find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(toml11 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(REGOLITH_SANITIZE)
@@ -43,9 +44,26 @@ target_include_directories(regolith_model PUBLIC include)
 target_link_libraries(regolith_model PUBLIC regolith_integrate Boost::headers)
 
 add_library(regolith_inversion
-  src/inversion/grid_posterior.cpp)
+  src/inversion/grid_posterior.cpp
+  src/inversion/joint_model.cpp
+  src/inversion/posterior_1d.cpp
+  src/inversion/site_grid.cpp
+  src/inversion/coverage.cpp
+  src/inversion/ensemble_sampler.cpp
+  src/inversion/sample_posterior.cpp
+  src/inversion/laplace_fit.cpp
+  src/inversion/calibration_fit.cpp)
 target_include_directories(regolith_inversion PUBLIC include)
-target_link_libraries(regolith_inversion PUBLIC regolith_model)
+target_link_libraries(regolith_inversion PUBLIC regolith_model Eigen3::Eigen Ceres::ceres NLopt::nlopt)
+
+add_library(regolith_cases
+  src/cases/toml_fields.cpp
+  src/cases/case_file.cpp
+  src/cases/case_table.cpp
+  src/cases/constants_file.cpp
+  src/cases/sensitivity.cpp)
+target_include_directories(regolith_cases PUBLIC include)
+target_link_libraries(regolith_cases PUBLIC regolith_model PRIVATE toml11::toml11)
 
 # The embedded DEM (docs/dem.md): uses the model only to size its scenes.
 find_package(OpenMP REQUIRED)
@@ -61,12 +79,20 @@ target_link_libraries(regolith_dem PUBLIC regolith_model OpenMP::OpenMP_CXX)
 add_library(regolith_cli
   src/cli/output.cpp
   src/cli/invert_command.cpp
+  src/cli/invert_inputs.cpp
+  src/cli/invert_report.cpp
+  src/cli/gnuplot.cpp
+  src/cli/sbc_command.cpp
+  src/cli/demo_command.cpp
   src/cli/predict_command.cpp
   src/cli/predict_case.cpp
+  src/cli/cases_command.cpp
+  src/cli/calibrate_command.cpp
+  src/cli/sensitivity_command.cpp
   src/cli/csv.cpp
   src/cli/dem_command.cpp)
 target_include_directories(regolith_cli PUBLIC include)
-target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion regolith_dem Boost::program_options Threads::Threads
+target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion regolith_cases regolith_dem Boost::program_options Threads::Threads
   nlohmann_json::nlohmann_json)
 
 add_executable(regolith src/cli/main.cpp)
