@@ -238,9 +238,9 @@ std::string prepare_usage() {
          "Prepares a bed of 1 cm +/- 5 % glass beads (embedded DEM, docs/dem.md): random insertion\n"
          "(seeded), settling at 9.81 m/s^2 until the kinetic energy is below 1e-4 m g d a bead, then\n"
          "relaxation to the target gravity in stages of at most a factor 3 (each to 1e-6 m g d a\n"
-         "bead at its gravity). The auto scene is sized\n"
-         "from the forward model's regime at --froude-max: container 3 D in regime I, 4.5 D in\n"
-         "regime II; bed depth = predicted z_stop + max(D/2, 5 d) + d. Writes a versioned,\n"
+         "bead at its gravity). The auto scene is sized from the forward model's regime at\n"
+         "--froude-max: container 3 D in regime I, 4.5 D in regime II; bed depth = predicted\n"
+         "z_stop + max(D/2, 5 d) + d. Writes a versioned,\n"
          "checksummed bed file. Bead count, memory and a run-time estimate go to stderr first.\n\n"
          "Example:\n"
          "  regolith dem prepare --gravity 9.81 --scene small --out small.bed\n\n";
