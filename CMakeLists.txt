@@ -65,6 +65,17 @@ add_library(regolith_cases
 target_include_directories(regolith_cases PUBLIC include)
 target_link_libraries(regolith_cases PUBLIC regolith_model PRIVATE toml11::toml11)
 
+# The embedded DEM (docs/dem.md): uses the model only to size its scenes.
+find_package(OpenMP REQUIRED)
+add_library(regolith_dem
+  src/dem/contact.cpp
+  src/dem/simulation.cpp
+  src/dem/scene.cpp
+  src/dem/bed.cpp
+  src/dem/impact.cpp)
+target_include_directories(regolith_dem PUBLIC include)
+target_link_libraries(regolith_dem PUBLIC regolith_model OpenMP::OpenMP_CXX)
+
 add_library(regolith_cli
   src/cli/output.cpp
   src/cli/invert_command.cpp
@@ -78,9 +89,10 @@ add_library(regolith_cli
   src/cli/cases_command.cpp
   src/cli/calibrate_command.cpp
   src/cli/sensitivity_command.cpp
-  src/cli/csv.cpp)
+  src/cli/csv.cpp
+  src/cli/dem_command.cpp)
 target_include_directories(regolith_cli PUBLIC include)
-target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion regolith_cases Boost::program_options Threads::Threads
+target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion regolith_cases regolith_dem Boost::program_options Threads::Threads
   nlohmann_json::nlohmann_json)
 
 add_executable(regolith src/cli/main.cpp)

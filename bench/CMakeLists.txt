@@ -13,8 +13,9 @@ add_executable(regolith_bench
   work_precision.cpp
   bench_inversion.cpp
   inversion_accuracy.cpp
-  method_failures.cpp)
-target_link_libraries(regolith_bench PRIVATE regolith_model regolith_inversion benchmark::benchmark)
+  method_failures.cpp
+  bench_dem.cpp)
+target_link_libraries(regolith_bench PRIVATE regolith_model regolith_inversion regolith_dem benchmark::benchmark)
 
 # The regolith side of bench/emcee_crosscheck.py: quantiles, diagnostics and timing as JSON.
 add_executable(regolith_mcmc_crosscheck mcmc_crosscheck.cpp)

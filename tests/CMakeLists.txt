@@ -40,3 +40,10 @@ regolith_test(cases_tests
   cases/constants_file_test.cpp
   cases/sensitivity_test.cpp)
 target_compile_definitions(cases_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+regolith_test(dem_tests
+  dem/contact_test.cpp
+  dem/simulation_test.cpp
+  dem/bed_test.cpp
+  dem/impact_test.cpp
+  cli/dem_command_test.cpp)
+target_link_libraries(dem_tests PRIVATE regolith_dem)
