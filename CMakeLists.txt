@@ -47,6 +47,13 @@ add_library(regolith_inversion
 target_include_directories(regolith_inversion PUBLIC include)
 target_link_libraries(regolith_inversion PUBLIC regolith_model)
 
+add_library(regolith_telemetry
+  src/telemetry/trace_reader.cpp
+  src/telemetry/butterworth.cpp
+  src/telemetry/measure.cpp)
+target_include_directories(regolith_telemetry PUBLIC include)
+target_link_libraries(regolith_telemetry PUBLIC regolith_model)
+
 add_library(regolith_cli
   src/cli/output.cpp
   src/cli/invert_command.cpp
@@ -56,6 +63,7 @@ add_library(regolith_cli
 target_include_directories(regolith_cli PUBLIC include)
 target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion Boost::program_options Threads::Threads
   nlohmann_json::nlohmann_json)
+target_link_libraries(regolith_cli PUBLIC regolith_telemetry)
 
 add_executable(regolith src/cli/main.cpp)
 target_link_libraries(regolith PRIVATE regolith_cli)

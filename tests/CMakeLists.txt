@@ -23,3 +23,5 @@ regolith_test(cli_tests
 regolith_test(inversion_tests
   inversion/grid_posterior_test.cpp
   inversion/calibration_test.cpp)
+regolith_test(telemetry_tests
+  telemetry/measure_test.cpp)

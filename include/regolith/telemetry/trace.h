@@ -1,0 +1,63 @@
+// An accelerometer trace, read from the project's own trace files (`# regolith trace v1`, written
+// by `predict --trajectory` and the DEM, read with no flags) or from any CSV with a header whose
+// columns, units, signal and sign convention the caller names. Whatever the input, the trace
+// holds the kinematic acceleration d^2z/dt^2 along the downward vertical in m/s^2 (DESIGN.md).
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace regolith::telemetry {
+
+// Bad or unusable input, with one line naming the field, its value and what is accepted. The CLI
+// turns it into exit status 2.
+struct TraceError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+constexpr double kStandardGravity = 9.80665;   // [m/s^2], the unit "g" of --accel-unit
+
+enum class Signal {
+  kinematic,        // d^2z/dt^2, what a simulation gives (free fall: g downward)
+  specific_force,   // what an accelerometer reads: 0 in free fall, +g on an up axis at rest
+};
+enum class Positive { down, up };            // where the column's positive sign points
+enum class Axis { single, x, y, z, norm };   // single: --columns TIME,ACCEL
+
+// How to read a foreign CSV. For the project's own format every field stays unset (an error
+// otherwise: a trace v1 file says all of this itself).
+struct ReadOptions {
+  std::vector<std::string> columns;      // TIME,ACCEL or TIME,AX,AY,AZ (header names)
+  Axis axis = Axis::single;              // with four columns: the vertical one, or norm
+  std::optional<double> time_scale_s;    // seconds per time unit (1 or 1e-3)
+  std::optional<double> accel_scale_mps2;   // m/s^2 per acceleration unit (1 or 9.80665)
+  std::optional<Signal> signal;          // no default for a foreign file
+  std::optional<Positive> positive;      // no default for a foreign file
+  std::optional<double> gravity_mps2;    // the body's gravity (converts specific force)
+  int max_gap_samples = 3;               // a step longer than this many median intervals is a gap
+};
+
+struct Trace {
+  std::string source;                    // file name, for messages
+  bool own_format = false;               // `# regolith trace v1`
+  std::vector<double> t_s;               // strictly increasing
+  std::vector<double> a_mps2;            // kinematic, positive down
+  std::vector<double> lateral1_mps2, lateral2_mps2;   // 3-axis input: the two other axes
+  std::vector<double> z_m, v_mps;        // own format only: its z and v columns
+  std::optional<double> gravity_mps2, diameter_m, mass_kg, froude;   // own format metadata
+  std::string signal_text;               // how the column was read, for the method string
+  std::size_t clipped_runs = 0;          // runs of >= 3 equal samples at a column's extreme
+  std::vector<std::string> warnings;
+};
+
+// Parses a whole file's text. Throws TraceError naming the line and field for: missing columns,
+// empty, non-numeric or non-finite cells, time stamps that do not increase strictly, gaps longer
+// than max_gap_samples median intervals, fewer than 16 rows, and flags that do not apply.
+Trace parse_trace(std::string_view text, const std::string& source, const ReadOptions& opt);
+Trace read_trace_file(const std::string& path, const ReadOptions& opt);
+
+}  // namespace regolith::telemetry

@@ -1,0 +1,493 @@
+#include "regolith/telemetry/measure.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "regolith/model/parameters.h"
+#include "regolith/telemetry/butterworth.h"
+
+namespace regolith::telemetry {
+
+namespace {
+
+using model::message_number;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double median(std::vector<double> x) {
+  const std::size_t m = x.size() / 2;
+  std::nth_element(x.begin(), x.begin() + m, x.end());
+  return x[m];
+}
+
+double median_of(const std::vector<double>& x, std::size_t b, std::size_t e) {
+  return median(std::vector<double>(x.begin() + b, x.begin() + e));
+}
+
+double mean_of(const std::vector<double>& x, std::size_t b, std::size_t e) {
+  return std::accumulate(x.begin() + b, x.begin() + e, 0.0) / static_cast<double>(e - b);
+}
+
+// White-noise rms from the second differences: robust (median absolute value) against the steps
+// of onset and arrest, and blind to a signal that is smooth on the scale of a sample. For white
+// noise of rms s a second difference has rms sqrt(6) s; 1.4826 turns a median absolute value into
+// an rms for Gaussian noise.
+double noise_rms(const std::vector<double>& a) {
+  std::vector<double> d2(a.size() - 2);
+  for (std::size_t i = 1; i + 1 < a.size(); ++i) d2[i - 1] = std::abs(a[i + 1] - 2 * a[i] + a[i - 1]);
+  return 1.4826 * median(std::move(d2)) / std::sqrt(6.0);
+}
+
+// Time where the samples y[j] >= level > y[j + 1] (or the reverse) cross `level`, linearly.
+double crossing(const std::vector<double>& t, const std::vector<double>& y, std::size_t j,
+                double level) {
+  const double dy = y[j + 1] - y[j];
+  const double f = dy != 0 ? std::clamp((level - y[j]) / dy, 0.0, 1.0) : 0.0;
+  return t[j] + f * (t[j + 1] - t[j]);
+}
+
+double interp(const std::vector<double>& t, const std::vector<double>& y, double at) {
+  const auto it = std::upper_bound(t.begin(), t.end(), at);
+  if (it == t.begin()) return y.front();
+  if (it == t.end()) return y.back();
+  const std::size_t j = static_cast<std::size_t>(it - t.begin()) - 1;
+  const double f = (at - t[j]) / (t[j + 1] - t[j]);
+  return y[j] + f * (y[j + 1] - y[j]);
+}
+
+std::string hz(double f) { return message_number(f, 4) + " Hz"; }
+
+}  // namespace
+
+std::string MeasureOptions::check() const {
+  auto bad = [](const std::string& f, double v, const std::string& range) {
+    return f + " = " + message_number(v) + " is out of range: " + range;
+  };
+  if (!(gravity_mps2 > 0 && std::isfinite(gravity_mps2)))
+    return bad("--gravity", gravity_mps2, "must be > 0 and finite (m/s^2)");
+  if (!(diameter_m > 0 && std::isfinite(diameter_m)))
+    return bad("--diameter", diameter_m, "must be > 0 and finite (m)");
+  if (!(cutoff_tstar > 0 && std::isfinite(cutoff_tstar)))
+    return bad("--cutoff-tstar", cutoff_tstar, "must be > 0 and finite (1/t*)");
+  if (!(vstar_threshold > 0 && vstar_threshold < 1))
+    return bad("--vstar-threshold", vstar_threshold, "must be in (0, 1)");
+  if (velocity_mps && !(*velocity_mps >= 0 && std::isfinite(*velocity_mps)))
+    return bad("--velocity", *velocity_mps, "must be >= 0 and finite (m/s)");
+  if (!(velocity_sigma_mps >= 0 && std::isfinite(velocity_sigma_mps)))
+    return bad("--velocity-sigma", velocity_sigma_mps, "must be >= 0 and finite (m/s)");
+  if (impact_time_s && !std::isfinite(*impact_time_s))
+    return bad("--impact-time", *impact_time_s, "must be finite (s)");
+  return {};
+}
+
+Measurement measure(const Trace& tr, const MeasureOptions& opt) {
+  if (const std::string e = opt.check(); !e.empty()) throw TraceError(e);
+  const std::vector<double>& t = tr.t_s;
+  const std::vector<double>& a = tr.a_mps2;
+  const std::size_t n = t.size();
+  if (n < 16 || a.size() != n) throw TraceError(tr.source + ": fewer than 16 samples");
+  const double g = opt.gravity_mps2, D = opt.diameter_m;
+  const double tau = std::sqrt(D / g);            // [s] the unit of t*
+  const double speed_scale = std::sqrt(g * D);    // [m/s] the unit of v*
+  const double dt = (t.back() - t.front()) / static_cast<double>(n - 1);
+
+  Measurement m;
+  m.sample_rate_hz = 1.0 / dt;
+  const double fs = m.sample_rate_hz;
+
+  // Filter (Appendix B: second order Butterworth, cut-off fixed in t*, applied forward-backward).
+  std::vector<double> af;
+  double gain = 1.0;
+  std::size_t w = 3;   // samples over which a step is smeared (half-width)
+  if (opt.filter) {
+    m.cutoff_hz = opt.cutoff_tstar / tau;
+    if (fs < 4.0 * m.cutoff_hz)
+      throw TraceError("sample rate " + hz(fs) + " of " + tr.source + " is too low for the filter: its cut-off " +
+                       message_number(opt.cutoff_tstar, 4) + " / t* is " + hz(m.cutoff_hz) +
+                       " at g = " + message_number(g) + " m/s^2, D = " + message_number(D) +
+                       " m, which needs at least " + hz(4.0 * m.cutoff_hz) +
+                       " (4 samples per cut-off period); lower --cutoff-tstar or use --no-filter");
+    const Biquad q = butterworth_lowpass(m.cutoff_hz, fs);
+    // Pivot of the edge padding: the mean over one cut-off period (a noisy end sample would
+    // otherwise offset the filtered ends by twice the raw noise, far above the filtered noise).
+    af = filtfilt(q, a, default_pad(m.cutoff_hz, fs),
+                  tr.own_format ? 1 : static_cast<std::size_t>(fs / m.cutoff_hz));
+    gain = filtfilt_noise_gain(q, m.cutoff_hz, fs);
+    w = std::max<std::size_t>(3, static_cast<std::size_t>(std::ceil(fs / m.cutoff_hz)));
+    m.filter_method = "butterworth-2 zero-phase, cut-off " + message_number(opt.cutoff_tstar, 4) +
+                      "/t* = " + hz(m.cutoff_hz);
+  } else {
+    af = a;
+    m.filter_method = "none";
+  }
+  m.noise_mps2 = noise_rms(a);
+  m.noise_filtered_mps2 = m.noise_mps2 * gain;
+  const double sf = m.noise_filtered_mps2;
+  const double level_tol = 0.25 * g + 5.0 * sf;   // how far a free-fall or rest level may lie
+  const std::size_t seg = std::min(n / 4, std::max<std::size_t>(16, 2 * w));
+
+  // Onset.
+  double t0 = t.front(), sigma_t0 = 0.0, jump = 0.0;
+  bool pre_free_fall = false;
+  if (opt.impact_time_s) {
+    t0 = *opt.impact_time_s;
+    if (!(t0 >= t.front() && t0 < t.back()))
+      throw TraceError("--impact-time = " + message_number(t0) + " s is out of range: must lie in [" +
+                       message_number(t.front()) + ", " + message_number(t.back()) + ") s, the trace's span");
+    m.onset_method = "--impact-time (taken as exact)";
+  } else if (tr.own_format) {
+    std::size_t i = 0;
+    while (i < n && tr.z_m[i] < 0) ++i;
+    if (i == n) throw TraceError(tr.source + ": z never reaches 0 (no first contact in the trace)");
+    t0 = i == 0 ? t[0] : crossing(t, tr.z_m, i - 1, 0.0);
+    m.onset_method = "z column of the trace v1 file (first z >= 0)";
+  } else {
+    const double pre = median_of(af, 0, seg);
+    if (std::abs(pre - g) > level_tol)
+      throw TraceError(tr.source + " does not begin in free fall: its first " + std::to_string(seg) +
+                       " samples read " + message_number(pre, 4) + " m/s^2 of kinematic acceleration, not g = " +
+                       message_number(g) + " +/- " + message_number(level_tol, 3) +
+                       " (check --signal and --positive, or give --impact-time)");
+    pre_free_fall = true;
+    const double thr = std::max(opt.onset_noise_factor * sf, 1e-3 * g);
+    std::size_t i1 = n;
+    for (std::size_t i = 0; i < n; ++i)
+      if (pre - af[i] > thr) {
+        i1 = i;
+        break;
+      }
+    if (i1 == n)
+      throw TraceError("no impact in " + tr.source + ": the deceleration never rises " +
+                       message_number(opt.onset_noise_factor, 2) + " noise sigma (" +
+                       message_number(thr, 3) + " m/s^2) above free fall; give --impact-time");
+    // Half the level reached two smearing widths after the threshold crossing (past the smear): a
+    // zero-phase filter smears a step symmetrically, so its half-height marks the step.
+    const std::size_t ie = std::min(n - 1, i1 + 2 * w);
+    jump = pre - af[ie];
+    const double half = std::max(0.5 * jump, 0.5 * thr);
+    std::size_t j = ie;
+    while (j > 0 && pre - af[j - 1] >= half) --j;
+    if (j == 0) throw TraceError(tr.source + ": the impact lies at the first sample; give --impact-time");
+    const std::vector<double> d{pre - af[j - 1], pre - af[j]}, tt{t[j - 1], t[j]};
+    t0 = crossing(tt, d, 0, half);
+    const double slope = std::max(std::abs(d[1] - d[0]) / dt, jump / (2.0 * w * dt));
+    sigma_t0 = std::hypot(sf / slope, dt / std::sqrt(12.0));
+    // A step well above the raw noise is sharp in the raw samples: the first sample past half the
+    // step reads the contact, so the onset lies in the interval before it (uniform: dt / sqrt(12)).
+    // The filtered half-height is biased wherever the deceleration changes right after contact.
+    if (0.5 * jump > 6.0 * m.noise_mps2) {
+      const std::size_t lo = j > 2 * w + 1 ? j - 2 * w - 1 : 1;
+      for (std::size_t i = lo; i <= ie; ++i)
+        if (pre - a[i] > 0.5 * jump) {
+          t0 = t[i] - 0.5 * (t[i] - t[i - 1]);
+          sigma_t0 = (t[i] - t[i - 1]) / std::sqrt(12.0);
+          break;
+        }
+    }
+    m.onset_method = "half-height of the deceleration step above free fall (first rise above " +
+                     message_number(opt.onset_noise_factor, 2) + " filtered-noise sigma)";
+  }
+  m.t_impact_s = t0;
+  m.t_impact_sigma_s = sigma_t0;
+  const std::size_t i0 = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t0) - t.begin());
+  if (i0 + 2 >= n) throw TraceError(tr.source + ": the trace ends at the impact");
+
+  // How the trace ends: at rest (kinematic 0), in free flight (a rebound), or still moving.
+  enum class End { rest, flight, moving } end = End::moving;
+  const double tail = median_of(af, n - seg, n);
+  if (std::abs(tail) <= level_tol) end = End::rest;
+  else if (std::abs(tail - g) <= level_tol && pre_free_fall) end = End::flight;
+  const bool own_ends_at_stop = tr.own_format && tr.v_mps.back() == 0.0;
+  if (end == End::moving && own_ends_at_stop) end = End::rest;
+
+  // The arrest: where the deceleration steps down to the rest level, at half its height.
+  std::size_t ja = n - 1;   // last sample before the arrest
+  double t_a = t.back(), sigma_ta = 0.0, step = 0.0;
+  if (end == End::rest && !(own_ends_at_stop && std::abs(tail) > level_tol)) {
+    const double thr = std::max(6.0 * sf, 0.05 * g);
+    std::size_t ix = n;
+    for (std::size_t i = n; i-- > i0;)
+      if (tail - af[i] > thr) {
+        ix = i;
+        break;
+      }
+    if (ix == n) throw TraceError("no deceleration found in " + tr.source + " after the impact at t = " + message_number(t0) + " s");
+    const std::size_t hb = ix > i0 + 3 * w ? ix - 3 * w : i0;
+    const std::size_t he = std::max(hb + 1, ix > i0 + w ? ix - w : i0 + 1);
+    step = 0.0;
+    for (std::size_t i = hb; i < he; ++i) step += tail - af[i];
+    step /= static_cast<double>(he - hb);
+    const double level = std::max(0.5 * step, thr);
+    std::size_t j = n - 1;
+    while (j > i0 && tail - af[j] < level) --j;
+    if (j + 1 < n) {
+      std::vector<double> d{tail - af[j], tail - af[j + 1]};
+      std::vector<double> tt{t[j], t[j + 1]};
+      t_a = crossing(tt, d, 0, level);
+      const double slope = std::max(std::abs(d[0] - d[1]) / dt, step / (2.0 * w * dt));
+      sigma_ta = std::hypot(sf / slope, dt / std::sqrt(12.0));
+      // As at the onset: a step well above the raw noise is located by the raw samples.
+      if (0.5 * step > 6.0 * m.noise_mps2) {
+        const std::size_t hi = std::min(n - 1, j + 2 * w + 1);
+        for (std::size_t i = hi; i > i0 && i >= (j > 2 * w ? j - 2 * w : 1); --i)
+          if (tail - a[i] > 0.5 * step) {
+            if (i + 1 < n) {
+              t_a = t[i] + 0.5 * (t[i + 1] - t[i]);
+              sigma_ta = (t[i + 1] - t[i]) / std::sqrt(12.0);
+              j = i;
+            }
+            break;
+          }
+      }
+    }
+    ja = j;
+    m.end_method = "arrest at the half-height of the deceleration's step to rest";
+  } else if (end == End::rest) {
+    t_a = t.back();
+    ja = n - 1;
+    step = -af[n - 2];
+    m.end_method = "arrest at the last row (trace v1 file ending at v = 0)";
+  }
+
+  // Bias: the mean of the rest segment after the arrest, else of the free fall before the impact.
+  const std::size_t rest_begin = std::min(n, ja + 2 * w + 1);
+  const std::size_t ff_end = i0 > 2 * w ? i0 - 2 * w : 0;
+  if (end == End::rest && n - rest_begin >= 16) {
+    m.bias_mps2 = mean_of(a, rest_begin, n);
+    m.bias_sigma_mps2 = m.noise_mps2 / std::sqrt(static_cast<double>(n - rest_begin));
+    m.bias_method = "mean of the " + std::to_string(n - rest_begin) + " rest samples after the arrest";
+  } else if (pre_free_fall && ff_end >= 16) {
+    m.bias_mps2 = mean_of(a, 0, ff_end) - g;
+    m.bias_sigma_mps2 = m.noise_mps2 / std::sqrt(static_cast<double>(ff_end));
+    m.bias_method = "mean of the " + std::to_string(ff_end) + " free-fall samples before the impact, less g";
+  } else {
+    m.bias_method = "none removed (no rest or free-fall segment of 16 samples)";
+  }
+  const double b = m.bias_mps2, sb2 = m.bias_sigma_mps2 * m.bias_sigma_mps2;
+
+  // Impact speed before the trace's own evidence.
+  double v0 = 0.0, u = kInf;   // prior value and variance; u infinite: from the trace alone
+  if (opt.velocity_mps) {
+    v0 = *opt.velocity_mps;
+    u = opt.velocity_sigma_mps * opt.velocity_sigma_mps;
+    m.v_c_method = "--velocity";
+  } else if (tr.own_format) {
+    v0 = interp(t, tr.v_mps, t0);
+    u = 0.0;
+    m.v_c_method = "v column of the trace v1 file at the impact";
+  } else if (end != End::rest) {
+    throw TraceError(std::string("the trace ") +
+                     (end == End::flight ? "shows a rebound (it ends in free flight)"
+                                         : "ends before the projectile stops (truncated)") +
+                     ", so the impact speed cannot be taken from it: give --velocity");
+  } else {
+    m.v_c_method = "deceleration integrated from the impact to the arrest (v = 0 there)";
+  }
+  if (u != kInf) u += (jump * sigma_t0) * (jump * sigma_t0);   // onset timing moves the integral
+
+  // Integration of the raw samples (trapezoid), bias removed, from the impact.
+  m.t_s = t;
+  m.a_mps2.resize(n);
+  for (std::size_t i = 0; i < n; ++i) m.a_mps2[i] = af[i] - b;
+  std::vector<double>& v = m.v_mps;
+  std::vector<double>& z = m.z_m;
+  v.assign(n, 0.0);
+  z.assign(n, 0.0);
+  {
+    const double h0 = t[i0] - t0;
+    v[i0] = v0 + (a[i0] - b) * h0;
+    z[i0] = v0 * h0 + 0.5 * (a[i0] - b) * h0 * h0;
+    for (std::size_t i = i0 + 1; i < n; ++i) {
+      const double h = t[i] - t[i - 1];
+      v[i] = v[i - 1] + 0.5 * (a[i] + a[i - 1] - 2 * b) * h;
+      z[i] = z[i - 1] + 0.5 * (v[i] + v[i - 1]) * h;
+    }
+  }
+
+  const double q = m.noise_mps2 * m.noise_mps2 * dt;   // variance rate of the velocity's walk
+  m.sigma_method = "white noise (rms from second differences) integrated, bias-estimate error, "
+                   "onset timing and v_c uncertainty propagated";
+
+  auto fill_before = [&](double vc) {
+    // Before the impact: integrated backward from it, for the output file.
+    if (i0 == 0) return;
+    double vv = vc, zz = 0.0, tp = t0, ap = a[i0 - 1] - b;
+    for (std::size_t i = i0; i-- > 0;) {
+      const double h = tp - t[i];
+      const double vn = vv - 0.5 * (ap + a[i] - b) * h;
+      zz -= 0.5 * (vv + vn) * h;
+      vv = vn;
+      v[i] = vv;
+      z[i] = zz;
+      tp = t[i];
+      ap = a[i] - b;
+    }
+  };
+
+  const double thr_v = opt.vstar_threshold * speed_scale;
+  if (end == End::rest) {
+    const double T = t_a - t0;
+    if (T * fs < opt.min_collision_samples)
+      throw TraceError("sample rate " + hz(fs) + " of " + tr.source + " is too low for this collision of " +
+                       message_number(T, 3) + " s: at least " + hz(opt.min_collision_samples / T) +
+                       " needed (" + std::to_string(opt.min_collision_samples) + " samples over the collision)");
+    const double r = interp(t, v, t_a);   // what the velocity misses of 0 at the arrest
+    const double C = q * T + sb2 * T * T;
+    const double A = q * T * T * T / 3.0 + sb2 * T * T * T * T / 4.0;
+    const double B = q * T * T / 2.0 + sb2 * T * T * T / 2.0;
+    double var_z = 0.0, var_vc = 0.0;
+    // The velocity error e(s) = e(0) + walk + bias slope is Gaussian and e(T) = r is known: the
+    // conditional mean E[e(s) | e(T) = r] is removed and the conditional variance reported.
+    std::vector<double> corr_v(n, 0.0), corr_z(n, 0.0);
+    if (u == kInf) {
+      for (std::size_t i = i0; i < n; ++i) {
+        const double s = std::min(t[i], t_a) - t0;
+        corr_v[i] = r;
+        corr_z[i] = r * s;
+      }
+      var_z = T * T * C + A - 2.0 * T * B;
+      var_vc = C;
+      m.v_c_mps = v0 - r;
+    } else {
+      const double den = u + C;
+      const double k = den > 0 ? 1.0 / den : 0.0;
+      for (std::size_t i = i0; i < n; ++i) {
+        const double s = std::min(t[i], t_a) - t0;
+        corr_v[i] = (u + q * s + sb2 * T * s) * k * r;
+        corr_z[i] = (u * s + 0.5 * (q + sb2 * T) * s * s) * k * r;
+      }
+      const double var_Z = u * T * T + A, cov = u * T + B;
+      var_z = den > 0 ? var_Z - cov * cov / den : 0.0;
+      var_vc = den > 0 ? u * C / den : 0.0;
+      m.v_c_mps = v0 - u * k * r;
+      if (u > 0) m.v_c_method += " combined with the deceleration integral to the arrest";
+    }
+    for (std::size_t i = i0; i < n; ++i) {
+      v[i] -= corr_v[i];
+      z[i] -= corr_z[i];
+      if (t[i] >= t_a) v[i] = 0.0;
+    }
+    m.v_c_sigma_mps = std::sqrt(std::max(0.0, var_vc));
+    fill_before(m.v_c_mps);
+    const double z_a = interp(t, z, t_a);
+    for (std::size_t i = i0; i < n; ++i)
+      if (t[i] >= t_a) z[i] = z_a;
+    m.z_stop_m = z_a;
+    m.z_stop_sigma_m = std::sqrt(std::max(0.0, var_z) + std::pow(m.v_c_mps * sigma_t0, 2));
+    m.t_arrest_s = t_a;
+
+    // Duration: first v* < threshold after the speed peak.
+    std::size_t ip = i0;
+    for (std::size_t i = i0; i <= ja && i < n; ++i)
+      if (v[i] > v[ip]) ip = i;
+    double ts = t_a;
+    if (v[ip] > thr_v) {
+      for (std::size_t i = ip + 1; i < n && t[i] <= t_a; ++i)
+        if (v[i] < thr_v) {
+          ts = crossing(t, v, i - 1, thr_v);
+          break;
+        }
+      m.end_method += "; duration to the first v* < " + message_number(opt.vstar_threshold, 3) + " after the speed peak";
+    } else {
+      m.end_method += "; duration to the arrest (v* never exceeds " + message_number(opt.vstar_threshold, 3) + ")";
+    }
+    const double s = ts - t0;
+    double var_v = 0.0;   // conditional variance of the velocity at ts
+    if (u == kInf) var_v = q * (T - s) + sb2 * (T - s) * (T - s);
+    else if (u + C > 0) {
+      const double ve = u + q * s + sb2 * s * s, ce = u + q * s + sb2 * s * T;
+      var_v = ve - ce * ce / (u + C);
+    }
+    const double decel = std::max(step, 1e-300);
+    m.t_stop_s = s;
+    m.t_stop_sigma_s = std::sqrt(sigma_ta * sigma_ta + std::max(0.0, var_v) / (decel * decel) + sigma_t0 * sigma_t0);
+
+    // Peak deceleration, filtered, between impact and arrest.
+    double peak = -kInf;
+    for (std::size_t i = i0; i <= ja && i < n; ++i) peak = std::max(peak, -(af[i] - b));
+    m.a_peak_mps2 = peak;
+  } else {
+    // No arrest: integrate forward from the given speed, unpinned.
+    m.v_c_mps = v0;
+    m.v_c_sigma_mps = std::sqrt(u);
+    fill_before(v0);
+    double peak = -kInf;
+    for (std::size_t i = i0; i < n; ++i) peak = std::max(peak, -(af[i] - b));
+    m.a_peak_mps2 = peak;
+    if (end == End::flight) {
+      m.flags.push_back("rebound");
+      // Deepest point: the first v = 0 after the speed peak; duration to v* < threshold there.
+      std::size_t ip = i0;
+      for (std::size_t i = i0; i < n; ++i)
+        if (v[i] > v[ip]) ip = i;
+      std::size_t k = n;
+      for (std::size_t i = ip + 1; i < n; ++i)
+        if (v[i] <= 0) {
+          k = i;
+          break;
+        }
+      if (k == n) throw TraceError(tr.source + ": ends in free flight but the integrated velocity never turns upward; check --velocity");
+      const double tz = crossing(t, v, k - 1, 0.0);
+      double ts = tz;
+      for (std::size_t i = ip + 1; i <= k; ++i)
+        if (v[i] < thr_v) {
+          ts = crossing(t, v, i - 1, thr_v);
+          break;
+        }
+      const double T = tz - t0;
+      const double var_Z = u * T * T + q * T * T * T / 3.0 + sb2 * T * T * T * T / 4.0;
+      const double var_v = u + q * T + sb2 * T * T;
+      double vmin = 0.0;
+      for (std::size_t i = k; i < n; ++i) vmin = std::min(vmin, v[i]);
+      m.z_stop_m = interp(t, z, tz);
+      m.z_stop_sigma_m = std::sqrt(var_Z + std::pow(v0 * sigma_t0, 2));
+      const double decel = std::max(1e-300, std::abs((v[k - 1] - v[k]) / (t[k] - t[k - 1])));
+      m.t_stop_s = ts - t0;
+      m.t_stop_sigma_s = std::sqrt(var_v / (decel * decel) + sigma_t0 * sigma_t0 + dt * dt / 12.0);
+      m.end_method = "rebound: depth at the first v = 0 (deepest point), duration to v* < threshold before it";
+      m.messages.push_back("rebound: the projectile moves back up (up to " + message_number(-vmin, 3) +
+                           " m/s) and the trace ends in free flight; z_stop is the deepest point");
+    } else {
+      m.flags.push_back("truncated");
+      m.end_method = "none: the trace ends before the projectile stops";
+      m.messages.push_back("truncated: the trace ends at t = " + message_number(t.back()) +
+                           " s still decelerating (" + message_number(-(tail - b), 3) +
+                           " m/s^2) at v = " + message_number(v.back(), 3) + " m/s, z = " +
+                           message_number(z.back(), 4) + " m: z_stop and t_stop exceed these and are not reported");
+    }
+  }
+  m.a_peak_sigma_mps2 = std::sqrt(sf * sf + sb2);
+
+  if (tr.clipped_runs > 0) {
+    m.flags.push_back("clipped");
+    m.messages.push_back("clipped: " + std::to_string(tr.clipped_runs) +
+                         " runs of 3 or more equal samples at the column's extreme (saturated "
+                         "sensor): a_peak is a lower bound");
+  }
+  if (!tr.lateral1_mps2.empty()) {
+    const double te = m.t_arrest_s ? *m.t_arrest_s : t.back();
+    double l1 = 0.0, l2 = 0.0, m1 = 0.0, m2 = 0.0;
+    if (rest_begin + 16 <= n) {
+      m1 = mean_of(tr.lateral1_mps2, rest_begin, n);
+      m2 = mean_of(tr.lateral2_mps2, rest_begin, n);
+    }
+    for (std::size_t i = i0 + 1; i < n && t[i] <= te; ++i) {
+      const double h = t[i] - t[i - 1];
+      l1 += 0.5 * (tr.lateral1_mps2[i] + tr.lateral1_mps2[i - 1] - 2 * m1) * h;
+      l2 += 0.5 * (tr.lateral2_mps2[i] + tr.lateral2_mps2[i - 1] - 2 * m2) * h;
+    }
+    const double ratio = std::hypot(l1, l2) / std::max(m.v_c_mps, 1e-300);
+    if (ratio > opt.oblique_tan) {
+      m.flags.push_back("oblique");
+      m.messages.push_back("oblique: the lateral axes take up " + message_number(ratio, 3) +
+                           " of the vertical speed change over the collision (impact about " +
+                           message_number(std::atan(ratio) * 180.0 / 3.14159265358979323846, 3) +
+                           " deg off the axis; the vertical model applies to normal impacts)");
+    }
+  }
+  for (const auto& s : tr.warnings) m.messages.push_back(s);
+  return m;
+}
+
+}  // namespace regolith::telemetry

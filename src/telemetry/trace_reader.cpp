@@ -1,0 +1,306 @@
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "regolith/model/parameters.h"
+#include "regolith/telemetry/trace.h"
+
+namespace regolith::telemetry {
+
+namespace {
+
+using model::message_number;
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string> split_header(std::string_view line) {
+  std::vector<std::string> out;
+  while (true) {
+    const auto comma = line.find(',');
+    std::string_view cell = trim(line.substr(0, comma));
+    if (cell.size() >= 2 && cell.front() == '"' && cell.back() == '"')
+      cell = cell.substr(1, cell.size() - 2);
+    out.emplace_back(cell);
+    if (comma == std::string_view::npos) return out;
+    line.remove_prefix(comma + 1);
+  }
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+  return s;
+}
+
+// Lines of the text without their terminator; `number` counts from 1.
+struct LineCursor {
+  std::string_view text;
+  std::size_t pos = 0;
+  int number = 0;
+  bool next(std::string_view& line) {
+    if (pos >= text.size()) return false;
+    const char* b = text.data() + pos;
+    const void* nl = std::memchr(b, '\n', text.size() - pos);
+    const std::size_t len = nl ? static_cast<const char*>(nl) - b : text.size() - pos;
+    line = std::string_view(b, len);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    pos += len + 1;
+    ++number;
+    return true;
+  }
+};
+
+// Runs of three or more equal samples at the column's maximum or minimum: a saturated sensor.
+std::size_t clipped_runs(const std::vector<double>& x) {
+  if (x.size() < 3) return 0;
+  const auto [lo_it, hi_it] = std::minmax_element(x.begin(), x.end());
+  const double lo = *lo_it, hi = *hi_it;
+  if (lo == hi) return 0;
+  std::size_t runs = 0, len = 1;
+  for (std::size_t i = 1; i <= x.size(); ++i) {
+    if (i < x.size() && x[i] == x[i - 1]) {
+      ++len;
+      continue;
+    }
+    if (len >= 3 && (x[i - 1] == lo || x[i - 1] == hi)) ++runs;
+    len = 1;
+  }
+  return runs;
+}
+
+}  // namespace
+
+Trace parse_trace(std::string_view text, const std::string& source, const ReadOptions& opt) {
+  Trace tr;
+  tr.source = source;
+  LineCursor cur{text};
+  std::string_view line;
+
+  // Metadata ('#' lines) and the header.
+  std::vector<std::string> header;
+  bool first = true;
+  while (cur.next(line)) {
+    const std::string_view s = trim(line);
+    if (first && s == "# regolith trace v1") tr.own_format = true;
+    first = false;
+    if (s.empty()) continue;
+    if (s.front() == '#') {
+      const auto eq = s.find('=');
+      if (tr.own_format && eq != std::string_view::npos) {
+        const std::string key(trim(s.substr(1, eq - 1)));
+        const std::string_view val = trim(s.substr(eq + 1));
+        double x = 0.0;
+        const bool num = std::from_chars(val.data(), val.data() + val.size(), x).ec == std::errc();
+        auto set = [&](std::optional<double>& field) {
+          if (!num || !std::isfinite(x) || x <= 0)
+            throw TraceError(source + " line " + std::to_string(cur.number) + ": " + key + " = '" +
+                             std::string(val) + "' is not a positive number");
+          field = x;
+        };
+        if (key == "gravity_mps2") set(tr.gravity_mps2);
+        else if (key == "diameter_m") set(tr.diameter_m);
+        else if (key == "mass_kg") set(tr.mass_kg);
+        else if (key == "froude" && num && std::isfinite(x)) tr.froude = x;
+      }
+      continue;
+    }
+    header = split_header(s);
+    break;
+  }
+  if (header.empty()) throw TraceError(source + ": no header line (a CSV header naming the columns is required)");
+
+  // Which columns hold time and acceleration, and how to convert them.
+  std::vector<int> col;   // time, vertical (or the three axes)
+  double t_scale = 1.0, a_scale = 1.0, sign = 1.0, offset = 0.0;
+  bool norm = false;
+  auto find = [&](const std::string& name) {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    throw TraceError("--columns: column '" + name + "' is not in the header of " + source +
+                     " (its columns: " + join(header) + ")");
+  };
+  if (tr.own_format) {
+    if (!opt.columns.empty() || opt.axis != Axis::single || opt.time_scale_s ||
+        opt.accel_scale_mps2 || opt.signal || opt.positive)
+      throw TraceError(source + " is a regolith trace v1 file, which states its columns, units, "
+                       "signal and sign itself: --columns, --axis, --time-unit, --accel-unit, "
+                       "--signal and --positive do not apply to it");
+    if (header.size() < 4 || header[0] != "t" || header[1] != "z" || header[2] != "v" ||
+        header[3] != "a")
+      throw TraceError(source + ": a regolith trace v1 file must have the header t,z,v,a (found: " +
+                       join(header) + ")");
+    col = {0, 3, 1, 2};
+    tr.signal_text = "regolith trace v1 (kinematic, positive down)";
+  } else {
+    if (opt.columns.size() != 2 && opt.columns.size() != 4)
+      throw TraceError(source + " is not a regolith trace v1 file: --columns TIME,ACCEL or "
+                       "--columns TIME,AX,AY,AZ is required (its columns: " + join(header) + ")");
+    if (opt.columns.size() == 4 && opt.axis == Axis::single)
+      throw TraceError("--axis is required with four --columns: x, y, z or norm");
+    if (opt.columns.size() == 2 && opt.axis != Axis::single)
+      throw TraceError("--axis needs four --columns (TIME,AX,AY,AZ)");
+    if (!opt.signal)
+      throw TraceError("--signal is required for a foreign trace: kinematic (d2z/dt2, as a "
+                       "simulation gives) or specific-force (what an accelerometer reads)");
+    if (!opt.positive)
+      throw TraceError("--positive is required for a foreign trace: down or up (where the "
+                       "column's positive sign points)");
+    if (!opt.time_scale_s) throw TraceError("--time-unit is required for a foreign trace: s or ms");
+    if (!opt.accel_scale_mps2)
+      throw TraceError("--accel-unit is required for a foreign trace: m/s2 or g");
+    for (const auto& c : opt.columns) col.push_back(find(c));
+    t_scale = *opt.time_scale_s;
+    a_scale = *opt.accel_scale_mps2;
+    norm = opt.axis == Axis::norm;
+    if (norm && *opt.positive == Positive::down)
+      throw TraceError("--positive = down is not accepted with --axis norm: a norm has no sign "
+                       "and reads as an up-pointing axis (use --positive up)");
+    sign = *opt.positive == Positive::down ? 1.0 : -1.0;
+    if (*opt.signal == Signal::specific_force) {
+      if (!opt.gravity_mps2) throw TraceError("--gravity is required to convert a specific force");
+      offset = *opt.gravity_mps2;   // kinematic (down) = specific force (down) + g
+    }
+    tr.signal_text = std::string(*opt.signal == Signal::kinematic ? "kinematic" : "specific force") +
+                     ", positive " + (*opt.positive == Positive::down ? "down" : "up");
+    if (norm) {
+      tr.signal_text += ", norm of three axes";
+      tr.warnings.push_back("--axis norm loses the sign: the magnitude is read as an up-pointing "
+                            "axis, so free fall (kinematic) and a rebound cannot be told from a "
+                            "deceleration");
+    }
+  }
+
+  // Which of the columns are the vertical one and which the laterals.
+  int vertical = 1;
+  std::vector<int> laterals;
+  if (!tr.own_format && opt.columns.size() == 4 && !norm) {
+    vertical = opt.axis == Axis::x ? 1 : opt.axis == Axis::y ? 2 : 3;
+    for (int k = 1; k <= 3; ++k)
+      if (k != vertical) laterals.push_back(k);
+  }
+  const int ncols = static_cast<int>(col.size());
+  const int max_col = *std::max_element(col.begin(), col.end());
+
+  std::vector<std::vector<double>> raw(ncols);
+  const std::size_t guess = text.size() / 24 + 16;
+  for (auto& r : raw) r.reserve(guess);
+  std::vector<int> line_of;
+  line_of.reserve(guess);
+  std::vector<std::string_view> cells(max_col + 1);
+  while (cur.next(line)) {
+    // Blank and '#' lines are skipped; every other line must hold a value in each used column.
+    std::size_t k = 0;
+    while (k < line.size() && is_space(line[k])) ++k;
+    if (k == line.size() || line[k] == '#') continue;
+    std::string_view rest = line;
+    int c = 0;
+    for (; c <= max_col; ++c) {
+      const auto comma = rest.find(',');
+      cells[c] = rest.substr(0, comma);
+      if (comma == std::string_view::npos) {
+        ++c;
+        break;
+      }
+      rest.remove_prefix(comma + 1);
+    }
+    if (c <= max_col) {
+      int missing = max_col;
+      for (int j : col)
+        if (j >= c) missing = std::min(missing, j);
+      throw TraceError(source + " line " + std::to_string(cur.number) + ": column '" +
+                       header[missing] + "' is missing (the line has " + std::to_string(c) +
+                       " cells)");
+    }
+    for (int j = 0; j < ncols; ++j) {
+      std::string_view cell = trim(cells[col[j]]);
+      if (!cell.empty() && cell.front() == '+') cell.remove_prefix(1);
+      double x = 0.0;
+      const auto r = std::from_chars(cell.data(), cell.data() + cell.size(), x);
+      if (cell.empty() || r.ec != std::errc() || r.ptr != cell.data() + cell.size() ||
+          !std::isfinite(x)) {
+        const std::string what = cell.empty() ? "is empty"
+                                 : (r.ec == std::errc() && r.ptr == cell.data() + cell.size())
+                                     ? "= " + std::string(cell) + " is not a finite number"
+                                     : "= '" + std::string(cell) + "' is not a number";
+        throw TraceError(source + " line " + std::to_string(cur.number) + ": column '" +
+                         header[col[j]] + "' " + what);
+      }
+      raw[j].push_back(x);
+    }
+    line_of.push_back(cur.number);
+  }
+  const std::size_t n = raw[0].size();
+  if (n < 16)
+    throw TraceError(source + ": has " + std::to_string(n) + " data rows; at least 16 are needed");
+
+  // Time: strictly increasing, no gaps.
+  tr.t_s.resize(n);
+  for (std::size_t i = 0; i < n; ++i) tr.t_s[i] = raw[0][i] * t_scale;
+  std::vector<double> dt(n - 1);
+  for (std::size_t i = 1; i < n; ++i) {
+    dt[i - 1] = tr.t_s[i] - tr.t_s[i - 1];
+    if (!(dt[i - 1] > 0))
+      throw TraceError(source + " line " + std::to_string(line_of[i]) + ": time " + header[col[0]] +
+                       " = " + message_number(raw[0][i], 10) + " is not after the previous " +
+                       message_number(raw[0][i - 1], 10) +
+                       " (time stamps must increase strictly: no repeats, no reordering)");
+  }
+  std::vector<double> sorted = dt;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double dt_med = sorted[sorted.size() / 2];
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    if (dt[i] > opt.max_gap_samples * dt_med)
+      throw TraceError(source + " line " + std::to_string(line_of[i + 1]) + ": gap of " +
+                       message_number(dt[i]) + " s in " + header[col[0]] + " after t = " +
+                       message_number(tr.t_s[i]) + " s, " + message_number(dt[i] / dt_med, 3) +
+                       " median sample intervals (" + message_number(dt_med) + " s); at most " +
+                       std::to_string(opt.max_gap_samples) + " accepted");
+
+  // Acceleration: kinematic, positive down, m/s^2.
+  tr.a_mps2.resize(n);
+  if (tr.own_format) {
+    tr.a_mps2 = std::move(raw[1]);
+    tr.z_m = std::move(raw[2]);
+    tr.v_mps = std::move(raw[3]);
+    tr.clipped_runs = clipped_runs(tr.a_mps2);
+  } else if (norm) {
+    for (int k = 1; k <= 3; ++k) tr.clipped_runs += clipped_runs(raw[k]);
+    for (std::size_t i = 0; i < n; ++i)
+      tr.a_mps2[i] = sign * a_scale * std::hypot(raw[1][i], raw[2][i], raw[3][i]) + offset;
+  } else {
+    tr.clipped_runs = clipped_runs(raw[vertical]);
+    for (std::size_t i = 0; i < n; ++i) tr.a_mps2[i] = sign * a_scale * raw[vertical][i] + offset;
+    if (!laterals.empty()) {
+      tr.lateral1_mps2.resize(n);
+      tr.lateral2_mps2.resize(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        tr.lateral1_mps2[i] = a_scale * raw[laterals[0]][i];
+        tr.lateral2_mps2[i] = a_scale * raw[laterals[1]][i];
+      }
+    }
+  }
+  return tr;
+}
+
+Trace read_trace_file(const std::string& path, const ReadOptions& opt) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw TraceError("trace file = " + path + " cannot be read (missing or not readable)");
+  std::string text;
+  char buf[1 << 16];
+  std::size_t got = 0;
+  while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, got);
+  std::fclose(f);
+  return parse_trace(text, path, opt);
+}
+
+}  // namespace regolith::telemetry
