@@ -24,4 +24,5 @@ regolith_test(inversion_tests
   inversion/grid_posterior_test.cpp
   inversion/calibration_test.cpp)
 regolith_test(telemetry_tests
-  telemetry/measure_test.cpp)
+  telemetry/measure_test.cpp
+  telemetry/trace_reader_test.cpp)

@@ -197,7 +197,7 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
   enum class End { rest, flight, moving } end = End::moving;
   const double tail = median_of(af, n - seg, n);
   if (std::abs(tail) <= level_tol) end = End::rest;
-  else if (std::abs(tail - g) <= level_tol && pre_free_fall) end = End::flight;
+  else if (std::abs(tail - g) <= level_tol) end = End::flight;
   const bool own_ends_at_stop = tr.own_format && tr.v_mps.back() == 0.0;
   if (end == End::moving && own_ends_at_stop) end = End::rest;
 
@@ -284,7 +284,10 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
   } else {
     m.v_c_method = "deceleration integrated from the impact to the arrest (v = 0 there)";
   }
-  if (u != kInf) u += (jump * sigma_t0) * (jump * sigma_t0);   // onset timing moves the integral
+  // The velocity profile's constant offset: the prior's error and the onset timing's (which moves
+  // the integral by the deceleration jump over the timing error).
+  const double u_prior = u;
+  if (u != kInf) u += (jump * sigma_t0) * (jump * sigma_t0);
 
   // Integration of the raw samples (trapezoid), bias removed, from the impact.
   m.t_s = t;
@@ -332,22 +335,31 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
       throw TraceError("sample rate " + hz(fs) + " of " + tr.source + " is too low for this collision of " +
                        message_number(T, 3) + " s: at least " + hz(opt.min_collision_samples / T) +
                        " needed (" + std::to_string(opt.min_collision_samples) + " samples over the collision)");
-    const double r = interp(t, v, t_a);   // what the velocity misses of 0 at the arrest
-    const double C = q * T + sb2 * T * T;
+    // What the velocity misses of 0 at the arrest: the last decelerating sample is held up to the
+    // arrest (the trapezoid across the step would count half of it over the whole interval).
+    const double h_a = std::max(0.0, t_a - t[ja]);
+    const double r = v[ja] + (a[ja] - b) * h_a;
+    const double z_end = z[ja] + v[ja] * h_a + 0.5 * (a[ja] - b) * h_a * h_a;
+    // Timing errors: a misplaced onset moves the integral by the deceleration jump there, a
+    // misplaced arrest by the step to rest (both over the interval of the error).
+    const double e_on = jump * sigma_t0, e_arrest = step * sigma_ta;
+    const double C = q * T + sb2 * T * T + (u == kInf ? 0.0 : e_arrest * e_arrest);
     const double A = q * T * T * T / 3.0 + sb2 * T * T * T * T / 4.0;
     const double B = q * T * T / 2.0 + sb2 * T * T * T / 2.0;
     double var_z = 0.0, var_vc = 0.0;
     // The velocity error e(s) = e(0) + walk + bias slope is Gaussian and e(T) = r is known: the
     // conditional mean E[e(s) | e(T) = r] is removed and the conditional variance reported.
     std::vector<double> corr_v(n, 0.0), corr_z(n, 0.0);
+    double corr_z_T = 0.0;   // the correction of the depth at the arrest
     if (u == kInf) {
       for (std::size_t i = i0; i < n; ++i) {
         const double s = std::min(t[i], t_a) - t0;
         corr_v[i] = r;
         corr_z[i] = r * s;
       }
-      var_z = T * T * C + A - 2.0 * T * B;
-      var_vc = C;
+      corr_z_T = r * T;
+      var_z = T * T * C + A - 2.0 * T * B + std::pow(e_arrest * T, 2);
+      var_vc = C + e_arrest * e_arrest + e_on * e_on;
       m.v_c_mps = v0 - r;
     } else {
       const double den = u + C;
@@ -357,10 +369,11 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
         corr_v[i] = (u + q * s + sb2 * T * s) * k * r;
         corr_z[i] = (u * s + 0.5 * (q + sb2 * T) * s * s) * k * r;
       }
+      corr_z_T = (u * T + 0.5 * (q + sb2 * T) * T * T) * k * r;
       const double var_Z = u * T * T + A, cov = u * T + B;
       var_z = den > 0 ? var_Z - cov * cov / den : 0.0;
-      var_vc = den > 0 ? u * C / den : 0.0;
-      m.v_c_mps = v0 - u * k * r;
+      var_vc = den > 0 ? u_prior - u_prior * u_prior / den : 0.0;
+      m.v_c_mps = v0 - u_prior * k * r;
       if (u > 0) m.v_c_method += " combined with the deceleration integral to the arrest";
     }
     for (std::size_t i = i0; i < n; ++i) {
@@ -370,7 +383,7 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
     }
     m.v_c_sigma_mps = std::sqrt(std::max(0.0, var_vc));
     fill_before(m.v_c_mps);
-    const double z_a = interp(t, z, t_a);
+    const double z_a = z_end - corr_z_T;
     for (std::size_t i = i0; i < n; ++i)
       if (t[i] >= t_a) z[i] = z_a;
     m.z_stop_m = z_a;

@@ -65,6 +65,10 @@ std::size_t clipped_runs(const std::vector<double>& x) {
   if (x.size() < 3) return 0;
   const auto [lo_it, hi_it] = std::minmax_element(x.begin(), x.end());
   const double lo = *lo_it, hi = *hi_it;
+  // An extreme that is also the median is a resting or free-falling sensor, not a saturated one.
+  std::vector<double> sorted = x;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double med = sorted[sorted.size() / 2];
   if (lo == hi) return 0;
   std::size_t runs = 0, len = 1;
   for (std::size_t i = 1; i <= x.size(); ++i) {
@@ -72,7 +76,7 @@ std::size_t clipped_runs(const std::vector<double>& x) {
       ++len;
       continue;
     }
-    if (len >= 3 && (x[i - 1] == lo || x[i - 1] == hi)) ++runs;
+    if (len >= 3 && (x[i - 1] == lo || x[i - 1] == hi) && x[i - 1] != med) ++runs;
     len = 1;
   }
   return runs;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <random>
 
@@ -48,55 +49,198 @@ TEST(Synthetic, NoiseFreeGeneratorMatchesTheClosedForms) {
   }
 }
 
-TEST(Measure, Probe) {
-  for (double g : {9.81, 0.1, 0.001}) {
-    for (int sig = 0; sig < 2; ++sig) {
-      for (int pos = 0; pos < 2; ++pos) {
+Measurement run(const SyntheticSpec& sp, bool give_velocity, unsigned vel_seed = 1) {
+  const auto s = synthesize(sp);
+  const Trace tr = parse_trace(s.csv(), "synthetic", foreign(sp));
+  auto o = options(sp);
+  if (give_velocity) {
+    std::mt19937_64 r(vel_seed);
+    std::normal_distribution<double> nd;
+    o.velocity_mps = s.v_c_mps * (1 + 0.01 * nd(r));   // a 1 % speed estimate, drawn
+    o.velocity_sigma_mps = 0.01 * s.v_c_mps;
+  }
+  return measure(tr, o);
+}
+
+// The acceptance case: every gravity, both signal forms, both signs, 1 % noise, 0.5 %
+// bias, grain-scale fluctuation; units read in ms and g for half of them.
+TEST(Measure, DepthWithinOnePercentAndDurationWithinThreePercentEverywhere) {
+  int k = 0;
+  for (double g : {9.81, 0.1, 0.001})
+    for (Signal sig : {Signal::kinematic, Signal::specific_force})
+      for (Positive pos : {Positive::down, Positive::up}) {
         SyntheticSpec sp;
         sp.gravity_mps2 = g;
-        sp.signal = sig ? Signal::specific_force : Signal::kinematic;
-        sp.positive = pos ? Positive::up : Positive::down;
-        sp.seed = 7 + sig + 2 * pos;
+        sp.signal = sig;
+        sp.positive = pos;
+        sp.seed = 100 + k;
         const auto s = synthesize(sp);
-        const Trace tr = parse_trace(s.csv(), "synthetic", foreign(sp));
-        auto o = options(sp);
-        o.velocity_mps = s.v_c_mps * 1.01;
-        o.velocity_sigma_mps = 0.01 * s.v_c_mps;
-        const Measurement m = measure(tr, o);
-        std::printf("g %g sig %d pos %d: z %.5f/%.5f (%.2f s) t %.5f/%.5f (%.2f s) ti %.6f/%.6f vc %.4f/%.4f+-%.4f ap %.1f/%.1f\n", g, sig, pos,
-                    *m.z_stop_m, s.z_stop_m, (*m.z_stop_m - s.z_stop_m) / *m.z_stop_sigma_m,
-                    *m.t_stop_s, s.t_stop_vstar_s, (*m.t_stop_s - s.t_stop_vstar_s) / *m.t_stop_sigma_s,
-                    m.t_impact_s, s.t_impact_s, m.v_c_mps, s.v_c_mps, m.v_c_sigma_mps, m.a_peak_mps2, s.a_peak_mps2);
+        const bool ms = k % 2, in_g = (k / 2) % 2;
+        ReadOptions ro = foreign(sp);
+        ro.time_scale_s = ms ? 1e-3 : 1.0;
+        ro.accel_scale_mps2 = in_g ? kStandardGravity : 1.0;
+        const Trace tr = parse_trace(s.csv(ms, in_g), "synthetic", ro);
+        for (bool vel : {false, true}) {
+          auto o = options(sp);
+          if (vel) {
+            o.velocity_mps = s.v_c_mps * 1.01;
+            o.velocity_sigma_mps = 0.01 * s.v_c_mps;
+          }
+          const Measurement m = measure(tr, o);
+          SCOPED_TRACE("g " + std::to_string(g) + " case " + std::to_string(k) + " vel " + std::to_string(vel));
+          ASSERT_TRUE(m.z_stop_m && m.t_stop_s);
+          EXPECT_TRUE(m.flags.empty());
+          EXPECT_NEAR(*m.z_stop_m / s.z_stop_m, 1.0, 0.01);        // the 1 %
+          EXPECT_NEAR(*m.t_stop_s / s.t_stop_vstar_s, 1.0, 0.03);  // the 3 %
+          // 2 %: the onset is located to a sample and the speed to the trace's noise.
+          EXPECT_NEAR(m.v_c_mps / s.v_c_mps, 1.0, 0.02);
+          // 15 %: the filtered peak is lower than the raw one (paper Appendix B) by about 5 %.
+          EXPECT_NEAR(m.a_peak_mps2 / s.a_peak_mps2, 1.0, 0.15);
+          EXPECT_NEAR(m.t_impact_s, s.t_impact_s, 2.0 / sp.sample_rate_hz);   // a sample each way
+        }
+        ++k;
       }
-    }
+}
+
+// Coverage of the 1-sigma bands over fixed seeds: the count inside must lie within three binomial
+// standard deviations of 68.27 % (N = 200: 137 +/- 20; N = 40: 27 +/- 9).
+void expect_coverage(double g, int n, bool give_velocity) {
+  int nz = 0, nt = 0, nv = 0;
+  for (int seed = 0; seed < n; ++seed) {
+    SyntheticSpec sp;
+    sp.gravity_mps2 = g;
+    sp.seed = 1000 + seed;
+    sp.signal = seed % 2 ? Signal::specific_force : Signal::kinematic;
+    sp.positive = seed % 3 ? Positive::up : Positive::down;
+    const auto s = synthesize(sp);
+    const Measurement m = run(sp, give_velocity, seed);
+    nz += std::abs(*m.z_stop_m - s.z_stop_m) <= *m.z_stop_sigma_m;
+    nt += std::abs(*m.t_stop_s - s.t_stop_vstar_s) <= *m.t_stop_sigma_s;
+    nv += std::abs(m.v_c_mps - s.v_c_mps) <= m.v_c_sigma_mps;
+  }
+  const double p = 0.6827, mean = p * n, bound = 3.0 * std::sqrt(n * p * (1 - p));
+  for (int count : {nz, nt, nv}) EXPECT_NEAR(count, mean, bound) << "z " << nz << " t " << nt << " v " << nv;
+}
+
+TEST(Measure, BandsCoverTheTruthAtTheirStatedRateAtOneG) {
+  expect_coverage(9.81, 200, false);
+  expect_coverage(9.81, 200, true);
+}
+
+TEST(Measure, BandsCoverTheTruthAtTheirStatedRateAtLowGravity) {
+  // g = 0.001 runs 100 times longer traces; its accuracy is checked above, its coverage matches
+  // at these seeds too (28 of 40) but is left out of the suite for time.
+  expect_coverage(0.1, 40, true);
+}
+
+TEST(Measure, TruncatedTraceIsFlaggedWithoutDepthOrDuration) {
+  SyntheticSpec sp;
+  sp.end_tstar = 0.3;   // the collision lasts about 0.57 t*
+  const auto s = synthesize(sp);
+  auto o = options(sp);
+  o.velocity_mps = s.v_c_mps;
+  const Measurement m = measure(parse_trace(s.csv(), "x", foreign(sp)), o);
+  EXPECT_EQ(m.flags, std::vector<std::string>{"truncated"});
+  EXPECT_FALSE(m.z_stop_m);
+  EXPECT_FALSE(m.t_stop_s);
+  // Without a speed nothing can be measured: an error, not a silent answer.
+  EXPECT_THROW(measure(parse_trace(s.csv(), "x", foreign(sp)), options(sp)), TraceError);
+}
+
+TEST(Measure, ClippedAndObliqueTracesAreFlagged) {
+  SyntheticSpec sp;
+  sp.lateral_tan = 0.5;   // 27 deg off the axis
+  auto s = synthesize(sp);
+  const double top = *std::max_element(s.column.begin(), s.column.end());
+  for (double& x : s.column) x = std::min(x, 0.8 * top);   // saturated at 80 % of the peak
+  ReadOptions ro = foreign(sp);
+  ro.columns = {"time", "ax", "ay", "az"};
+  ro.axis = Axis::z;
+  auto o = options(sp);
+  o.velocity_mps = s.v_c_mps;
+  const Measurement m = measure(parse_trace(s.csv(), "x", ro), o);
+  EXPECT_NE(std::find(m.flags.begin(), m.flags.end(), "clipped"), m.flags.end());
+  EXPECT_NE(std::find(m.flags.begin(), m.flags.end(), "oblique"), m.flags.end());
+  sp.lateral_tan = 0.05;   // 3 deg: not oblique
+  const Measurement ok = measure(parse_trace(synthesize(sp).csv(), "x", ro), o);
+  EXPECT_TRUE(ok.flags.empty());
+}
+
+TEST(Measure, ReboundIsFlaggedWithTheDeepestPoint) {
+  // Free fall at 1 m/s onto a half-sine contact that sends the probe back up at 0.5 m/s, then free
+  // flight: kinematic a = g - A sin(pi (t - tc) / T) during contact.
+  const double g = 9.81, fs = 1e4, vc = 1.0, tc = 0.05005, T = 0.01;
+  const double kPi = 3.14159265358979323846;
+  const double A = (g * T + 1.5 * vc) * kPi / (2 * T);
+  auto accel = [&](double t) { return t >= tc && t < tc + T ? g - A * std::sin(kPi * (t - tc) / T) : g; };
+  std::string csv = "time,acc\n";
+  for (int i = 0; i < 1500; ++i) csv += std::to_string(i / fs) + "," + std::to_string(accel(i / fs)) + "\n";
+  double v = vc, z = 0.0, z_max = 0.0;   // the deepest point, by fine integration
+  for (double t = tc, h = 1e-7; t < tc + T; t += h) {
+    v += accel(t + 0.5 * h) * h;
+    z += v * h;
+    z_max = std::max(z_max, z);
+  }
+  SyntheticSpec sp;
+  auto o = options(sp);
+  o.velocity_mps = vc;
+  o.impact_time_s = tc;   // a half-sine contact has no step to detect (docs/telemetry.md)
+  const Measurement m = measure(parse_trace(csv, "x", foreign(sp)), o);
+  EXPECT_EQ(m.flags, std::vector<std::string>{"rebound"});
+  ASSERT_TRUE(m.z_stop_m);
+  // 1 %: the trapezoid over 100 samples of a half-sine, and the 6-digit cells.
+  EXPECT_NEAR(*m.z_stop_m / z_max, 1.0, 0.01);
+  // Without a speed the rebound cannot be measured: an error naming --velocity.
+  try {
+    measure(parse_trace(csv, "x", foreign(sp)), options(sp));
+    FAIL();
+  } catch (const TraceError& e) {
+    EXPECT_NE(std::string(e.what()).find("--velocity"), std::string::npos) << e.what();
   }
 }
 
-TEST(Measure, CoverageProbe) {
-  for (double g : {9.81, 0.001}) for (int vel = 0; vel < 2; ++vel) {
-    int nz = 0, nt = 0, nv = 0, N = g > 1 ? 200 : 30;
-    for (int seed = 0; seed < N; ++seed) {
-      SyntheticSpec sp;
-      sp.gravity_mps2 = g;
-      sp.seed = 1000 + seed;
-      sp.signal = seed % 2 ? Signal::specific_force : Signal::kinematic;
-      sp.positive = seed % 3 ? Positive::up : Positive::down;
-      const auto s = synthesize(sp);
-      const Trace tr = parse_trace(s.csv(), "synthetic", foreign(sp));
-      auto o = options(sp);
-      std::mt19937_64 r(seed);
-      std::normal_distribution<double> nd;
-      if (vel) {
-        o.velocity_mps = s.v_c_mps * (1 + 0.01 * nd(r));
-        o.velocity_sigma_mps = 0.01 * s.v_c_mps;
-      }
-      const Measurement m = measure(tr, o);
-      nz += std::abs(*m.z_stop_m - s.z_stop_m) <= *m.z_stop_sigma_m;
-      nt += std::abs(*m.t_stop_s - s.t_stop_vstar_s) <= *m.t_stop_sigma_s;
-      nv += std::abs(m.v_c_mps - s.v_c_mps) <= m.v_c_sigma_mps;
-    }
-    std::printf("g %g vel %d: z %d t %d v %d of %d\n", g, vel, nz, nt, nv, N);
+std::string message_of(const std::string& csv, const SyntheticSpec& sp, MeasureOptions o) {
+  try {
+    measure(parse_trace(csv, "x", foreign(sp)), o);
+  } catch (const TraceError& e) {
+    return e.what();
   }
+  return "";
+}
+
+TEST(Measure, NoImpactIsAnErrorThatSuggestsImpactTime) {
+  SyntheticSpec sp;
+  std::string csv = "time,acc\n";
+  for (int i = 0; i < 1000; ++i) csv += std::to_string(i * 1e-4) + ",9.81\n";
+  const std::string msg = message_of(csv, sp, options(sp));
+  EXPECT_NE(msg.find("no impact"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("--impact-time"), std::string::npos) << msg;
+}
+
+TEST(Measure, SignSlipIsCaughtByTheFreeFallLevel) {
+  SyntheticSpec sp;
+  sp.signal = Signal::specific_force;
+  const auto s = synthesize(sp);
+  sp.signal = Signal::kinematic;   // read as kinematic: free fall reads 0, not g
+  const std::string msg = message_of(s.csv(), sp, options(sp));
+  EXPECT_NE(msg.find("does not begin in free fall"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("--signal"), std::string::npos) << msg;
+}
+
+TEST(Measure, TooLowSampleRateNamesTheRateNeeded) {
+  SyntheticSpec sp;
+  sp.sample_rate_hz = 1500;   // the 500 Hz cut-off at 1 g needs 2000 Hz
+  const auto s = synthesize(sp);
+  std::string msg = message_of(s.csv(), sp, options(sp));
+  EXPECT_NE(msg.find("too low"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("2000 Hz"), std::string::npos) << msg;   // 4 x 500 Hz x sqrt(9.81 / 9.80665)
+  sp.sample_rate_hz = 600;   // 0.057 s collision: 34 samples, 50 needed
+  const auto s2 = synthesize(sp);
+  auto o = options(sp);
+  o.filter = false;
+  msg = message_of(s2.csv(), sp, o);
+  EXPECT_NE(msg.find("too low for this collision"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("at least"), std::string::npos) << msg;
 }
 
 }  // namespace

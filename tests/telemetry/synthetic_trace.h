@@ -6,8 +6,9 @@
 // The grain-scale fluctuation of a DEM trace is modelled as a real force, not as sensor noise:
 // the resisting force (friction and inertial drag) is multiplied by 1 + eps(z), where eps is a
 // Gaussian AR(1) field along depth with rms `grain_rel` and correlation length `grain_length_d`
-// diameters (one grain: a 1 cm bead under the paper's 10 cm sphere). Because it acts on the
-// projectile, the truth (depth, duration) is that of the perturbed trajectory.
+// diameters (one grain: a 1 cm bead under the paper's 10 cm sphere), smooth on the scale of a
+// grain. Because it acts on the projectile, the truth (depth, duration) is that of the perturbed
+// trajectory.
 #pragma once
 
 #include <algorithm>
@@ -75,13 +76,16 @@ inline Synthetic synthesize(const SyntheticSpec& sp) {
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
 
-  // Grain-scale field eps(z) on a grid of 1/8 correlation length, to 20 D.
-  const double dz = sp.grain_length_d * D / 8.0;
-  const double rho = std::exp(-1.0 / 8.0);
-  std::vector<double> eps(static_cast<std::size_t>(20.0 * D / dz) + 2);
-  eps[0] = sp.grain_rel * normal(rng);
-  for (std::size_t k = 1; k < eps.size(); ++k)
-    eps[k] = rho * eps[k - 1] + std::sqrt(1 - rho * rho) * sp.grain_rel * normal(rng);
+  // Grain-scale field eps(z): 24 random Fourier modes with wavenumbers drawn from N(0, 1/l^2),
+  // which give a smooth Gaussian field of rms grain_rel and covariance exp(-dz^2 / (2 l^2)),
+  // tabulated every l/32 to 20 D and interpolated linearly.
+  const double ell = sp.grain_length_d * D, dz = ell / 32.0;
+  std::vector<double> eps(static_cast<std::size_t>(20.0 * D / dz) + 2, 0.0);
+  for (int mode = 0; mode < 24; ++mode) {
+    const double k = normal(rng) / ell, phase = 6.283185307179586 * uniform(rng);
+    for (std::size_t i = 0; i < eps.size(); ++i)
+      eps[i] += sp.grain_rel * std::sqrt(2.0 / 24.0) * std::cos(k * i * dz + phase);
+  }
   auto eps_at = [&](double z) {
     const double x = std::clamp(z / dz, 0.0, static_cast<double>(eps.size() - 2));
     const std::size_t k = static_cast<std::size_t>(x);
