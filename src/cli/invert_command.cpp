@@ -13,6 +13,7 @@
 
 #include "regolith/cli/errors.h"
 #include "regolith/cli/output.h"
+#include "regolith/cli/posterior_output.h"
 #include "regolith/inversion/grid_posterior.h"
 
 namespace regolith::cli {
@@ -73,8 +74,6 @@ std::string usage() {
 std::string unit_label(inversion::Target t) {
   return t == inversion::Target::friction_angle ? "deg" : "kg/m^3";
 }
-
-Json number_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 }  // namespace
 
@@ -246,61 +245,7 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
       write_file_atomically(vm["posterior"].as<std::string>(), s, "--posterior");
     }
 
-    std::string flags_joined;
-    for (std::size_t i = 0; i < post.flags.size(); ++i) flags_joined += (i ? ";" : "") + post.flags[i];
-    switch (fmt) {
-      case Format::json: {
-        Json j;
-        j["solve_for"] = free;
-        j["unit"] = unit;
-        j["median"] = post.median;
-        j["map"] = post.map;
-        j["ci68"] = {post.ci68_lo, post.ci68_hi};
-        j["ci95"] = {post.ci95_lo, post.ci95_hi};
-        j["method"] = post.method;
-        j["nuisance"] = post.nuisance;
-        j["flags"] = post.flags;
-        j["messages"] = post.messages;
-        j["prior"] = {p.prior.lo, p.prior.hi};
-        j["reachable_depth"] = {number_or_null(post.reachable_depth_lo_m),
-                                number_or_null(post.reachable_depth_hi_m)};
-        j["min_chi2"] = post.min_chi2 ? Json(*post.min_chi2) : Json(nullptr);
-        j["evaluations"] = post.evaluations;
-        out << j.dump(2) << '\n';
-        break;
-      }
-      case Format::csv: {
-        std::string row;
-        out << "solve_for,unit,median,map,ci68_lo,ci68_hi,ci95_lo,ci95_hi,method,nuisance,flags\n";
-        row += free + "," + csv_field(unit);
-        for (double x : {post.median, post.map, post.ci68_lo, post.ci68_hi, post.ci95_lo, post.ci95_hi}) {
-          row += ',';
-          append_exact_number(row, x);
-        }
-        row += "," + post.method + "," + csv_field(post.nuisance) + "," + csv_field(flags_joined);
-        out << row << '\n';
-        break;
-      }
-      case Format::table:
-      case Format::markdown: {
-        auto m = [](double x) { return rounded_number(x, 5); };
-        std::ostringstream os;
-        os << "Inversion for " << free << " [" << unit << "]: method grid, nuisance: "
-           << post.nuisance << ", uniform prior " << m(p.prior.lo) << ":" << m(p.prior.hi) << " "
-           << unit << "\n";
-        std::vector<std::vector<std::string>> rows{
-            {"median", m(post.median) + " " + unit},
-            {"MAP", m(post.map) + " " + unit},
-            {"68 % interval", "[" + m(post.ci68_lo) + ", " + m(post.ci68_hi) + "] " + unit},
-            {"95 % interval", "[" + m(post.ci95_lo) + ", " + m(post.ci95_hi) + "] " + unit},
-            {"flags", flags_joined.empty() ? "none" : flags_joined}};
-        if (post.min_chi2) rows.push_back({"min chi^2 (depth + duration)", m(*post.min_chi2)});
-        os << render_table({"quantity", "value"}, rows, fmt == Format::markdown);
-        for (const auto& msg : post.messages) os << "note: " << msg << "\n";
-        out << os.str();
-        break;
-      }
-    }
+    write_posterior(p, post, fmt, out);
     return kExitOk;
   } catch (const InputError& e) {
     err << "regolith invert: " << e.what() << '\n';
