@@ -64,7 +64,9 @@ target_include_directories(regolith_cli PUBLIC include)
 target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion Boost::program_options Threads::Threads
   nlohmann_json::nlohmann_json)
 target_sources(regolith_cli PRIVATE
-  src/cli/posterior_output.cpp)
+  src/cli/posterior_output.cpp
+  src/cli/telemetry_command.cpp
+  src/cli/telemetry_invert.cpp)
 target_link_libraries(regolith_cli PUBLIC regolith_telemetry)
 
 add_executable(regolith src/cli/main.cpp)

@@ -7,6 +7,7 @@
 #include "regolith/cli/errors.h"
 #include "regolith/cli/invert_command.h"
 #include "regolith/cli/predict_command.h"
+#include "regolith/cli/telemetry_command.h"
 
 namespace {
 
@@ -17,6 +18,7 @@ const char* kUsage =
     "Commands:\n"
     "  predict   depth, duration and peak deceleration of one impact, or a --batch of them\n"
     "  invert    friction angle or bulk density from a measured depth (and duration), with bands\n"
+    "  telemetry impact speed, depth, duration and peak from an accelerometer trace (--invert)\n"
     "  demo      the paper's 1 kg, 10 cm sphere on glass beads at Earth and Phobos gravity\n\n"
     "Example:\n"
     "  regolith predict --mass 1 --diameter 0.1 --gravity 9.81 --velocity 1 \\\n"
@@ -40,6 +42,7 @@ int main(int argc, char** argv) {
     if (cmd == "predict") return predict_command(args, std::cout, std::cerr);
     if (cmd == "invert") return invert_command(args, std::cout, std::cerr);
     if (cmd == "demo") return demo_command(args, std::cout, std::cerr);
+    if (cmd == "telemetry") return telemetry_command(args, std::cout, std::cerr);
     std::cerr << "regolith: command = " << cmd << " is unknown; commands: predict, invert, demo\n";
     return kExitBadInput;
   } catch (const InputError& e) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <utility>
 
 #include "regolith/model/parameters.h"
 #include "regolith/telemetry/butterworth.h"
@@ -57,6 +58,27 @@ double interp(const std::vector<double>& t, const std::vector<double>& y, double
 }
 
 std::string hz(double f) { return message_number(f, 4) + " Hz"; }
+
+// Sampling error of the integrals over [b, e]: the trapezoid rule at the sample interval against
+// every other sample, on the filtered (smooth) signal; for a second-order rule the error of the
+// finer one is a third of the difference (Richardson). Returns {velocity, depth} errors.
+std::pair<double, double> sampling_error(const std::vector<double>& t, const std::vector<double>& af,
+                                         std::size_t b, std::size_t e) {
+  if (e < b + 4) return {0.0, 0.0};
+  if ((e - b) % 2) --e;
+  double v1 = 0, z1 = 0, v2 = 0, z2 = 0;
+  for (std::size_t i = b + 1; i <= e; ++i) {
+    const double h = t[i] - t[i - 1], dv = 0.5 * (af[i] + af[i - 1]) * h;
+    z1 += (v1 + 0.5 * dv) * h;
+    v1 += dv;
+  }
+  for (std::size_t i = b + 2; i <= e; i += 2) {
+    const double h = t[i] - t[i - 2], dv = 0.5 * (af[i] + af[i - 2]) * h;
+    z2 += (v2 + 0.5 * dv) * h;
+    v2 += dv;
+  }
+  return {std::abs(v1 - v2) / 3.0, std::abs(z1 - z2) / 3.0};
+}
 
 }  // namespace
 
@@ -244,9 +266,11 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
     ja = j;
     m.end_method = "arrest at the half-height of the deceleration's step to rest";
   } else if (end == End::rest) {
+    // The file writes a = 0 on its last row (the stop) by convention: the deceleration of the row
+    // before holds up to it.
     t_a = t.back();
-    ja = n - 1;
-    step = -af[n - 2];
+    ja = n - 2;
+    step = -a[n - 2];
     m.end_method = "arrest at the last row (trace v1 file ending at v = 0)";
   }
 
@@ -310,7 +334,8 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
 
   const double q = m.noise_mps2 * m.noise_mps2 * dt;   // variance rate of the velocity's walk
   m.sigma_method = "white noise (rms from second differences) integrated, bias-estimate error, "
-                   "onset timing and v_c uncertainty propagated";
+                   "onset and arrest timing (sample quantization), sampling of the integrals "
+                   "(Richardson) and v_c uncertainty propagated; arrest-pinned (Gaussian conditioning)";
 
   auto fill_before = [&](double vc) {
     // Before the impact: integrated backward from it, for the output file.
@@ -381,6 +406,9 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
       z[i] -= corr_z[i];
       if (t[i] >= t_a) v[i] = 0.0;
     }
+    const auto [e_sv, e_sz] = sampling_error(t, af, i0, ja);
+    var_vc += e_sv * e_sv;
+    var_z += e_sz * e_sz;
     m.v_c_sigma_mps = std::sqrt(std::max(0.0, var_vc));
     fill_before(m.v_c_mps);
     const double z_a = z_end - corr_z_T;
@@ -414,7 +442,8 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
     }
     const double decel = std::max(step, 1e-300);
     m.t_stop_s = s;
-    m.t_stop_sigma_s = std::sqrt(sigma_ta * sigma_ta + std::max(0.0, var_v) / (decel * decel) + sigma_t0 * sigma_t0);
+    m.t_stop_sigma_s = std::sqrt(sigma_ta * sigma_ta + (std::max(0.0, var_v) + e_sv * e_sv) / (decel * decel) +
+                                 sigma_t0 * sigma_t0);
 
     // Peak deceleration, filtered, between impact and arrest.
     double peak = -kInf;

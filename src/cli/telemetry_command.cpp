@@ -1,0 +1,422 @@
+#include "regolith/cli/telemetry_command.h"
+
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <optional>
+#include <ostream>
+#include <sstream>
+
+#include "regolith/cli/errors.h"
+#include "regolith/cli/output.h"
+#include "regolith/cli/posterior_output.h"
+#include "regolith/cli/telemetry_invert.h"
+#include "regolith/telemetry/measure.h"
+#include "regolith/telemetry/trace.h"
+
+namespace regolith::cli {
+
+namespace po = boost::program_options;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+std::string usage() {
+  return "Usage: regolith telemetry TRACE.csv [--gravity M/S2 --diameter M]\n"
+         "         [--columns TIME,ACCEL | --columns TIME,AX,AY,AZ --axis x|y|z|norm]\n"
+         "         [--time-unit s|ms --accel-unit m/s2|g --signal kinematic|specific-force\n"
+         "          --positive down|up]                  (required for a foreign CSV)\n"
+         "         [--impact-time S] [--velocity M/S [--velocity-sigma M/S]]\n"
+         "         [--cutoff-tstar F | --no-filter] [--vstar-threshold V]\n"
+         "         [--output FILE.csv] [--plot FILE.png] [--format table|markdown|json|csv]\n"
+         "         [--invert --solve-for friction-angle|bulk-density --mass KG\n"
+         "          (--bulk-density KG/M3 [--bulk-density-sigma KG/M3] |\n"
+         "           --friction-angle DEG [--friction-angle-sigma DEG]) [--no-duration]]\n\n"
+         "Reads an accelerometer trace and measures the impact (Sunday et al. 2022, Appendix B):\n"
+         "onset, impact speed v_c, peak deceleration a_peak (filtered: second-order Butterworth,\n"
+         "zero phase, cut-off fixed in normalized time t* = t sqrt(g/D); default 50.49/t*, the\n"
+         "paper's 500 Hz at 1 g for a 10 cm sphere), depth z_stop at the arrest and duration t_stop\n"
+         "to the first v/sqrt(gD) < 1e-2 after the speed peak, each with a 1-sigma uncertainty\n"
+         "(docs/telemetry.md). A regolith trace v1 file (predict --trajectory, dem impact --trace)\n"
+         "is read with no flags; any other CSV needs its columns, units, signal and sign.\n"
+         "Flags in the result: truncated, clipped, rebound, oblique. With --invert the measured\n"
+         "depth, duration and speed go into the grid inversion (as regolith invert).\n\n"
+         "Example (a 10 kHz accelerometer on an up-pointing axis, in g, of the paper's sphere at\n"
+         "1 g, then the friction angle with Ryugu's bulk density):\n"
+         "  regolith telemetry drop.csv --columns time,acc --time-unit s --accel-unit g \\\n"
+         "      --signal specific-force --positive up --gravity 9.81 --diameter 0.1 \\\n"
+         "      --plot drop.png --invert --solve-for friction-angle --mass 1 \\\n"
+         "      --bulk-density 1190 --bulk-density-sigma 100\n\n";
+}
+
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t b = 0;
+  while (true) {
+    const auto c = s.find(',', b);
+    out.push_back(s.substr(b, c == std::string::npos ? std::string::npos : c - b));
+    if (c == std::string::npos) return out;
+    b = c + 1;
+  }
+}
+
+Json number_or_null(const std::optional<double>& x) { return x ? Json(*x) : Json(nullptr); }
+
+struct Row {
+  std::string key, unit;
+  std::optional<double> value, sigma;
+};
+
+std::vector<Row> rows_of(const telemetry::Measurement& m) {
+  return {{"v_c", "m/s", m.v_c_mps, m.v_c_sigma_mps},
+          {"a_peak", "m/s^2", m.a_peak_mps2, m.a_peak_sigma_mps2},
+          {"z_stop", "m", m.z_stop_m, m.z_stop_sigma_m},
+          {"t_stop", "s", m.t_stop_s, m.t_stop_sigma_s},
+          {"t_impact", "s", m.t_impact_s, m.t_impact_sigma_s}};
+}
+
+Json method_json(const telemetry::Measurement& m) {
+  Json j;
+  j["filter"] = m.filter_method;
+  j["onset"] = m.onset_method;
+  j["v_c"] = m.v_c_method;
+  j["end"] = m.end_method;
+  j["bias"] = m.bias_method;
+  j["sigma"] = m.sigma_method;
+  return j;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ";" : "") + v[i];
+  return s;
+}
+
+std::string trace_output(const telemetry::Measurement& m, double g, double D, const std::string& source) {
+  std::string s = "# regolith trace v1\n# source = regolith telemetry " + source +
+                  " (filtered acceleration; v and z integrated from the raw samples)\n";
+  s += "# gravity_mps2 = " + exact_number(g) + "\n# diameter_m = " + exact_number(D) + "\n";
+  s += "# froude = " + exact_number(m.v_c_mps / std::sqrt(g * D)) + "\n";
+  s += "# signal = kinematic; z, v, a positive downward; z from first contact\n";
+  s += "t,z,v,a,t_star\n";
+  const double inv_tau = std::sqrt(g / D);
+  for (std::size_t i = 0; i < m.t_s.size(); ++i)
+    append_csv_row(s, {m.t_s[i], m.z_m[i], m.v_mps[i], m.a_mps2[i], (m.t_s[i] - m.t_impact_s) * inv_tau});
+  return s;
+}
+
+// Paper Fig. 9 style: a/g, v/sqrt(gD) and z/D against t*, one panel each, from first contact.
+void write_plot(const telemetry::Measurement& m, double g, double D, const std::string& path) {
+  const std::string base = path + ".tmp." + std::to_string(::getpid());
+  const std::string dat = base + ".dat", gp = base + ".gp", png = base + ".png";
+  std::string d;
+  const double inv_tau = std::sqrt(g / D), U = std::sqrt(g * D);
+  const double t_end = m.t_arrest_s ? *m.t_arrest_s : m.t_s.back();
+  const double span = t_end - m.t_impact_s;
+  const std::size_t step = std::max<std::size_t>(1, m.t_s.size() / 20000);   // at most ~20k points
+  for (std::size_t i = 0; i < m.t_s.size(); i += step) {
+    if (m.t_s[i] < m.t_impact_s - 0.1 * span || m.t_s[i] > t_end + 0.2 * span) continue;
+    append_csv_row(d, {(m.t_s[i] - m.t_impact_s) * inv_tau, m.a_mps2[i] / g, m.v_mps[i] / U, m.z_m[i] / D});
+  }
+  write_file_atomically(dat, d, "--plot");
+  std::ostringstream s;
+  s << "set terminal pngcairo size 900,1000 font 'Sans,11'\nset output '" << png << "'\n"
+    << "set datafile separator ','\nset multiplot layout 3,1 title 'Fr = "
+    << rounded_number(m.v_c_mps / U, 3) << ", g = " << rounded_number(g, 4) << " m/s^2, D = "
+    << rounded_number(D, 4) << " m'\nset grid\nunset key\nset xlabel 't* = t (g/D)^{1/2}'\n";
+  if (m.t_stop_s) s << "set arrow from " << *m.t_stop_s * inv_tau << ", graph 0 to " << *m.t_stop_s * inv_tau
+                    << ", graph 1 nohead dt 2 lc rgb 'gray40'\n";
+  s << "set ylabel 'a / g'\nplot '" << dat << "' using 1:2 with lines lw 1.5 lc rgb '#1f77b4'\n"
+    << "set ylabel 'v / (gD)^{1/2}'\nplot '" << dat << "' using 1:3 with lines lw 1.5 lc rgb '#d62728'\n"
+    << "set ylabel 'z / D'\nplot '" << dat << "' using 1:4 with lines lw 1.5 lc rgb '#2ca02c'\n"
+    << "unset multiplot\n";
+  write_file_atomically(gp, s.str(), "--plot");
+  const std::string cmd = "gnuplot '" + gp + "' 2>/dev/null";
+  const int rc = std::system(cmd.c_str());
+  std::remove(dat.c_str());
+  std::remove(gp.c_str());
+  if (rc != 0) {
+    std::remove(png.c_str());
+    throw InputError("--plot = " + path + ": gnuplot failed or is missing (apt-get install gnuplot-nox)");
+  }
+  if (std::rename(png.c_str(), path.c_str()) != 0) {
+    std::remove(png.c_str());
+    throw InputError("--plot = " + path + " cannot be written");
+  }
+}
+
+}  // namespace
+
+int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out, std::ostream& err) {
+  std::vector<std::string> args = args_in;
+  std::optional<std::string> input;
+  if (!args.empty() && !args[0].empty() && args[0][0] != '-') {
+    input = args[0];
+    args.erase(args.begin());
+  }
+  po::options_description desc("Options (SI units; angles in degrees)");
+  const std::vector<std::pair<std::string, std::string>> numeric{
+      {"gravity", "the body's gravity [m/s^2] (a trace v1 file gives it)"},
+      {"diameter", "projectile diameter [m] (a trace v1 file gives it)"},
+      {"mass", "projectile mass [kg] (for --invert; a trace v1 file gives it)"},
+      {"impact-time", "time of first contact on the trace's clock [s] (default: detected)"},
+      {"velocity", "impact speed [m/s] (default: from the trace)"},
+      {"velocity-sigma", "1-sigma uncertainty of --velocity [m/s] (default 0: exact)"},
+      {"cutoff-tstar", "filter cut-off in cycles per unit t* (default 50.49: 500 Hz at 1 g, D = 0.1 m)"},
+      {"vstar-threshold", "end of collision: v / sqrt(g D) below this (default 0.01)"},
+      {"bulk-density", "known bulk density [kg/m^3] (--invert --solve-for friction-angle)"},
+      {"bulk-density-sigma", "1-sigma uncertainty of --bulk-density [kg/m^3]"},
+      {"friction-angle", "known friction angle [deg] (--invert --solve-for bulk-density)"},
+      {"friction-angle-sigma", "1-sigma uncertainty of --friction-angle [deg]"}};
+  desc.add_options()("help", "show this help")("input", po::value<std::string>(), "the trace file (or as the first argument)");
+  for (const auto& [flag, text] : numeric) desc.add_options()(flag.c_str(), po::value<std::string>(), text.c_str());
+  desc.add_options()
+      ("columns", po::value<std::string>(), "TIME,ACCEL or TIME,AX,AY,AZ: header names (foreign CSV)")
+      ("axis", po::value<std::string>(), "with four columns: the vertical axis x, y, z, or norm (loses the sign)")
+      ("time-unit", po::value<std::string>(), "s or ms (foreign CSV)")
+      ("accel-unit", po::value<std::string>(), "m/s2 or g (g = 9.80665 m/s^2, not the body's) (foreign CSV)")
+      ("signal", po::value<std::string>(), "kinematic (d2z/dt2) or specific-force (an accelerometer's reading)")
+      ("positive", po::value<std::string>(), "down or up: where the column's positive sign points")
+      ("no-filter", "integrate and measure the raw samples (a_peak unfiltered)")
+      ("output", po::value<std::string>(), "write the filtered and integrated trace to FILE.csv (trace v1 + t_star)")
+      ("plot", po::value<std::string>(), "draw a, v, z against t* to FILE.png (gnuplot)")
+      ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv")
+      ("invert", "invert the measured depth, duration and speed (grid posterior)")
+      ("solve-for", po::value<std::string>(), "friction-angle or bulk-density (with --invert)")
+      ("no-duration", "with --invert: use the depth only, not the duration");
+
+  po::variables_map vm;
+  if (!parse_command_line("telemetry", args, desc, vm, err)) return kExitBadInput;
+  if (vm.count("help")) {
+    out << usage() << desc << "\n";
+    return kExitOk;
+  }
+  try {
+    const Format fmt = parse_format(vm["format"].as<std::string>());
+    if (vm.count("input")) {
+      if (input) throw InputError("give the trace once: as the first argument or with --input");
+      input = vm["input"].as<std::string>();
+    }
+    if (!input) throw InputError("a trace file is required: regolith telemetry TRACE.csv (see --help)");
+    std::map<std::string, double> v;
+    for (const auto& [flag, text] : numeric)
+      if (vm.count(flag)) v[flag] = parse_flag_number(flag, vm[flag].as<std::string>());
+    auto has = [&](const std::string& f) { return v.count(f) > 0; };
+    auto positive = [&](const std::string& f, const std::string& unit) {
+      if (auto e = model::check_positive_finite("--" + f, v[f], unit)) throw InputError(*e);
+      return v[f];
+    };
+
+    telemetry::ReadOptions ro;
+    if (vm.count("columns")) ro.columns = split_commas(vm["columns"].as<std::string>());
+    if (vm.count("columns") && ro.columns.size() != 2 && ro.columns.size() != 4)
+      throw InputError("--columns = " + vm["columns"].as<std::string>() + " is not accepted: give TIME,ACCEL or TIME,AX,AY,AZ");
+    if (vm.count("axis")) {
+      const std::string a = vm["axis"].as<std::string>();
+      if (a == "x") ro.axis = telemetry::Axis::x;
+      else if (a == "y") ro.axis = telemetry::Axis::y;
+      else if (a == "z") ro.axis = telemetry::Axis::z;
+      else if (a == "norm") ro.axis = telemetry::Axis::norm;
+      else throw InputError("--axis = " + a + " is not accepted: use x, y, z or norm");
+    }
+    if (vm.count("time-unit")) {
+      const std::string u = vm["time-unit"].as<std::string>();
+      if (u == "s") ro.time_scale_s = 1.0;
+      else if (u == "ms") ro.time_scale_s = 1e-3;
+      else throw InputError("--time-unit = " + u + " is not accepted: use s or ms");
+    }
+    if (vm.count("accel-unit")) {
+      const std::string u = vm["accel-unit"].as<std::string>();
+      if (u == "m/s2" || u == "m/s^2") ro.accel_scale_mps2 = 1.0;
+      else if (u == "g") ro.accel_scale_mps2 = telemetry::kStandardGravity;
+      else throw InputError("--accel-unit = " + u + " is not accepted: use m/s2 or g (9.80665 m/s^2)");
+    }
+    if (vm.count("signal")) {
+      const std::string s = vm["signal"].as<std::string>();
+      if (s == "kinematic") ro.signal = telemetry::Signal::kinematic;
+      else if (s == "specific-force") ro.signal = telemetry::Signal::specific_force;
+      else throw InputError("--signal = " + s + " is not accepted: use kinematic or specific-force");
+    }
+    if (vm.count("positive")) {
+      const std::string s = vm["positive"].as<std::string>();
+      if (s == "down") ro.positive = telemetry::Positive::down;
+      else if (s == "up") ro.positive = telemetry::Positive::up;
+      else throw InputError("--positive = " + s + " is not accepted: use down or up");
+    }
+    if (has("gravity")) ro.gravity_mps2 = positive("gravity", "m/s^2");
+
+    telemetry::Trace tr;
+    try {
+      tr = telemetry::read_trace_file(*input, ro);
+    } catch (const telemetry::TraceError& e) {
+      throw InputError(e.what());
+    }
+
+    // Gravity, diameter and mass: from the trace v1 metadata or the flags, never both disagreeing.
+    auto pick = [&](const std::string& flag, const std::optional<double>& meta, const std::string& unit,
+                    bool required) -> std::optional<double> {
+      if (has(flag)) {
+        const double x = positive(flag, unit);
+        if (meta && std::abs(x - *meta) > 1e-12 * std::abs(*meta))
+          throw InputError("--" + flag + " = " + vm[flag].as<std::string>() + " disagrees with the trace's " +
+                           flag + " = " + exact_number(*meta) + " " + unit + " (leave the flag out)");
+        return x;
+      }
+      if (meta) return meta;
+      if (required) throw InputError("--" + flag + " is required (" + unit + "): the trace does not give it");
+      return std::nullopt;
+    };
+    const double g = *pick("gravity", tr.gravity_mps2, "m/s^2", true);
+    const double D = *pick("diameter", tr.diameter_m, "m", true);
+    const bool invert = vm.count("invert") > 0;
+    const std::optional<double> mass = pick("mass", tr.mass_kg, "kg", invert);
+
+    telemetry::MeasureOptions mo;
+    mo.gravity_mps2 = g;
+    mo.diameter_m = D;
+    mo.filter = vm.count("no-filter") == 0;
+    if (has("cutoff-tstar")) {
+      if (!mo.filter) throw InputError("--cutoff-tstar cannot be given with --no-filter");
+      mo.cutoff_tstar = positive("cutoff-tstar", "1/t*");
+    }
+    if (has("vstar-threshold")) mo.vstar_threshold = v["vstar-threshold"];
+    if (has("impact-time")) mo.impact_time_s = v["impact-time"];
+    if (has("velocity")) mo.velocity_mps = v["velocity"];
+    if (has("velocity-sigma")) {
+      if (!has("velocity")) throw InputError("--velocity-sigma needs --velocity");
+      mo.velocity_sigma_mps = v["velocity-sigma"];
+    }
+    if (const std::string e = mo.check(); !e.empty()) throw InputError(e);
+
+    // Inversion inputs are checked before any work is done.
+    TelemetryInversionInput inv;
+    if (invert) {
+      if (!vm.count("solve-for")) throw InputError("--solve-for is required with --invert: friction-angle or bulk-density");
+      const std::string sf = vm["solve-for"].as<std::string>();
+      if (sf == "friction-angle") inv.target = inversion::Target::friction_angle;
+      else if (sf == "bulk-density") inv.target = inversion::Target::bulk_density;
+      else throw InputError("--solve-for = " + sf + " is not accepted: use friction-angle or bulk-density");
+      const bool phi_free = inv.target == inversion::Target::friction_angle;
+      const std::string fixed = phi_free ? "bulk-density" : "friction-angle";
+      const std::string free = phi_free ? "friction-angle" : "bulk-density";
+      if (has(free) || has(free + "-sigma"))
+        throw InputError("--" + free + " cannot be given with --solve-for " + free + ": it is the unknown");
+      if (!has(fixed)) throw InputError("--" + fixed + " is required with --solve-for " + free);
+      if (phi_free) inv.property = positive("bulk-density", "kg/m^3");
+      else {
+        if (auto e = model::check_friction_angle_deg("--friction-angle", v["friction-angle"])) throw InputError(*e);
+        inv.property = v["friction-angle"];
+      }
+      if (has(fixed + "-sigma")) inv.property_sigma = positive(fixed + "-sigma", phi_free ? "kg/m^3" : "deg");
+      inv.projectile.mass_kg = *mass;
+      inv.projectile.diameter_m = D;
+      inv.gravity_mps2 = g;
+      inv.use_duration = vm.count("no-duration") == 0;
+    } else {
+      for (const char* f : {"solve-for", "no-duration"})
+        if (vm.count(f)) throw InputError(std::string("--") + f + " needs --invert");
+      for (const char* f : {"bulk-density", "bulk-density-sigma", "friction-angle", "friction-angle-sigma"})
+        if (has(f)) throw InputError(std::string("--") + f + " needs --invert");
+    }
+
+    telemetry::Measurement m;
+    try {
+      m = telemetry::measure(tr, mo);
+    } catch (const telemetry::TraceError& e) {
+      throw InputError(e.what());
+    }
+
+    std::optional<inversion::Problem> problem;
+    inversion::Posterior post;
+    if (invert) {
+      problem = telemetry_problem(m, inv);
+      try {
+        post = inversion::grid_posterior(*problem);
+      } catch (const inversion::NoPosterior& e) {
+        throw InputError(e.what());
+      }
+    }
+
+    // Files: everything computed first, each written whole or not at all.
+    if (vm.count("output"))
+      write_file_atomically(vm["output"].as<std::string>(), trace_output(m, g, D, *input), "--output");
+    if (vm.count("plot")) write_plot(m, g, D, vm["plot"].as<std::string>());
+
+    const double froude = m.v_c_mps / std::sqrt(g * D);
+    switch (fmt) {
+      case Format::json: {
+        Json j;
+        for (const auto& r : rows_of(m)) {
+          j[r.key] = number_or_null(r.value);
+          j[r.key + "_sigma"] = number_or_null(r.sigma);
+        }
+        j["flags"] = m.flags;
+        j["method"] = method_json(m);
+        j["froude"] = froude;
+        j["t_arrest"] = number_or_null(m.t_arrest_s);
+        j["sample_rate_hz"] = m.sample_rate_hz;
+        j["cutoff_hz"] = m.cutoff_hz;
+        j["noise_mps2"] = m.noise_mps2;
+        j["bias_mps2"] = m.bias_mps2;
+        j["messages"] = m.messages;
+        if (invert) j["inversion"] = posterior_json(*problem, post);
+        out << j.dump(2) << '\n';
+        break;
+      }
+      case Format::csv: {
+        std::string head, row;
+        auto cell = [&](const std::string& k, const std::string& x) {
+          head += (head.empty() ? "" : ",") + k;
+          row += (row.empty() ? "" : ",") + x;
+        };
+        for (const auto& r : rows_of(m)) {
+          cell(r.key, r.value ? exact_number(*r.value) : "");
+          cell(r.key + "_sigma", r.sigma ? exact_number(*r.sigma) : "");
+        }
+        cell("froude", exact_number(froude));
+        cell("flags", csv_field(joined(m.flags)));
+        cell("method", csv_field("filter: " + m.filter_method + "; onset: " + m.onset_method + "; v_c: " +
+                                 m.v_c_method + "; end: " + m.end_method));
+        if (invert)
+          for (const auto& [k, x] : posterior_csv_cells(post)) cell("inversion_" + k, x);
+        out << head << '\n' << row << '\n';
+        break;
+      }
+      case Format::table:
+      case Format::markdown: {
+        const bool md = fmt == Format::markdown;
+        std::ostringstream os;
+        os << "Telemetry of " << *input << ": " << tr.signal_text << ", " << m.t_s.size() << " samples at "
+           << rounded_number(m.sample_rate_hz, 4) << " Hz; Fr = " << rounded_number(froude, 4) << "\n";
+        std::vector<std::vector<std::string>> rows;
+        for (const auto& r : rows_of(m))
+          rows.push_back({r.key, r.value ? rounded_number(*r.value, 5) : "not reached",
+                          r.sigma ? rounded_number(*r.sigma, 2) : "-", r.unit});
+        rows.push_back({"flags", m.flags.empty() ? "none" : joined(m.flags), "", ""});
+        os << render_table({"quantity", "value", "sigma", "unit"}, rows, md);
+        os << "method: filter " << m.filter_method << "; onset " << m.onset_method << "; v_c "
+           << m.v_c_method << "; end " << m.end_method << "; bias " << m.bias_method << "\n";
+        os << "sigma: " << m.sigma_method << "\n";
+        for (const auto& msg : m.messages) os << "note: " << msg << "\n";
+        out << os.str();
+        if (invert) {
+          out << "\n";
+          write_posterior(*problem, post, fmt, out);
+        }
+        break;
+      }
+    }
+    return kExitOk;
+  } catch (const InputError& e) {
+    err << "regolith telemetry: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+}
+
+}  // namespace regolith::cli
