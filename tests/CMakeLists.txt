@@ -23,6 +23,8 @@ regolith_test(cli_tests
 regolith_test(inversion_tests
   inversion/grid_posterior_test.cpp
   inversion/calibration_test.cpp)
+regolith_test(telemetry_cli_tests
+  cli/telemetry_command_test.cpp)
 regolith_test(telemetry_tests
   telemetry/measure_test.cpp
   telemetry/trace_reader_test.cpp)

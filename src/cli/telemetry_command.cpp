@@ -129,7 +129,7 @@ void write_plot(const telemetry::Measurement& m, double g, double D, const std::
   s << "set terminal pngcairo size 900,1000 font 'Sans,11'\nset output '" << png << "'\n"
     << "set datafile separator ','\nset multiplot layout 3,1 title 'Fr = "
     << rounded_number(m.v_c_mps / U, 3) << ", g = " << rounded_number(g, 4) << " m/s^2, D = "
-    << rounded_number(D, 4) << " m'\nset grid\nunset key\nset xlabel 't* = t (g/D)^{1/2}'\n";
+    << rounded_number(D, 4) << " m'\nset grid\nunset key\nset xlabel 't* = (t - t_{impact}) (g/D)^{1/2}'\n";
   if (m.t_stop_s) s << "set arrow from " << *m.t_stop_s * inv_tau << ", graph 0 to " << *m.t_stop_s * inv_tau
                     << ", graph 1 nohead dt 2 lc rgb 'gray40'\n";
   s << "set ylabel 'a / g'\nplot '" << dat << "' using 1:2 with lines lw 1.5 lc rgb '#1f77b4'\n"
