@@ -10,3 +10,8 @@ add_executable(regolith_bench
   bench_ode.cpp
   work_precision.cpp)
 target_link_libraries(regolith_bench PRIVATE regolith_model benchmark::benchmark)
+
+# Telemetry: 1e6 samples measured, a 1e6-row file read (docs/telemetry.md).
+target_sources(regolith_bench PRIVATE bench_telemetry.cpp)
+target_link_libraries(regolith_bench PRIVATE regolith_telemetry)
+target_include_directories(regolith_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -34,9 +34,12 @@ double mean_of(const std::vector<double>& x, std::size_t b, std::size_t e) {
 // of onset and arrest, and blind to a signal that is smooth on the scale of a sample. For white
 // noise of rms s a second difference has rms sqrt(6) s; 1.4826 turns a median absolute value into
 // an rms for Gaussian noise.
+// At most 2^18 differences, evenly strided through the trace, are enough for the median.
 double noise_rms(const std::vector<double>& a) {
-  std::vector<double> d2(a.size() - 2);
-  for (std::size_t i = 1; i + 1 < a.size(); ++i) d2[i - 1] = std::abs(a[i + 1] - 2 * a[i] + a[i - 1]);
+  const std::size_t stride = std::max<std::size_t>(1, a.size() / 262144);
+  std::vector<double> d2;
+  d2.reserve(a.size() / stride + 1);
+  for (std::size_t i = 1; i + 1 < a.size(); i += stride) d2.push_back(std::abs(a[i + 1] - 2 * a[i] + a[i - 1]));
   return 1.4826 * median(std::move(d2)) / std::sqrt(6.0);
 }
 

@@ -65,8 +65,11 @@ std::size_t clipped_runs(const std::vector<double>& x) {
   if (x.size() < 3) return 0;
   const auto [lo_it, hi_it] = std::minmax_element(x.begin(), x.end());
   const double lo = *lo_it, hi = *hi_it;
-  // An extreme that is also the median is a resting or free-falling sensor, not a saturated one.
-  std::vector<double> sorted = x;
+  // An extreme that is also the median is a resting or free-falling sensor, not a saturated one
+  // (the median of at most 2^16 evenly strided samples).
+  const std::size_t stride = std::max<std::size_t>(1, x.size() / 65536);
+  std::vector<double> sorted;
+  for (std::size_t i = 0; i < x.size(); i += stride) sorted.push_back(x[i]);
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   const double med = sorted[sorted.size() / 2];
   if (lo == hi) return 0;
@@ -250,23 +253,24 @@ Trace parse_trace(std::string_view text, const std::string& source, const ReadOp
   // Time: strictly increasing, no gaps.
   tr.t_s.resize(n);
   for (std::size_t i = 0; i < n; ++i) tr.t_s[i] = raw[0][i] * t_scale;
-  std::vector<double> dt(n - 1);
+  std::vector<double> sorted;   // sample intervals, at most 2^16 evenly strided, for the median
+  const std::size_t stride = std::max<std::size_t>(1, n / 65536);
   for (std::size_t i = 1; i < n; ++i) {
-    dt[i - 1] = tr.t_s[i] - tr.t_s[i - 1];
-    if (!(dt[i - 1] > 0))
+    const double dti = tr.t_s[i] - tr.t_s[i - 1];
+    if (i % stride == 0) sorted.push_back(dti);
+    if (!(dti > 0))
       throw TraceError(source + " line " + std::to_string(line_of[i]) + ": time " + header[col[0]] +
                        " = " + message_number(raw[0][i], 10) + " is not after the previous " +
                        message_number(raw[0][i - 1], 10) +
                        " (time stamps must increase strictly: no repeats, no reordering)");
   }
-  std::vector<double> sorted = dt;
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   const double dt_med = sorted[sorted.size() / 2];
   for (std::size_t i = 0; i + 1 < n; ++i)
-    if (dt[i] > opt.max_gap_samples * dt_med)
+    if (tr.t_s[i + 1] - tr.t_s[i] > opt.max_gap_samples * dt_med)
       throw TraceError(source + " line " + std::to_string(line_of[i + 1]) + ": gap of " +
-                       message_number(dt[i]) + " s in " + header[col[0]] + " after t = " +
-                       message_number(tr.t_s[i]) + " s, " + message_number(dt[i] / dt_med, 3) +
+                       message_number(tr.t_s[i + 1] - tr.t_s[i]) + " s in " + header[col[0]] + " after t = " +
+                       message_number(tr.t_s[i]) + " s, " + message_number((tr.t_s[i + 1] - tr.t_s[i]) / dt_med, 3) +
                        " median sample intervals (" + message_number(dt_med) + " s); at most " +
                        std::to_string(opt.max_gap_samples) + " accepted");
 
@@ -300,9 +304,15 @@ Trace read_trace_file(const std::string& path, const ReadOptions& opt) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw TraceError("trace file = " + path + " cannot be read (missing or not readable)");
   std::string text;
+  if (std::fseek(f, 0, SEEK_END) == 0) {
+    const long size = std::ftell(f);
+    std::rewind(f);
+    if (size > 0) text.resize(static_cast<std::size_t>(size));
+    text.resize(std::fread(text.data(), 1, text.size(), f));
+  }
   char buf[1 << 16];
   std::size_t got = 0;
-  while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, got);
+  while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, got);   // a pipe
   std::fclose(f);
   return parse_trace(text, path, opt);
 }
