@@ -28,3 +28,7 @@ regolith_test(telemetry_cli_tests
 regolith_test(telemetry_tests
   telemetry/measure_test.cpp
   telemetry/trace_reader_test.cpp)
+# One synthetic trace as a CSV, for the worked example of docs/telemetry.md.
+add_executable(synthetic_trace telemetry/synthetic_trace_main.cpp)
+target_link_libraries(synthetic_trace PRIVATE regolith_model)
+target_include_directories(synthetic_trace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

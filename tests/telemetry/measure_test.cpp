@@ -118,6 +118,8 @@ void expect_coverage(double g, int n, bool give_velocity) {
     nt += std::abs(*m.t_stop_s - s.t_stop_vstar_s) <= *m.t_stop_sigma_s;
     nv += std::abs(m.v_c_mps - s.v_c_mps) <= m.v_c_sigma_mps;
   }
+  std::printf("coverage at g = %g (%s): z_stop %d, t_stop %d, v_c %d of %d\n", g,
+              give_velocity ? "with --velocity" : "speed from the trace", nz, nt, nv, n);
   const double p = 0.6827, mean = p * n, bound = 3.0 * std::sqrt(n * p * (1 - p));
   for (int count : {nz, nt, nv}) EXPECT_NEAR(count, mean, bound) << "z " << nz << " t " << nt << " v " << nv;
 }
