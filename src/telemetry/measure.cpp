@@ -306,7 +306,10 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
   } else if (end != End::rest) {
     throw TraceError(std::string("the trace ") +
                      (end == End::flight ? "shows a rebound (it ends in free flight)"
-                                         : "ends before the projectile stops (truncated)") +
+                                         : "ends before the projectile stops (truncated: its last samples read " +
+                                               message_number(tail, 4) +
+                                               " m/s^2 of kinematic acceleration where rest reads 0; if it does "
+                                               "end at rest, check --signal and --positive)") +
                      ", so the impact speed cannot be taken from it: give --velocity");
   } else {
     m.v_c_method = "deceleration integrated from the impact to the arrest (v = 0 there)";
@@ -499,7 +502,8 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
       m.messages.push_back("truncated: the trace ends at t = " + message_number(t.back()) +
                            " s still decelerating (" + message_number(-(tail - b), 3) +
                            " m/s^2) at v = " + message_number(v.back(), 3) + " m/s, z = " +
-                           message_number(z.back(), 4) + " m: z_stop and t_stop exceed these and are not reported");
+                           message_number(z.back(), 4) + " m: z_stop and t_stop exceed these and are not reported "
+                           "(if the trace does end at rest, check --signal and --positive)");
     }
   }
   m.a_peak_sigma_mps2 = std::sqrt(sf * sf + sb2);
