@@ -32,7 +32,7 @@ std::string usage() {
          "         [--columns TIME,ACCEL | --columns TIME,AX,AY,AZ --axis x|y|z|norm]\n"
          "         [--time-unit s|ms --accel-unit m/s2|g --signal kinematic|specific-force\n"
          "          --positive down|up]                  (required for a foreign CSV)\n"
-         "         [--impact-time S] [--velocity M/S [--velocity-sigma M/S]]\n"
+         "         [--impact-time S] [--velocity M/S [--velocity-sigma M/S] | --released-at-start]\n"
          "         [--cutoff-tstar F | --no-filter] [--vstar-threshold V]\n"
          "         [--output FILE.csv] [--plot FILE.png] [--format table|markdown|json|csv]\n"
          "         [--invert --solve-for friction-angle|bulk-density --mass KG\n"
@@ -184,6 +184,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
       ("signal", po::value<std::string>(), "kinematic (d2z/dt2) or specific-force (an accelerometer's reading)")
       ("positive", po::value<std::string>(), "down or up: where the column's positive sign points")
       ("no-filter", "integrate and measure the raw samples (a_peak unfiltered)")
+      ("released-at-start", "the trace begins at release from rest: v_c from the free fall before the impact")
       ("output", po::value<std::string>(), "write the filtered and integrated trace to FILE.csv (trace v1 + t_star)")
       ("plot", po::value<std::string>(), "draw a, v, z against t* to FILE.png (gnuplot)")
       ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv")
@@ -288,6 +289,10 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
     if (has("vstar-threshold")) mo.vstar_threshold = v["vstar-threshold"];
     if (has("impact-time")) mo.impact_time_s = v["impact-time"];
     if (has("velocity")) mo.velocity_mps = v["velocity"];
+    if (vm.count("released-at-start")) {
+      if (has("velocity")) throw InputError("--released-at-start cannot be given with --velocity: one speed source");
+      mo.released_at_start = true;
+    }
     if (has("velocity-sigma")) {
       if (!has("velocity")) throw InputError("--velocity-sigma needs --velocity");
       mo.velocity_sigma_mps = v["velocity-sigma"];

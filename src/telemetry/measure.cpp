@@ -303,6 +303,17 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
     v0 = interp(t, tr.v_mps, t0);
     u = 0.0;
     m.v_c_method = "v column of the trace v1 file at the impact";
+  } else if (opt.released_at_start) {
+    // Free fall from rest at the first sample: the speed at the onset is the integral of the free
+    // fall (bias removed); its error is the same walk and bias slope over the fall, and g times the
+    // onset's timing error.
+    if (i0 < 2) throw TraceError("--released-at-start: the trace has no free fall before the impact");
+    for (std::size_t i = 1; i < i0; ++i) v0 += 0.5 * (a[i] + a[i - 1] - 2 * b) * (t[i] - t[i - 1]);
+    v0 += (a[i0 - 1] - b) * (t0 - t[i0 - 1]);
+    const double tf = t0 - t.front();
+    u = m.noise_mps2 * m.noise_mps2 * dt * tf + m.bias_sigma_mps2 * m.bias_sigma_mps2 * tf * tf +
+        std::pow(g * sigma_t0, 2);
+    m.v_c_method = "free fall integrated from rest at the first sample (--released-at-start)";
   } else if (end != End::rest) {
     throw TraceError(std::string("the trace ") +
                      (end == End::flight ? "shows a rebound (it ends in free flight)"
@@ -310,7 +321,7 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
                                                message_number(tail, 4) +
                                                " m/s^2 of kinematic acceleration where rest reads 0; if it does "
                                                "end at rest, check --signal and --positive)") +
-                     ", so the impact speed cannot be taken from it: give --velocity");
+                     ", so the impact speed cannot be taken from it: give --velocity (or --released-at-start)");
   } else {
     m.v_c_method = "deceleration integrated from the impact to the arrest (v = 0 there)";
   }

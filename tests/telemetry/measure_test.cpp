@@ -135,6 +135,25 @@ TEST(Measure, BandsCoverTheTruthAtTheirStatedRateAtLowGravity) {
   expect_coverage(0.1, 40, true);
 }
 
+// A drop from rest: the free fall before the impact gives the speed, and the arrest checks it.
+TEST(Measure, SpeedFromTheFreeFallOfADropFromRest) {
+  int inside = 0;
+  for (unsigned seed = 0; seed < 40; ++seed) {
+    SyntheticSpec sp;
+    sp.from_rest = true;   // 0.30 s of free fall before the 2.97 m/s impact
+    sp.seed = 500 + seed;
+    const auto s = synthesize(sp);
+    auto o = options(sp);
+    o.released_at_start = true;
+    const Measurement m = measure(parse_trace(s.csv(), "x", foreign(sp)), o);
+    EXPECT_NE(m.v_c_method.find("free fall"), std::string::npos);
+    EXPECT_NEAR(*m.z_stop_m / s.z_stop_m, 1.0, 0.01);   // the 1 %
+    inside += std::abs(m.v_c_mps - s.v_c_mps) <= m.v_c_sigma_mps;
+  }
+  std::printf("coverage of v_c from the free fall: %d of 40\n", inside);
+  EXPECT_NEAR(inside, 27.3, 8.8);   // 68.3 % of 40, three binomial sigma
+}
+
 TEST(Measure, TruncatedTraceIsFlaggedWithoutDepthOrDuration) {
   SyntheticSpec sp;
   sp.end_tstar = 0.3;   // the collision lasts about 0.57 t*

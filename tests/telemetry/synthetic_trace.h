@@ -34,6 +34,7 @@ struct SyntheticSpec {
   Signal signal = Signal::kinematic;
   Positive positive = Positive::down;
   double lateral_tan = -1;                     // >= 0: three axes, lateral force this x resisting
+  bool from_rest = false;                      // the trace starts at release (v = 0 at t = 0)
   unsigned seed = 1;
 };
 
@@ -109,7 +110,7 @@ inline Synthetic synthesize(const SyntheticSpec& sp) {
 
   Synthetic out;
   out.v_c_mps = sp.froude * U;
-  out.t_impact_s = (std::floor(sp.pre_tstar * tau / dt) + uniform(rng)) * dt;
+  out.t_impact_s = sp.from_rest ? out.v_c_mps / g : (std::floor(sp.pre_tstar * tau / dt) + uniform(rng)) * dt;
   const double tc = out.t_impact_s;
   const double thr_v = 1e-2 * U;
 

@@ -25,6 +25,8 @@ struct MeasureOptions {
   std::optional<double> impact_time_s;    // instead of detecting the onset (taken as exact)
   std::optional<double> velocity_mps;     // impact speed; else from the trace (see v_c_method)
   double velocity_sigma_mps = 0.0;        // its 1-sigma uncertainty (0: exact)
+  bool released_at_start = false;         // the trace begins at release from rest: v_c from the
+                                          // free fall before the impact
   double onset_noise_factor = 5.0;        // onset: filtered deceleration above this many sigma
   double oblique_tan = 0.17632698070846498;   // tan(10 deg): lateral / vertical impulse limit
   int min_collision_samples = 50;         // fewer samples over the collision is an error
