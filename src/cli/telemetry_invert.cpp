@@ -10,6 +10,9 @@ namespace regolith::cli {
 inversion::Problem telemetry_problem(const telemetry::Measurement& m, const TelemetryInversionInput& in) {
   if (!m.z_stop_m || !m.t_stop_s)
     throw InputError("--invert needs a depth, and the trace has none (flags: truncated): nothing to invert");
+  if (std::find(m.flags.begin(), m.flags.end(), "rebound") != m.flags.end())
+    throw InputError("--invert: the trace shows a rebound (flag rebound), and the model describes an "
+                     "arrest in the bed: nothing to invert");
   inversion::Problem p;
   p.target = in.target;
   p.known.projectile = in.projectile;

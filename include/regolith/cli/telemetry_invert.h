@@ -19,7 +19,7 @@ struct TelemetryInversionInput {
 };
 
 // The problem built from a measurement. Throws InputError when the measurement has no depth
-// (a truncated trace) or no positive depth sigma.
+// (a truncated trace) or shows a rebound.
 inversion::Problem telemetry_problem(const telemetry::Measurement& m, const TelemetryInversionInput& in);
 
 }  // namespace regolith::cli
