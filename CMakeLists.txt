@@ -43,9 +43,16 @@ target_include_directories(regolith_model PUBLIC include)
 target_link_libraries(regolith_model PUBLIC regolith_integrate Boost::headers)
 
 add_library(regolith_inversion
-  src/inversion/grid_posterior.cpp)
+  src/inversion/grid_posterior.cpp
+  src/inversion/joint_model.cpp
+  src/inversion/posterior_1d.cpp
+  src/inversion/site_grid.cpp
+  src/inversion/coverage.cpp
+  src/inversion/ensemble_sampler.cpp
+  src/inversion/sample_posterior.cpp
+  src/inversion/laplace_fit.cpp)
 target_include_directories(regolith_inversion PUBLIC include)
-target_link_libraries(regolith_inversion PUBLIC regolith_model)
+target_link_libraries(regolith_inversion PUBLIC regolith_model Eigen3::Eigen Ceres::ceres NLopt::nlopt)
 
 add_library(regolith_telemetry
   src/telemetry/trace_reader.cpp
@@ -57,6 +64,11 @@ target_link_libraries(regolith_telemetry PUBLIC regolith_model)
 add_library(regolith_cli
   src/cli/output.cpp
   src/cli/invert_command.cpp
+  src/cli/invert_inputs.cpp
+  src/cli/invert_report.cpp
+  src/cli/gnuplot.cpp
+  src/cli/sbc_command.cpp
+  src/cli/demo_command.cpp
   src/cli/predict_command.cpp
   src/cli/predict_case.cpp
   src/cli/csv.cpp)
@@ -64,7 +76,6 @@ target_include_directories(regolith_cli PUBLIC include)
 target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion Boost::program_options Threads::Threads
   nlohmann_json::nlohmann_json)
 target_sources(regolith_cli PRIVATE
-  src/cli/posterior_output.cpp
   src/cli/telemetry_command.cpp
   src/cli/telemetry_invert.cpp)
 target_link_libraries(regolith_cli PUBLIC regolith_telemetry)

@@ -7,6 +7,7 @@
 #include "regolith/cli/errors.h"
 #include "regolith/cli/invert_command.h"
 #include "regolith/cli/predict_command.h"
+#include "regolith/cli/sbc_command.h"
 #include "regolith/cli/telemetry_command.h"
 
 namespace {
@@ -18,6 +19,7 @@ const char* kUsage =
     "Commands:\n"
     "  predict   depth, duration and peak deceleration of one impact, or a --batch of them\n"
     "  invert    friction angle or bulk density from a measured depth (and duration), with bands\n"
+    "  sbc       simulation-based calibration table of the inversion's intervals\n"
     "  telemetry impact speed, depth, duration and peak from an accelerometer trace (--invert)\n"
     "  demo      the paper's 1 kg, 10 cm sphere on glass beads at Earth and Phobos gravity\n\n"
     "Example:\n"
@@ -41,9 +43,10 @@ int main(int argc, char** argv) {
     }
     if (cmd == "predict") return predict_command(args, std::cout, std::cerr);
     if (cmd == "invert") return invert_command(args, std::cout, std::cerr);
+    if (cmd == "sbc") return sbc_command(args, std::cout, std::cerr);
     if (cmd == "demo") return demo_command(args, std::cout, std::cerr);
     if (cmd == "telemetry") return telemetry_command(args, std::cout, std::cerr);
-    std::cerr << "regolith: command = " << cmd << " is unknown; commands: predict, invert, demo\n";
+    std::cerr << "regolith: command = " << cmd << " is unknown; commands: predict, invert, sbc, demo\n";
     return kExitBadInput;
   } catch (const InputError& e) {
     std::cerr << "regolith " << cmd << ": " << e.what() << '\n';

@@ -3,19 +3,16 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
-#include <unistd.h>
-
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <optional>
 #include <ostream>
 #include <sstream>
 
 #include "regolith/cli/errors.h"
+#include "regolith/cli/gnuplot.h"
 #include "regolith/cli/output.h"
-#include "regolith/cli/posterior_output.h"
+#include "regolith/cli/invert_report.h"
 #include "regolith/cli/telemetry_invert.h"
 #include "regolith/telemetry/measure.h"
 #include "regolith/telemetry/trace.h"
@@ -113,8 +110,6 @@ std::string trace_output(const telemetry::Measurement& m, double g, double D, co
 
 // Paper Fig. 9 style: a/g, v/sqrt(gD) and z/D against t*, one panel each, from first contact.
 void write_plot(const telemetry::Measurement& m, double g, double D, const std::string& path) {
-  const std::string base = path + ".tmp." + std::to_string(::getpid());
-  const std::string dat = base + ".dat", gp = base + ".gp", png = base + ".png";
   std::string d;
   const double inv_tau = std::sqrt(g / D), U = std::sqrt(g * D);
   const double t_end = m.t_arrest_s ? *m.t_arrest_s : m.t_s.back();
@@ -122,33 +117,22 @@ void write_plot(const telemetry::Measurement& m, double g, double D, const std::
   const std::size_t step = std::max<std::size_t>(1, m.t_s.size() / 20000);   // at most ~20k points
   for (std::size_t i = 0; i < m.t_s.size(); i += step) {
     if (m.t_s[i] < m.t_impact_s - 0.1 * span || m.t_s[i] > t_end + 0.2 * span) continue;
-    append_csv_row(d, {(m.t_s[i] - m.t_impact_s) * inv_tau, m.a_mps2[i] / g, m.v_mps[i] / U, m.z_m[i] / D});
+    const double t_star = (m.t_s[i] - m.t_impact_s) * inv_tau;
+    d += exact_number(t_star) + " " + exact_number(m.a_mps2[i] / g) + " " + exact_number(m.v_mps[i] / U) +
+         " " + exact_number(m.z_m[i] / D) + "\n";
   }
-  write_file_atomically(dat, d, "--plot");
   std::ostringstream s;
-  s << "set terminal pngcairo size 900,1000 font 'Sans,11'\nset output '" << png << "'\n"
-    << "set datafile separator ','\nset multiplot layout 3,1 title 'Fr = "
-    << rounded_number(m.v_c_mps / U, 3) << ", g = " << rounded_number(g, 4) << " m/s^2, D = "
-    << rounded_number(D, 4) << " m'\nset grid\nunset key\nset xlabel 't* = (t - t_{impact}) (g/D)^{1/2}'\n";
-  if (m.t_stop_s) s << "set arrow from " << *m.t_stop_s * inv_tau << ", graph 0 to " << *m.t_stop_s * inv_tau
-                    << ", graph 1 nohead dt 2 lc rgb 'gray40'\n";
-  s << "set ylabel 'a / g'\nplot '" << dat << "' using 1:2 with lines lw 1.5 lc rgb '#1f77b4'\n"
-    << "set ylabel 'v / (gD)^{1/2}'\nplot '" << dat << "' using 1:3 with lines lw 1.5 lc rgb '#d62728'\n"
-    << "set ylabel 'z / D'\nplot '" << dat << "' using 1:4 with lines lw 1.5 lc rgb '#2ca02c'\n"
-    << "unset multiplot\n";
-  write_file_atomically(gp, s.str(), "--plot");
-  const std::string cmd = "gnuplot '" + gp + "' 2>/dev/null";
-  const int rc = std::system(cmd.c_str());
-  std::remove(dat.c_str());
-  std::remove(gp.c_str());
-  if (rc != 0) {
-    std::remove(png.c_str());
-    throw InputError("--plot = " + path + ": gnuplot failed or is missing (apt-get install gnuplot-nox)");
-  }
-  if (std::rename(png.c_str(), path.c_str()) != 0) {
-    std::remove(png.c_str());
-    throw InputError("--plot = " + path + " cannot be written");
-  }
+  s << "set multiplot layout 3,1 title 'Fr = " << rounded_number(m.v_c_mps / U, 3) << ", g = "
+    << rounded_number(g, 4) << " m/s^2, D = " << rounded_number(D, 4)
+    << " m'\nset grid\nunset key\nset xlabel 't* = (t - t_{impact}) (g/D)^{1/2}'\n";
+  if (m.t_stop_s)
+    s << "set arrow from " << *m.t_stop_s * inv_tau << ", graph 0 to " << *m.t_stop_s * inv_tau
+      << ", graph 1 nohead dt 2 lc rgb 'gray40'\n";
+  s << "set ylabel 'a / g'\nplot $trace using 1:2 with lines lw 1.5 lc rgb '#1f77b4'\n"
+    << "set ylabel 'v / (gD)^{1/2}'\nplot $trace using 1:3 with lines lw 1.5 lc rgb '#d62728'\n"
+    << "set ylabel 'z / D'\nplot $trace using 1:4 with lines lw 1.5 lc rgb '#2ca02c'\n"
+    << "unset multiplot";
+  render_png(path, "--plot", 900, 1000, {{"trace", d}}, s.str());
 }
 
 }  // namespace
@@ -370,7 +354,12 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         j["noise_mps2"] = m.noise_mps2;
         j["bias_mps2"] = m.bias_mps2;
         j["messages"] = m.messages;
-        if (invert) j["inversion"] = posterior_json(*problem, post);
+        if (invert) {
+          // The inversion's own JSON report (as regolith invert prints it), as one object.
+          std::ostringstream inv_out;
+          print_posterior(from_single_impact(*problem, post), Format::json, inv_out);
+          j["inversion"] = Json::parse(inv_out.str());
+        }
         out << j.dump(2) << '\n';
         break;
       }
@@ -388,9 +377,21 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         cell("flags", csv_field(joined(m.flags)));
         cell("method", csv_field("filter: " + m.filter_method + "; onset: " + m.onset_method + "; v_c: " +
                                  m.v_c_method + "; end: " + m.end_method));
-        if (invert)
-          for (const auto& [k, x] : posterior_csv_cells(post)) cell("inversion_" + k, x);
-        out << head << '\n' << row << '\n';
+        out << head;
+        if (invert) {
+          // The inversion's CSV columns (as regolith invert prints them), prefixed.
+          std::ostringstream inv_out;
+          print_posterior(from_single_impact(*problem, post), Format::csv, inv_out);
+          const std::string text = inv_out.str();
+          const std::string inv_head = text.substr(0, text.find('\n'));
+          std::string inv_row = text.substr(text.find('\n') + 1);
+          while (!inv_row.empty() && inv_row.back() == '\n') inv_row.pop_back();
+          std::string prefixed;
+          for (const auto& k : split_commas(inv_head)) prefixed += ",inversion_" + k;
+          out << prefixed;
+          row += "," + inv_row;
+        }
+        out << '\n' << row << '\n';
         break;
       }
       case Format::table:
@@ -412,7 +413,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         out << os.str();
         if (invert) {
           out << "\n";
-          write_posterior(*problem, post, fmt, out);
+          print_posterior(from_single_impact(*problem, post), fmt, out);
         }
         break;
       }
