@@ -66,6 +66,7 @@ Measurement run(const SyntheticSpec& sp, bool give_velocity, unsigned vel_seed =
 // bias, grain-scale fluctuation; units read in ms and g for half of them.
 TEST(Measure, DepthWithinOnePercentAndDurationWithinThreePercentEverywhere) {
   int k = 0;
+  double worst_z = 0.0, worst_t = 0.0;
   for (double g : {9.81, 0.1, 0.001})
     for (Signal sig : {Signal::kinematic, Signal::specific_force})
       for (Positive pos : {Positive::down, Positive::up}) {
@@ -90,6 +91,8 @@ TEST(Measure, DepthWithinOnePercentAndDurationWithinThreePercentEverywhere) {
           SCOPED_TRACE("g " + std::to_string(g) + " case " + std::to_string(k) + " vel " + std::to_string(vel));
           ASSERT_TRUE(m.z_stop_m && m.t_stop_s);
           EXPECT_TRUE(m.flags.empty());
+          worst_z = std::max(worst_z, std::abs(*m.z_stop_m / s.z_stop_m - 1.0));
+          worst_t = std::max(worst_t, std::abs(*m.t_stop_s / s.t_stop_vstar_s - 1.0));
           EXPECT_NEAR(*m.z_stop_m / s.z_stop_m, 1.0, 0.01);        // the 1 %
           EXPECT_NEAR(*m.t_stop_s / s.t_stop_vstar_s, 1.0, 0.03);  // the 3 %
           // 2 %: the onset is located to a sample and the speed to the trace's noise.
@@ -100,6 +103,7 @@ TEST(Measure, DepthWithinOnePercentAndDurationWithinThreePercentEverywhere) {
         }
         ++k;
       }
+  std::printf("worst relative error over the 24 runs: z_stop %.2e, t_stop %.2e\n", worst_z, worst_t);
 }
 
 // Coverage of the 1-sigma bands over fixed seeds: the count inside must lie within three binomial
