@@ -22,7 +22,8 @@ Biquad butterworth_lowpass(double cutoff_hz, double sample_rate_hz);
 // over `pad` samples by odd reflection about a pivot (scipy's filtfilt uses the end sample itself;
 // here the mean of the `pivot` samples at that end, so that the noise of one sample does not offset
 // the whole padded stretch), and each pass starts from the steady state of its first value: a
-// constant passes unchanged (a ramp too when pivot = 1).
+// constant passes unchanged; with pivot = 1 a ramp passes up to what is left, at the record's
+// ends, of the start-up transient after the padding (about e^-6 of the ramp's lag).
 std::vector<double> filtfilt(const Biquad& q, const std::vector<double>& x, std::size_t pad,
                              std::size_t pivot = 1);
 
