@@ -75,6 +75,12 @@ add_library(regolith_dem
   src/dem/impact.cpp)
 target_include_directories(regolith_dem PUBLIC include)
 target_link_libraries(regolith_dem PUBLIC regolith_model OpenMP::OpenMP_CXX)
+add_library(regolith_telemetry
+  src/telemetry/trace_reader.cpp
+  src/telemetry/butterworth.cpp
+  src/telemetry/measure.cpp)
+target_include_directories(regolith_telemetry PUBLIC include)
+target_link_libraries(regolith_telemetry PUBLIC regolith_model)
 
 add_library(regolith_cli
   src/cli/output.cpp
@@ -90,9 +96,12 @@ add_library(regolith_cli
   src/cli/calibrate_command.cpp
   src/cli/sensitivity_command.cpp
   src/cli/csv.cpp
-  src/cli/dem_command.cpp)
+  src/cli/dem_command.cpp
+  src/cli/telemetry_command.cpp
+  src/cli/telemetry_invert.cpp)
 target_include_directories(regolith_cli PUBLIC include)
-target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion regolith_cases regolith_dem Boost::program_options Threads::Threads
+target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion regolith_cases
+  regolith_dem regolith_telemetry Boost::program_options Threads::Threads
   nlohmann_json::nlohmann_json)
 
 add_executable(regolith src/cli/main.cpp)

@@ -20,3 +20,8 @@ target_link_libraries(regolith_bench PRIVATE regolith_model regolith_inversion r
 # The regolith side of bench/emcee_crosscheck.py: quantiles, diagnostics and timing as JSON.
 add_executable(regolith_mcmc_crosscheck mcmc_crosscheck.cpp)
 target_link_libraries(regolith_mcmc_crosscheck PRIVATE regolith_inversion)
+
+# Telemetry: 1e6 samples measured, a 1e6-row file read (docs/telemetry.md).
+target_sources(regolith_bench PRIVATE bench_telemetry.cpp)
+target_link_libraries(regolith_bench PRIVATE regolith_telemetry)
+target_include_directories(regolith_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)

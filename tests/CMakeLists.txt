@@ -47,3 +47,12 @@ regolith_test(dem_tests
   dem/impact_test.cpp
   cli/dem_command_test.cpp)
 target_link_libraries(dem_tests PRIVATE regolith_dem)
+regolith_test(telemetry_cli_tests
+  cli/telemetry_command_test.cpp)
+regolith_test(telemetry_tests
+  telemetry/measure_test.cpp
+  telemetry/trace_reader_test.cpp)
+# One synthetic trace as a CSV, for the worked example of docs/telemetry.md.
+add_executable(synthetic_trace telemetry/synthetic_trace_main.cpp)
+target_link_libraries(synthetic_trace PRIVATE regolith_model)
+target_include_directories(synthetic_trace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
