@@ -59,11 +59,13 @@ double positive_flag(const po::variables_map& vm, const std::string& flag, const
 
 std::vector<inversion::DepthPoint> read_points(const std::string& path, double diameter_m) {
   const CsvTable t = read_csv_file(path);
-  const int fr = t.column("froude"), zd = t.column("z_stop_over_d");
+  // `fr` is what `regolith dem sweep` writes; `froude` what the docs' example uses.
+  const int fr = t.column("froude") >= 0 ? t.column("froude") : t.column("fr");
+  const int zd = t.column("z_stop_over_d");
   const int v = t.column("velocity"), g = t.column("gravity"), z = t.column("z_stop");
   const bool scaled = fr >= 0 && zd >= 0;
   if (!scaled && !(v >= 0 && g >= 0 && z >= 0))
-    throw InputError(path + ": needs columns froude,z_stop_over_d or velocity,gravity,z_stop");
+    throw InputError(path + ": needs columns froude (or fr),z_stop_over_d or velocity,gravity,z_stop");
   std::vector<inversion::DepthPoint> pts;
   std::vector<std::string_view> cells;
   std::vector<std::string> scratch;

@@ -280,7 +280,11 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
   // Bias: the mean of the rest segment after the arrest, else of the free fall before the impact.
   const std::size_t rest_begin = std::min(n, ja + 2 * w + 1);
   const std::size_t ff_end = i0 > 2 * w ? i0 - 2 * w : 0;
-  if (end == End::rest && n - rest_begin >= 16) {
+  if (tr.own_format) {
+    // A trace v1 file is a simulation's kinematic record (regolith predict or dem impact): no
+    // sensor, no bias; and "rest" after a DEM arrest may be a slow creep, not a zero reading.
+    m.bias_method = "none (trace v1 file: a simulation's kinematic signal has no sensor bias)";
+  } else if (end == End::rest && n - rest_begin >= 16) {
     m.bias_mps2 = mean_of(a, rest_begin, n);
     m.bias_sigma_mps2 = m.noise_mps2 / std::sqrt(static_cast<double>(n - rest_begin));
     m.bias_method = "mean of the " + std::to_string(n - rest_begin) + " rest samples after the arrest";
@@ -518,6 +522,47 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
     }
   }
   m.a_peak_sigma_mps2 = std::sqrt(sf * sf + sb2);
+
+  // A trace v1 file carries the simulation's own z and v: depth and duration are read from them
+  // (exact to the sampling), not integrated from a. Duration: the first v* < threshold after the
+  // speed peak; depth: the last row when the file ends at v = 0 (predict), else z there (a DEM
+  // run stops at that criterion while the projectile may still creep).
+  if (tr.own_format && tr.v_mps.size() == n && tr.z_m.size() == n &&
+      std::find(m.flags.begin(), m.flags.end(), "rebound") == m.flags.end()) {
+    std::size_t ip = i0;
+    for (std::size_t i = i0; i < n; ++i)
+      if (tr.v_mps[i] > tr.v_mps[ip]) ip = i;
+    std::size_t k = n;
+    for (std::size_t i = ip + 1; i < n; ++i)
+      if (tr.v_mps[i] < thr_v) {
+        k = i;
+        break;
+      }
+    if (k < n) {
+      const double f = tr.v_mps[k - 1] > tr.v_mps[k]
+                           ? (tr.v_mps[k - 1] - thr_v) / (tr.v_mps[k - 1] - tr.v_mps[k]) : 1.0;
+      const double tc = t[k - 1] + f * (t[k] - t[k - 1]);
+      const bool ends_at_rest = tr.v_mps.back() == 0.0;
+      const double zc = ends_at_rest ? tr.z_m.back()
+                                     : tr.z_m[k - 1] + f * (tr.z_m[k] - tr.z_m[k - 1]);
+      m.t_stop_s = tc - t0;
+      m.t_stop_sigma_s = std::sqrt(std::pow((t[k] - t[k - 1]) / std::sqrt(12.0), 2) +
+                                   sigma_t0 * sigma_t0);
+      m.z_stop_m = zc;
+      // The sampling: a third of the depth change over the sample step at the end (the file's
+      // states themselves are taken as exact).
+      m.z_stop_sigma_m = ends_at_rest ? std::abs(tr.z_m[n - 1] - tr.z_m[n - 2]) / 3.0
+                                      : std::abs(tr.z_m[k] - tr.z_m[k - 1]) / 3.0;
+      // Ending at the criterion is the end of the collision, even while still decelerating.
+      m.flags.erase(std::remove(m.flags.begin(), m.flags.end(), "truncated"), m.flags.end());
+      m.messages.erase(std::remove_if(m.messages.begin(), m.messages.end(),
+                                      [](const std::string& x) { return x.rfind("truncated:", 0) == 0; }),
+                       m.messages.end());
+      m.end_method = std::string("trace v1 file: its own v column, first v* < ") +
+                     message_number(opt.vstar_threshold, 3) + " after the speed peak; depth from its z column " +
+                     (ends_at_rest ? "at the last row (v = 0)" : "at that instant");
+    }
+  }
 
   if (tr.clipped_runs > 0) {
     m.flags.push_back("clipped");

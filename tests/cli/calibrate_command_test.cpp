@@ -110,7 +110,7 @@ TEST(CalibrateCommand, BadInputIsExitTwoAndWritesNothing) {
   std::ofstream(bad) << "fr,depth\n3,0.5\n";
   const Outcome cols = calibrate({bad});
   EXPECT_EQ(cols.rc, 2);
-  EXPECT_EQ(cols.err, "regolith calibrate: " + bad + ": needs columns froude,z_stop_over_d or velocity,gravity,z_stop\n");
+  EXPECT_EQ(cols.err, "regolith calibrate: " + bad + ": needs columns froude (or fr),z_stop_over_d or velocity,gravity,z_stop\n");
   const std::string neg = temp_path("neg.csv");
   std::ofstream(neg) << "froude,z_stop_over_d\n3,0.5\n4,-0.1\n";
   const Outcome value = calibrate({neg});
