@@ -54,7 +54,9 @@ add_library(regolith_dem
   src/dem/simulation.cpp
   src/dem/scene.cpp
   src/dem/bed.cpp
-  src/dem/impact.cpp)
+  src/dem/impact.cpp
+  src/dem/liggghts_deck.cpp
+  src/dem/liggghts_run.cpp)
 target_include_directories(regolith_dem PUBLIC include)
 target_link_libraries(regolith_dem PUBLIC regolith_model OpenMP::OpenMP_CXX)
 

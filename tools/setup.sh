@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   gnuplot-nox                                 # figures (docs/, tools/work-precision.sh)
+  liggghts openmpi-bin                        # DEM engine bridge (docs/dem.md, LIGGGHTS bridge): ~1.4 GB
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -15,6 +15,7 @@
 #include "regolith/cli/output.h"
 #include "regolith/dem/bed.h"
 #include "regolith/dem/impact.h"
+#include "regolith/dem/liggghts_run.h"
 #include "regolith/model/parameters.h"
 #include "regolith/model/prediction.h"
 
@@ -228,6 +229,64 @@ void announce(std::ostream& err, const dem::Scene& s, std::size_t beads, double 
       << rounded_number(dem::run_time_estimate_s(ps, threads), 2) << " s of run time\n";
 }
 
+// --- LIGGGHTS engine (docs/dem.md "LIGGGHTS bridge") ----------------------------------------
+
+void add_engine_options(po::options_description& d) {
+  d.add_options()
+      ("engine", po::value<std::string>()->default_value("embedded"), "embedded or liggghts (an MPI run of the same scene)")
+      ("ranks", po::value<std::string>()->default_value("1"), "liggghts: MPI ranks")
+      ("mpirun", po::value<std::string>(),
+       "liggghts: launcher prefix (default 'mpirun --allow-run-as-root --oversubscribe -np N'; 'none': no MPI)")
+      ("run-dir", po::value<std::string>(), "liggghts: run directory (default: the output path + .liggghts)")
+      ("write-only", po::value<std::string>(), "liggghts: only write the deck (and data) into DIR, for a cluster")
+      ("read-back", po::value<std::string>(), "liggghts: only read a finished run in DIR (after --write-only)");
+}
+
+bool liggghts_engine(const po::variables_map& vm) {
+  const std::string e = vm["engine"].as<std::string>();
+  if (e != "embedded" && e != "liggghts") throw InputError("--engine = " + e + " is unknown: embedded or liggghts");
+  if (e == "embedded")
+    for (const char* f : {"mpirun", "run-dir", "write-only", "read-back"})
+      if (vm.count(f)) throw InputError(std::string("--") + f + " applies to --engine liggghts only");
+  return e == "liggghts";
+}
+
+dem::LiggghtsOptions liggghts_options(const po::variables_map& vm, const std::string& default_dir) {
+  dem::LiggghtsOptions o;
+  const double r = number(vm, "ranks");
+  if (!(r >= 1 && r <= 100000 && r == std::floor(r)))
+    throw InputError("--ranks = " + vm["ranks"].as<std::string>() + " is out of range: an integer in [1, 100000]");
+  o.ranks = static_cast<int>(r);
+  if (vm.count("mpirun")) {
+    o.mpirun = vm["mpirun"].as<std::string>();
+    if (o.mpirun.empty()) throw InputError("--mpirun is empty: give a launcher prefix, or none");
+  }
+  if (vm.count("write-only") && vm.count("read-back")) throw InputError("--write-only and --read-back exclude each other");
+  o.directory = default_dir;
+  if (vm.count("run-dir")) o.directory = vm["run-dir"].as<std::string>();
+  if (vm.count("write-only")) o.directory = vm["write-only"].as<std::string>(), o.write_only = true;
+  if (vm.count("read-back")) o.directory = vm["read-back"].as<std::string>(), o.read_back = true;
+  return o;
+}
+
+// The command line again, less --write-only DIR (for the read-back hint).
+std::string without_write_only(const std::vector<std::string>& args) {
+  std::string s;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--write-only") { ++i; continue; }
+    if (args[i].rfind("--write-only=", 0) == 0) continue;
+    s += " " + args[i];
+  }
+  return s;
+}
+
+// What a --write-only run leaves: the command that runs the deck, then how to read it back.
+void announce_written(std::ostream& out, const dem::LiggghtsOptions& o, const std::string& deck,
+                      const std::string& again) {
+  out << "wrote " << o.directory << "/" << deck << "; run it with\n  " << dem::run_command(o, deck)
+      << "\nthen read it back with\n  " << again << " --read-back " << o.directory << "\n";
+}
+
 // --- prepare --------------------------------------------------------------------------------
 
 std::string prepare_usage() {
@@ -260,6 +319,7 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       ("quiet", "no progress bar")
       ("format", po::value<std::string>()->default_value("table"), "table or json");
   add_scene_options(desc);
+  add_engine_options(desc);
   po::variables_map vm;
   if (!parse_command_line("dem prepare", args, desc, vm, err)) return kExitBadInput;
   if (vm.count("help")) {
@@ -290,7 +350,23 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   InterruptGuard guard;
   o.interrupt = &g_interrupt;
   const auto t0 = std::chrono::steady_clock::now();
-  const dem::Bed bed = dem::prepare_bed(s, o);
+  const bool lig = liggghts_engine(vm);
+  dem::Bed bed;
+  if (lig) {
+    const dem::LiggghtsOptions lo = liggghts_options(vm, vm["out"].as<std::string>() + ".liggghts");
+    try {
+      bed = dem::liggghts_prepare(s, o, lo);
+    } catch (const dem::LiggghtsError& e) {
+      err << "regolith dem prepare: " << e.what() << '\n';
+      return kExitInternal;
+    }
+    if (lo.write_only) {
+      announce_written(out, lo, "prepare.in", "regolith dem prepare" + without_write_only(args));
+      return kExitOk;
+    }
+  } else {
+    bed = dem::prepare_bed(s, o);
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bar.finish();
   write_file_atomically(vm["out"].as<std::string>(), dem::serialize_bed(bed), "--out");
@@ -319,7 +395,7 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                    {"froude_max", number(vm, "froude-max")},
                    {"method", sc.sizing->method}};
   }
-  j["method"] = "embedded DEM bed: " + bed.method;
+  j["method"] = (lig ? "LIGGGHTS bed: " : "embedded DEM bed: ") + bed.method;
   if (fmt == Format::json) {
     out << j.dump(2) << '\n';
   } else {
@@ -390,6 +466,7 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
       ("checkpoint", po::value<std::string>(), "write the final state (bed file with the projectile) here")
       ("quiet", "no progress bar")
       ("format", po::value<std::string>()->default_value("table"), "table or json");
+  add_engine_options(desc);
   po::variables_map vm;
   if (!parse_command_line("dem impact", args, desc, vm, err)) return kExitBadInput;
   if (vm.count("help")) {
@@ -424,14 +501,35 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
   };
   InterruptGuard guard;
   o.interrupt = &g_interrupt;
-  const dem::ImpactResult r = dem::run_impact(bed, o);
+  const bool lig = liggghts_engine(vm);
+  dem::ImpactResult r;
+  if (lig) {
+    const dem::LiggghtsOptions lo = liggghts_options(vm, vm["bed"].as<std::string>() + ".liggghts");
+    try {
+      r = dem::liggghts_impact(bed, o, lo);
+    } catch (const dem::LiggghtsError& e) {
+      err << "regolith dem impact: " << e.what() << '\n';
+      return kExitInternal;
+    }
+    if (lo.write_only) {
+      announce_written(out, lo, "impact.in", "regolith dem impact" + without_write_only(args));
+      return kExitOk;
+    }
+  } else {
+    r = dem::run_impact(bed, o);
+  }
   bar.finish();
-  if (vm.count("trace")) write_file_atomically(vm["trace"].as<std::string>(), dem::trace_csv(r), "--trace");
+  if (vm.count("trace"))
+    write_file_atomically(vm["trace"].as<std::string>(), lig ? dem::liggghts_trace_csv(r) : dem::trace_csv(r), "--trace");
   std::string checkpoint;
   if (vm.count("checkpoint")) checkpoint = vm["checkpoint"].as<std::string>();
   else if (r.status == "interrupted") checkpoint = vm["bed"].as<std::string>() + ".checkpoint";
   if (!checkpoint.empty()) write_file_atomically(checkpoint, dem::serialize_bed(r.checkpoint), "--checkpoint");
   Json j = impact_json(r, bed);
+  if (lig) {
+    j["method"] = "LIGGGHTS 3.8 (Hertz, tangential history, rolling friction cdt; end: v* < 1e-2 after the speed peak)";
+    j["engine"] = "liggghts";
+  }
   if (fmt == Format::json) {
     out << j.dump(2) << '\n';
   } else {
