@@ -28,5 +28,6 @@ regolith_test(dem_tests
   dem/simulation_test.cpp
   dem/bed_test.cpp
   dem/impact_test.cpp
+  dem/liggghts_test.cpp
   cli/dem_command_test.cpp)
 target_link_libraries(dem_tests PRIVATE regolith_dem)

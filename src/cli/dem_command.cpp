@@ -382,7 +382,8 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   j["surface_top_m"] = bed.measures.surface_top_m;
   // 0 when the bed is too small for an inner region two beads clear of every boundary.
   j["packing_fraction"] = bed.measures.packing_fraction > 0 ? Json(bed.measures.packing_fraction) : Json(nullptr);
-  j["mean_overlap_ratio"] = bed.measures.mean_overlap_ratio;
+  // Measured by the embedded engine's contact list; a LIGGGHTS bed carries none (null).
+  j["mean_overlap_ratio"] = lig ? Json(nullptr) : Json(bed.measures.mean_overlap_ratio);
   j["settled"] = bed.settled;
   j["interrupted"] = bed.interrupted;
   j["settle_time_s"] = bed.settle_time_s;

@@ -170,6 +170,7 @@ Beads parse_bed_dump(const std::string& text) {
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
+    while (!line.empty() && (line.back() == ' ' || line.back() == '\r')) line.pop_back();
     if (line.rfind("ITEM: ATOMS", 0) == 0) {
       if (line != "ITEM: ATOMS id type x y z radius")
         throw LiggghtsError("bed dump line " + std::to_string(n) + ": columns are not id type x y z radius: " + line);
