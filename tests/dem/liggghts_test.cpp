@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -206,19 +207,28 @@ bool liggghts_installed() { return !find_in_path("liggghts").empty() && !find_in
 
 TEST(LiggghtsBridge, SameSceneBothEnginesAgree) {
   if (!liggghts_installed()) GTEST_SKIP() << "liggghts or mpirun not installed (apt-get install liggghts openmpi-bin)";
+#if defined(__SANITIZE_ADDRESS__)
+  // About 25 s of CPU in Release, several minutes instrumented: CI runs it in the Release pass only.
+  GTEST_SKIP() << "not under the sanitizers";
+#endif
   // A ~1,400-bead bed (a 14 cm container, 7 cm of beads, the small scene's 4 cm sphere) at 1 g,
-  // prepared once by the embedded DEM; the same impacts (1 m/s, three impact points) in both engines.
+  // prepared once by the embedded DEM; the same impacts (1 m/s, five impact points) in both engines.
+  // Without rolling friction: there the two contact laws are the same law (Hertz with the damping
+  // converted, Mindlin with history, Coulomb); LIGGGHTS's cdt rolling torque differs from the
+  // embedded one (no stop cap, elastic normal force) and its effect is measured in docs/dem.md.
   static Bed bed = [] {
     Scene s = small_scene();
     s.container_diameter_m = 0.14;
     s.bed_depth_m = 0.07;
+    for (PairLaw* l : {&s.contact.bead_bead, &s.contact.bead_wall, &s.contact.bead_projectile})
+      l->rolling_friction = 0.0;
     PrepareOptions o;
     o.seed = 5;
     o.threads = 2;
     return prepare_bed(s, o);
   }();
   double z_e = 0, z_l = 0, t_e = 0, t_l = 0;
-  const int n = 3;
+  const int n = 5;
   for (int k = 0; k < n; ++k) {
     ImpactOptions o;
     o.velocity_mps = 1.0;
@@ -236,11 +246,13 @@ TEST(LiggghtsBridge, SameSceneBothEnginesAgree) {
     EXPECT_EQ(l.first_contact_z_m, e.first_contact_z_m);
     ASSERT_GT(l.trace.size(), 11u);
     EXPECT_NEAR(l.trace[10].v, e.trace[10].v, 0.01 * o.velocity_mps);
+    std::cout << "impact " << k << ": embedded z_stop " << e.summary.z_stop_m << " m t_stop " << e.summary.t_stop_s
+              << " s; LIGGGHTS z_stop " << l.summary.z_stop_m << " m t_stop " << l.summary.t_stop_s << " s\n";
     z_e += e.summary.z_stop_m / n, z_l += l.summary.z_stop_m / n;
     t_e += e.summary.t_stop_s / n, t_l += l.summary.t_stop_s / n;
   }
   // The acceptance bands (a bed of granular contacts is chaotic: the two engines' round-off
-  // and their differences in rolling friction details make each impact differ; three are averaged).
+  // and their differences in rolling friction details make each impact differ; five are averaged).
   EXPECT_NEAR(z_e, z_l, 0.10 * z_l) << "z_stop embedded " << z_e << " m, LIGGGHTS " << z_l << " m";
   EXPECT_NEAR(t_e, t_l, 0.15 * t_l) << "t_stop embedded " << t_e << " s, LIGGGHTS " << t_l << " s";
 }
