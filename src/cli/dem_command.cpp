@@ -314,6 +314,8 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       ("threads", po::value<std::string>()->default_value("0"), "OpenMP threads (0: all cores)")
       ("kinetic-threshold", po::value<std::string>()->default_value("1e-4"),
        "settling at 1 g ends when the mean bead kinetic energy < this x m_bead g d_bead")
+      ("max-stage-time", po::value<std::string>()->default_value("5"),
+       "simulated time cap of each settling or relaxation stage [s] (low gravity needs more: docs/dem.md)")
       ("relax-threshold", po::value<std::string>()->default_value("1e-6"),
        "the same for each relaxation stage at its own gravity")
       ("quiet", "no progress bar")
@@ -339,6 +341,7 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   o.kinetic_threshold = number(vm, "kinetic-threshold");
   if (!(o.kinetic_threshold >= 1e-12 && o.kinetic_threshold <= 1.0))
     throw InputError("--kinetic-threshold = " + vm["kinetic-threshold"].as<std::string>() + " is out of range: [1e-12, 1]");
+  o.max_settle_time_s = positive(vm, "max-stage-time", "s");
   o.relax_kinetic_threshold = number(vm, "relax-threshold");
   if (!(o.relax_kinetic_threshold >= 1e-12 && o.relax_kinetic_threshold <= 1.0))
     throw InputError("--relax-threshold = " + vm["relax-threshold"].as<std::string>() + " is out of range: [1e-12, 1]");

@@ -31,7 +31,9 @@ std::string pair_matrix(const ContactParameters& c, F pick) {
 // Everything before the particles exist: units, style, communication, box, materials, contact
 // law, time step. `processors * * 1` comes first: a column decomposition (beds are wide and flat),
 // and read_restart does not restore it (without it every bead can land on one rank).
-std::string header(const Scene& s, double box_top_m, double dt, const std::string& source_cmd) {
+}  // namespace
+
+std::string liggghts_header(const Scene& s, double box_top_m, double dt, const std::string& source_cmd) {
   const ContactParameters& c = s.contact;
   const double rc = 0.5 * s.container_diameter_m;
   const double half = rc + 0.5 * s.bead_diameter_m;   // the box just encloses the cylinder
@@ -51,7 +53,8 @@ std::string header(const Scene& s, double box_top_m, double dt, const std::strin
       << "create_box 3 domain\n";
   } else {
     d << source_cmd << "\n";
-    // Neither survives read_restart in LIGGGHTS 3.8: set them again after it.
+    // Neither survives read_restart in LIGGGHTS 3.8: a deck that continues from a restart sets
+    // them again after it.
     if (source_cmd.rfind("read_restart", 0) == 0) d << "newton off\n" << "communicate single vel yes\n";
   }
   // `bin`, not `multi`: LIGGGHTS 3.8 accepts `multi` but then finds no granular contacts.
@@ -77,6 +80,8 @@ std::string header(const Scene& s, double box_top_m, double dt, const std::strin
   (void)rc;
   return d.str();
 }
+
+namespace {
 
 // Cylinder and floor, acting on the beads only (as in the embedded engine).
 std::string walls(const Scene& s) {
@@ -157,7 +162,7 @@ std::string prepare_deck(const Scene& s, const PrepareOptions& o, const DeckFile
   const double h_ins = v_beads / (0.25 * kPi * r_ins * r_ins);
   const double box_top = h_ins + 2.0 * d_max;
   std::ostringstream k;
-  k << header(s, box_top, dt, "");
+  k << liggghts_header(s, box_top, dt, "");
   k << "group beads type 1\n" << walls(s);
   // Five equally numerous size classes spanning 1 +/- spread (the embedded DEM draws uniformly).
   const int classes = 5;
@@ -274,18 +279,10 @@ std::string bed_data_file(const Bed& bed, const ImpactSetup& u) {
 std::string impact_deck(const Bed& bed, const ImpactSetup& u, const DeckFiles& files) {
   const Scene& s = bed.scene;
   const double D = s.projectile_diameter_m;
-  const bool restart = !files.restart_in.empty();
   std::ostringstream k;
-  k << header(s, u.centre_z_m + D, u.time_step_s,
-              restart ? "read_restart " + files.restart_in : "read_data " + files.bed_data);
-  if (restart) {
-    // The restart holds the beads only: the projectile is created here, at first contact.
-    k << "change_box all z final 0.0 " << num(u.centre_z_m + D) << " units box\n"
-      << "create_atoms 2 single " << num(u.impact_x_m) << " " << num(u.impact_y_m) << " " << num(u.centre_z_m)
-      << " units box\n"
-      << "set type 2 diameter " << num(D) << "\n"
-      << "set type 2 density " << num(s.contact.projectile.density_kgpm3) << "\n";
-  }
+  // Always from the exported bed: LIGGGHTS 3.8 refuses create_atoms (and change_box) after a
+  // read_restart with per-atom data, so a restart cannot take the projectile.
+  k << liggghts_header(s, u.centre_z_m + D, u.time_step_s, "read_data " + files.bed_data);
   k << "group beads type 1\n"
     << "group projectile type 2\n"
     << walls(s)

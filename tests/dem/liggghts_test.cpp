@@ -111,7 +111,7 @@ TEST(LiggghtsDeck, PrepareDeckHasTheSceneAndTheTraps) {
     EXPECT_TRUE(std::regex_match((*it)[1].str(), std::regex("[0-9]+"))) << (*it)[1];
 }
 
-TEST(LiggghtsDeck, ImpactDeckFromDataAndFromRestart) {
+TEST(LiggghtsDeck, ImpactDeckFromDataAndTheRestartTraps) {
   const Bed bed = grid_bed();
   ImpactOptions o;
   o.velocity_mps = 1.0;
@@ -133,20 +133,22 @@ TEST(LiggghtsDeck, ImpactDeckFromDataAndFromRestart) {
   EXPECT_NE(from_data.find("fix trajectory all print 12 "), std::string::npos);
   EXPECT_NE(from_data.find("\nrun 120 pre no post no"), std::string::npos);
 
-  DeckFiles files;
-  files.restart_in = "bed.restart";
-  const std::string from_restart = impact_deck(bed, u, files);
+  // A deck continuing a bed from its restart: processors before read_restart (or every bead
+  // can land on one rank), communicate and newton again after it (not restored).
+  const std::string from_restart = liggghts_header(bed.scene, 0.1, u.time_step_s, "read_restart bed.restart");
   const std::size_t rr = line_of(from_restart, "read_restart bed.restart");
   ASSERT_NE(rr, std::string::npos);
-  EXPECT_LT(line_of(from_restart, "processors * * 1"), rr);   // or every bead lands on one rank
-  // communicate and newton are not restored by read_restart: set after it as well.
+  EXPECT_LT(line_of(from_restart, "processors * * 1"), rr);
   std::istringstream in(from_restart);
   std::string line;
-  bool comm_after = false;
-  for (std::size_t n = 0; std::getline(in, line); ++n)
+  bool comm_after = false, newton_after = false;
+  for (std::size_t n = 0; std::getline(in, line); ++n) {
     if (n > rr && line == "communicate single vel yes") comm_after = true;
+    if (n > rr && line == "newton off") newton_after = true;
+  }
   EXPECT_TRUE(comm_after);
-  EXPECT_NE(from_restart.find("create_atoms 2 single"), std::string::npos);
+  EXPECT_TRUE(newton_after);
+  EXPECT_EQ(from_data.find("read_restart"), std::string::npos);   // an impact cannot add its projectile after one
 }
 
 TEST(LiggghtsRun, ParsersAndMissingTools) {
@@ -211,7 +213,7 @@ TEST(LiggghtsBridge, SameSceneBothEnginesAgree) {
   // About 25 s of CPU in Release, several minutes instrumented: CI runs it in the Release pass only.
   GTEST_SKIP() << "not under the sanitizers";
 #endif
-  // A ~1,400-bead bed (a 14 cm container, 7 cm of beads, the small scene's 4 cm sphere) at 1 g,
+  // A 1,232-bead bed (a 14 cm container, 7 cm of beads, the small scene's 4 cm sphere) at 1 g,
   // prepared once by the embedded DEM; the same impacts (1 m/s, five impact points) in both engines.
   // Without rolling friction: there the two contact laws are the same law (Hertz with the damping
   // converted, Mindlin with history, Coulomb); LIGGGHTS's cdt rolling torque differs from the

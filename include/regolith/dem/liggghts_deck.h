@@ -40,11 +40,16 @@ std::uint64_t liggghts_seed(std::uint64_t seed, int which);
 // Files a run reads and writes, relative to its directory.
 struct DeckFiles {
   std::string bed_data = "bed.data";          // impact from an exported bed (read_data)
-  std::string restart_in;                     // impact from a LIGGGHTS restart instead (read_restart)
   std::string bed_dump = "bed.dump";          // prepare: final bead positions (id type x y z radius)
-  std::string restart_out = "bed.restart";    // prepare: the settled bed for later LIGGGHTS runs
+  std::string restart_out = "bed.restart";    // prepare: the settled bed, to continue it in LIGGGHTS
   std::string trajectory = "trajectory.txt";  // impact: t z v a of the projectile
 };
+
+// Everything before the particles: units, styles, `processors * * 1`, `newton off`, `communicate
+// single vel yes`, the box (source_cmd empty) or source_cmd (read_data FILE, or read_restart FILE
+// for a deck that continues a bed; then newton and communicate are set again after it, as LIGGGHTS
+// 3.8 does not restore them), neighbour binning, materials, contact law and time step.
+std::string liggghts_header(const Scene& s, double box_top_m, double time_step_s, const std::string& source_cmd);
 
 // Bed preparation: insertion (fix insert/pack, the 1 +/- spread bead sizes as five equally
 // numerous classes), settling at settle_gravity until the mean bead kinetic energy (translation
@@ -68,8 +73,8 @@ ImpactSetup impact_setup(const Bed& bed, const ImpactOptions& opt);
 // projectile as atom N + 1 of type 2 placed at first contact.
 std::string bed_data_file(const Bed& bed, const ImpactSetup& setup);
 
-// The impact: from files.bed_data, or from files.restart_in when it is set (then the projectile is
-// created in the deck). The trajectory file gets one row per sample: t [s], z [m] below first
+// The impact, from files.bed_data (the bed and the projectile; LIGGGHTS 3.8 cannot add an atom
+// after read_restart, so an impact never starts from a restart). The trajectory file gets one row per sample: t [s], z [m] below first
 // contact, v [m/s] and a = -F_z / m [m/s^2] downward (F_z the total force, gravity included, as
 // fcm() gives it). The run ends at the first check (every 10 samples) with v* < vstar_stop, or at
 // the time cap.
