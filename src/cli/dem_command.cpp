@@ -275,7 +275,7 @@ std::string without_write_only(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--write-only") { ++i; continue; }
     if (args[i].rfind("--write-only=", 0) == 0) continue;
-    s += " " + args[i];
+    s += args[i].find_first_of(" \t\"") == std::string::npos ? " " + args[i] : " '" + args[i] + "'";
   }
   return s;
 }
