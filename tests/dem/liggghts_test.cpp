@@ -1,6 +1,9 @@
 #include "regolith/dem/liggghts_deck.h"
 #include "regolith/dem/liggghts_run.h"
 
+#include "regolith/cli/dem_command.h"
+#include "regolith/cli/errors.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -257,6 +260,100 @@ TEST(LiggghtsBridge, SameSceneBothEnginesAgree) {
   // and their differences in rolling friction details make each impact differ; five are averaged).
   EXPECT_NEAR(z_e, z_l, 0.10 * z_l) << "z_stop embedded " << z_e << " m, LIGGGHTS " << z_l << " m";
   EXPECT_NEAR(t_e, t_l, 0.15 * t_l) << "t_stop embedded " << t_e << " s, LIGGGHTS " << t_l << " s";
+}
+
+TEST(LiggghtsBridge, PrepareSettlesABed) {
+  if (!liggghts_installed()) GTEST_SKIP() << "liggghts or mpirun not installed (apt-get install liggghts openmpi-bin)";
+  // The 230-bead scene of the CI impact tests (8 cm container, 4 cm of beads), at 1 g.
+  Scene s = small_scene();
+  s.container_diameter_m = 0.08;
+  s.bed_depth_m = 0.04;
+  PrepareOptions o;
+  o.seed = 3;
+  LiggghtsOptions lo;
+  lo.directory = scratch("prepare").string();
+  const Bed bed = liggghts_prepare(s, o, lo);
+  EXPECT_TRUE(bed.settled);
+  EXPECT_EQ(bed.beads.size(), s.bead_count());   // insert/pack placed every bead
+  const double rc = 0.5 * s.container_diameter_m;
+  for (std::size_t i = 0; i < bed.beads.size(); ++i) {
+    // Inside the walls up to a Hertz overlap (a bead carries a few of its weights: microns).
+    EXPECT_LT(std::hypot(bed.beads.x[i], bed.beads.y[i]) + bed.beads.r[i], rc + 1e-4);
+    EXPECT_GT(bed.beads.z[i] - bed.beads.r[i], -1e-4);
+    EXPECT_GE(bed.beads.r[i], 0.5 * s.bead_diameter_m * (1.0 - s.bead_size_spread) - 1e-12);
+    EXPECT_LE(bed.beads.r[i], 0.5 * s.bead_diameter_m * (1.0 + s.bead_size_spread) + 1e-12);
+  }
+  // The fill height the bead count was computed for (packing guess 0.6), within a bead diameter.
+  EXPECT_NEAR(bed.measures.surface_mean_m, s.bed_depth_m, s.bead_diameter_m);
+  // The bed file round trip: the CLI writes exactly this.
+  EXPECT_EQ(parse_bed(serialize_bed(bed)).beads.z, bed.beads.z);
+}
+
+// --- the CLI (no LIGGGHTS needed: decks are only written) ----------------------------------------
+
+struct CliOutcome {
+  int rc;
+  std::string out, err;
+};
+CliOutcome dem_cli(std::vector<std::string> args) {
+  std::ostringstream out, err;
+  try {
+    const int rc = cli::dem_command(args, out, err);
+    return {rc, out.str(), err.str()};
+  } catch (const cli::InputError& e) {
+    return {cli::kExitBadInput, out.str(), e.what()};
+  }
+}
+
+TEST(DemCommandLiggghts, WriteOnlyWritesTheDeckAndTheCommand) {
+  const fs::path dir = scratch("cli");
+  const CliOutcome p = dem_cli({"prepare", "--gravity", "0.1", "--scene", "small", "--engine", "liggghts",
+                                "--ranks", "4", "--mpirun", "srun -n 4", "--write-only", (dir / "bed").string(),
+                                "--out", (dir / "x.bed").string(), "--quiet"});
+  ASSERT_EQ(p.rc, 0) << p.err;
+  EXPECT_TRUE(fs::exists(dir / "bed" / "prepare.in"));
+  EXPECT_FALSE(fs::exists(dir / "x.bed"));   // nothing run, no bed written
+  EXPECT_NE(p.out.find("srun -n 4 'liggghts' -in 'prepare.in'"), std::string::npos) << p.out;
+  EXPECT_NE(p.out.find("--mpirun 'srun -n 4'"), std::string::npos) << p.out;   // the read-back line
+  EXPECT_NE(p.out.find("--read-back " + (dir / "bed").string()), std::string::npos) << p.out;
+
+  // An impact deck from a bed file (a grid bed written as a regolith bed).
+  const std::string bed_path = (dir / "grid.bed").string();
+  std::ofstream(bed_path) << serialize_bed(grid_bed());
+  const CliOutcome i = dem_cli({"impact", "--bed", bed_path, "--velocity", "0.5", "--engine", "liggghts",
+                                "--write-only", (dir / "imp").string(), "--quiet"});
+  ASSERT_EQ(i.rc, 0) << i.err;
+  EXPECT_TRUE(fs::exists(dir / "imp" / "impact.in"));
+  EXPECT_TRUE(fs::exists(dir / "imp" / "bed.data"));
+  EXPECT_NE(i.out.find("mpirun --allow-run-as-root --oversubscribe -np 1 'liggghts'"), std::string::npos) << i.out;
+}
+
+TEST(DemCommandLiggghts, BadEngineFlagsAreNamed) {
+  const fs::path dir = scratch("cli_bad");
+  const std::string out = (dir / "x.bed").string();
+  CliOutcome r = dem_cli({"prepare", "--gravity", "1", "--scene", "small", "--out", out, "--engine", "chrono"});
+  EXPECT_EQ(r.rc, cli::kExitBadInput);
+  EXPECT_NE(r.err.find("--engine = chrono"), std::string::npos) << r.err;
+  r = dem_cli({"prepare", "--gravity", "1", "--scene", "small", "--out", out, "--write-only", dir.string()});
+  EXPECT_EQ(r.rc, cli::kExitBadInput);
+  EXPECT_NE(r.err.find("--write-only applies to --engine liggghts only"), std::string::npos) << r.err;
+  r = dem_cli({"prepare", "--gravity", "1", "--scene", "small", "--out", out, "--engine", "liggghts", "--ranks", "0"});
+  EXPECT_EQ(r.rc, cli::kExitBadInput);
+  EXPECT_NE(r.err.find("--ranks = 0"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(DemCommandLiggghts, MissingLiggghtsIsNamedWithTheInstallCommand) {
+  const fs::path dir = scratch("cli_missing");
+  const char* old = std::getenv("PATH");
+  const std::string saved = old ? old : "";
+  setenv("PATH", dir.string().c_str(), 1);   // an empty directory: neither liggghts nor mpirun
+  const CliOutcome r = dem_cli({"prepare", "--gravity", "1", "--scene", "small", "--out", (dir / "x.bed").string(),
+                                "--engine", "liggghts", "--quiet"});
+  setenv("PATH", saved.c_str(), 1);
+  EXPECT_EQ(r.rc, cli::kExitInternal);
+  EXPECT_NE(r.err.find("apt-get install liggghts openmpi-bin"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "x.bed"));
 }
 
 }  // namespace
