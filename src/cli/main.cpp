@@ -4,10 +4,14 @@
 #include <string>
 #include <vector>
 
+#include "regolith/cli/calibrate_command.h"
+#include "regolith/cli/cases_command.h"
 #include "regolith/cli/dem_command.h"
 #include "regolith/cli/errors.h"
 #include "regolith/cli/invert_command.h"
 #include "regolith/cli/predict_command.h"
+#include "regolith/cli/sbc_command.h"
+#include "regolith/cli/sensitivity_command.h"
 
 namespace {
 
@@ -18,6 +22,10 @@ const char* kUsage =
     "Commands:\n"
     "  predict   depth, duration and peak deceleration of one impact, or a --batch of them\n"
     "  invert    friction angle or bulk density from a measured depth (and duration), with bands\n"
+    "  sbc       simulation-based calibration table of the inversion's intervals\n"
+    "  cases     mission-case table (paper Table 2) from case files: Fr, regime, depth band\n"
+    "  calibrate fit f'_o, h', z'_1 (and alpha, eta) to (Fr, depth) data; rank the Table 1 laws\n"
+    "  sensitivity depth against friction angle, density and Fr (paper Figs. 11-12), CSV and PNG\n"
     "  demo      the paper's 1 kg, 10 cm sphere on glass beads at Earth and Phobos gravity\n"
     "  dem       embedded DEM: prepare a bed, run an impact, sweep Froude numbers (docs/dem.md)\n\n"
     "Example:\n"
@@ -41,9 +49,14 @@ int main(int argc, char** argv) {
     }
     if (cmd == "predict") return predict_command(args, std::cout, std::cerr);
     if (cmd == "invert") return invert_command(args, std::cout, std::cerr);
+    if (cmd == "sbc") return sbc_command(args, std::cout, std::cerr);
     if (cmd == "demo") return demo_command(args, std::cout, std::cerr);
     if (cmd == "dem") return dem_command(args, std::cout, std::cerr);
-    std::cerr << "regolith: command = " << cmd << " is unknown; commands: predict, invert, demo\n";
+    if (cmd == "cases") return cases_command(args, std::cout, std::cerr);
+    if (cmd == "calibrate") return calibrate_command(args, std::cout, std::cerr);
+    if (cmd == "sensitivity") return sensitivity_command(args, std::cout, std::cerr);
+    std::cerr << "regolith: command = " << cmd
+              << " is unknown; commands: predict, invert, sbc, cases, calibrate, sensitivity, demo, dem\n";
     return kExitBadInput;
   } catch (const InputError& e) {
     std::cerr << "regolith " << cmd << ": " << e.what() << '\n';
