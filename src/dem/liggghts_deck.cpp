@@ -144,7 +144,8 @@ std::uint64_t prime_above(std::uint64_t n) {
 }
 
 std::uint64_t liggghts_seed(std::uint64_t seed, int which) {
-  // Distinct for each (seed, which) below 10^5 seeds; kept below 2^31 (LIGGGHTS reads an int).
+  // Within one deck the purposes are 10^7 apart, so their primes differ; kept below 2^31
+  // (LIGGGHTS reads an int).
   const std::uint64_t base = 10007 + (seed % 100000) * 97 + static_cast<std::uint64_t>(which) * 10000019;
   return prime_above(base);
 }

@@ -269,7 +269,8 @@ ImpactResult liggghts_impact(const Bed& bed, const ImpactOptions& opt, const Lig
     r.trace.resize(std::min(r.trace.size(), k + 1));
   }
   r.status = r.summary.stopped ? "stopped" : "time_cap";
-  r.steps = static_cast<std::int64_t>(std::llround(r.trace.back().t / u.time_step_s));
+  // Steps run (to the first check past the stop), from LIGGGHTS's own loop lines.
+  r.steps = run.loop_particle_steps / static_cast<long long>(r.particles);
   r.wall_s = run.wall_s;
   // Throughput from LIGGGHTS's own loop timers (start-up and file reading excluded).
   r.particle_steps_per_s = run.loop_s > 0.0 ? static_cast<double>(run.loop_particle_steps) / run.loop_s : 0.0;
