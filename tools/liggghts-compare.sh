@@ -47,7 +47,7 @@ set terminal pngcairo size 1000,420 font ",10"
 set output "$fig/dem-liggghts-traces.png"
 set datafile separator ","
 set multiplot layout 1,2 title "Same bed, same impact (4 cm sphere, 1 m/s, 9.81 m s^{-2}, 1,232 beads): embedded DEM vs LIGGGHTS 3.8"
-set xlabel "t [s]"; set ylabel "z below first contact [mm]"; set yrange [*:*] reverse; set key bottom right
+set xlabel "t [s]"; set ylabel "z below first contact [mm]"; set yrange [*:*] reverse; set key top right
 set title "no rolling friction"
 plot "$W/emb_mu0_1.csv" every ::1 using 1:(\$2*1000) with lines lw 2 title "embedded", \
      "$W/lig_mu0_1.csv" every ::1 using 1:(\$2*1000) with lines lw 2 dt 2 title "LIGGGHTS"
