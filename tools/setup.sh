@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   gnuplot-nox                                 # figures (docs/, tools/work-precision.sh)
   python3-emcee python3-scipy                 # bench/emcee_crosscheck.py (peer sampler)
+  liggghts openmpi-bin                        # DEM engine bridge (docs/dem.md, LIGGGHTS bridge): ~1.4 GB
 )
 missing=()
 for p in "${packages[@]}"; do
