@@ -123,9 +123,13 @@ ImpactResult run_impact(const Bed& bed, const ImpactOptions& opt) {
 }
 
 std::string trace_csv(const ImpactResult& r) {
+  return trace_csv(r, "regolith dem impact (embedded DEM, " + std::to_string(r.particles - 1) +
+                          " beads, dt " + shortest_number(r.time_step_s) + " s, " + r.status + ")");
+}
+
+std::string trace_csv(const ImpactResult& r, const std::string& source) {
   std::string out = "# regolith trace v1\n";
-  out += "# source = regolith dem impact (embedded DEM, " + std::to_string(r.particles - 1) +
-         " beads, dt " + shortest_number(r.time_step_s) + " s, " + r.status + ")\n";
+  out += "# source = " + source + "\n";
   out += "# gravity_mps2 = " + shortest_number(r.gravity_mps2) + "\n";
   out += "# diameter_m = " + shortest_number(r.diameter_m) + "\n";
   out += "# mass_kg = " + shortest_number(r.mass_kg) + "\n";

@@ -278,19 +278,9 @@ ImpactResult liggghts_impact(const Bed& bed, const ImpactOptions& opt, const Lig
 }
 
 std::string liggghts_trace_csv(const ImpactResult& r) {
-  std::string out = "# regolith trace v1\n";
-  out += "# source = regolith dem impact --engine liggghts (LIGGGHTS 3.8, " + std::to_string(r.particles - 1) +
-         " beads, dt " + shortest_number(r.time_step_s) + " s, " + r.status + ")\n";
-  out += "# gravity_mps2 = " + shortest_number(r.gravity_mps2) + "\n";
-  out += "# diameter_m = " + shortest_number(r.diameter_m) + "\n";
-  out += "# mass_kg = " + shortest_number(r.mass_kg) + "\n";
-  out += "# froude = " + shortest_number(r.froude) + "\n";
-  out += "# signal = kinematic; z, v, a positive downward; z from first contact\n";
-  out += "t,z,v,a\n";
-  for (const TraceRow& row : r.trace)
-    out += shortest_number(row.t) + "," + shortest_number(row.z) + "," + shortest_number(row.v) + "," +
-           shortest_number(row.a) + "\n";
-  return out;
+  return trace_csv(r, "regolith dem impact --engine liggghts (LIGGGHTS 3.8, " +
+                          std::to_string(r.particles - 1) + " beads, dt " +
+                          shortest_number(r.time_step_s) + " s, " + r.status + ")");
 }
 
 }  // namespace regolith::dem

@@ -59,5 +59,7 @@ ImpactResult run_impact(const Bed& bed, const ImpactOptions& opt);
 
 // The trace v1 text (docs/cli.md): "# regolith trace v1", metadata lines, "t,z,v,a", rows.
 std::string trace_csv(const ImpactResult& r);
+// The same with another `# source = ...` line (another engine's run).
+std::string trace_csv(const ImpactResult& r, const std::string& source);
 
 }  // namespace regolith::dem
