@@ -148,13 +148,7 @@ int calibrate_command(const std::vector<std::string>& args, std::ostream& out, s
   po::positional_options_description pos;
   pos.add("data", 1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(desc).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    err << "regolith calibrate: " << e.what() << '\n';
-    return kExitBadInput;
-  }
+  if (!parse_command_line("calibrate", args, desc, vm, err, &pos)) return kExitBadInput;
   if (vm.count("help")) {
     out << usage() << desc << '\n';
     return kExitOk;

@@ -120,13 +120,7 @@ int cases_command(const std::vector<std::string>& args, std::ostream& out, std::
   po::positional_options_description pos;
   pos.add("paths", -1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(desc).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    err << "regolith cases: " << e.what() << '\n';
-    return kExitBadInput;
-  }
+  if (!parse_command_line("cases", args, desc, vm, err, &pos)) return kExitBadInput;
   if (vm.count("help")) {
     out << usage() << desc << '\n';
     return kExitOk;

@@ -25,10 +25,14 @@ Format parse_format(const std::string& s) {
 
 bool parse_command_line(const std::string& command, const std::vector<std::string>& args,
                         const boost::program_options::options_description& desc,
-                        boost::program_options::variables_map& vm, std::ostream& err) {
+                        boost::program_options::variables_map& vm, std::ostream& err,
+                        const boost::program_options::positional_options_description* positional) {
   namespace po = boost::program_options;
   try {
-    po::store(po::command_line_parser(args).options(desc).run(), vm);
+    po::command_line_parser parser(args);
+    parser.options(desc);
+    if (positional) parser.positional(*positional);
+    po::store(parser.run(), vm);
     po::notify(vm);
     return true;
   } catch (const po::error& e) {

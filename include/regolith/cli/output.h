@@ -23,10 +23,13 @@ std::optional<double> parse_double(std::string_view text);
 double parse_flag_number(const std::string& flag, const std::string& text);
 
 // Parses a command's flags into vm. On a parser error (unknown flag, missing value) writes one
-// line "regolith COMMAND: ..." to err and returns false (the caller exits 2).
+// line "regolith COMMAND: ..." to err and returns false (the caller exits 2). `positional` names
+// the bare arguments (e.g. a data file), when the command takes any.
 bool parse_command_line(const std::string& command, const std::vector<std::string>& args,
                         const boost::program_options::options_description& desc,
-                        boost::program_options::variables_map& vm, std::ostream& err);
+                        boost::program_options::variables_map& vm, std::ostream& err,
+                        const boost::program_options::positional_options_description* positional =
+                            nullptr);
 
 // Shortest decimal form that reads back to the same double (what CSV and JSON carry); "inf" for
 // +infinity (CSV), "-inf" for -infinity. Never called with NaN (asserted).
