@@ -78,6 +78,7 @@ struct Settings {
   std::uint64_t seed = 1;
   inversion::LaplaceOptions lsq;
   std::string samples_path;          // --samples FILE.csv (mcmc)
+  std::string* samples_text = nullptr;   // where mcmc leaves that file's text, written last
 };
 
 // The chi^2 check every method reports the same way: more observables than free parameters, and
@@ -226,7 +227,7 @@ inversion::SitePosterior solve(const inversion::SiteProblem& site, const Setting
       }
       post.evaluations = c.evaluations;
       if (model.free_dimension() == 1) post.curve = histogram(c.samples, c.dimension, 60);
-      if (!s.samples_path.empty()) write_file_atomically(s.samples_path, samples_csv(m), "--samples");
+      if (s.samples_text) *s.samples_text = samples_csv(m);
       return post;
     }
     if (s.method == "lsq") {
@@ -521,21 +522,26 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
         site.solve_for == inversion::FreeSet::both)
       throw InputError("--plot and --posterior with --solve-for both need --method grid (for "
                        "mcmc, --samples FILE.csv has the joint samples)");
+    std::string samples;
+    if (!settings.samples_path.empty()) settings.samples_text = &samples;
     const inversion::SitePosterior post = solve_checked(site, settings);
 
     std::ostringstream os;
     print_posterior(post, fmt, os);
-    // The figure first: if the posterior file then cannot be written, the figure goes too, so
+    // The figure first: if a file after it cannot be written, what was written goes too, so
     // that a failed command leaves no output behind.
     if (vm.count("plot")) plot_posterior(post, vm["plot"].as<std::string>(), "--plot");
-    if (vm.count("posterior")) {
-      try {
+    try {
+      if (vm.count("posterior"))
         write_file_atomically(vm["posterior"].as<std::string>(), posterior_csv(post),
                               "--posterior");
-      } catch (const InputError&) {
-        if (vm.count("plot")) std::remove(vm["plot"].as<std::string>().c_str());
-        throw;
-      }
+      if (!settings.samples_path.empty())
+        write_file_atomically(settings.samples_path, samples, "--samples");
+    } catch (const InputError&) {
+      if (vm.count("plot")) std::remove(vm["plot"].as<std::string>().c_str());
+      if (vm.count("posterior") && !settings.samples_path.empty())
+        std::remove(vm["posterior"].as<std::string>().c_str());
+      throw;
     }
     out << os.str();
     return kExitOk;
