@@ -1,5 +1,6 @@
 #include "regolith/inversion/grid_posterior.h"
 
+#include "regolith/inversion/log_sum_exp.h"
 #include "regolith/inversion/posterior_1d.h"
 
 
@@ -262,20 +263,14 @@ double Likelihood::inner_log_integral(double x, double outer) const {
   }
   double grad, hess;
   if (gauss_newton(u, grad, hess)) scale = 1.0 / std::sqrt(hess);
-  double m = -kInf, acc = 0.0;
+  LogSumExp sum;
   for (std::size_t j = 0; j < agh_x_.size(); ++j) {
     const double hj = h(u + std::sqrt(2.0) * scale * agh_x_[j]);
     if (hj == -kInf) continue;
-    const double a = agh_logw_[j] + agh_x_[j] * agh_x_[j] + hj;
-    if (a > m) {
-      acc = acc * std::exp(m - a) + 1.0;
-      m = a;
-    } else {
-      acc += std::exp(a - m);
-    }
+    sum.add(agh_logw_[j] + agh_x_[j] * agh_x_[j] + hj);
   }
-  if (m == -kInf) return -kInf;
-  return m + std::log(acc) + std::log(std::sqrt(2.0) * scale) - 0.5 * std::log(2.0 * kPi) -
+  if (sum.empty()) return -kInf;
+  return sum.value() + std::log(std::sqrt(2.0) * scale) - 0.5 * std::log(2.0 * kPi) -
          log_truncation_;
 }
 
@@ -285,52 +280,32 @@ double Likelihood::log_likelihood(double x) const {
     const bool fr_axis = adaptive_ == NuisanceAxis::froude;
     const std::vector<double>& nodes = fr_axis ? k_nodes_ : fr_nodes_;
     const std::vector<double>& logw = fr_axis ? k_weights_ : fr_weights_;
-    double m = -kInf, s = 0.0;
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
-      const double a = logw[i] + inner_log_integral(x, nodes[i]);
-      if (a == -kInf) continue;
-      if (a > m) {
-        s = s * std::exp(m - a) + 1.0;
-        m = a;
-      } else {
-        s += std::exp(a - m);
-      }
-    }
-    return m == -kInf ? -kInf : m + std::log(s) + log_norm_;
+    LogSumExp sum;
+    for (std::size_t i = 0; i < nodes.size(); ++i) sum.add(logw[i] + inner_log_integral(x, nodes[i]));
+    return sum.empty() ? -kInf : sum.value() + log_norm_;
   }
   const double D = p_.known.projectile.diameter_m;
   const double ts = time_scale(p_);
   const bool with_t = p_.obs.duration_s.has_value();
-  double m = -kInf, s = 0.0;   // running log-sum-exp
+  LogSumExp sum;
   for (std::size_t j = 0; j < k_nodes_.size(); ++j) {
     const model::ScaledDrag d = drag_of(p_, x, k_nodes_[j]);
     for (std::size_t i = 0; i < fr_nodes_.size(); ++i) {
       const double fr = fr_nodes_[i];
-      double a = k_weights_[j] + fr_weights_[i];
+      const double z = model::depth_scaled(d, fr) * D;
+      if (!std::isfinite(z)) continue;   // no arrest: zero likelihood for a finite depth
+      const double rz = (z - p_.obs.depth_m) / p_.obs.depth_sigma_m;
+      double chi2 = rz * rz;
       if (with_t) {
-        const double z = model::depth_scaled(d, fr) * D;
-        if (!std::isfinite(z)) continue;   // no arrest: zero likelihood for a finite depth
         const double t = model::duration_vstar_scaled(d, fr) * ts;
         if (!std::isfinite(t)) continue;
-        const double rz = (z - p_.obs.depth_m) / p_.obs.depth_sigma_m;
         const double rt = (t - *p_.obs.duration_s) / *p_.obs.duration_sigma_s;
-        a -= 0.5 * (rz * rz + rt * rt);
-      } else {
-        const double z = model::depth_scaled(d, fr) * D;
-        if (!std::isfinite(z)) continue;
-        const double rz = (z - p_.obs.depth_m) / p_.obs.depth_sigma_m;
-        a -= 0.5 * rz * rz;
+        chi2 += rt * rt;
       }
-      if (a > m) {
-        s = s * std::exp(m - a) + 1.0;
-        m = a;
-      } else {
-        s += std::exp(a - m);
-      }
+      sum.add(k_weights_[j] + fr_weights_[i] - 0.5 * chi2);
     }
   }
-  if (m == -kInf) return -kInf;
-  return m + std::log(s) + log_norm_;
+  return sum.empty() ? -kInf : sum.value() + log_norm_;
 }
 
 double Likelihood::depth_m(double x) const {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "regolith/inversion/log_sum_exp.h"
 #include "regolith/model/parameters.h"
 
 namespace regolith::inversion {
@@ -50,20 +51,6 @@ TensorRule tensor_rule(const std::vector<int>& axes, const std::vector<int>& poi
   }
   return r;
 }
-
-struct LogSumExp {
-  double m = -kInf, s = 0.0;
-  void add(double a) {
-    if (a == -kInf) return;
-    if (a > m) {
-      s = s * std::exp(m - a) + 1.0;
-      m = a;
-    } else {
-      s += std::exp(a - m);
-    }
-  }
-  double value() const { return m == -kInf ? -kInf : m + std::log(s); }
-};
 
 // log of the likelihood with every nuisance integrated out, at free parameters x.
 class Marginal {

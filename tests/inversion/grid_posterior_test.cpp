@@ -114,8 +114,8 @@ TEST(GridPosterior, NoiseFreeDepthAndDurationRecoverTheAngle) {
 struct Reference {
   double median, lo68, hi68;
 };
-Reference brute_force(const Problem& p, int n) {
-  const Likelihood like(p, 1, 1);
+Reference brute_force(const Problem& p, int n, const NuisanceRule& rule = {1, 1, NuisanceAxis::none}) {
+  const Likelihood like(p, rule);
   std::vector<double> xs(n), ls(n), cdf(n, 0.0);
   double lmax = -1e300;
   for (int i = 0; i < n; ++i) {
@@ -153,23 +153,7 @@ TEST(GridPosterior, QuantilesMatchAFineTrapezoidReference) {
 
 // Brute force with the same nuisance quadrature, on a uniform grid over the whole prior.
 Reference brute_force_nuisance(const Problem& p, const Posterior& post, int n) {
-  const Likelihood like(p, post.rule);
-  std::vector<double> xs(n), ls(n), cdf(n, 0.0);
-  double lmax = -1e300;
-  for (int i = 0; i < n; ++i) {
-    xs[i] = p.prior.lo + (p.prior.hi - p.prior.lo) * i / (n - 1);
-    ls[i] = like.log_likelihood(xs[i]);
-    lmax = std::max(lmax, ls[i]);
-  }
-  for (int i = 1; i < n; ++i)
-    cdf[i] = cdf[i - 1] + 0.5 * (std::exp(ls[i] - lmax) + std::exp(ls[i - 1] - lmax)) * (xs[i] - xs[i - 1]);
-  auto q = [&](double prob) {
-    const double t = prob * cdf[n - 1];
-    const auto it = std::lower_bound(cdf.begin(), cdf.end(), t);
-    const std::size_t i = std::max<std::size_t>(1, it - cdf.begin());
-    return xs[i - 1] + (xs[i] - xs[i - 1]) * (t - cdf[i - 1]) / (cdf[i] - cdf[i - 1]);
-  };
-  return {q(0.5), q(0.15865525393145705), q(0.84134474606854295)};
+  return brute_force(p, n, post.rule);
 }
 
 TEST(GridPosterior, RandomCasesAreOrderedFiniteAndMatchBruteForce) {
