@@ -138,7 +138,10 @@ void print_posterior(const SitePosterior& post, Format fmt, std::ostream& out) {
       rows.push_back({"flags", flags.empty() ? "none" : flags});
       if (post.min_chi2)
         rows.push_back({"min chi^2 (" + std::to_string(post.chi2_dof) + " dof)", m(*post.min_chi2)});
-      for (const auto& [k, v] : post.diagnostics) rows.push_back({k, m(v)});
+      // A diagnostic the method could not define (e.g. R-hat of a chain that never moved) is
+      // shown as such, as JSON shows it null.
+      for (const auto& [k, v] : post.diagnostics)
+        rows.push_back({k, std::isnan(v) ? std::string("undefined") : m(v)});
       os << render_table({"quantity", "value"}, rows, fmt == Format::markdown);
       for (const auto& msg : post.messages) os << "note: " << msg << "\n";
       out << os.str();
