@@ -77,6 +77,10 @@ add_library(regolith_dem
   src/dem/liggghts_run.cpp)
 target_include_directories(regolith_dem PUBLIC include)
 target_link_libraries(regolith_dem PUBLIC regolith_model OpenMP::OpenMP_CXX)
+# The contact kernel takes five square roots a contact: without errno the compiler emits the
+# hardware instruction alone, not a call guarded by a branch (results are unchanged: sqrt of a
+# negative number never occurs, and would give NaN either way).
+target_compile_options(regolith_dem PRIVATE -fno-math-errno)
 add_library(regolith_telemetry
   src/telemetry/trace_reader.cpp
   src/telemetry/butterworth.cpp

@@ -60,6 +60,9 @@ PairCoefficients pair_coefficients(const Material& a, const Material& b, const P
   pc.damping = damping_for_restitution(law.restitution);
   pc.friction = law.friction;
   pc.rolling_friction = law.rolling_friction;
+  pc.kt_over_kn = 6.0 * pc.g_eff_Pa / pc.e_eff_Pa;
+  // gamma_t = c sqrt(2/3) sqrt(m* k_t): with k_t = (6 G*/E*) k_n that is c sqrt(4 G*/E*) sqrt(m* k_n).
+  pc.tangential_damping = pc.damping * std::sqrt(4.0 * pc.g_eff_Pa / pc.e_eff_Pa);
   return pc;
 }
 

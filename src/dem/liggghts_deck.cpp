@@ -16,7 +16,7 @@ constexpr double kPi = 3.14159265358979323846;
 std::string num(double v) { return shortest_number(v); }
 
 // Values of a per-type-pair property for types 1 bead, 2 projectile, 3 wall. The projectile-wall
-// and projectile-projectile pairs never touch in these scenes; they get the bead-wall law.
+// pair gets the bead-wall law, as in the embedded engine; projectile-projectile never occurs.
 template <class F>
 std::string pair_matrix(const ContactParameters& c, F pick) {
   const LiggghtsPairInput bb = liggghts_pair_input(c.bead_bead), bp = liggghts_pair_input(c.bead_projectile),
@@ -72,9 +72,11 @@ std::string liggghts_header(const Scene& s, double box_top_m, double dt, const s
     << "fix m4 all property/global coefficientFriction peratomtypepair 3"
     << pair_matrix(c, [](const LiggghtsPairInput& p) { return p.friction; }) << "\n"
     << "# rolling friction cdt: lever arm R* (the embedded law's), coefficients 1:1\n"
+    << "# limitForce on: the normal force never pulls, as in the embedded law (LIGGGHTS's default lets\n"
+    << "# the damping pull at the end of a contact)\n"
     << "fix m5 all property/global coefficientRollingFriction peratomtypepair 3"
     << pair_matrix(c, [](const LiggghtsPairInput& p) { return p.rolling_friction; }) << "\n"
-    << "pair_style gran model hertz tangential history rolling_friction cdt\n"
+    << "pair_style gran model hertz tangential history rolling_friction cdt limitForce on\n"
     << "pair_coeff * *\n"
     << "timestep " << num(dt) << "\n";
   (void)rc;
@@ -83,11 +85,13 @@ std::string liggghts_header(const Scene& s, double box_top_m, double dt, const s
 
 namespace {
 
-// Cylinder and floor, acting on the beads only (as in the embedded engine).
-std::string walls(const Scene& s) {
+// Cylinder and floor, acting on `group` (the beads while a bed is prepared; beads and projectile
+// in an impact, as in the embedded engine).
+std::string walls(const Scene& s, const std::string& group) {
+  // A wall's model keywords (limitForce) come after the wall's own arguments, unlike the pair style's.
   const std::string law = "wall/gran model hertz tangential history rolling_friction cdt primitive type 3";
-  return "fix floor beads " + law + " zplane 0.0\n" + "fix cylinder beads " + law + " zcylinder " +
-         num(0.5 * s.container_diameter_m) + " 0.0 0.0\n";
+  return "fix floor " + group + " " + law + " zplane 0.0 limitForce on\n" + "fix cylinder " + group + " " +
+         law + " zcylinder " + num(0.5 * s.container_diameter_m) + " 0.0 0.0 limitForce on\n";
 }
 
 // Runs `steps_per_check` steps at a time until `condition` holds (then jumps to `done`) or
@@ -164,7 +168,7 @@ std::string prepare_deck(const Scene& s, const PrepareOptions& o, const DeckFile
   const double box_top = h_ins + 2.0 * d_max;
   std::ostringstream k;
   k << liggghts_header(s, box_top, dt, "");
-  k << "group beads type 1\n" << walls(s);
+  k << "group beads type 1\n" << walls(s, "beads");
   // Five equally numerous size classes spanning 1 +/- spread (the embedded DEM draws uniformly).
   const int classes = 5;
   for (int i = 0; i < classes; ++i) {
@@ -286,7 +290,7 @@ std::string impact_deck(const Bed& bed, const ImpactSetup& u, const DeckFiles& f
   k << liggghts_header(s, u.centre_z_m + D, u.time_step_s, "read_data " + files.bed_data);
   k << "group beads type 1\n"
     << "group projectile type 2\n"
-    << walls(s)
+    << walls(s, "all")
     << "velocity beads set 0.0 0.0 0.0\n"
     << "velocity projectile set 0.0 0.0 " << num(-u.velocity_mps) << " units box\n"
     << "fix gravity all gravity " << num(u.gravity_mps2) << " vector 0.0 0.0 -1.0\n"

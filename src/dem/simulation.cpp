@@ -32,6 +32,7 @@ Simulation::Simulation(const ContactParameters& params, const Container& contain
   bb_ = pair_coefficients(params.bead, params.bead, params.bead_bead);
   bw_ = pair_coefficients(params.bead, params.wall, params.bead_wall);
   bp_ = pair_coefficients(params.bead, params.projectile, params.bead_projectile);
+  pw_ = pair_coefficients(params.projectile, params.wall, params.bead_wall);
   bead_density_ = params.bead.density_kgpm3;
   if (opt_.threads <= 0) {
 #ifdef _OPENMP
@@ -45,6 +46,7 @@ Simulation::Simulation(const ContactParameters& params, const Container& contain
 
 void Simulation::set_projectile(std::optional<Body> p) {
   p_ = std::move(p);
+  p_floor_hist_ = {}, p_wall_hist_ = {};
   pnbr_.clear();
   phist_.clear();
   std::fill(pslot_.begin(), pslot_.end(), -1);
@@ -161,7 +163,7 @@ void Simulation::rebuild_bead_lists() {
   nbr_ = std::move(nbr);
   hist_ = std::move(hist);
   const std::size_t np = nbr_.size();
-  pair_f_.assign(np, {}), pair_c_.assign(np, {}), pair_roll_.assign(np, {});
+  pair_f_.assign(np, {}), pair_ti_.assign(np, {}), pair_tj_.assign(np, {});
 
   // Reverse incidence, in ascending pair order.
   rstart_.assign(n + 1, 0);
@@ -182,7 +184,7 @@ void Simulation::rebuild_projectile_list() {
   for (std::uint32_t j : pnbr_) pslot_[j] = -1;
   if (!p_ || b_.size() == 0) {
     pnbr_.clear(), phist_.clear();
-    p_f_.clear(), p_c_.clear(), p_roll_.clear();
+    p_f_.clear(), p_tp_.clear(), p_tb_.clear();
     return;
   }
   const double skin = opt_.skin_m;
@@ -218,7 +220,7 @@ void Simulation::rebuild_projectile_list() {
   pnbr_ = std::move(cand);
   phist_ = std::move(hist);
   for (std::size_t q = 0; q < pnbr_.size(); ++q) pslot_[pnbr_[q]] = static_cast<std::int32_t>(q);
-  p_f_.assign(pnbr_.size(), {}), p_c_.assign(pnbr_.size(), {}), p_roll_.assign(pnbr_.size(), {});
+  p_f_.assign(pnbr_.size(), {}), p_tp_.assign(pnbr_.size(), {}), p_tb_.assign(pnbr_.size(), {});
   p_build_pos_ = p_->pos;
 }
 
@@ -257,21 +259,25 @@ void Simulation::compute_forces() {
       const double d2 = dot(d, d);
       if (d2 >= rs * rs) {
         hist_[k] = {};
-        pair_f_[k] = {}, pair_c_[k] = {}, pair_roll_[k] = {};
+        pair_f_[k] = {}, pair_ti_[k] = {}, pair_tj_[k] = {};
         continue;
       }
       const double dist = std::sqrt(d2);
       const Vec3 nrm = (1.0 / dist) * d;
       const double rj = b_.r[j];
+      const double delta = rs - dist;
+      // Lever arms to the contact point, the middle of the overlap (as LIGGGHTS).
+      const double cri = ri - 0.5 * delta, crj = rj - 0.5 * delta;
       const double r_eff = ri * rj / rs;
       const double m_eff = m_[i] * m_[j] / (m_[i] + m_[j]);
       const Vec3 wj{b_.wx[j], b_.wy[j], b_.wz[j]};
-      const Vec3 v_rel = vi - Vec3{b_.vx[j], b_.vy[j], b_.vz[j]} - cross(ri * wi + rj * wj, nrm);
-      const ContactForce cf = hertz_mindlin_force(bb_, rs - dist, r_eff, m_eff, nrm, v_rel, hist_[k], dt);
+      const Vec3 v_rel = vi - Vec3{b_.vx[j], b_.vy[j], b_.vz[j]} - cross(cri * wi + crj * wj, nrm);
+      const ContactForce cf = hertz_mindlin_force(bb_, delta, r_eff, m_eff, nrm, v_rel, hist_[k], dt);
       pair_f_[k] = cf.force;
-      pair_c_[k] = cross(nrm, cf.force - cf.normal * nrm);
-      const double ii = 1.0 / inv_i_[i], ij = 1.0 / inv_i_[j];
-      pair_roll_[k] = rolling_torque(bb_, r_eff, cf.normal, wi - wj, ii * ij / (ii + ij), dt);
+      const Vec3 c = cross(nrm, cf.force - cf.normal * nrm);
+      const Vec3 roll = rolling_torque(bb_, r_eff, cf.elastic, wi - wj, nrm);
+      pair_ti_[k] = (-cri) * c + roll;
+      pair_tj_[k] = (-crj) * c - roll;
     }
   }
 
@@ -287,22 +293,24 @@ void Simulation::compute_forces() {
       const double d2 = dot(d, d);
       if (d2 >= rs * rs) {
         phist_[q] = {};
-        p_f_[q] = {}, p_c_[q] = {}, p_roll_[q] = {};
+        p_f_[q] = {}, p_tp_[q] = {}, p_tb_[q] = {};
         continue;
       }
       const double dist = std::sqrt(d2);
       const Vec3 nrm = (1.0 / dist) * d;
       const double rj = b_.r[j];
+      const double delta = rs - dist;
+      const double crp = p.radius_m - 0.5 * delta, crj = rj - 0.5 * delta;
       const double r_eff = p.radius_m * rj / rs;
       const double m_eff = p.mass_kg * m_[j] / (p.mass_kg + m_[j]);
       const Vec3 wj{b_.wx[j], b_.wy[j], b_.wz[j]};
-      const Vec3 v_rel = p.vel - Vec3{b_.vx[j], b_.vy[j], b_.vz[j]} -
-                         cross(p.radius_m * p.omega + rj * wj, nrm);
-      const ContactForce cf = hertz_mindlin_force(bp_, rs - dist, r_eff, m_eff, nrm, v_rel, phist_[q], dt);
+      const Vec3 v_rel = p.vel - Vec3{b_.vx[j], b_.vy[j], b_.vz[j]} - cross(crp * p.omega + crj * wj, nrm);
+      const ContactForce cf = hertz_mindlin_force(bp_, delta, r_eff, m_eff, nrm, v_rel, phist_[q], dt);
       p_f_[q] = cf.force;
-      p_c_[q] = cross(nrm, cf.force - cf.normal * nrm);
-      const double ip = 0.4 * p.mass_kg * p.radius_m * p.radius_m, ij = 1.0 / inv_i_[j];
-      p_roll_[q] = rolling_torque(bp_, r_eff, cf.normal, p.omega - wj, ip * ij / (ip + ij), dt);
+      const Vec3 c = cross(nrm, cf.force - cf.normal * nrm);
+      const Vec3 roll = rolling_torque(bp_, r_eff, cf.elastic, p.omega - wj, nrm);
+      p_tp_[q] = (-crp) * c + roll;
+      p_tb_[q] = (-crj) * c - roll;
     }
   }
 
@@ -316,25 +324,25 @@ void Simulation::compute_forces() {
     Vec3 f{0.0, 0.0, -m_[i] * g}, t{};
     for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
       f = f + pair_f_[k];
-      t = t + (-ri) * pair_c_[k] + pair_roll_[k];
+      t = t + pair_ti_[k];
     }
     for (std::uint32_t q = rstart_[i]; q < rstart_[i + 1]; ++q) {
       const std::uint32_t k = rpair_[q];
       f = f - pair_f_[k];
-      t = t + (-ri) * pair_c_[k] - pair_roll_[k];
+      t = t + pair_tj_[k];
     }
     if (pslot_[i] >= 0) {
       const std::size_t q = static_cast<std::size_t>(pslot_[i]);
       f = f - p_f_[q];
-      t = t + (-ri) * p_c_[q] - p_roll_[q];
+      t = t + p_tb_[q];
     }
     const Vec3 vi{b_.vx[i], b_.vy[i], b_.vz[i]}, wi{b_.wx[i], b_.wy[i], b_.wz[i]};
     auto wall = [&](Vec3 nrm, double delta, ContactHistory& h) {
-      const Vec3 v_rel = vi - cross(ri * wi, nrm);
+      const double cri = ri - 0.5 * delta;
+      const Vec3 v_rel = vi - cross(cri * wi, nrm);
       const ContactForce cf = hertz_mindlin_force(bw_, delta, ri, m_[i], nrm, v_rel, h, dt);
       f = f + cf.force;
-      t = t + (-ri) * cross(nrm, cf.force - cf.normal * nrm) +
-          rolling_torque(bw_, ri, cf.normal, wi, 1.0 / inv_i_[i], dt);
+      t = t + (-cri) * cross(nrm, cf.force - cf.normal * nrm) + rolling_torque(bw_, ri, cf.elastic, wi, nrm);
     };
     if (floor && b_.z[i] < ri) wall({0.0, 0.0, 1.0}, ri - b_.z[i], floor_hist_[i]);
     else floor_hist_[i] = {};
@@ -349,12 +357,35 @@ void Simulation::compute_forces() {
     Vec3 f{0.0, 0.0, -p_->mass_kg * g}, t{};
     for (std::size_t q = 0; q < npc; ++q) {
       f = f + p_f_[q];
-      t = t + (-p_->radius_m) * p_c_[q] + p_roll_[q];
+      t = t + p_tp_[q];
     }
+    projectile_wall_forces(f, t);
     pf_ = f, pt_ = t;
   } else {
     pf_ = {}, pt_ = {};
   }
+}
+
+// The projectile against the floor and the cylinder: the bead-wall pair law with the projectile's
+// material. A sized scene keeps it a bead layer or more from both; a mis-sized one (a shallow bed,
+// a narrow container) meets them, and the trace shows it, instead of the sphere passing through.
+void Simulation::projectile_wall_forces(Vec3& f, Vec3& t) {
+  Body& p = *p_;
+  const double rp = p.radius_m;
+  const double dt = opt_.time_step_s;
+  auto wall = [&](Vec3 nrm, double delta, ContactHistory& h) {
+    const double cr = rp - 0.5 * delta;
+    const Vec3 v_rel = p.vel - cross(cr * p.omega, nrm);
+    const ContactForce cf = hertz_mindlin_force(pw_, delta, rp, p.mass_kg, nrm, v_rel, h, dt);
+    f = f + cf.force;
+    t = t + (-cr) * cross(nrm, cf.force - cf.normal * nrm) + rolling_torque(pw_, rp, cf.elastic, p.omega, nrm);
+  };
+  if (c_.floor && p.pos.z < rp) wall({0.0, 0.0, 1.0}, rp - p.pos.z, p_floor_hist_);
+  else p_floor_hist_ = {};
+  const double rho = std::sqrt(p.pos.x * p.pos.x + p.pos.y * p.pos.y);
+  if (rho + rp > c_.radius_m && rho > 0.0)
+    wall({-p.pos.x / rho, -p.pos.y / rho, 0.0}, rho + rp - c_.radius_m, p_wall_hist_);
+  else p_wall_hist_ = {};
 }
 
 void Simulation::step() {

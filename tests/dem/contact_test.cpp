@@ -76,14 +76,46 @@ TEST(TangentialSpring, GrowsLinearlyThenSitsOnTheCoulombLimit) {
   EXPECT_LT(std::abs(f.force.x), 0.4 * f.normal);
 }
 
-TEST(RollingTorque, OpposesRotationAndNeverReversesIt) {
+TEST(RollingTorque, OpposesRollingWithTheElasticLoadAndNoTorsion) {
   PairCoefficients pc;
   pc.rolling_friction = 0.1;
-  const Vec3 t = rolling_torque(pc, 0.005, 2.0, {0.0, 3.0, 0.0}, 1e-8, 1e-5);
+  const Vec3 n{0.0, 0.0, 1.0};
+  const Vec3 t = rolling_torque(pc, 0.005, 2.0, {0.0, 3.0, 0.0}, n);
   EXPECT_NEAR(t.y, -0.1 * 0.005 * 2.0, 1e-15);   // exact product
-  // Tiny spin: the torque is capped at what stops it in one step.
-  const Vec3 s = rolling_torque(pc, 0.005, 2.0, {0.0, 1e-9, 0.0}, 1e-8, 1e-5);
-  EXPECT_NEAR(s.y, -1e-8 * 1e-9 / 1e-5, 1e-25);
+  // Not capped: a tiny spin meets the full torque (LIGGGHTS's cdt), so a resting contact jitters.
+  const Vec3 s = rolling_torque(pc, 0.005, 2.0, {0.0, 1e-9, 0.0}, n);
+  EXPECT_NEAR(s.y, -0.1 * 0.005 * 2.0, 1e-15);
+  // A spin about the normal (torsion) meets no torque; a tilted spin meets its rolling part only.
+  const Vec3 z = rolling_torque(pc, 0.005, 2.0, {0.0, 0.0, 5.0}, n);
+  EXPECT_EQ(norm(z), 0.0);
+  const Vec3 tilt = rolling_torque(pc, 0.005, 2.0, {0.0, 3.0, 4.0}, n);
+  EXPECT_NEAR(tilt.y, -0.1 * 0.005 * 2.0 * 0.6, 1e-15);   // |w_roll| / |w| = 3/5
+  EXPECT_EQ(tilt.z, 0.0);
+  EXPECT_EQ(norm(rolling_torque(pc, 0.005, 2.0, {}, n)), 0.0);   // no spin, no torque (no NaN)
+}
+
+TEST(TangentialSpring, SlidingForceIsTheScaledSpringWithoutDamping) {
+  // LIGGGHTS's history model: the sliding test is on the spring force alone, and a sliding
+  // contact carries mu F_n along the spring, its damping dropped.
+  const Material m{2500.0, 5e7, 0.24};
+  const PairCoefficients pc = pair_coefficients(m, m, {0.5, 0.4, 0.0});   // damped
+  const double delta = 1e-5, r_eff = 0.0025, m_eff = 6e-4, dt = 1e-6;
+  const Vec3 n{0, 0, 1};
+  ContactHistory h;
+  h.xi = {1e-3, 0.0, 0.0};   // far beyond the limit
+  const ContactForce f = hertz_mindlin_force(pc, delta, r_eff, m_eff, n, {0.0, 2e-3, 0.0}, h, dt);
+  const Vec3 xi_advanced{1e-3, 2e-9, 0.0};
+  // The force lies along the advanced spring, of length mu F_n: no damping term along v_t.
+  EXPECT_NEAR(norm(f.force - f.normal * n) / (0.4 * f.normal), 1.0, 1e-12);
+  EXPECT_NEAR(f.force.y / f.force.x, xi_advanced.y / xi_advanced.x, 1e-12);
+  // Below the limit the damping acts: a spring at rest, a tangential speed, a force -gamma_t v_t.
+  ContactHistory h0;
+  const ContactForce g = hertz_mindlin_force(pc, delta, r_eff, m_eff, n, {0.0, 1e-6, 0.0}, h0, dt);
+  const double k_n = (4.0 / 3.0) * pc.e_eff_Pa * std::sqrt(r_eff * delta);
+  const double k_t = 8.0 * pc.g_eff_Pa * std::sqrt(r_eff * delta);
+  const double gamma_t = pc.damping * std::sqrt(2.0 / 3.0) * std::sqrt(m_eff * k_t);
+  EXPECT_NEAR(g.force.y / (-(k_t * 1e-6 * dt + gamma_t * 1e-6)), 1.0, 1e-12);
+  EXPECT_NEAR(g.elastic / (k_n * delta), 1.0, 1e-12);
 }
 
 TEST(ContactParameters, CheckNamesTheField) {

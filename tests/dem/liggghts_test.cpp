@@ -82,9 +82,9 @@ TEST(LiggghtsDeck, PrepareDeckHasTheSceneAndTheTraps) {
   const std::string deck = prepare_deck(small_scene(), o);
   for (const char* cmd :
        {"units si", "atom_style granular", "processors * * 1", "newton off", "communicate single vel yes",
-        "create_box 3 domain", "pair_style gran model hertz tangential history rolling_friction cdt",
-        "fix floor beads wall/gran model hertz tangential history rolling_friction cdt primitive type 3 zplane 0.0",
-        "fix cylinder beads wall/gran model hertz tangential history rolling_friction cdt primitive type 3 zcylinder 0.06",
+        "create_box 3 domain", "pair_style gran model hertz tangential history rolling_friction cdt limitForce on",
+        "fix floor beads wall/gran model hertz tangential history rolling_friction cdt primitive type 3 zplane 0.0 limitForce on",
+        "fix cylinder beads wall/gran model hertz tangential history rolling_friction cdt primitive type 3 zcylinder 0.06 0.0 0.0 limitForce on",
         "fix integrate all nve/sphere", "write_restart bed.restart", "dump bed beads custom 1 bed.dump id type x y z radius",
         "fix m5 all property/global coefficientRollingFriction peratomtypepair 3 0.1"})
     EXPECT_NE(deck.find(cmd), std::string::npos) << cmd;
@@ -135,6 +135,9 @@ TEST(LiggghtsDeck, ImpactDeckFromDataAndTheRestartTraps) {
   EXPECT_NE(from_data.find("variable a equal -fcm(projectile,z)/mass(projectile)"), std::string::npos);
   EXPECT_NE(from_data.find("fix trajectory all print 12 "), std::string::npos);
   EXPECT_NE(from_data.find("\nrun 120 pre no post no"), std::string::npos);
+  // The walls hold the projectile too, as in the embedded engine.
+  EXPECT_NE(from_data.find("fix floor all wall/gran model hertz tangential history rolling_friction cdt "
+                           "primitive type 3 zplane 0.0 limitForce on"), std::string::npos);
 
   // A deck continuing a bed from its restart: processors before read_restart (or every bead
   // can land on one rank), communicate and newton again after it (not restored).
@@ -217,16 +220,14 @@ TEST(LiggghtsBridge, SameSceneBothEnginesAgree) {
   GTEST_SKIP() << "not under the sanitizers";
 #endif
   // A 1,232-bead bed (a 14 cm container, 7 cm of beads, the small scene's 4 cm sphere) at 1 g,
-  // prepared once by the embedded DEM; the same impacts (1 m/s, five impact points) in both engines.
-  // Without rolling friction: there the two contact laws are the same law (Hertz with the damping
-  // converted, Mindlin with history, Coulomb); LIGGGHTS's cdt rolling torque differs from the
-  // embedded one (no stop cap, elastic normal force) and its effect is measured in docs/dem.md.
+  // prepared once by the embedded DEM with the default contact parameters (rolling friction 0.1);
+  // the same impacts (1 m/s, five impact points) in both engines, which run one contact law
+  // (Hertz with the damping converted and never pulling, Mindlin with history as LIGGGHTS applies
+  // it, cdt rolling resistance: docs/dem.md "Contact law").
   static Bed bed = [] {
     Scene s = small_scene();
     s.container_diameter_m = 0.14;
     s.bed_depth_m = 0.07;
-    for (PairLaw* l : {&s.contact.bead_bead, &s.contact.bead_wall, &s.contact.bead_projectile})
-      l->rolling_friction = 0.0;
     PrepareOptions o;
     o.seed = 5;
     o.threads = 2;
@@ -257,7 +258,7 @@ TEST(LiggghtsBridge, SameSceneBothEnginesAgree) {
     t_e += e.summary.t_stop_s / n, t_l += l.summary.t_stop_s / n;
   }
   // The acceptance bands (a bed of granular contacts is chaotic: the two engines' round-off
-  // and their differences in rolling friction details make each impact differ; five are averaged).
+  // makes each impact's later contacts differ; five are averaged).
   EXPECT_NEAR(z_e, z_l, 0.10 * z_l) << "z_stop embedded " << z_e << " m, LIGGGHTS " << z_l << " m";
   EXPECT_NEAR(t_e, t_l, 0.15 * t_l) << "t_stop embedded " << t_e << " s, LIGGGHTS " << t_l << " s";
 }

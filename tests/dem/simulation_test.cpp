@@ -163,7 +163,8 @@ Simulation gas(double skin, int threads, std::uint32_t seed = 7) {
         const double r = 0.5 * d * (0.95 + 0.1 * u(rng));
         b.add({(ix - 3.5) * 0.98 * d + 0.001 * u(rng), (iy - 3.5) * 0.98 * d + 0.001 * u(rng),
                0.006 + iz * 0.98 * d},
-              r, {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5});
+              r, {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5},
+              {100.0 * (u(rng) - 0.5), 100.0 * (u(rng) - 0.5), 100.0 * (u(rng) - 0.5)});   // spin: lever arms count
       }
   Body p;
   p.pos = {0.0, 0.0, 0.14};
@@ -194,8 +195,10 @@ TEST(Neighbours, ForcesMatchABruteForceSum) {
       if (dist >= rs) continue;
       const Vec3 nrm = (1.0 / dist) * d;
       const double mi = sim.bead_mass(i), mj = sim.bead_mass(j);
+      const double half = 0.5 * (rs - dist);   // contact point: the middle of the overlap
       const Vec3 v_rel = Vec3{b.vx[i] - b.vx[j], b.vy[i] - b.vy[j], b.vz[i] - b.vz[j]} -
-                         cross(b.r[i] * Vec3{b.wx[i], b.wy[i], b.wz[i]} + b.r[j] * Vec3{b.wx[j], b.wy[j], b.wz[j]}, nrm);
+                         cross((b.r[i] - half) * Vec3{b.wx[i], b.wy[i], b.wz[i]} +
+                                   (b.r[j] - half) * Vec3{b.wx[j], b.wy[j], b.wz[j]}, nrm);
       ContactHistory h;
       const ContactForce cf = hertz_mindlin_force(pc, rs - dist, b.r[i] * b.r[j] / rs, mi * mj / (mi + mj),
                                                   nrm, v_rel, h, sim.options().time_step_s);

@@ -1,6 +1,8 @@
 // Soft-sphere contact law of the embedded DEM: Hertz normal force with restitution damping,
 // Mindlin tangential spring with contact history and Coulomb limit, constant-torque rolling
-// resistance (docs/dem.md). The parameters of a scene (materials and pair laws) live in one
+// resistance (docs/dem.md): the law of LIGGGHTS's `model hertz tangential history
+// rolling_friction cdt limitForce on`, so that a deck written from the same parameters runs the
+// same physics. The parameters of a scene (materials and pair laws) live in one
 // struct, ContactParameters, so that a second engine (a LIGGGHTS deck) can be written from the
 // same numbers; the per-contact force code below only sees the derived PairCoefficients.
 #pragma once
@@ -58,6 +60,8 @@ struct PairCoefficients {
   double damping = 0.0;         // c of gamma_n = c sqrt(m* k_n), from the restitution
   double friction = 0.0;
   double rolling_friction = 0.0;
+  double kt_over_kn = 0.0;          // k_t / k_n = 6 G* / E*
+  double tangential_damping = 0.0;  // gamma_t / sqrt(m* k_n) = c sqrt(4 G* / E*) (LIGGGHTS's ratio)
 };
 PairCoefficients pair_coefficients(const Material& a, const Material& b, const PairLaw& law);
 
@@ -94,55 +98,57 @@ struct ContactHistory {
 };
 
 struct ContactForce {
-  Vec3 force;        // on body i, from body j
-  double normal = 0.0;   // |F_n| [N] (for the rolling torque)
+  Vec3 force;            // on body i, from body j
+  double normal = 0.0;   // |F_n| [N], damping included (the Coulomb limit's load)
+  double elastic = 0.0;  // k_n delta [N] (the rolling torque's load)
 };
 
 // Force on body i from body j. n: unit vector from j to i; overlap delta > 0 [m]; v_rel: velocity
-// of i's contact point relative to j's [m/s]; the history is advanced by dt.
+// of i's contact point relative to j's [m/s]; the history is advanced by dt. The tangential part
+// is the one LIGGGHTS's `tangential history` applies, so that both engines run one law
+// (docs/dem.md "Contact law"): the spring advanced by v_t dt and projected onto the current
+// tangent plane; sliding when the spring force alone exceeds mu |F_n|, and then the force is the
+// spring's, scaled onto the limit, without damping.
 inline ContactForce hertz_mindlin_force(const PairCoefficients& pc, double delta, double r_eff,
                                         double m_eff, Vec3 n, Vec3 v_rel, ContactHistory& h,
                                         double dt) {
   const double sqrt_rd = std::sqrt(r_eff * delta);
   const double k_n = (4.0 / 3.0) * pc.e_eff_Pa * sqrt_rd;
+  const double f_el = k_n * delta;
   const double v_n = dot(v_rel, n);
-  double f_n = k_n * delta - pc.damping * std::sqrt(m_eff * k_n) * v_n;
+  const double sqrt_mk = std::sqrt(m_eff * k_n);
+  double f_n = f_el - pc.damping * sqrt_mk * v_n;
   if (f_n < 0.0) f_n = 0.0;   // a contact pushes, never pulls (no cohesion)
 
   const Vec3 v_t = v_rel - v_n * n;
-  // Rotate the stored spring into the current tangent plane, keeping its length.
-  const double xi_len = norm(h.xi);
-  Vec3 xi = h.xi - dot(h.xi, n) * n;
-  const double xi_proj = norm(xi);
-  if (xi_proj > 0.0) xi = (xi_len / xi_proj) * xi;
-  xi = xi + dt * v_t;
-
-  const double k_t = 8.0 * pc.g_eff_Pa * sqrt_rd;
-  // gamma_t / gamma_n = sqrt(2/3) sqrt(k_t / k_n): the ratio LIGGGHTS's hertz model uses.
-  const double gamma_t = pc.damping * std::sqrt(2.0 / 3.0) * std::sqrt(m_eff * k_t);
-  Vec3 f_t = -1.0 * (k_t * xi + gamma_t * v_t);
-  const double f_t_len = norm(f_t);
+  Vec3 xi = h.xi + dt * v_t;
+  xi = xi - dot(xi, n) * n;
+  const double k_t = pc.kt_over_kn * k_n;   // 8 G* sqrt(R* delta)
   const double f_max = pc.friction * f_n;
-  if (f_t_len > f_max) {
-    // Sliding: the force sits on the Coulomb limit and the spring is what would give it.
-    f_t = (f_t_len > 0.0 ? f_max / f_t_len : 0.0) * f_t;
-    xi = (-1.0 / k_t) * (f_t + gamma_t * v_t);
+  const double xi2 = dot(xi, xi);
+  Vec3 f_t;
+  if (k_t * k_t * xi2 > f_max * f_max) {
+    // Sliding: the spring is shortened to what the Coulomb limit allows, and that is the force.
+    xi = (f_max / (k_t * std::sqrt(xi2))) * xi;
+    f_t = (-k_t) * xi;
+  } else {
+    f_t = -1.0 * (k_t * xi + (pc.tangential_damping * sqrt_mk) * v_t);
   }
   h.xi = xi;
-  return {f_n * n + f_t, f_n};
+  return {f_n * n + f_t, f_n, f_el};
 }
 
-// Rolling resistance torque on body i: magnitude mu_r R* |F_n| against the relative angular
-// velocity w_rel = w_i - w_j, but never more than what stops w_rel within one step (so that a
-// constant torque does not make a resting contact spin back and forth).
-inline Vec3 rolling_torque(const PairCoefficients& pc, double r_eff, double f_n, Vec3 w_rel,
-                           double i_red, double dt) {
-  const double w = norm(w_rel);
-  if (w <= 0.0) return {};
-  double t = pc.rolling_friction * r_eff * f_n;
-  const double t_stop = i_red * w / dt;
-  if (t > t_stop) t = t_stop;
-  return (-t / w) * w_rel;
+// Rolling resistance torque on body i (LIGGGHTS's `rolling_friction cdt`, the same law in both
+// engines): magnitude mu_r R* k_n delta against the relative angular velocity w_rel = w_i - w_j,
+// its component about the normal n removed (no torsion). Body j gets the opposite torque. It is not
+// capped: on a contact at rest the torque flips with the spin from step to step, a jitter of
+// amplitude |T| dt / I, as in LIGGGHTS.
+inline Vec3 rolling_torque(const PairCoefficients& pc, double r_eff, double f_elastic, Vec3 w_rel,
+                           Vec3 n) {
+  const double w2 = dot(w_rel, w_rel);
+  if (!(w2 > 0.0)) return {};
+  const Vec3 t = (-pc.rolling_friction * r_eff * f_elastic / std::sqrt(w2)) * w_rel;
+  return t - dot(t, n) * n;
 }
 
 }  // namespace regolith::dem

@@ -83,7 +83,9 @@ class Simulation {
   void rebuild_projectile_list();
   void compute_forces();
 
-  PairCoefficients bb_, bw_, bp_;
+  void projectile_wall_forces(Vec3& f, Vec3& t);
+
+  PairCoefficients bb_, bw_, bp_, pw_;
   Container c_;
   Beads b_;
   std::optional<Body> p_;
@@ -97,8 +99,8 @@ class Simulation {
   // Verlet half list in CSR form: pairs k in [start_[i], start_[i+1]) are (i, nbr_[k]), j > i.
   std::vector<std::uint32_t> start_, nbr_;
   std::vector<ContactHistory> hist_;
-  // Per pair results of the last force pass: force on i, n x F_t, rolling torque on i.
-  std::vector<Vec3> pair_f_, pair_c_, pair_roll_;
+  // Per pair results of the last force pass: force on i, torques on i and on j.
+  std::vector<Vec3> pair_f_, pair_ti_, pair_tj_;
   // Reverse incidence: pairs where a bead is the j, in ascending pair order.
   std::vector<std::uint32_t> rstart_, rpair_;
   std::vector<double> x0_, y0_, z0_;                   // positions at the last build
@@ -112,7 +114,8 @@ class Simulation {
   // Projectile list: candidate beads (ascending), histories, per-contact results.
   std::vector<std::uint32_t> pnbr_;
   std::vector<ContactHistory> phist_;
-  std::vector<Vec3> p_f_, p_c_, p_roll_;               // force on the projectile, n x F_t, roll
+  std::vector<Vec3> p_f_, p_tp_, p_tb_;                // force on the projectile, torques on it and the bead
+  ContactHistory p_floor_hist_, p_wall_hist_;          // projectile-wall springs
   std::vector<std::int32_t> pslot_;                    // per bead: index in pnbr_ or -1
   Vec3 p_build_pos_;
   Vec3 pf_, pt_;                                       // projectile force and torque
