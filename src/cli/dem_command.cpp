@@ -205,7 +205,7 @@ SceneChoice scene_from_flags(const po::variables_map& vm, double gravity) {
 // Simulated time a preparation is expected to need: the inserted column's fall, then about five
 // grain free-fall times per relaxation stage.
 double prepare_time_estimate_s(const dem::Scene& s, const dem::PrepareOptions& o) {
-  const double column = 1.7 * s.bed_depth_m;   // the lattice is ~0.36 full, the bed ~0.6
+  const double column = dem::insertion_region(s).z_hi_m;   // the inserted cloud's top
   double t = std::sqrt(2.0 * column / o.settle_gravity_mps2) + 0.15;
   const double ratio = o.settle_gravity_mps2 / o.gravity_mps2;
   if (std::abs(std::log(ratio)) > 1e-12) {

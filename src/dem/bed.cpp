@@ -14,45 +14,77 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Jittered lattice in the cylinder, layer after layer, until `count` beads: random radii, random
-// lateral jitter and small random velocities (seeded), no overlaps by construction.
-Beads insert_beads(const Scene& s, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const std::size_t count = s.bead_count();
-  const double d_max = s.bead_diameter_m * (1.0 + s.bead_size_spread);
-  const double a = 1.12 * d_max;                      // lattice spacing
-  const double jitter = 0.5 * (a - d_max);            // keeps neighbours apart
-  const double rc = 0.5 * s.container_diameter_m - 0.5 * a;
-  std::vector<std::pair<double, double>> sites;
-  const int nside = static_cast<int>(rc / a) + 1;
-  for (int i = -nside; i <= nside; ++i)
-    for (int j = -nside; j <= nside; ++j) {
-      const double x = i * a, y = j * a;
-      if (std::hypot(x, y) <= rc - jitter) sites.push_back({x, y});
-    }
-  if (sites.empty()) sites.push_back({0.0, 0.0});
-  Beads b;
-  double v0 = 0.05;   // [m/s] random initial speeds so the bed does not fall as a crystal
-  for (int layer = 0; b.size() < count; ++layer) {
-    const double z = 0.5 * a + layer * a;
-    for (const auto& [x, y] : sites) {
-      if (b.size() >= count) break;
-      const double r = 0.5 * s.bead_diameter_m * (1.0 + s.bead_size_spread * (2.0 * u(rng) - 1.0));
-      b.add({x + jitter * (2.0 * u(rng) - 1.0), y + jitter * (2.0 * u(rng) - 1.0),
-             z + jitter * (2.0 * u(rng) - 1.0)},
-            r, {v0 * (2.0 * u(rng) - 1.0), v0 * (2.0 * u(rng) - 1.0), v0 * (2.0 * u(rng) - 1.0)});
-    }
-  }
-  return b;
-}
-
 double mean_bead_mass(const Scene& s) {
   const double r = 0.5 * s.bead_diameter_m;
   return s.contact.bead.density_kgpm3 * 4.0 / 3.0 * kPi * r * r * r;
 }
 
 }  // namespace
+
+InsertionRegion insertion_region(const Scene& s) {
+  const double d = s.bead_diameter_m, d_max = d * (1.0 + s.bead_size_spread);
+  InsertionRegion g;
+  g.radius_m = 0.5 * s.container_diameter_m - 0.6 * d_max;
+  const double v_beads = static_cast<double>(s.bead_count()) * kPi / 6.0 * d * d * d *
+                         (1.0 + s.bead_size_spread * s.bead_size_spread);
+  g.z_lo_m = 0.6 * d_max;
+  // A fifth of the region: the centres, which keep a radius from its walls, see about 0.8 of
+  // its volume in a 12 cm container, so the last beads still find a place in a few tries.
+  g.z_hi_m = g.z_lo_m + v_beads / (0.2 * kPi * g.radius_m * g.radius_m);
+  return g;
+}
+
+Beads insert_beads(const Scene& s, std::uint64_t seed) {
+  // Random sequential insertion with a hash grid of cells one largest diameter wide: each new
+  // bead is checked against the beads of the 27 cells around it. Written here because it is a
+  // dozen lines over the engine's own types; LIGGGHTS's insert/pack does the same in its deck.
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const InsertionRegion g = insertion_region(s);
+  const std::size_t count = s.bead_count();
+  const double d_max = s.bead_diameter_m * (1.0 + s.bead_size_spread);
+  const double cell = d_max;
+  const int nxy = static_cast<int>(2.0 * g.radius_m / cell) + 3;
+  const int nz = static_cast<int>((g.z_hi_m - g.z_lo_m) / cell) + 3;
+  std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(nxy) * nxy * nz);
+  auto cell_of = [&](double x, double y, double z, int& cx, int& cy, int& cz) {
+    cx = static_cast<int>((x + g.radius_m) / cell) + 1;
+    cy = static_cast<int>((y + g.radius_m) / cell) + 1;
+    cz = static_cast<int>((z - g.z_lo_m) / cell) + 1;
+  };
+  Beads b;
+  for (std::size_t n = 0; n < count; ++n) {
+    const double r = 0.5 * s.bead_diameter_m * (1.0 + s.bead_size_spread * (2.0 * u(rng) - 1.0));
+    bool placed = false;
+    for (int attempt = 0; attempt < 500 && !placed; ++attempt) {
+      // Uniform in the disc the centre may take (the bead inside the region), and in height.
+      const double rho = (g.radius_m - r) * std::sqrt(u(rng)), phi = 2.0 * kPi * u(rng);
+      const double x = rho * std::cos(phi), y = rho * std::sin(phi);
+      const double z = g.z_lo_m + r + (g.z_hi_m - g.z_lo_m - 2.0 * r) * u(rng);
+      int cx, cy, cz;
+      cell_of(x, y, z, cx, cy, cz);
+      bool free = true;
+      for (int dz = -1; dz <= 1 && free; ++dz)
+        for (int dy = -1; dy <= 1 && free; ++dy)
+          for (int dx = -1; dx <= 1 && free; ++dx)
+            for (std::uint32_t j : grid[(static_cast<std::size_t>(cz + dz) * nxy + (cy + dy)) * nxy + (cx + dx)]) {
+              const double ex = x - b.x[j], ey = y - b.y[j], ez = z - b.z[j], rs = r + b.r[j];
+              if (ex * ex + ey * ey + ez * ez < rs * rs) {
+                free = false;
+                break;
+              }
+            }
+      if (!free) continue;
+      grid[(static_cast<std::size_t>(cz) * nxy + cy) * nxy + cx].push_back(static_cast<std::uint32_t>(b.size()));
+      b.add({x, y, z}, r);
+      placed = true;
+    }
+    if (!placed)
+      throw std::runtime_error("bead insertion: no free place for bead " + std::to_string(n + 1) + " of " +
+                               std::to_string(count) + " in 500 tries");
+  }
+  return b;
+}
 
 BedMeasures measure_bed(const Scene& s, const Beads& b) {
   BedMeasures m;
@@ -145,7 +177,7 @@ Bed prepare_bed(const Scene& s, const PrepareOptions& opt) {
   bed.measures = measure_bed(s, bed.beads);
   bed.measures.mean_overlap_ratio = sim.mean_overlap_ratio();
   std::ostringstream m;
-  m << "jittered-lattice insertion (seed " << opt.seed << "), settled at "
+  m << "random insertion (seed " << opt.seed << "), settled at "
     << shortest_number(opt.settle_gravity_mps2) << " m/s^2, relaxed in " << stages.size() - 1
     << " stage(s) to " << shortest_number(opt.gravity_mps2) << " m/s^2";
   bed.method = m.str();

@@ -160,12 +160,9 @@ std::string prepare_deck(const Scene& s, const PrepareOptions& o, const DeckFile
   const std::size_t count = s.bead_count();
   const double d = s.bead_diameter_m, d_max = d * (1.0 + s.bead_size_spread);
   const double rc = 0.5 * s.container_diameter_m;
-  // Insertion region: the cylinder less one bead, tall enough that the beads fill 0.25 of it
-  // (random sequential insertion with overlap checks stalls above ~0.3).
-  const double r_ins = rc - 0.6 * d_max;
-  const double v_beads = static_cast<double>(count) * kPi / 6.0 * d * d * d * (1.0 + s.bead_size_spread * s.bead_size_spread);
-  const double h_ins = v_beads / (0.25 * kPi * r_ins * r_ins);
-  const double box_top = h_ins + 2.0 * d_max;
+  // The embedded engine's insertion region (bed.h): a cloud a fifth full that falls.
+  const InsertionRegion g = insertion_region(s);
+  const double box_top = g.z_hi_m + 2.0 * d_max;
   std::ostringstream k;
   k << liggghts_header(s, box_top, dt, "");
   k << "group beads type 1\n" << walls(s, "beads");
@@ -180,8 +177,8 @@ std::string prepare_deck(const Scene& s, const PrepareOptions& o, const DeckFile
   k << "fix pdd all particledistribution/discrete/numberbased " << liggghts_seed(o.seed, 1) << " " << classes;
   for (int i = 0; i < classes; ++i) k << " pts" << i + 1 << " " << num(1.0 / classes);
   k << "\n"
-    << "region insertion cylinder z 0.0 0.0 " << num(r_ins) << " " << num(0.6 * d_max) << " "
-    << num(h_ins + 0.6 * d_max) << " units box\n"
+    << "region insertion cylinder z 0.0 0.0 " << num(g.radius_m) << " " << num(g.z_lo_m) << " "
+    << num(g.z_hi_m) << " units box\n"
     << "fix ins beads insert/pack seed " << liggghts_seed(o.seed, 2)
     << " distributiontemplate pdd maxattempt 500 insert_every once overlapcheck yes all_in yes"
     << " vel constant 0.0 0.0 0.0 region insertion particles_in_region " << count << "\n"

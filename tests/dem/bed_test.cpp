@@ -77,15 +77,21 @@ TEST(BedFile, DamageAndWrongVersionAreRejected) {
 }
 
 TEST(PrepareBed, PackingFractionOfGlassBeads) {
-  // The packing fraction needs a bed deeper and wider than the CI one: REGOLITH_DEM_FULL=1.
+  // The packing fraction needs a bed deeper and wider than the CI one: REGOLITH_DEM_FULL=1
+  // (2,873 beads, a 20 cm container with 8 cm of beads, two seeds: about 40 s).
   if (!std::getenv("REGOLITH_DEM_FULL")) GTEST_SKIP() << "set REGOLITH_DEM_FULL=1";
-  PrepareOptions o;
-  o.seed = 5;
-  const Bed b = prepare_bed(small_scene(), o);
-  EXPECT_TRUE(b.settled);
-  // The required range for poured glass beads (about 0.58-0.64), widened by 0.02 for a 12-bead-wide container's wall layer.
-  EXPECT_GT(b.measures.packing_fraction, 0.56);
-  EXPECT_LT(b.measures.packing_fraction, 0.64);
+  Scene s = small_scene();
+  s.container_diameter_m = 0.2;
+  s.bed_depth_m = 0.08;
+  for (std::uint64_t seed : {5u, 6u}) {
+    PrepareOptions o;
+    o.seed = seed;
+    const Bed b = prepare_bed(s, o);
+    EXPECT_TRUE(b.settled);
+    // The range expected of poured glass beads (about 0.58-0.64).
+    EXPECT_GT(b.measures.packing_fraction, 0.58) << "seed " << seed;
+    EXPECT_LT(b.measures.packing_fraction, 0.64) << "seed " << seed;
+  }
 }
 
 }  // namespace

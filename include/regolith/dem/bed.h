@@ -30,6 +30,20 @@ struct PrepareOptions {
   const std::atomic<bool>* interrupt = nullptr;
 };
 
+// Where the beads are inserted, in both engines: the cylinder less 0.6 of the largest bead's
+// diameter, from 0.6 d_max above the floor, tall enough that the beads fill a fifth of it
+// (random sequential insertion with overlap checks stalls above about 0.3; a loose, tall cloud
+// that falls onto the floor packs to a glass-bead density, a lattice does not: docs/dem.md).
+struct InsertionRegion {
+  double radius_m = 0.0, z_lo_m = 0.0, z_hi_m = 0.0;
+};
+InsertionRegion insertion_region(const Scene& s);
+
+// The beads of a scene, inserted at random without overlaps in the region above, at rest: radii
+// uniform in d (1 +/- spread), positions uniform, seeded. Throws if a bead finds no place in 500
+// tries (a region that dense is a defect of the region, not of the seed).
+Beads insert_beads(const Scene& s, std::uint64_t seed);
+
 // Bulk measures of a bed, over its inner part (away from walls, floor and surface).
 struct BedMeasures {
   double surface_top_m = 0.0;     // highest bead top
