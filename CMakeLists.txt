@@ -99,6 +99,7 @@ add_library(regolith_cli
   src/cli/sensitivity_command.cpp
   src/cli/csv.cpp
   src/cli/dem_command.cpp
+  src/cli/dem_telemetry.cpp
   src/cli/telemetry_command.cpp
   src/cli/telemetry_invert.cpp)
 target_include_directories(regolith_cli PUBLIC include)

@@ -48,6 +48,8 @@ regolith_test(dem_tests
   dem/liggghts_test.cpp
   cli/dem_command_test.cpp)
 target_link_libraries(dem_tests PRIVATE regolith_dem)
+# dem impact and sweep measured through the telemetry layer (src/cli/dem_telemetry.cpp).
+target_sources(dem_tests PRIVATE cli/dem_telemetry_test.cpp)
 regolith_test(telemetry_cli_tests
   cli/telemetry_command_test.cpp)
 regolith_test(telemetry_tests

@@ -9,8 +9,10 @@
 #include <csignal>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
+#include "regolith/cli/dem_telemetry.h"
 #include "regolith/cli/errors.h"
 #include "regolith/cli/output.h"
 #include "regolith/dem/bed.h"
@@ -426,17 +428,27 @@ std::string impact_usage() {
          "Appendix B) or at the time cap. Depth z from first contact [m], t [s], a [m/s^2] kinematic,\n"
          "positive downward; the trace (10 kHz) is trace v1 (docs/cli.md). Keys: z_stop [m], t_stop\n"
          "[s], a_peak [m/s^2, peak deceleration], particles, steps, wall_s, particle_steps_per_s.\n"
+         "z_stop, t_stop and a_peak are measured by the telemetry layer from the trace (the numbers\n"
+         "`regolith telemetry FILE.csv` prints for the --trace file): t_stop and z_stop where the v\n"
+         "column crosses v* = 1e-2 after the speed peak, a_peak the largest filtered deceleration\n"
+         "(Butterworth, 50.49 / t*); `extraction` names the method, `flags` carries telemetry's flags:\n"
+         "truncated (time cap reached still moving: z_stop and t_stop null), rebound (z_stop the\n"
+         "deepest point), clipped, unmeasured (a trace it cannot measure, e.g. under 16 rows: all\n"
+         "three null). a_peak_unfiltered is the largest raw deceleration sample.\n"
          "The same seed and thread count give a bitwise identical trace. SIGINT stops at a sample:\n"
          "the trace so far and a checkpoint (bed file with the projectile) are written, exit 130.\n\n"
          "Example:\n"
          "  regolith dem impact --bed small.bed --froude 1 --trace impact.csv --format json\n\n";
 }
 
-Json impact_json(const dem::ImpactResult& r, const dem::Bed& bed) {
+Json number_or_null(const std::optional<double>& x) { return x ? Json(*x) : Json(nullptr); }
+
+// z_stop, t_stop and a_peak as the telemetry layer measures the run's trace (dem_telemetry.h).
+Json impact_json(const dem::ImpactResult& r, const DemTraceMeasurement& m, const dem::Bed& bed) {
   Json j;
-  j["z_stop"] = r.summary.z_stop_m;
-  j["t_stop"] = r.summary.t_stop_s;
-  j["a_peak"] = r.summary.a_peak_mps2;
+  j["z_stop"] = number_or_null(m.z_stop_m);
+  j["t_stop"] = number_or_null(m.t_stop_s);
+  j["a_peak"] = number_or_null(m.a_peak_mps2);
   j["particles"] = r.particles;
   j["steps"] = r.steps;
   j["wall_s"] = r.wall_s;
@@ -445,8 +457,10 @@ Json impact_json(const dem::ImpactResult& r, const dem::Bed& bed) {
   j["froude"] = r.froude;
   j["velocity_mps"] = r.velocity_mps;
   j["gravity_mps2"] = r.gravity_mps2;
-  j["z_stop_over_d"] = r.summary.z_stop_m / r.diameter_m;
-  j["t_stop_scaled"] = r.summary.t_stop_s / std::sqrt(r.diameter_m / r.gravity_mps2);
+  j["z_stop_over_d"] = m.z_stop_m ? Json(*m.z_stop_m / r.diameter_m) : Json(nullptr);
+  j["t_stop_scaled"] = m.t_stop_s ? Json(*m.t_stop_s / std::sqrt(r.diameter_m / r.gravity_mps2)) : Json(nullptr);
+  // The largest raw deceleration sample (dem::summarize_trace), beside the filtered a_peak.
+  j["a_peak_unfiltered"] = r.summary.a_peak_mps2;
   j["time_step_s"] = r.time_step_s;
   j["time_cap_s"] = r.time_cap_s;
   j["impact_point_m"] = {r.impact_x_m, r.impact_y_m};
@@ -454,6 +468,9 @@ Json impact_json(const dem::ImpactResult& r, const dem::Bed& bed) {
   j["depth_reference"] = "first contact";
   j["scene"] = bed.scene.name;
   j["method"] = "embedded DEM (Hertz-Mindlin, rolling resistance; end: v* < 1e-2 after the speed peak)";
+  j["extraction"] = m.extraction;
+  j["flags"] = m.flags;
+  j["messages"] = m.messages;
   return j;
 }
 
@@ -523,13 +540,16 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
     r = dem::run_impact(bed, o);
   }
   bar.finish();
-  if (vm.count("trace"))
-    write_file_atomically(vm["trace"].as<std::string>(), lig ? dem::liggghts_trace_csv(r) : dem::trace_csv(r), "--trace");
+  // One trace text: the file --trace writes and what the telemetry layer measures.
+  const std::string trace_text = dem_trace_text(r, lig);
+  if (vm.count("trace")) write_file_atomically(vm["trace"].as<std::string>(), trace_text, "--trace");
   std::string checkpoint;
   if (vm.count("checkpoint")) checkpoint = vm["checkpoint"].as<std::string>();
   else if (r.status == "interrupted") checkpoint = vm["bed"].as<std::string>() + ".checkpoint";
   if (!checkpoint.empty()) write_file_atomically(checkpoint, dem::serialize_bed(r.checkpoint), "--checkpoint");
-  Json j = impact_json(r, bed);
+  const DemTraceMeasurement m =
+      measure_dem_trace(r, trace_text, vm.count("trace") ? vm["trace"].as<std::string>() : "the impact's trace");
+  Json j = impact_json(r, m, bed);
   if (lig) {
     j["method"] = "LIGGGHTS 3.8 (Hertz, tangential history, rolling friction cdt; end: v* < 1e-2 after the speed peak)";
     j["engine"] = "liggghts";
@@ -538,15 +558,17 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
     out << j.dump(2) << '\n';
   } else {
     std::vector<std::vector<std::string>> rows;
-    for (auto& [k, v] : j.items()) rows.push_back({k, v.is_string() ? v.get<std::string>() : v.dump()});
+    for (auto& [k, v] : j.items())
+      if (k != "messages") rows.push_back({k, v.is_string() ? v.get<std::string>() : v.dump()});
     out << render_table({"quantity", "value"}, rows, false);
   }
+  for (const std::string& line : m.messages) err << "warning: " << line << '\n';
   if (r.status == "interrupted") {
     err << "regolith dem impact: interrupted at t = " << rounded_number(r.checkpoint.time_s, 4)
         << " s; trace and checkpoint " << checkpoint << " hold the state there\n";
     return kExitInterrupted;
   }
-  if (r.status == "time_cap") err << "warning: the time cap was reached before v* < 1e-2; z_stop and t_stop are the last sample's\n";
+  if (r.status == "time_cap") err << "warning: the time cap was reached before v* < 1e-2\n";
   return kExitOk;
 }
 
@@ -597,8 +619,10 @@ int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     out << "Usage: regolith dem sweep --froude LO:HI:N --gravity G1,G2 [--scene auto|small|paper] [--out FILE.csv]\n\n"
            "Prepares one bed per gravity (auto: sized for the largest Fr) and runs one impact per Froude\n"
            "number on it. CSV columns: fr, z_stop_over_d, gravity_mps2, t_stop_scaled, z_stop [m],\n"
-           "t_stop [s], a_peak [m/s^2], velocity_mps, diameter_m, mass_kg, status, seed, beads, method;\n"
-           "ready for calibration against the forward model.\n\n"
+           "t_stop [s], a_peak [m/s^2], velocity_mps, diameter_m, mass_kg, status, seed, beads, method,\n"
+           "flags, extraction; ready for calibration against the forward model. z_stop, t_stop and\n"
+           "a_peak are measured from each trace by the telemetry layer, as in dem impact; a cell is\n"
+           "empty where it reports none (flags: truncated, unmeasured).\n\n"
            "Example:\n"
            "  regolith dem sweep --froude 0:10:11 --gravity 9.81,0.1 --scene small --out sweep.csv\n\n"
         << desc << "\n";
@@ -608,7 +632,7 @@ int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   const std::vector<double> gs = parse_list("gravity", vm["gravity"].as<std::string>());
   const std::uint64_t seed = seed_flag(vm);
   const int threads = threads_flag(vm);
-  std::string csv = "fr,z_stop_over_d,gravity_mps2,t_stop_scaled,z_stop,t_stop,a_peak,velocity_mps,diameter_m,mass_kg,status,seed,beads,method\n";
+  std::string csv = "fr,z_stop_over_d,gravity_mps2,t_stop_scaled,z_stop,t_stop,a_peak,velocity_mps,diameter_m,mass_kg,status,seed,beads,method,flags,extraction\n";
   ProgressBar bar(err, !vm.count("quiet"));
   InterruptGuard guard;
   for (double g : gs) {
@@ -646,16 +670,28 @@ int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
       bar.finish();
       if (r.status == "interrupted") break;
       const double D = r.diameter_m;
+      const DemTraceMeasurement m = measure_dem_trace(
+          r, dem_trace_text(r, false), "impact Fr " + exact_number(frs[i]) + " at g " + exact_number(g));
+      // An empty cell where the telemetry layer reports no value (the flags column says why).
+      auto scaled = [](const std::optional<double>& x, double unit) {
+        return x ? std::optional<double>(*x / unit) : std::nullopt;
+      };
       std::string row;
       append_exact_number(row, r.froude);
-      for (double v : {r.summary.z_stop_m / D, g, r.summary.t_stop_s / std::sqrt(D / g), r.summary.z_stop_m,
-                       r.summary.t_stop_s, r.summary.a_peak_mps2, r.velocity_mps, D, r.mass_kg}) {
+      for (const std::optional<double>& v :
+           {scaled(m.z_stop_m, D), std::optional<double>(g), scaled(m.t_stop_s, std::sqrt(D / g)), m.z_stop_m,
+            m.t_stop_s, m.a_peak_mps2, std::optional<double>(r.velocity_mps), std::optional<double>(D),
+            std::optional<double>(r.mass_kg)}) {
         row += ',';
-        append_exact_number(row, v);
+        if (v) append_exact_number(row, *v);
       }
+      std::string flags;
+      for (const std::string& f : m.flags) flags += (flags.empty() ? "" : ";") + f;
       row += "," + r.status + "," + std::to_string(o.seed) + "," + std::to_string(bed.beads.size()) +
-             ",embedded DEM scene " + sc.scene.name + "\n";
+             ",embedded DEM scene " + sc.scene.name + "," + csv_field(flags) + "," + csv_field(m.extraction) + "\n";
       csv += row;
+      for (const std::string& line : m.messages)
+        err << "warning: g " << rounded_number(g, 4) << ", Fr " << rounded_number(frs[i], 4) << ": " << line << '\n';
     }
     if (g_interrupt.load()) break;
   }
