@@ -41,6 +41,15 @@ std::string slurp(const fs::path& path) {
   return s.str();
 }
 
+fs::path bed_dir() {
+  return fs::temp_directory_path() / ("regolith_dem_telemetry_test_" + std::to_string(::getpid()) + "_bed");
+}
+// The shared bed goes when the test program ends.
+struct RemoveBed : ::testing::Environment {
+  void TearDown() override { fs::remove_all(bed_dir()); }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveBed = ::testing::AddGlobalTestEnvironment(new RemoveBed);
+
 // The 230-bead bed of the CI tests (8 cm container, 4 cm fill, 4 cm sphere), prepared once.
 const std::string& tiny_bed() {
   static const std::string path = [] {
