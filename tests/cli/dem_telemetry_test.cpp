@@ -128,7 +128,7 @@ TEST(DemTelemetry, ImpactReportsWhatRegolithTelemetryMeasuresOfItsTrace) {
 }
 
 TEST(DemTelemetry, TimeCappedRunIsReportedTruncatedWithoutAStop) {
-  // At 10 ms the sphere still decelerates at about 50 m/s^2 (v about 0.05 m/s): no arrest yet.
+  // At 10 ms the sphere still decelerates hard (tens of m/s^2, at a few dm/s): no arrest yet.
   const fs::path trace = scratch("capped") / "capped.csv";
   const Outcome o = run_command(dem_command, {"impact", "--bed", tiny_bed(), "--froude", "1", "--time-cap", "0.01",
                                               "--trace", trace.string(), "--format", "json", "--quiet"});
