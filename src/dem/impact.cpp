@@ -20,11 +20,13 @@ TraceSummary summarize_trace(const std::vector<TraceRow>& tr, double g, double D
   const double scale = std::sqrt(g * D);
   std::size_t peak = 0;
   for (std::size_t i = 0; i < tr.size(); ++i) {
-    if (std::abs(tr[i].v) > std::abs(tr[peak].v)) peak = i;
+    if (tr[i].v > tr[peak].v) peak = i;
     s.a_peak_mps2 = std::max(s.a_peak_mps2, -tr[i].a);
   }
+  // Signed, downward positive: a sphere that turns between two samples (from v* above the
+  // threshold straight to a rebound) stops at the turn, not at the top of its rebound.
   for (std::size_t i = peak; i < tr.size(); ++i)
-    if (std::abs(tr[i].v) / scale < vstar) {
+    if (tr[i].v / scale < vstar) {
       s.z_stop_m = tr[i].z, s.t_stop_s = tr[i].t, s.stopped = true;
       return s;
     }
@@ -92,12 +94,12 @@ ImpactResult run_impact(const Bed& bed, const ImpactOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
   sample();
   const double scale = std::sqrt(g * D);
-  double v_peak = std::abs(opt.velocity_mps);
+  double v_peak = opt.velocity_mps;
   r.status = "time_cap";
   while (sim.time_s() < r.time_cap_s) {
     sim.run(per_sample);
     sample();
-    const double v = std::abs(r.trace.back().v);
+    const double v = r.trace.back().v;   // downward positive: a rebound is below any threshold
     v_peak = std::max(v_peak, v);
     if (opt.progress) opt.progress(sim.time_s(), r.time_cap_s, r.trace.back().z, r.trace.back().v);
     // The paper's end: v* below the threshold after the speed has peaked.

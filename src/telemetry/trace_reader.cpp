@@ -280,7 +280,9 @@ Trace parse_trace(std::string_view text, const std::string& source, const ReadOp
     tr.a_mps2 = std::move(raw[1]);
     tr.z_m = std::move(raw[2]);
     tr.v_mps = std::move(raw[3]);
-    tr.clipped_runs = clipped_runs(tr.a_mps2);
+    // A simulation's record has no sensor range to clip at: a sphere in free flight reads
+    // a = g exactly for many samples, which is not clipping.
+    tr.clipped_runs = 0;
   } else if (norm) {
     for (int k = 1; k <= 3; ++k) tr.clipped_runs += clipped_runs(raw[k]);
     for (std::size_t i = 0; i < n; ++i)

@@ -37,6 +37,22 @@ TEST(SummarizeTrace, VstarCriterionAfterThePeakOnASyntheticTrace) {
   EXPECT_EQ(u.t_stop_s, tr.back().t);
 }
 
+TEST(SummarizeTrace, ATurnBetweenTwoSamplesStopsAtTheTurn) {
+  // Decelerating by 400 m/s^2 (0.04 m/s a sample, four times the v* band of 0.0099 m/s) from
+  // 1 m/s, then rebounding: v = 0.02 m/s at t = 2.4 ms, -0.02 m/s at 2.5 ms. No sample has
+  // |v| inside the band, so a criterion on |v| would run on to the rebound's top.
+  std::vector<TraceRow> tr;
+  const double g = 9.81, D = 0.1;
+  for (int k = 0; k <= 100; ++k) {
+    const double t = k * 1e-4, v = 1.0 - 400.0 * (t + 0.5e-4);
+    tr.push_back({t, t - 200.0 * t * t, v, -400.0});
+  }
+  const TraceSummary s = summarize_trace(tr, g, D);
+  ASSERT_TRUE(s.stopped);
+  EXPECT_NEAR(s.t_stop_s, 0.0025, 1e-12);   // the first sample past the turn (grid rounding only)
+  EXPECT_NEAR(s.z_stop_m, 0.0025 - 200.0 * 0.0025 * 0.0025, 1e-15);
+}
+
 const Bed& tiny_bed() {
   static const Bed bed = [] {
     Scene s = small_scene();

@@ -65,6 +65,9 @@ TEST(TraceReader, OwnFormatNeedsNoFlagsAndRefusesThem) {
   EXPECT_TRUE(t.own_format);
   EXPECT_EQ(*t.gravity_mps2, 0.1);
   EXPECT_EQ(t.a_mps2[3], -2.0);
+  // Twenty equal samples at the column's maximum would read as a clipped sensor in a foreign
+  // file; in a simulation's record (a free flight reads a = g exactly) they are not.
+  EXPECT_EQ(t.clipped_runs, 0u);
   EXPECT_NE(error_of(s, foreign()).find("do not apply"), std::string::npos);
 }
 
