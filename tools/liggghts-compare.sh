@@ -51,7 +51,7 @@ set xlabel "t [s]"; set ylabel "z below first contact [mm]"; set yrange [*:*] re
 set title "no rolling friction"
 plot "$W/emb_mu0_1.csv" every ::1 using 1:(\$2*1000) with lines lw 2 title "embedded", \
      "$W/lig_mu0_1.csv" every ::1 using 1:(\$2*1000) with lines lw 2 dt 2 title "LIGGGHTS"
-set title "rolling friction 0.1 (embedded: capped torque; LIGGGHTS: cdt)"
+set title "rolling friction 0.1 (cdt in both engines)"
 plot "$W/emb_mu0.1_1.csv" every ::1 using 1:(\$2*1000) with lines lw 2 title "embedded", \
      "$W/lig_mu0.1_1.csv" every ::1 using 1:(\$2*1000) with lines lw 2 dt 2 title "LIGGGHTS"
 unset multiplot

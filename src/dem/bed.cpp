@@ -83,7 +83,20 @@ Beads insert_beads(const Scene& s, std::uint64_t seed) {
       throw std::runtime_error("bead insertion: no free place for bead " + std::to_string(n + 1) + " of " +
                                std::to_string(count) + " in 500 tries");
   }
-  return b;
+  // Number the beads cell by cell (layer, row, column), as a lattice would: neighbours in space are
+  // then near in memory, which the force loops need (in insertion order they are scattered over
+  // the whole bed, and two threads run no faster than one, waiting on memory). The cloud falls
+  // as a whole, so the order stays local in the settled bed.
+  std::vector<std::pair<std::size_t, std::uint32_t>> key(b.size());
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    int cx, cy, cz;
+    cell_of(b.x[i], b.y[i], b.z[i], cx, cy, cz);
+    key[i] = {(static_cast<std::size_t>(cz) * nxy + cy) * nxy + cx, static_cast<std::uint32_t>(i)};
+  }
+  std::sort(key.begin(), key.end());
+  Beads sorted;
+  for (const auto& [k, i] : key) sorted.add({b.x[i], b.y[i], b.z[i]}, b.r[i]);
+  return sorted;
 }
 
 BedMeasures measure_bed(const Scene& s, const Beads& b) {

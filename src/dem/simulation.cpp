@@ -164,6 +164,16 @@ void Simulation::rebuild_bead_lists() {
   hist_ = std::move(hist);
   const std::size_t np = nbr_.size();
   pair_f_.assign(np, {}), pair_ti_.assign(np, {}), pair_tj_.assign(np, {});
+  // Effective radius and mass of each listed pair, once a build: two divisions fewer a contact
+  // and step in a kernel bound by its divider (square roots and divisions share one unit).
+  pair_r_eff_.resize(np), pair_m_eff_.resize(np);
+#pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
+      const std::uint32_t j = nbr_[k];
+      pair_r_eff_[k] = b_.r[i] * b_.r[j] / (b_.r[i] + b_.r[j]);
+      pair_m_eff_[k] = m_[i] * m_[j] / (m_[i] + m_[j]);
+    }
 
   // Reverse incidence, in ascending pair order.
   rstart_.assign(n + 1, 0);
@@ -233,11 +243,13 @@ void Simulation::compute_forces() {
   if (!built_ || n != synced_size_) {
     rebuild_bead_lists();
   } else {
-    double d2max = 0.0;
+    double d2max = drift2_max_;   // from the drift loop of step(), when it ran
+    if (d2max < 0.0) {
 #pragma omp parallel for schedule(static) num_threads(nt) reduction(max : d2max) if (n > par_min)
-    for (std::size_t i = 0; i < n; ++i) {
-      const double dx = b_.x[i] - x0_[i], dy = b_.y[i] - y0_[i], dz = b_.z[i] - z0_[i];
-      d2max = std::max(d2max, dx * dx + dy * dy + dz * dz);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double dx = b_.x[i] - x0_[i], dy = b_.y[i] - y0_[i], dz = b_.z[i] - z0_[i];
+        d2max = std::max(d2max, dx * dx + dy * dy + dz * dz);
+      }
     }
     if (4.0 * d2max > skin * skin) {
       rebuild_bead_lists();
@@ -268,8 +280,7 @@ void Simulation::compute_forces() {
       const double delta = rs - dist;
       // Lever arms to the contact point, the middle of the overlap (as LIGGGHTS).
       const double cri = ri - 0.5 * delta, crj = rj - 0.5 * delta;
-      const double r_eff = ri * rj / rs;
-      const double m_eff = m_[i] * m_[j] / (m_[i] + m_[j]);
+      const double r_eff = pair_r_eff_[k], m_eff = pair_m_eff_[k];
       const Vec3 wj{b_.wx[j], b_.wy[j], b_.wz[j]};
       const Vec3 v_rel = vi - Vec3{b_.vx[j], b_.vy[j], b_.vz[j]} - cross(cri * wi + crj * wj, nrm);
       const ContactForce cf = hertz_mindlin_force(bb_, delta, r_eff, m_eff, nrm, v_rel, hist_[k], dt);
@@ -393,13 +404,21 @@ void Simulation::step() {
   const double dt = opt_.time_step_s, h = 0.5 * dt;
   const int nt = opt_.threads;
   const std::size_t par_min = opt_.parallel_min_beads;
-  // Half kick and drift in one pass.
-#pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
+  // Half kick and drift in one pass, which also finds the largest move since the last list
+  // build (one parallel region fewer a step: on two cores each costs a thread wake-up).
+  double d2max = 0.0;
+  const bool lists_valid = built_ && n == synced_size_;
+#pragma omp parallel for schedule(static) num_threads(nt) reduction(max : d2max) if (n > par_min)
   for (std::size_t i = 0; i < n; ++i) {
     b_.vx[i] += h * fx_[i] * inv_m_[i], b_.vy[i] += h * fy_[i] * inv_m_[i], b_.vz[i] += h * fz_[i] * inv_m_[i];
     b_.wx[i] += h * tx_[i] * inv_i_[i], b_.wy[i] += h * ty_[i] * inv_i_[i], b_.wz[i] += h * tz_[i] * inv_i_[i];
     b_.x[i] += dt * b_.vx[i], b_.y[i] += dt * b_.vy[i], b_.z[i] += dt * b_.vz[i];
+    if (lists_valid) {
+      const double dx = b_.x[i] - x0_[i], dy = b_.y[i] - y0_[i], dz = b_.z[i] - z0_[i];
+      d2max = std::max(d2max, dx * dx + dy * dy + dz * dz);
+    }
   }
+  drift2_max_ = lists_valid ? d2max : -1.0;
   auto kick_projectile = [&]() {
     if (!p_) return;
     p_->vel = p_->vel + (h / p_->mass_kg) * pf_;
@@ -409,6 +428,7 @@ void Simulation::step() {
   if (p_) p_->pos = p_->pos + dt * p_->vel;
   t_ += dt;
   compute_forces();
+  drift2_max_ = -1.0;
 #pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
   for (std::size_t i = 0; i < n; ++i) {
     b_.vx[i] += h * fx_[i] * inv_m_[i], b_.vy[i] += h * fy_[i] * inv_m_[i], b_.vz[i] += h * fz_[i] * inv_m_[i];

@@ -101,9 +101,11 @@ class Simulation {
   std::vector<ContactHistory> hist_;
   // Per pair results of the last force pass: force on i, torques on i and on j.
   std::vector<Vec3> pair_f_, pair_ti_, pair_tj_;
+  std::vector<double> pair_r_eff_, pair_m_eff_;         // per listed pair, from the last build
   // Reverse incidence: pairs where a bead is the j, in ascending pair order.
   std::vector<std::uint32_t> rstart_, rpair_;
   std::vector<double> x0_, y0_, z0_;                   // positions at the last build
+  double drift2_max_ = -1.0;   // largest squared move since the build, from step()'s drift; < 0: unknown
   // Cell grid of the last build (beads only).
   double cell_ = 0.0;
   Vec3 lo_;
