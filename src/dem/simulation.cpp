@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -28,6 +29,18 @@ void Beads::add(Vec3 p, double radius, Vec3 v, Vec3 w) {
 Simulation::Simulation(const ContactParameters& params, const Container& container, Beads beads,
                        std::optional<Body> projectile, const SimulationOptions& opt)
     : c_(container), b_(std::move(beads)), p_(std::move(projectile)), opt_(opt) {
+  init(params);
+  compute_forces();
+}
+
+Simulation::Simulation(const ContactParameters& params, const Container& container,
+                       const SimulationState& state, const SimulationOptions& opt)
+    : c_(container), opt_(opt) {
+  init(params);
+  load_state(state);
+}
+
+void Simulation::init(const ContactParameters& params) {
   if (auto e = params.check(); !e.empty()) throw std::invalid_argument(e);
   bb_ = pair_coefficients(params.bead, params.bead, params.bead_bead);
   bw_ = pair_coefficients(params.bead, params.wall, params.bead_wall);
@@ -41,7 +54,6 @@ Simulation::Simulation(const ContactParameters& params, const Container& contain
     opt_.threads = 1;
 #endif
   }
-  compute_forces();
 }
 
 void Simulation::set_projectile(std::optional<Body> p) {
@@ -52,6 +64,100 @@ void Simulation::set_projectile(std::optional<Body> p) {
   std::fill(pslot_.begin(), pslot_.end(), -1);
   if (built_) rebuild_projectile_list();
   compute_forces();
+}
+
+namespace {
+
+// Any bit set, -0.0 included: a spring of -0.0 and one of +0.0 may round differently later.
+bool has_bits(const Vec3& v) {
+  for (double x : {v.x, v.y, v.z})
+    if (x != 0.0 || std::signbit(x)) return true;
+  return false;
+}
+
+}  // namespace
+
+SimulationState Simulation::export_state() const {
+  const std::size_t n = b_.size();
+  if (!built_ || n != synced_size_)
+    throw std::logic_error("Simulation::export_state: the beads were edited since the last force pass; step first");
+  SimulationState s;
+  s.beads = b_;
+  s.projectile = p_;
+  s.time_s = t_;
+  ContactState& c = s.contacts;
+  c.steps = steps_;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k)
+      if (has_bits(hist_[k].xi)) c.bead_bead.push_back({static_cast<std::uint32_t>(i), nbr_[k], hist_[k].xi});
+  for (std::size_t i = 0; i < n; ++i) {
+    if (has_bits(floor_hist_[i].xi)) c.bead_floor.push_back({static_cast<std::uint32_t>(i), floor_hist_[i].xi});
+    if (has_bits(wall_hist_[i].xi)) c.bead_wall.push_back({static_cast<std::uint32_t>(i), wall_hist_[i].xi});
+  }
+  for (std::size_t q = 0; q < pnbr_.size(); ++q)
+    if (has_bits(phist_[q].xi)) c.projectile_bead.push_back({pnbr_[q], phist_[q].xi});
+  c.projectile_floor = p_floor_hist_.xi, c.projectile_wall = p_wall_hist_.xi;
+  c.force.resize(n), c.torque.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    c.force[i] = {fx_[i], fy_[i], fz_[i]};
+    c.torque[i] = {tx_[i], ty_[i], tz_[i]};
+  }
+  c.projectile_force = pf_, c.projectile_torque = pt_;
+  return s;
+}
+
+void Simulation::restore_state(const SimulationState& s) {
+  Simulation next(*this);   // a state that is refused leaves this run as it was
+  next.load_state(s);
+  *this = std::move(next);
+}
+
+void Simulation::load_state(const SimulationState& s) {
+  const std::size_t n = s.beads.size();
+  const Beads& q = s.beads;
+  const ContactState& c = s.contacts;
+  auto bad = [](const std::string& what) { throw std::invalid_argument("simulation state: " + what); };
+  for (const auto* a : {&q.y, &q.z, &q.vx, &q.vy, &q.vz, &q.wx, &q.wy, &q.wz, &q.r})
+    if (a->size() != n) bad("bead arrays of unequal length");
+  if (c.force.size() != n || c.torque.size() != n)
+    bad(std::to_string(c.force.size()) + " forces and " + std::to_string(c.torque.size()) + " torques for " +
+        std::to_string(n) + " beads");
+  if (!s.projectile && !c.projectile_bead.empty()) bad("projectile-bead springs without a projectile");
+  b_ = q;
+  p_ = s.projectile;
+  t_ = s.time_s;
+  steps_ = c.steps;
+  // Fresh arrays and lists at the restored positions (no spring is carried from before); which
+  // pairs a list holds beyond the touching ones does not change a sum (docs/dem.md "Engine").
+  sync_bead_arrays();
+  built_ = false;
+  rebuild_bead_lists();
+  drift2_max_ = -1.0;
+  auto bead = [&](std::uint32_t i, const char* what) {
+    if (i >= n) bad(std::string(what) + " spring on bead " + std::to_string(i) + " of " + std::to_string(n));
+    return i;
+  };
+  for (const PairSpring& p : c.bead_bead) {
+    bead(p.i, "bead-bead"), bead(p.j, "bead-bead");
+    const auto row0 = nbr_.begin() + start_[p.i], row1 = nbr_.begin() + start_[p.i + 1];
+    const auto it = std::lower_bound(row0, row1, p.j);   // rows are sorted by j
+    if (it == row1 || *it != p.j)
+      bad("bead pair (" + std::to_string(p.i) + ", " + std::to_string(p.j) + ") carries a spring but is not within contact range");
+    hist_[static_cast<std::size_t>(it - nbr_.begin())].xi = p.xi;
+  }
+  for (const BeadSpring& w : c.bead_floor) floor_hist_[bead(w.i, "bead-floor")].xi = w.xi;
+  for (const BeadSpring& w : c.bead_wall) wall_hist_[bead(w.i, "bead-wall")].xi = w.xi;
+  for (const BeadSpring& w : c.projectile_bead) {
+    const std::int32_t slot = pslot_[bead(w.i, "projectile-bead")];
+    if (slot < 0) bad("projectile and bead " + std::to_string(w.i) + " carry a spring but are not within contact range");
+    phist_[static_cast<std::size_t>(slot)].xi = w.xi;
+  }
+  p_floor_hist_.xi = c.projectile_floor, p_wall_hist_.xi = c.projectile_wall;
+  for (std::size_t i = 0; i < n; ++i) {
+    fx_[i] = c.force[i].x, fy_[i] = c.force[i].y, fz_[i] = c.force[i].z;
+    tx_[i] = c.torque[i].x, ty_[i] = c.torque[i].y, tz_[i] = c.torque[i].z;
+  }
+  pf_ = p_ ? c.projectile_force : Vec3{}, pt_ = p_ ? c.projectile_torque : Vec3{};
 }
 
 void Simulation::sync_bead_arrays() {

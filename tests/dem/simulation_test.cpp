@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 namespace regolith::dem {
@@ -244,6 +245,106 @@ TEST(Determinism, OneAndTwoThreadsGiveTheSameBits) {
   EXPECT_GT(a.list_builds(), 1);
   EXPECT_TRUE(same_state(b, c));
   EXPECT_TRUE(same_state(a, b));
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(const Vec3& a, const Vec3& b) { return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z); }
+
+// Every number of two states, bit for bit.
+void expect_same_state(const SimulationState& a, const SimulationState& b) {
+  EXPECT_TRUE(same_bits(a.time_s, b.time_s));
+  const Beads &p = a.beads, &q = b.beads;
+  ASSERT_EQ(p.size(), q.size());
+  for (auto m : {&Beads::x, &Beads::y, &Beads::z, &Beads::vx, &Beads::vy, &Beads::vz, &Beads::wx, &Beads::wy, &Beads::wz})
+    EXPECT_EQ(0, std::memcmp((p.*m).data(), (q.*m).data(), sizeof(double) * p.size()));
+  ASSERT_EQ(a.projectile.has_value(), b.projectile.has_value());
+  if (a.projectile) {
+    EXPECT_TRUE(same_bits(a.projectile->pos, b.projectile->pos));
+    EXPECT_TRUE(same_bits(a.projectile->vel, b.projectile->vel));
+    EXPECT_TRUE(same_bits(a.projectile->omega, b.projectile->omega));
+  }
+  const ContactState &c = a.contacts, &d = b.contacts;
+  EXPECT_EQ(c.steps, d.steps);
+  ASSERT_EQ(c.bead_bead.size(), d.bead_bead.size());
+  for (std::size_t k = 0; k < c.bead_bead.size(); ++k) {
+    EXPECT_EQ(c.bead_bead[k].i, d.bead_bead[k].i);
+    EXPECT_EQ(c.bead_bead[k].j, d.bead_bead[k].j);
+    EXPECT_TRUE(same_bits(c.bead_bead[k].xi, d.bead_bead[k].xi));
+  }
+  auto springs = [](const std::vector<BeadSpring>& x, const std::vector<BeadSpring>& y) {
+    ASSERT_EQ(x.size(), y.size());
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      EXPECT_EQ(x[k].i, y[k].i);
+      EXPECT_TRUE(same_bits(x[k].xi, y[k].xi));
+    }
+  };
+  springs(c.bead_floor, d.bead_floor);
+  springs(c.bead_wall, d.bead_wall);
+  springs(c.projectile_bead, d.projectile_bead);
+  EXPECT_TRUE(same_bits(c.projectile_floor, d.projectile_floor));
+  EXPECT_TRUE(same_bits(c.projectile_wall, d.projectile_wall));
+  ASSERT_EQ(c.force.size(), d.force.size());
+  for (std::size_t i = 0; i < c.force.size(); ++i) {
+    EXPECT_TRUE(same_bits(c.force[i], d.force[i])) << "bead " << i;
+    EXPECT_TRUE(same_bits(c.torque[i], d.torque[i])) << "bead " << i;
+  }
+  EXPECT_TRUE(same_bits(c.projectile_force, d.projectile_force));
+  EXPECT_TRUE(same_bits(c.projectile_torque, d.projectile_torque));
+}
+
+TEST(SimulationState, ARestoredRunContinuesBitwiseAtEitherThreadCount) {
+  // Thin skin: lists are rebuilt every hundred steps or so, and the restored run builds its own
+  // at other moments; the springs are keyed by bead pair, so that does not matter.
+  Simulation a = gas(2e-4, 1);
+  a.run(4000);   // the projectile (3 m/s, 2 cm above the gas) is among the beads by 6 ms
+  const SimulationState s = a.export_state();
+  // The state carries springs of every kind the gas has by now: bead-bead, floor, wall, projectile.
+  EXPECT_GT(s.contacts.bead_bead.size(), 100u);
+  EXPECT_FALSE(s.contacts.bead_floor.empty());
+  EXPECT_FALSE(s.contacts.bead_wall.empty());
+  EXPECT_FALSE(s.contacts.projectile_bead.empty());
+  EXPECT_EQ(s.contacts.steps, 4000);
+  SimulationOptions two = a.options();
+  two.threads = 2;   // gas() runs every loop in parallel however small
+  Simulation b(ContactParameters{}, Container{0.05, true}, s, a.options());
+  Simulation c(ContactParameters{}, Container{0.05, true}, s, two);
+  expect_same_state(b.export_state(), s);   // restore then export: the same state
+  a.run(300), b.run(300), c.run(300);
+  EXPECT_GT(b.list_builds(), 1);
+  expect_same_state(b.export_state(), a.export_state());
+  expect_same_state(c.export_state(), a.export_state());
+}
+
+TEST(SimulationState, WithoutItsSpringsOrItsForcesTheRunDiffers) {
+  // What a restore must carry: a run from the bodies alone (forces recomputed, which advances
+  // every spring once more from zero) or without the springs is another run.
+  Simulation a = gas(1e-3, 1);
+  a.run(4000);
+  SimulationState s = a.export_state();
+  Simulation no_forces(ContactParameters{}, Container{0.05, true}, s.beads, s.projectile, a.options());
+  s.contacts.bead_bead.clear();
+  Simulation no_springs(ContactParameters{}, Container{0.05, true}, s, a.options());
+  a.run(200), no_forces.run(200), no_springs.run(200);
+  EXPECT_FALSE(same_state(a, no_forces));
+  EXPECT_FALSE(same_state(a, no_springs));
+}
+
+TEST(SimulationState, AStateNoRunCouldHaveIsRejected) {
+  Simulation a = gas(1e-3, 1);
+  a.run(100);
+  SimulationState s = a.export_state();
+  const std::uint32_t last = static_cast<std::uint32_t>(s.beads.size() - 1);
+  s.contacts.bead_bead.push_back({0, last, {1e-6, 0.0, 0.0}});   // two beads far apart
+  EXPECT_THROW(Simulation(ContactParameters{}, Container{0.05, true}, s, a.options()), std::invalid_argument);
+  s = a.export_state();
+  s.contacts.force.pop_back();
+  EXPECT_THROW(Simulation(ContactParameters{}, Container{0.05, true}, s, a.options()), std::invalid_argument);
+  s = a.export_state();
+  s.contacts.bead_floor.push_back({last + 1, {}});
+  EXPECT_THROW(Simulation(ContactParameters{}, Container{0.05, true}, s, a.options()), std::invalid_argument);
+  // Not after an edit of the beads, before the forces follow it.
+  a.mutable_beads();
+  EXPECT_THROW(a.export_state(), std::logic_error);
 }
 
 }  // namespace

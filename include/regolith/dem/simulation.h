@@ -38,6 +38,35 @@ struct Container {
   bool floor = true;                                           // plane z = 0, beads above
 };
 
+// Everything a run's next steps depend on beyond the options and the scene's parameters: the
+// bodies, the clock, every contact's tangential spring and the forces of the last force pass
+// (step() kicks with them before it computes new ones; recomputing them would advance every spring
+// a second time, and the damping terms were evaluated at the half-step velocities). Springs are
+// keyed by bead indices, not by neighbour-list slots, so the state does not depend on when the
+// lists were last built; only springs with any bit set are listed (an absent one is zero).
+struct PairSpring {   // bead-bead contact, i < j
+  std::uint32_t i = 0, j = 0;
+  Vec3 xi;            // [m]
+};
+struct BeadSpring {   // a bead's contact with the floor, the wall or the projectile
+  std::uint32_t i = 0;
+  Vec3 xi;            // [m]
+};
+struct ContactState {
+  std::int64_t steps = 0;
+  std::vector<PairSpring> bead_bead;                              // ascending (i, j)
+  std::vector<BeadSpring> bead_floor, bead_wall, projectile_bead;  // ascending i
+  Vec3 projectile_floor, projectile_wall;                          // the projectile's wall springs
+  std::vector<Vec3> force, torque;     // per bead, the last force pass, gravity included [N], [N m]
+  Vec3 projectile_force, projectile_torque;
+};
+struct SimulationState {
+  Beads beads;
+  std::optional<Body> projectile;
+  double time_s = 0.0;
+  ContactState contacts;
+};
+
 struct SimulationOptions {
   double gravity_mps2 = 9.81;      // along -z
   double time_step_s = 1e-5;
@@ -52,6 +81,19 @@ class Simulation {
  public:
   Simulation(const ContactParameters& params, const Container& container, Beads beads,
              std::optional<Body> projectile, const SimulationOptions& opt);
+  // A run continued from an exported state: no force pass at construction, the next step() is
+  // the one the exporting run would have taken (bitwise, with the same options).
+  Simulation(const ContactParameters& params, const Container& container, const SimulationState& state,
+             const SimulationOptions& opt);
+
+  // The state after the last step (or construction). Throws std::logic_error after
+  // mutable_beads() until the next step, when the forces no longer match the positions.
+  SimulationState export_state() const;
+  // Replaces bodies, clock, springs and forces, and rebuilds the neighbour lists at the restored
+  // positions. Throws std::invalid_argument on a state that cannot be a run's: array sizes that
+  // differ from the bead count, an index out of range, a spring on a pair out of contact range;
+  // the run is then left as it was. bead_contacts() counts from the next force pass on.
+  void restore_state(const SimulationState& state);
 
   void step();                         // one velocity-Verlet step
   void run(std::int64_t steps);
@@ -77,6 +119,8 @@ class Simulation {
   Vec3 bead_force(std::size_t i) const { return {fx_[i], fy_[i], fz_[i]}; }
 
  private:
+  void init(const ContactParameters& params);
+  void load_state(const SimulationState& state);
   void invalidate() { built_ = false; }
   void sync_bead_arrays();
   void rebuild_bead_lists();
