@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <functional>
+#include <istream>
 #include <map>
 #include <random>
 #include <sstream>
@@ -224,7 +226,96 @@ double parse_num(const std::string& key, const std::string& text) {
   return v;
 }
 
+std::uint64_t parse_u64(const std::string& key, const std::string& text) {
+  std::uint64_t v = 0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (r.ec != std::errc() || r.ptr != text.data() + text.size())
+    throw std::runtime_error("bed file: " + key + " = '" + text + "' is not a non-negative integer");
+  return v;
+}
+
+std::string joined(std::initializer_list<double> v) {
+  std::string out;
+  for (double x : v) out += (out.empty() ? "" : ",") + shortest_number(x);
+  return out;
+}
+
+// "a,b,c" into exactly `count` numbers.
+std::vector<double> numbers(const std::string& what, const std::string& text, std::size_t count) {
+  std::vector<double> v;
+  std::size_t at = 0;
+  while (true) {
+    const std::size_t end = std::min(text.find(',', at), text.size());
+    v.push_back(parse_num(what, text.substr(at, end - at)));
+    if (end == text.size()) break;
+    at = end + 1;
+  }
+  if (v.size() != count)
+    throw std::runtime_error("bed file: " + what + " has " + std::to_string(v.size()) + " numbers, needs " +
+                             std::to_string(count));
+  return v;
+}
+
+std::uint32_t bead_index(const std::string& what, double v, std::size_t beads) {
+  if (!(v >= 0.0 && v < static_cast<double>(beads) && v == std::floor(v)))
+    throw std::runtime_error("bed file: " + what + ": bead index " + shortest_number(v) + " is not in [0, " +
+                             std::to_string(beads) + ")");
+  return static_cast<std::uint32_t>(v);
+}
+
+// Version 2 sections after the bead rows: "NAME = COUNT", a header line, COUNT rows.
+void write_section(std::string& body, const std::string& name, const std::string& header, std::size_t count,
+                   const std::function<void(std::size_t, std::string&)>& row) {
+  body += name + " = " + std::to_string(count) + "\n" + header + "\n";
+  for (std::size_t k = 0; k < count; ++k) {
+    row(k, body);
+    body += '\n';
+  }
+}
+
+void read_section(std::istream& in, const std::string& name, const std::string& header, std::size_t columns,
+                  const std::function<void(const std::vector<double>&, const std::string& what)>& row) {
+  std::string line;
+  if (!std::getline(in, line) || line.rfind(name + " = ", 0) != 0)
+    throw std::runtime_error("bed file: section '" + name + " = N' missing (a version 2 checkpoint has it)");
+  const double count = parse_num(name, line.substr(name.size() + 3));
+  if (!(count >= 0.0 && count <= 4e9 && count == std::floor(count)))
+    throw std::runtime_error("bed file: '" + line + "' is not a row count in [0, 4e9]");
+  if (!std::getline(in, line) || line != header)
+    throw std::runtime_error("bed file: " + name + " header '" + header + "' missing");
+  for (std::size_t k = 0; k < static_cast<std::size_t>(count); ++k) {
+    const std::string what = name + " row " + std::to_string(k + 1);
+    if (!std::getline(in, line))
+      throw std::runtime_error("bed file: " + name + ": " + shortest_number(count) + " rows announced, " +
+                               std::to_string(k) + " found");
+    row(numbers(what, line, columns), what);
+  }
+}
+
+void write_springs(std::string& body, const std::string& name, const std::vector<BeadSpring>& v) {
+  write_section(body, name, "i,xi_x,xi_y,xi_z", v.size(), [&](std::size_t k, std::string& out) {
+    out += std::to_string(v[k].i) + "," + joined({v[k].xi.x, v[k].xi.y, v[k].xi.z});
+  });
+}
+
+void read_springs(std::istream& in, const std::string& name, std::size_t beads, std::vector<BeadSpring>& v) {
+  read_section(in, name, "i,xi_x,xi_y,xi_z", 4, [&](const std::vector<double>& x, const std::string& what) {
+    v.push_back({bead_index(what, x[0], beads), {x[1], x[2], x[3]}});
+  });
+}
+
 }  // namespace
+
+SimulationState checkpoint_state(const Bed& b) {
+  if (!b.projectile || !b.contacts || !b.impact)
+    throw std::invalid_argument("not a resumable checkpoint: it carries no contact springs and impact state");
+  SimulationState s;
+  s.beads = b.beads;
+  s.projectile = b.projectile;
+  s.time_s = b.time_s;
+  s.contacts = *b.contacts;
+  return s;
+}
 
 std::string serialize_bed(const Bed& b) {
   std::string body;
@@ -252,6 +343,31 @@ std::string serialize_bed(const Bed& b) {
                          shortest_number(p.omega.z) + "," + shortest_number(p.radius_m) + "," +
                          shortest_number(p.mass_kg));
   }
+  const bool resumable = b.contacts || b.impact;
+  if (resumable && !(b.contacts && b.impact && b.projectile))
+    throw std::logic_error("serialize_bed: a resumable checkpoint needs the projectile, the contacts and the impact state");
+  if (resumable && (b.contacts->force.size() != b.beads.size() || b.contacts->torque.size() != b.beads.size()))
+    throw std::logic_error("serialize_bed: the checkpoint's forces are not one a bead");
+  if (resumable) {
+    const ContactState& c = *b.contacts;
+    const ImpactProgress& m = *b.impact;
+    kv("simulated_steps", std::to_string(c.steps));
+    kv("projectile_force", joined({c.projectile_force.x, c.projectile_force.y, c.projectile_force.z,
+                                   c.projectile_torque.x, c.projectile_torque.y, c.projectile_torque.z}));
+    kv("projectile_floor_spring", joined({c.projectile_floor.x, c.projectile_floor.y, c.projectile_floor.z}));
+    kv("projectile_wall_spring", joined({c.projectile_wall.x, c.projectile_wall.y, c.projectile_wall.z}));
+    kv("impact_velocity_mps", shortest_number(m.velocity_mps));
+    kv("impact_seed", std::to_string(m.seed));
+    kv("impact_sample_rate_hz", shortest_number(m.sample_rate_hz));
+    kv("impact_vstar_stop", shortest_number(m.vstar_stop));
+    kv("impact_time_cap_s", shortest_number(m.time_cap_s));
+    kv("impact_time_step_s", shortest_number(m.time_step_s));
+    kv("impact_point_m", joined({m.impact_x_m, m.impact_y_m}));
+    kv("impact_release_z_m", shortest_number(m.release_z_m));
+    kv("impact_v_peak_mps", shortest_number(m.v_peak_mps));
+    kv("impact_wall_s", shortest_number(m.wall_s));
+    kv("impact_status", m.status);
+  }
   kv("beads", std::to_string(b.beads.size()));
   body += "x,y,z,r,vx,vy,vz,wx,wy,wz\n";
   const Beads& q = b.beads;
@@ -263,9 +379,27 @@ std::string serialize_bed(const Bed& b) {
     body += shortest_number(q.wz[i]);
     body += '\n';
   }
+  if (resumable) {
+    const ContactState& c = *b.contacts;
+    write_section(body, "bead_forces", "fx,fy,fz,tx,ty,tz", c.force.size(), [&](std::size_t k, std::string& out) {
+      out += joined({c.force[k].x, c.force[k].y, c.force[k].z, c.torque[k].x, c.torque[k].y, c.torque[k].z});
+    });
+    write_section(body, "springs_bead_bead", "i,j,xi_x,xi_y,xi_z", c.bead_bead.size(), [&](std::size_t k, std::string& out) {
+      const PairSpring& p = c.bead_bead[k];
+      out += std::to_string(p.i) + "," + std::to_string(p.j) + "," + joined({p.xi.x, p.xi.y, p.xi.z});
+    });
+    write_springs(body, "springs_bead_floor", c.bead_floor);
+    write_springs(body, "springs_bead_wall", c.bead_wall);
+    write_springs(body, "springs_projectile_bead", c.projectile_bead);
+    const std::vector<TraceRow>& tr = b.impact->trace;
+    write_section(body, "trace", "t,z,v,a", tr.size(), [&](std::size_t k, std::string& out) {
+      out += joined({tr[k].t, tr[k].z, tr[k].v, tr[k].a});
+    });
+  }
+  const int version = resumable ? 2 : 1;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a64(body)));
-  return std::string(kMagic) + std::to_string(Bed::kVersion) + "\n# checksum = fnv1a64:" + hex + "\n" + body;
+  return std::string(kMagic) + std::to_string(version) + "\n# checksum = fnv1a64:" + hex + "\n" + body;
 }
 
 Bed parse_bed(const std::string& text) {
@@ -274,8 +408,8 @@ Bed parse_bed(const std::string& text) {
   if (!std::getline(in, line) || line.rfind(kMagic, 0) != 0)
     throw std::runtime_error("not a regolith dem bed file (first line must be '" + std::string(kMagic) + "1')");
   const std::string version = line.substr(std::string(kMagic).size());
-  if (version != std::to_string(Bed::kVersion))
-    throw std::runtime_error("bed file version " + version + " is not supported; this build reads version " +
+  if (version != "1" && version != "2")
+    throw std::runtime_error("bed file version " + version + " is not supported; this build reads versions 1 and " +
                              std::to_string(Bed::kVersion));
   if (!std::getline(in, line) || line.rfind("# checksum = fnv1a64:", 0) != 0)
     throw std::runtime_error("bed file: checksum line missing");
@@ -331,6 +465,39 @@ Bed parse_bed(const std::string& text) {
     b.projectile = p;
     b.time_s = parse_num("time_s", get("time_s"));
   }
+  const bool resumable = version == "2";
+  if (resumable) {
+    if (!b.projectile) throw std::runtime_error("bed file: a version 2 checkpoint needs the key projectile");
+    ContactState c;
+    ImpactProgress m;
+    const double steps = parse_num("simulated_steps", get("simulated_steps"));
+    if (!(steps >= 0.0 && steps == std::floor(steps) && steps < 9.2e18))
+      throw std::runtime_error("bed file: simulated_steps = " + get("simulated_steps") + " is not a step count");
+    c.steps = static_cast<std::int64_t>(steps);
+    const std::vector<double> pf = numbers("projectile_force", get("projectile_force"), 6);
+    c.projectile_force = {pf[0], pf[1], pf[2]}, c.projectile_torque = {pf[3], pf[4], pf[5]};
+    const std::vector<double> fl = numbers("projectile_floor_spring", get("projectile_floor_spring"), 3);
+    const std::vector<double> wl = numbers("projectile_wall_spring", get("projectile_wall_spring"), 3);
+    c.projectile_floor = {fl[0], fl[1], fl[2]}, c.projectile_wall = {wl[0], wl[1], wl[2]};
+    m.velocity_mps = parse_num("impact_velocity_mps", get("impact_velocity_mps"));
+    m.seed = parse_u64("impact_seed", get("impact_seed"));
+    m.sample_rate_hz = parse_num("impact_sample_rate_hz", get("impact_sample_rate_hz"));
+    m.vstar_stop = parse_num("impact_vstar_stop", get("impact_vstar_stop"));
+    m.time_cap_s = parse_num("impact_time_cap_s", get("impact_time_cap_s"));
+    m.time_step_s = parse_num("impact_time_step_s", get("impact_time_step_s"));
+    const std::vector<double> at = numbers("impact_point_m", get("impact_point_m"), 2);
+    m.impact_x_m = at[0], m.impact_y_m = at[1];
+    m.release_z_m = parse_num("impact_release_z_m", get("impact_release_z_m"));
+    m.v_peak_mps = parse_num("impact_v_peak_mps", get("impact_v_peak_mps"));
+    m.wall_s = parse_num("impact_wall_s", get("impact_wall_s"));
+    m.status = get("impact_status");
+    if (m.status != "interrupted" && m.status != "stopped" && m.status != "time_cap")
+      throw std::runtime_error("bed file: impact_status = " + m.status + " is not interrupted, stopped or time_cap");
+    if (!(m.sample_rate_hz > 0.0) || !(m.time_step_s > 0.0) || !std::isfinite(m.time_cap_s))
+      throw std::runtime_error("bed file: impact_sample_rate_hz, impact_time_step_s must be > 0 and impact_time_cap_s finite");
+    b.contacts = std::move(c);
+    b.impact = std::move(m);
+  }
   if (!std::getline(in, line) || line != "x,y,z,r,vx,vy,vz,wx,wy,wz")
     throw std::runtime_error("bed file: bead header 'x,y,z,r,vx,vy,vz,wx,wy,wz' missing");
   for (std::size_t i = 0; i < count; ++i) {
@@ -344,6 +511,29 @@ Bed parse_bed(const std::string& text) {
       at = end + 1;
     }
     b.beads.add({v[0], v[1], v[2]}, v[3], {v[4], v[5], v[6]}, {v[7], v[8], v[9]});
+  }
+  if (resumable) {
+    ContactState& c = *b.contacts;
+    read_section(in, "bead_forces", "fx,fy,fz,tx,ty,tz", 6, [&](const std::vector<double>& x, const std::string&) {
+      c.force.push_back({x[0], x[1], x[2]});
+      c.torque.push_back({x[3], x[4], x[5]});
+    });
+    if (c.force.size() != count)
+      throw std::runtime_error("bed file: bead_forces has " + std::to_string(c.force.size()) + " rows for " +
+                               std::to_string(count) + " beads");
+    read_section(in, "springs_bead_bead", "i,j,xi_x,xi_y,xi_z", 5, [&](const std::vector<double>& x, const std::string& what) {
+      const std::uint32_t i = bead_index(what, x[0], count), j = bead_index(what, x[1], count);
+      if (!(i < j)) throw std::runtime_error("bed file: " + what + ": a pair must be listed as i < j");
+      c.bead_bead.push_back({i, j, {x[2], x[3], x[4]}});
+    });
+    read_springs(in, "springs_bead_floor", count, c.bead_floor);
+    read_springs(in, "springs_bead_wall", count, c.bead_wall);
+    read_springs(in, "springs_projectile_bead", count, c.projectile_bead);
+    read_section(in, "trace", "t,z,v,a", 4, [&](const std::vector<double>& x, const std::string&) {
+      b.impact->trace.push_back({x[0], x[1], x[2], x[3]});
+    });
+    if (b.impact->trace.empty()) throw std::runtime_error("bed file: a version 2 checkpoint's trace has no rows");
+    if (std::getline(in, line)) throw std::runtime_error("bed file: unexpected line after the trace: '" + line + "'");
   }
   if (auto e = b.scene.check(); !e.empty()) throw std::runtime_error("bed file: " + e);
   return b;

@@ -34,76 +34,58 @@ TraceSummary summarize_trace(const std::vector<TraceRow>& tr, double g, double D
   return s;
 }
 
-ImpactResult run_impact(const Bed& bed, const ImpactOptions& opt) {
-  const Scene& s = bed.scene;
-  const double g = bed.gravity_mps2, D = s.projectile_diameter_m, R = 0.5 * D;
-  ImpactResult r;
-  r.velocity_mps = opt.velocity_mps;
-  r.gravity_mps2 = g, r.diameter_m = D, r.mass_kg = s.projectile_mass_kg;
-  r.froude = opt.velocity_mps / std::sqrt(g * D);
-  r.surface_mean_m = bed.measures.surface_mean_m;
+namespace {
 
-  // Impact point: uniform in a disc of two bead diameters about the axis (seeded).
-  std::mt19937_64 rng(opt.seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double rho = 2.0 * s.bead_diameter_m * std::sqrt(u(rng)), phi = 2.0 * kPi * u(rng);
-  r.impact_x_m = rho * std::cos(phi), r.impact_y_m = rho * std::sin(phi);
-  // First contact of a sphere moving straight down: the highest centre height at which it
-  // touches a bead.
-  const Beads& b = bed.beads;
-  double zc = -1e300;
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    const double dx = b.x[i] - r.impact_x_m, dy = b.y[i] - r.impact_y_m;
-    const double reach = R + b.r[i];
-    const double h2 = reach * reach - dx * dx - dy * dy;
-    if (h2 > 0.0) zc = std::max(zc, b.z[i] + std::sqrt(h2));
-  }
-  if (zc < -1e299) throw std::invalid_argument("bed has no bead under the impact point");
-  r.first_contact_z_m = zc - R;
-
-  Body p;
-  p.pos = {r.impact_x_m, r.impact_y_m, zc};
-  p.vel = {0.0, 0.0, -opt.velocity_mps};
-  p.radius_m = R;
-  p.mass_kg = s.projectile_mass_kg;
-
+SimulationOptions simulation_options(const Scene& s, double g, double dt, const ImpactOptions& opt) {
   SimulationOptions so;
   so.gravity_mps2 = g;
-  so.time_step_s = time_step_s(s, opt.velocity_mps, opt.sample_rate_hz);
+  so.time_step_s = dt;
   so.skin_m = s.skin_ratio * s.bead_diameter_m;
   so.threads = opt.threads;
-  r.time_step_s = so.time_step_s;
-  if (opt.time_cap_s > 0.0) {
-    r.time_cap_s = opt.time_cap_s;
-  } else {
-    const SceneSizing pred = size_scene(s, g, r.froude);
-    const double t_pred = std::isfinite(pred.t_stop_pred_s) ? pred.t_stop_pred_s : 0.0;
-    r.time_cap_s = std::max(10.0 * std::sqrt(D / g), 3.0 * t_pred);
-  }
-  Simulation sim(s.contact, Container{0.5 * s.container_diameter_m, true}, b, p, so);
+  so.parallel_min_beads = opt.parallel_min_beads;
+  return so;
+}
+
+// The sampling loop of a new impact (m.trace empty) and of a resumed one (m as checkpointed at a
+// sample): the checkpoint is taken where the loop tests its end, so entering the loop again
+// continues the run that was never stopped.
+ImpactResult sample_until_end(const Bed& bed, ImpactProgress m, Simulation& sim, const ImpactOptions& opt) {
+  const Scene& s = bed.scene;
+  const double g = bed.gravity_mps2, D = s.projectile_diameter_m;
+  ImpactResult r;
+  r.velocity_mps = m.velocity_mps;
+  r.gravity_mps2 = g, r.diameter_m = D, r.mass_kg = s.projectile_mass_kg;
+  r.froude = m.velocity_mps / std::sqrt(g * D);
+  r.surface_mean_m = bed.measures.surface_mean_m;
+  r.impact_x_m = m.impact_x_m, r.impact_y_m = m.impact_y_m;
+  r.first_contact_z_m = m.release_z_m - 0.5 * D;
+  r.time_step_s = m.time_step_s, r.time_cap_s = m.time_cap_s;
   const std::int64_t per_sample =
-      std::max<std::int64_t>(1, std::llround(1.0 / (opt.sample_rate_hz * so.time_step_s)));
-  const double z0 = zc;
+      std::max<std::int64_t>(1, std::llround(1.0 / (m.sample_rate_hz * m.time_step_s)));
+  const double z0 = m.release_z_m;
+  r.trace = std::move(m.trace);
   // Sample times as k / rate (not an accumulated sum of steps, which drifts in the last digits).
-  std::int64_t k = 0;
   auto sample = [&]() {
     const Body& q = *sim.projectile();
-    r.trace.push_back({static_cast<double>(k++) / opt.sample_rate_hz, z0 - q.pos.z, -q.vel.z,
+    const auto k = static_cast<std::int64_t>(r.trace.size());
+    r.trace.push_back({static_cast<double>(k) / m.sample_rate_hz, z0 - q.pos.z, -q.vel.z,
                        -sim.projectile_force().z / q.mass_kg});
   };
   const auto wall0 = std::chrono::steady_clock::now();
-  sample();
+  if (r.trace.empty()) sample();   // the release, t = 0
   const double scale = std::sqrt(g * D);
-  double v_peak = opt.velocity_mps;
-  r.status = "time_cap";
-  while (sim.time_s() < r.time_cap_s) {
+  double v_peak = m.v_peak_mps;
+  // A checkpoint of a finished impact resumes to that impact's end: nothing is stepped.
+  const bool finished = m.status == "stopped" || m.status == "time_cap";
+  r.status = finished ? m.status : "time_cap";
+  while (!finished && sim.time_s() < r.time_cap_s) {
     sim.run(per_sample);
     sample();
     const double v = r.trace.back().v;   // downward positive: a rebound is below any threshold
     v_peak = std::max(v_peak, v);
     if (opt.progress) opt.progress(sim.time_s(), r.time_cap_s, r.trace.back().z, r.trace.back().v);
     // The paper's end: v* below the threshold after the speed has peaked.
-    if (v / scale < opt.vstar_stop && v < v_peak) {
+    if (v / scale < m.vstar_stop && v < v_peak) {
       r.status = "stopped";
       break;
     }
@@ -112,16 +94,88 @@ ImpactResult run_impact(const Bed& bed, const ImpactOptions& opt) {
       break;
     }
   }
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.wall_s = m.wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   r.steps = sim.steps();
-  r.particles = b.size() + 1;
+  r.particles = bed.beads.size() + 1;
   r.particle_steps_per_s = r.wall_s > 0.0 ? static_cast<double>(r.steps) * r.particles / r.wall_s : 0.0;
-  r.summary = summarize_trace(r.trace, g, D, opt.vstar_stop);
+  r.summary = summarize_trace(r.trace, g, D, m.vstar_stop);
+  SimulationState st = sim.export_state();
   r.checkpoint = bed;
-  r.checkpoint.beads = sim.beads();
-  r.checkpoint.projectile = *sim.projectile();
-  r.checkpoint.time_s = sim.time_s();
+  r.checkpoint.beads = std::move(st.beads);
+  r.checkpoint.projectile = st.projectile;
+  r.checkpoint.time_s = st.time_s;
+  r.checkpoint.contacts = std::move(st.contacts);
+  m.v_peak_mps = v_peak;
+  m.wall_s = r.wall_s;
+  m.status = r.status;
+  m.trace = r.trace;
+  r.checkpoint.impact = std::move(m);
   return r;
+}
+
+}  // namespace
+
+ImpactResult run_impact(const Bed& bed, const ImpactOptions& opt) {
+  const Scene& s = bed.scene;
+  const double g = bed.gravity_mps2, D = s.projectile_diameter_m, R = 0.5 * D;
+  ImpactProgress m;
+  m.velocity_mps = opt.velocity_mps;
+  m.seed = opt.seed;
+  m.sample_rate_hz = opt.sample_rate_hz;
+  m.vstar_stop = opt.vstar_stop;
+  m.v_peak_mps = opt.velocity_mps;
+
+  // Impact point: uniform in a disc of two bead diameters about the axis (seeded).
+  std::mt19937_64 rng(opt.seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double rho = 2.0 * s.bead_diameter_m * std::sqrt(u(rng)), phi = 2.0 * kPi * u(rng);
+  m.impact_x_m = rho * std::cos(phi), m.impact_y_m = rho * std::sin(phi);
+  // First contact of a sphere moving straight down: the highest centre height at which it
+  // touches a bead.
+  const Beads& b = bed.beads;
+  double zc = -1e300;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const double dx = b.x[i] - m.impact_x_m, dy = b.y[i] - m.impact_y_m;
+    const double reach = R + b.r[i];
+    const double h2 = reach * reach - dx * dx - dy * dy;
+    if (h2 > 0.0) zc = std::max(zc, b.z[i] + std::sqrt(h2));
+  }
+  if (zc < -1e299) throw std::invalid_argument("bed has no bead under the impact point");
+  m.release_z_m = zc;
+
+  Body p;
+  p.pos = {m.impact_x_m, m.impact_y_m, zc};
+  p.vel = {0.0, 0.0, -opt.velocity_mps};
+  p.radius_m = R;
+  p.mass_kg = s.projectile_mass_kg;
+
+  m.time_step_s = time_step_s(s, opt.velocity_mps, opt.sample_rate_hz);
+  if (opt.time_cap_s > 0.0) {
+    m.time_cap_s = opt.time_cap_s;
+  } else {
+    const SceneSizing pred = size_scene(s, g, opt.velocity_mps / std::sqrt(g * D));
+    const double t_pred = std::isfinite(pred.t_stop_pred_s) ? pred.t_stop_pred_s : 0.0;
+    m.time_cap_s = std::max(10.0 * std::sqrt(D / g), 3.0 * t_pred);
+  }
+  Simulation sim(s.contact, Container{0.5 * s.container_diameter_m, true}, b, p,
+                 simulation_options(s, g, m.time_step_s, opt));
+  return sample_until_end(bed, std::move(m), sim, opt);
+}
+
+ImpactResult resume_impact(const Bed& checkpoint, const ImpactOptions& opt) {
+  const SimulationState st = checkpoint_state(checkpoint);   // throws when there is nothing to resume
+  const ImpactProgress& m = *checkpoint.impact;
+  const Scene& s = checkpoint.scene;
+  // The step is the scene's for v_c: a checkpoint whose step was changed would run another physics.
+  const double dt = time_step_s(s, m.velocity_mps, m.sample_rate_hz);
+  if (m.time_step_s != dt)
+    throw std::invalid_argument("checkpoint: impact_time_step_s = " + shortest_number(m.time_step_s) +
+                                " is not the scene's step " + shortest_number(dt) + " s for v_c " +
+                                shortest_number(m.velocity_mps) + " m/s");
+  if (m.trace.empty()) throw std::invalid_argument("checkpoint: the trace has no rows");
+  Simulation sim(s.contact, Container{0.5 * s.container_diameter_m, true}, st,
+                 simulation_options(s, checkpoint.gravity_mps2, dt, opt));
+  return sample_until_end(checkpoint, m, sim, opt);
 }
 
 std::string trace_csv(const ImpactResult& r) {

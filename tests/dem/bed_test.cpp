@@ -70,6 +70,10 @@ TEST(BedFile, DamageAndWrongVersionAreRejected) {
         }
       },
       std::runtime_error);
+  std::string v3 = text;
+  v3.replace(v3.find("bed v1"), 6, "bed v3");
+  EXPECT_THROW(parse_bed(v3), std::runtime_error);
+  // A prepared bed relabelled version 2 (a resumable checkpoint) lacks what version 2 carries.
   std::string v2 = text;
   v2.replace(v2.find("bed v1"), 6, "bed v2");
   EXPECT_THROW(parse_bed(v2), std::runtime_error);

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <cstdlib>
 #include <sstream>
 
@@ -147,6 +150,160 @@ TEST(Impact, InterruptStopsAtASampleWithAConsistentCheckpoint) {
   EXPECT_EQ(back.projectile->pos.z, r.checkpoint.projectile->pos.z);
   EXPECT_EQ(back.beads.z, r.checkpoint.beads.z);
   EXPECT_EQ(back.time_s, r.checkpoint.time_s);
+}
+
+// An impact (new or resumed by `run`) interrupted after `samples` more samples, as SIGINT does it.
+ImpactResult interrupted_after(int samples, ImpactOptions o,
+                               const std::function<ImpactResult(const ImpactOptions&)>& run) {
+  std::atomic<bool> stop{false};
+  int seen = 0;
+  o.interrupt = &stop;
+  o.progress = [&](double, double, double, double) {
+    if (++seen == samples) stop.store(true);
+  };
+  return run(o);
+}
+
+void expect_same_impact(const ImpactResult& a, const ImpactResult& b) {
+  EXPECT_EQ(a.status, b.status);
+  ASSERT_EQ(a.trace.size(), b.trace.size());
+  for (std::size_t k = 0; k < a.trace.size(); ++k) {
+    EXPECT_EQ(a.trace[k].t, b.trace[k].t) << "row " << k;
+    EXPECT_EQ(a.trace[k].z, b.trace[k].z) << "row " << k;
+    EXPECT_EQ(a.trace[k].v, b.trace[k].v) << "row " << k;
+    EXPECT_EQ(a.trace[k].a, b.trace[k].a) << "row " << k;
+  }
+  EXPECT_EQ(a.summary.z_stop_m, b.summary.z_stop_m);
+  EXPECT_EQ(a.summary.t_stop_s, b.summary.t_stop_s);
+  EXPECT_EQ(a.summary.a_peak_mps2, b.summary.a_peak_mps2);
+  EXPECT_EQ(a.summary.stopped, b.summary.stopped);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.froude, b.froude);
+  EXPECT_EQ(a.first_contact_z_m, b.first_contact_z_m);
+  EXPECT_EQ(a.impact_x_m, b.impact_x_m);
+  EXPECT_EQ(a.time_cap_s, b.time_cap_s);
+  EXPECT_EQ(trace_csv(a), trace_csv(b));   // the written text too (signs of zeros included)
+  EXPECT_EQ(a.checkpoint.beads.z, b.checkpoint.beads.z);
+  EXPECT_EQ(a.checkpoint.beads.wx, b.checkpoint.beads.wx);
+}
+
+TEST(Resume, AnImpactInterruptedTwiceEndsBitwiseAsTheUninterruptedOne) {
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE("threads " + std::to_string(threads));
+    ImpactOptions o;
+    o.velocity_mps = 0.6;
+    o.seed = 2;
+    o.threads = threads;
+    o.parallel_min_beads = 0;   // every loop on `threads` threads, however small the bed
+    const ImpactResult full = run_impact(tiny_bed(), o);
+    ASSERT_EQ(full.status, "stopped");
+    ASSERT_GT(full.trace.size(), 50u);   // both interruptions fall inside the impact (66 samples)
+    const ImpactResult first = interrupted_after(20, o, [](const ImpactOptions& q) { return run_impact(tiny_bed(), q); });
+    ASSERT_EQ(first.status, "interrupted");
+    ASSERT_EQ(first.trace.size(), 21u);   // t = 0 and 20 samples
+    // Through the file text, as the command does it.
+    const Bed cp1 = parse_bed(serialize_bed(first.checkpoint));
+    ASSERT_TRUE(cp1.contacts && cp1.impact);
+    EXPECT_FALSE(cp1.contacts->bead_bead.empty());
+    EXPECT_FALSE(cp1.contacts->projectile_bead.empty());   // the sphere is in the bed
+    const ImpactResult second = interrupted_after(20, o, [&](const ImpactOptions& q) { return resume_impact(cp1, q); });
+    ASSERT_EQ(second.status, "interrupted");
+    EXPECT_EQ(second.trace.size(), 41u);   // the whole trace so far, from t = 0
+    // The last segment at the other thread count: the bits do not depend on it.
+    ImpactOptions other = o;
+    other.threads = 3 - threads;
+    const ImpactResult last = resume_impact(parse_bed(serialize_bed(second.checkpoint)), other);
+    expect_same_impact(last, full);
+    // A finished impact's checkpoint resumes to its own result, without a step.
+    expect_same_impact(resume_impact(parse_bed(serialize_bed(full.checkpoint)), o), full);
+  }
+}
+
+TEST(Resume, WhatCannotBeResumedIsRefused) {
+  EXPECT_THROW(resume_impact(tiny_bed(), {}), std::invalid_argument);   // a prepared bed
+  ImpactOptions o;
+  o.velocity_mps = 0.6;
+  ImpactResult r = interrupted_after(3, o, [](const ImpactOptions& q) { return run_impact(tiny_bed(), q); });
+  Bed edited = r.checkpoint;
+  edited.impact->time_step_s *= 2.0;   // another step is another physics
+  EXPECT_THROW(resume_impact(edited, {}), std::invalid_argument);
+}
+
+// The checksum line recomputed, as a deliberate edit would leave it.
+std::string rechecksummed(const std::string& text) {
+  const std::size_t l1 = text.find('\n'), l2 = text.find('\n', l1 + 1);
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a64(text.substr(l2 + 1))));
+  return text.substr(0, l1 + 1) + "# checksum = fnv1a64:" + hex + text.substr(l2);
+}
+
+TEST(Checkpoint, CarriesVelocitiesSpringsForcesAndTraceAndRoundTripsBitwise) {
+  ImpactOptions o;
+  o.velocity_mps = 0.6;
+  const ImpactResult r = interrupted_after(30, o, [](const ImpactOptions& q) { return run_impact(tiny_bed(), q); });
+  const std::string text = serialize_bed(r.checkpoint);
+  EXPECT_EQ(text.rfind("# regolith dem bed v2\n", 0), 0u);
+  const Bed back = parse_bed(text);
+  // Every number is written in shortest round-trip form: writing the parsed file again gives the
+  // same text, so every bit came back.
+  EXPECT_EQ(serialize_bed(back), text);
+  const ContactState &c = *r.checkpoint.contacts, &d = *back.contacts;
+  EXPECT_EQ(d.steps, c.steps);
+  ASSERT_EQ(d.bead_bead.size(), c.bead_bead.size());
+  ASSERT_FALSE(c.bead_bead.empty());
+  EXPECT_EQ(d.bead_bead.back().j, c.bead_bead.back().j);
+  EXPECT_EQ(d.bead_bead.back().xi.z, c.bead_bead.back().xi.z);
+  EXPECT_FALSE(c.bead_floor.empty());   // the bottom layer rests on the floor
+  EXPECT_FALSE(c.bead_wall.empty());    // and the outer beads on the wall
+  EXPECT_EQ(d.bead_wall.size(), c.bead_wall.size());
+  EXPECT_EQ(d.projectile_bead.size(), c.projectile_bead.size());
+  EXPECT_EQ(d.force[7].z, c.force[7].z);
+  EXPECT_EQ(d.projectile_force.z, c.projectile_force.z);
+  EXPECT_EQ(back.impact->trace.size(), 31u);
+  EXPECT_EQ(back.impact->trace.back().a, r.trace.back().a);
+  EXPECT_EQ(back.impact->v_peak_mps, r.checkpoint.impact->v_peak_mps);
+  EXPECT_EQ(back.impact->release_z_m, r.checkpoint.impact->release_z_m);
+  EXPECT_EQ(back.impact->status, "interrupted");
+  // A checkpoint keeps the bead velocities (a prepared bed has them zeroed).
+  double v2 = 0.0;
+  for (std::size_t i = 0; i < back.beads.size(); ++i) v2 = std::max(v2, back.beads.vz[i] * back.beads.vz[i]);
+  EXPECT_GT(v2, 0.0);
+  EXPECT_EQ(back.beads.vz, r.checkpoint.beads.vz);
+  // A prepared bed is written as before: version 1, no resume sections.
+  const std::string bed_text = serialize_bed(tiny_bed());
+  EXPECT_EQ(bed_text.rfind("# regolith dem bed v1\n", 0), 0u);
+  EXPECT_EQ(bed_text.find("springs_"), std::string::npos);
+  EXPECT_FALSE(parse_bed(bed_text).contacts.has_value());
+}
+
+TEST(Checkpoint, DamagedIncompleteOrNewerIsRejectedWithTheReason) {
+  ImpactOptions o;
+  o.velocity_mps = 0.6;
+  const ImpactResult r = interrupted_after(5, o, [](const ImpactOptions& q) { return run_impact(tiny_bed(), q); });
+  const std::string text = serialize_bed(r.checkpoint);
+  auto reason = [](const std::string& t) {
+    try {
+      parse_bed(t);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  std::string damaged = text;
+  const std::size_t at = damaged.find("springs_bead_bead = ");
+  damaged[damaged.find_first_of("123456789", damaged.find('\n', damaged.find('\n', at) + 1))] ^= 1;
+  EXPECT_NE(reason(damaged).find("checksum mismatch"), std::string::npos) << reason(damaged);
+  // A section removed, the checksum made to match: the missing section is named.
+  const std::size_t w0 = text.find("springs_bead_wall = "), w1 = text.find("springs_projectile_bead = ");
+  const std::string cut = rechecksummed(text.substr(0, w0) + text.substr(w1));
+  EXPECT_NE(reason(cut).find("springs_bead_wall = N' missing"), std::string::npos) << reason(cut);
+  // A row too many in the trace.
+  EXPECT_NE(reason(rechecksummed(text + "1,2,3,4\n")).find("unexpected line after the trace"), std::string::npos);
+  std::string v3 = text;
+  v3.replace(v3.find("bed v2"), 6, "bed v3");
+  EXPECT_NE(reason(v3).find("version 3 is not supported"), std::string::npos) << reason(v3);
+  // What a build that reads version 1 only says: the version line stops it.
+  EXPECT_EQ(text.substr(0, text.find('\n')), "# regolith dem bed v2");
 }
 
 TEST(Impact, FroudeCollapseBetweenEarthAndLowGravity) {

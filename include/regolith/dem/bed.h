@@ -7,6 +7,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "regolith/dem/scene.h"
 #include "regolith/dem/simulation.h"
@@ -53,8 +54,33 @@ struct BedMeasures {
 };
 BedMeasures measure_bed(const Scene& s, const Beads& b);
 
+// One sample of an impact's trace (impact.h).
+struct TraceRow {
+  double t, z, v, a;   // [s], [m], [m/s], [m/s^2]; z, v, a downward, z from first contact
+};
+
+// An impact's own state at a sample, beside the simulation's: what it was started with, where it
+// stands, and its trace so far (impact.h, resume_impact).
+struct ImpactProgress {
+  double velocity_mps = 0.0;        // v_c
+  std::uint64_t seed = 1;           // impact-point seed
+  double sample_rate_hz = 1e4;
+  double vstar_stop = 1e-2;
+  double time_cap_s = 0.0;          // the cap in force (the default already resolved)
+  double time_step_s = 0.0;
+  double impact_x_m = 0.0, impact_y_m = 0.0;
+  double release_z_m = 0.0;         // projectile centre height at first contact: the depth reference
+  double v_peak_mps = 0.0;          // largest downward speed sampled so far
+  double wall_s = 0.0;              // wall time spent so far, all segments
+  std::string status;               // "interrupted", or how the impact ended
+  std::vector<TraceRow> trace;      // every sample from t = 0
+};
+
 struct Bed {
-  static constexpr int kVersion = 1;
+  // Version 1: a prepared bed (and, before version 2, an impact checkpoint with the projectile
+  // only). Version 2: an impact checkpoint that can be resumed (contact springs, forces and the
+  // impact's progress added). serialize_bed writes version 1 whenever there is nothing to resume.
+  static constexpr int kVersion = 2;
   Scene scene;
   double gravity_mps2 = 9.81;
   std::uint64_t seed = 1;
@@ -68,13 +94,22 @@ struct Bed {
   // A checkpoint of an impact carries the projectile too.
   std::optional<Body> projectile;
   double time_s = 0.0;             // simulated time of the checkpoint
+  // A resumable checkpoint (version 2) carries both, with the projectile.
+  std::optional<ContactState> contacts;
+  std::optional<ImpactProgress> impact;
 };
+
+// The simulation state a resumable checkpoint holds (beads, projectile, clock, contacts).
+SimulationState checkpoint_state(const Bed& checkpoint);
 
 Bed prepare_bed(const Scene& s, const PrepareOptions& opt);
 
 // Text file: "# regolith dem bed v1", a checksum line (FNV-1a 64 of everything after it), key =
-// value lines, then one bead a row. parse_bed throws std::runtime_error naming what is wrong
-// (version, checksum, a key) and never returns a partial bed.
+// value lines, then one bead a row. Version 2 (a resumable checkpoint) adds the impact's keys and,
+// after the bead rows, sections of spring, force and trace rows (docs/dem.md "Impact"); a build
+// that reads version 1 only rejects it by its version line. parse_bed reads both, throws
+// std::runtime_error naming what is wrong (version, checksum, a key, a section) and never returns
+// a partial bed.
 std::string serialize_bed(const Bed& b);
 Bed parse_bed(const std::string& text);
 

@@ -20,13 +20,12 @@ struct ImpactOptions {
   double vstar_stop = 1e-2;          // paper Appendix B
   double time_cap_s = 0.0;           // simulated; 0: 10 sqrt(D/g) or 3x the predicted duration, the longer
   int threads = 0;
+  std::size_t parallel_min_beads = 2000;   // SimulationOptions: smaller loops run on one thread
   std::function<void(double t_s, double cap_s, double z_m, double v_mps)> progress;
   const std::atomic<bool>* interrupt = nullptr;
 };
 
-struct TraceRow {
-  double t, z, v, a;   // [s], [m], [m/s], [m/s^2]; z, v, a downward, z from first contact
-};
+// TraceRow (t, z, v, a): bed.h, since a checkpoint carries the rows so far.
 
 // z_stop, t_stop and a_peak of a trace by the v* criterion (DESIGN.md t_stop_vstar): t_stop is the
 // first sample after the speed peak with |v| / sqrt(g D) < vstar, z_stop the depth there; a_peak
@@ -52,10 +51,21 @@ struct ImpactResult {
   std::size_t particles = 0;          // beads + projectile
   std::int64_t steps = 0;
   double wall_s = 0.0, particle_steps_per_s = 0.0;
-  Bed checkpoint;                     // the state at the end (with the projectile)
+  // The state at the end: beads (velocities kept), projectile, clock, contact springs, forces and
+  // the impact's progress; serialize_bed writes it as a version 2 bed file.
+  Bed checkpoint;
 };
 
 ImpactResult run_impact(const Bed& bed, const ImpactOptions& opt);
+
+// Continues an impact from its checkpoint (ImpactResult::checkpoint, or a version 2 bed file read
+// back): result, trace (every row from t = 0) and checkpoint are bitwise those of the run that was
+// never interrupted. Velocity, seed, sample rate, v* and time cap are the checkpoint's; of `opt`
+// only threads, parallel_min_beads, progress and interrupt are used (the thread count does not
+// change the bits). wall_s sums the segments. A checkpoint of a finished impact gives that result
+// without stepping. Throws std::invalid_argument on a checkpoint that carries nothing to resume
+// (a prepared bed, a version 1 checkpoint) or an inconsistent one.
+ImpactResult resume_impact(const Bed& checkpoint, const ImpactOptions& opt);
 
 // The trace v1 text (docs/cli.md): "# regolith trace v1", metadata lines, "t,z,v,a", rows.
 std::string trace_csv(const ImpactResult& r);
