@@ -111,12 +111,12 @@ std::string read_file(const std::string& path, const std::string& flag) {
   return os.str();
 }
 
-dem::Bed load_bed(const std::string& path) {
+dem::Bed load_bed(const std::string& path, const std::string& flag = "--bed") {
   try {
-    return dem::parse_bed(read_file(path, "--bed"));
+    return dem::parse_bed(read_file(path, flag));
   } catch (const std::runtime_error& e) {
     if (dynamic_cast<const InputError*>(&e)) throw;
-    throw InputError("--bed = " + path + ": " + e.what());
+    throw InputError(flag + " = " + path + ": " + e.what());
   }
 }
 
@@ -422,7 +422,9 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
 std::string impact_usage() {
   return "Usage: regolith dem impact --bed BED (--velocity M/S | --froude FR) [--trace FILE.csv]\n"
-         "         [--seed N] [--threads N] [--time-cap S] [--checkpoint FILE] [--format table|json]\n\n"
+         "         [--seed N] [--threads N] [--time-cap S] [--checkpoint FILE] [--format table|json]\n"
+         "       regolith dem impact --resume CHECKPOINT [--trace FILE.csv] [--threads N]\n"
+         "         [--checkpoint FILE] [--format table|json]\n\n"
          "One impact on a prepared bed (embedded DEM): the projectile released at first contact\n"
          "with speed v_c, stopped when v* = v / sqrt(g D) < 1e-2 after the speed peak (paper\n"
          "Appendix B) or at the time cap. Depth z from first contact [m], t [s], a [m/s^2] kinematic,\n"
@@ -436,9 +438,16 @@ std::string impact_usage() {
          "deepest point), clipped, unmeasured (a trace it cannot measure, e.g. under 16 rows: all\n"
          "three null). a_peak_unfiltered is the largest raw deceleration sample.\n"
          "The same seed and thread count give a bitwise identical trace. SIGINT stops at a sample:\n"
-         "the trace so far and a checkpoint (bed file with the projectile) are written, exit 130.\n\n"
+         "the trace so far and a checkpoint are written (bed file v2: beads with their velocities,\n"
+         "projectile, contact springs, forces, the impact's settings and trace so far; --checkpoint\n"
+         "FILE, else BED.checkpoint, or the --resume file itself), exit 130.\n"
+         "--resume CHECKPOINT continues it: the trace (every row from t = 0) and the numbers are\n"
+         "bitwise those of the run never interrupted. Bed, velocity, seed and time cap are the\n"
+         "checkpoint's: --bed, --velocity, --froude, --seed and --time-cap are refused with it; wall_s\n"
+         "sums the segments. A resumed run can be interrupted and resumed again.\n\n"
          "Example:\n"
-         "  regolith dem impact --bed small.bed --froude 1 --trace impact.csv --format json\n\n";
+         "  regolith dem impact --bed small.bed --froude 1 --trace impact.csv --format json\n"
+         "  regolith dem impact --resume small.bed.checkpoint --trace impact.csv --format json\n\n";
 }
 
 Json number_or_null(const std::optional<double>& x) { return x ? Json(*x) : Json(nullptr); }
@@ -474,6 +483,46 @@ Json impact_json(const dem::ImpactResult& r, const DemTraceMeasurement& m, const
   return j;
 }
 
+int report_impact(const po::variables_map& vm, const dem::ImpactResult& r, const dem::Bed& bed, bool lig,
+                  const std::string& interrupt_checkpoint, std::ostream& out, std::ostream& err);
+
+// dem impact --resume CHECKPOINT: the checkpoint carries the bed and the impact's settings.
+int resume(const po::variables_map& vm, std::ostream& out, std::ostream& err) {
+  for (const char* f : {"bed", "velocity", "froude", "seed", "time-cap"})
+    if (vm.count(f) && !vm[f].defaulted())
+      throw InputError(std::string("--") + f + " cannot be given with --resume: the checkpoint carries the bed, "
+                       "velocity, seed and time cap of the impact it continues");
+  if (liggghts_engine(vm)) throw InputError("--engine = liggghts cannot be given with --resume: a checkpoint is the embedded engine's");
+  format_flag(vm);
+  const std::string path = vm["resume"].as<std::string>();
+  const dem::Bed cp = load_bed(path, "--resume");
+  if (!cp.impact || !cp.contacts)
+    throw InputError("--resume = " + path + " is not a resumable checkpoint: " +
+                     (cp.projectile ? "a version 1 checkpoint (no contact springs)" : "a prepared bed (no impact)") +
+                     "; resumable checkpoints are bed file v2, written by dem impact on SIGINT or --checkpoint");
+  dem::ImpactOptions o;
+  o.threads = threads_flag(vm);
+  const dem::ImpactProgress& p = *cp.impact;
+  announce(err, cp.scene, cp.beads.size(), std::max(0.0, p.time_cap_s - cp.time_s), p.time_step_s,
+           o.threads ? o.threads : 2, "impact resumed (at most)");
+  err << "regolith dem impact: resuming " << path << " (" << p.status << ") at t = " << rounded_number(cp.time_s, 4)
+      << " s, step " << cp.contacts->steps << ", " << p.trace.size() << " samples\n";
+  ProgressBar bar(err, !vm.count("quiet"));
+  o.progress = [&](double t, double cap, double z, double v) {
+    bar.update(t / cap, "t " + rounded_number(t, 3) + " s, z " + rounded_number(z, 3) + " m, v " + rounded_number(v, 3) + " m/s");
+  };
+  InterruptGuard guard;
+  o.interrupt = &g_interrupt;
+  dem::ImpactResult r;
+  try {
+    r = dem::resume_impact(cp, o);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--resume = " + path + ": " + e.what());
+  }
+  bar.finish();
+  return report_impact(vm, r, cp, false, path, out, err);
+}
+
 int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   po::options_description desc("Options");
   desc.add_options()("help,h", "this help")
@@ -484,7 +533,8 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
       ("seed", po::value<std::string>()->default_value("1"), "impact-point seed (within 2 bead diameters)")
       ("threads", po::value<std::string>()->default_value("0"), "OpenMP threads (0: all cores)")
       ("time-cap", po::value<std::string>(), "simulated time cap [s] (default max(10 sqrt(D/g), 3x predicted))")
-      ("checkpoint", po::value<std::string>(), "write the final state (bed file with the projectile) here")
+      ("checkpoint", po::value<std::string>(), "write the final state (a resumable bed file v2) here")
+      ("resume", po::value<std::string>(), "continue the impact of this checkpoint (instead of --bed ...)")
       ("quiet", "no progress bar")
       ("format", po::value<std::string>()->default_value("table"), "table or json");
   add_engine_options(desc);
@@ -494,14 +544,20 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
     out << impact_usage() << desc << "\n";
     return kExitOk;
   }
+  if (vm.count("resume")) return resume(vm, out, err);
   if (!vm.count("bed")) throw InputError("--bed is required (a bed file from regolith dem prepare)");
   if (vm.count("velocity") == vm.count("froude"))
     throw InputError("give exactly one of --velocity [m/s] and --froude");
-  const Format fmt = format_flag(vm);
+  format_flag(vm);   // rejected before the run, not after it
   dem::ImpactOptions o;
   o.seed = seed_flag(vm);
   o.threads = threads_flag(vm);
-  const dem::Bed bed = load_bed(vm["bed"].as<std::string>());
+  dem::Bed bed = load_bed(vm["bed"].as<std::string>());
+  if (bed.impact) {
+    err << "note: --bed = " << vm["bed"].as<std::string>() << " is an impact checkpoint: a new impact starts on its "
+        << "beads as they are (--resume continues the old one)\n";
+    bed.contacts.reset(), bed.impact.reset();
+  }
   const double g = bed.gravity_mps2, D = bed.scene.projectile_diameter_m;
   if (vm.count("velocity")) {
     o.velocity_mps = number(vm, "velocity");
@@ -540,12 +596,19 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
     r = dem::run_impact(bed, o);
   }
   bar.finish();
+  return report_impact(vm, r, bed, lig, vm["bed"].as<std::string>() + ".checkpoint", out, err);
+}
+
+// Trace, checkpoint and report of a finished, stopped or interrupted impact, new or resumed.
+int report_impact(const po::variables_map& vm, const dem::ImpactResult& r, const dem::Bed& bed, bool lig,
+                  const std::string& interrupt_checkpoint, std::ostream& out, std::ostream& err) {
+  const Format fmt = format_flag(vm);
   // One trace text: the file --trace writes and what the telemetry layer measures.
   const std::string trace_text = dem_trace_text(r, lig);
   if (vm.count("trace")) write_file_atomically(vm["trace"].as<std::string>(), trace_text, "--trace");
   std::string checkpoint;
   if (vm.count("checkpoint")) checkpoint = vm["checkpoint"].as<std::string>();
-  else if (r.status == "interrupted") checkpoint = vm["bed"].as<std::string>() + ".checkpoint";
+  else if (r.status == "interrupted") checkpoint = interrupt_checkpoint;
   if (!checkpoint.empty()) write_file_atomically(checkpoint, dem::serialize_bed(r.checkpoint), "--checkpoint");
   const DemTraceMeasurement m =
       measure_dem_trace(r, trace_text, vm.count("trace") ? vm["trace"].as<std::string>() : "the impact's trace");
@@ -565,7 +628,8 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
   for (const std::string& line : m.messages) err << "warning: " << line << '\n';
   if (r.status == "interrupted") {
     err << "regolith dem impact: interrupted at t = " << rounded_number(r.checkpoint.time_s, 4)
-        << " s; trace and checkpoint " << checkpoint << " hold the state there\n";
+        << " s; trace and checkpoint " << checkpoint << " hold the state there"
+        << (lig ? "" : "; regolith dem impact --resume " + checkpoint + " continues it") << "\n";
     return kExitInterrupted;
   }
   if (r.status == "time_cap") err << "warning: the time cap was reached before v* < 1e-2\n";

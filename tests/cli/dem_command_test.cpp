@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -10,6 +11,7 @@
 
 #include "regolith/cli/errors.h"
 #include "regolith/dem/bed.h"
+#include "regolith/dem/impact.h"
 
 namespace regolith::cli {
 namespace {
@@ -143,6 +145,70 @@ TEST(DemCommand, SweepWritesACalibrationTable) {
   }
   EXPECT_EQ(rows, 2);
   std::remove(csv.c_str());
+}
+
+// A checkpoint of an impact on the tiny bed interrupted after `samples` samples, as SIGINT leaves
+// it (the run's interrupt flag, set from its progress callback), written to a file.
+std::string interrupted_checkpoint(const std::string& name, double velocity, std::uint64_t seed, int samples) {
+  const dem::Bed bed = dem::parse_bed(slurp(tiny_bed_path()));
+  std::atomic<bool> stop{false};
+  int seen = 0;
+  dem::ImpactOptions o;
+  o.velocity_mps = velocity;
+  o.seed = seed;
+  o.interrupt = &stop;
+  o.progress = [&](double, double, double, double) {
+    if (++seen == samples) stop.store(true);
+  };
+  const dem::ImpactResult r = dem::run_impact(bed, o);
+  EXPECT_EQ(r.status, "interrupted");
+  const std::string p = temp_path(name);
+  std::ofstream(p) << dem::serialize_bed(r.checkpoint);
+  return p;
+}
+
+TEST(DemCommand, ResumedImpactReportsTheNumbersAndTraceOfTheUninterruptedRun) {
+  const std::string trace_full = temp_path("full.csv"), trace_resumed = temp_path("resumed.csv");
+  const Outcome full = dem({"impact", "--bed", tiny_bed_path(), "--velocity", "0.6", "--seed", "2", "--trace",
+                            trace_full, "--format", "json", "--quiet"});
+  ASSERT_EQ(full.rc, 0) << full.err;
+  const std::string cp = interrupted_checkpoint("resume.checkpoint", 0.6, 2, 50);
+  const Outcome resumed = dem({"impact", "--resume", cp, "--trace", trace_resumed, "--format", "json", "--quiet"});
+  ASSERT_EQ(resumed.rc, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resuming " + cp + " (interrupted) at t = "), std::string::npos) << resumed.err;
+  const auto a = nlohmann::json::parse(full.out), b = nlohmann::json::parse(resumed.out);
+  EXPECT_EQ(a["status"], "stopped");
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [k, v] : a.items()) {
+    if (k == "wall_s" || k == "particle_steps_per_s") continue;   // timings, not results
+    EXPECT_EQ(b[k], v) << k;   // z_stop, t_stop, a_peak (through the telemetry layer), steps, ...
+  }
+  EXPECT_EQ(slurp(trace_resumed), slurp(trace_full));   // the whole trace from t = 0, byte for byte
+  for (const std::string& f : {trace_full, trace_resumed, cp}) std::remove(f.c_str());
+}
+
+TEST(DemCommand, ResumeRefusesWhatItsCheckpointCarriesAndWhatCannotBeResumed) {
+  const std::vector<std::vector<std::string>> refused{
+      {"--bed", "x.bed"}, {"--velocity", "1"}, {"--froude", "1"}, {"--seed", "1"}, {"--time-cap", "0.1"}};
+  for (const auto& flag : refused) {
+    const Outcome o = dem({"impact", "--resume", "x.checkpoint", flag[0], flag[1]});
+    EXPECT_EQ(o.rc, kExitBadInput) << flag[0];
+    EXPECT_NE(o.err.find(flag[0] + " cannot be given with --resume"), std::string::npos) << o.err;
+  }
+  Outcome o = dem({"impact", "--resume", quick_bed_path()});
+  EXPECT_EQ(o.rc, kExitBadInput);
+  EXPECT_NE(o.err.find("is not a resumable checkpoint: a prepared bed"), std::string::npos) << o.err;
+  // A damaged checkpoint: the checksum's reason, exit 2, and nothing written.
+  const std::string cp = interrupted_checkpoint("damaged.checkpoint", 0.6, 1, 2);
+  std::string text = slurp(cp);
+  text[text.size() - 2] = text[text.size() - 2] == '0' ? '1' : '0';
+  std::ofstream(cp) << text;
+  const std::string trace = temp_path("never.csv");
+  o = dem({"impact", "--resume", cp, "--trace", trace});
+  EXPECT_EQ(o.rc, kExitBadInput);
+  EXPECT_NE(o.err.find("--resume = " + cp + ": bed file: checksum mismatch"), std::string::npos) << o.err;
+  EXPECT_EQ(slurp(trace), "");
+  std::remove(cp.c_str());
 }
 
 }  // namespace
