@@ -77,9 +77,12 @@ TEST(BedFile, DamageAndWrongVersionAreRejected) {
 }
 
 TEST(PrepareBed, PackingFractionOfGlassBeads) {
-  // The packing fraction needs a bed deeper and wider than the CI one: REGOLITH_DEM_FULL=1
-  // (2,873 beads, a 20 cm container with 8 cm of beads, two seeds: about 40 s).
-  if (!std::getenv("REGOLITH_DEM_FULL")) GTEST_SKIP() << "set REGOLITH_DEM_FULL=1";
+  // The packing fraction needs a bed deeper and wider than the other tests' (2,873 beads, a 20 cm
+  // container with 8 cm of beads, two seeds: about 30 s in Release, the CI's few-thousand-bead
+  // scene at 1 g); instrumented it would take many minutes.
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "not under the sanitizers";
+#endif
   Scene s = small_scene();
   s.container_diameter_m = 0.2;
   s.bed_depth_m = 0.08;

@@ -151,6 +151,31 @@ TEST(Projectile, HeadOnOnABeadRestitutionAsSet) {
   EXPECT_NEAR(mp * sim.projectile()->vel.z + m * sim.beads().vz[0], -mp * v, 1e-12);
 }
 
+TEST(Projectile, BouncesOffTheFloorAndTheCylinderWithTheWallLaw) {
+  // No beads: the projectile alone against the floor, then against the cylinder, with the
+  // bead-wall pair law (restitution 0.7 here) and the projectile's material.
+  ContactParameters cp;
+  cp.bead_wall = {0.7, 0.0, 0.0};
+  const double rp = 0.02, mp = 0.064, v = 1.0, rc = 0.06;
+  const PairCoefficients pc = pair_coefficients(cp.projectile, cp.wall, cp.bead_wall);
+  SimulationOptions opt;
+  opt.gravity_mps2 = 0.0;
+  opt.time_step_s = contact_time_s(pc, rp, mp, v) / 500.0;
+  for (int wall = 0; wall < 2; ++wall) {
+    Body p;
+    p.radius_m = rp;
+    p.mass_kg = mp;
+    if (wall == 0) p.pos = {0.0, 0.0, rp + 1e-6}, p.vel = {0.0, 0.0, -v};
+    else p.pos = {rc - rp - 1e-6, 0.0, 0.05}, p.vel = {v, 0.0, 0.0};
+    Simulation sim(cp, Container{rc, true}, Beads{}, p, opt);
+    for (int s = 0; s < 5000; ++s) sim.step();
+    const Vec3 out = sim.projectile()->vel;
+    // The required 1 %: the damping is solved for the restitution, the step is t_c / 500.
+    EXPECT_NEAR((wall == 0 ? out.z : -out.x) / v, 0.7, 0.007) << (wall == 0 ? "floor" : "cylinder");
+    EXPECT_EQ(wall == 0 ? out.x : out.z, 0.0);   // head-on: no sideways push
+  }
+}
+
 // A lively, dense gas of beads with a projectile ploughing through it.
 Simulation gas(double skin, int threads, std::uint32_t seed = 7) {
   std::mt19937_64 rng(seed);

@@ -1,6 +1,7 @@
 // Running a LIGGGHTS deck (liggghts_deck.h) and reading its output back: the settled bed into a
-// regolith bed file, the projectile's trajectory into the trace v1 rows the embedded DEM writes,
-// summarized by the same extraction (summarize_trace).
+// regolith bed file, the projectile's trajectory into the trace v1 rows the embedded DEM writes
+// (cut at the same stop, summarize_trace; the command line reports both engines' runs through
+// the telemetry layer).
 #pragma once
 
 #include <stdexcept>
