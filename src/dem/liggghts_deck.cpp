@@ -159,7 +159,6 @@ std::string prepare_deck(const Scene& s, const PrepareOptions& o, const DeckFile
   const double dt = time_step_s(s, 1.0);
   const std::size_t count = s.bead_count();
   const double d = s.bead_diameter_m, d_max = d * (1.0 + s.bead_size_spread);
-  const double rc = 0.5 * s.container_diameter_m;
   // The embedded engine's insertion region (bed.h): a cloud a fifth full that falls.
   const InsertionRegion g = insertion_region(s);
   const double box_top = g.z_hi_m + 2.0 * d_max;
