@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -115,50 +116,65 @@ ImpactResult sample_until_end(const Bed& bed, ImpactProgress m, Simulation& sim,
 
 }  // namespace
 
-ImpactResult run_impact(const Bed& bed, const ImpactOptions& opt) {
+ImpactSetup impact_setup(const Bed& bed, const ImpactOptions& opt) {
   const Scene& s = bed.scene;
   const double g = bed.gravity_mps2, D = s.projectile_diameter_m, R = 0.5 * D;
+  ImpactSetup u;
+  u.velocity_mps = opt.velocity_mps;
+  u.gravity_mps2 = g;
+  u.sample_rate_hz = opt.sample_rate_hz;
+  u.vstar_stop = opt.vstar_stop;
+  // Impact point: uniform in a disc of two bead diameters about the axis (seeded).
+  std::mt19937_64 rng(opt.seed);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  const double rho = 2.0 * s.bead_diameter_m * std::sqrt(uni(rng)), phi = 2.0 * kPi * uni(rng);
+  u.impact_x_m = rho * std::cos(phi), u.impact_y_m = rho * std::sin(phi);
+  // First contact of a sphere moving straight down: the highest centre height at which it
+  // touches a bead.
+  const Beads& b = bed.beads;
+  double zc = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const double dx = b.x[i] - u.impact_x_m, dy = b.y[i] - u.impact_y_m;
+    const double reach = R + b.r[i];
+    const double h2 = reach * reach - dx * dx - dy * dy;
+    if (h2 > 0.0) zc = std::max(zc, b.z[i] + std::sqrt(h2));
+  }
+  if (!std::isfinite(zc)) throw std::invalid_argument("bed has no bead under the impact point");
+  u.centre_z_m = zc;
+  u.time_step_s = time_step_s(s, opt.velocity_mps, opt.sample_rate_hz);
+  if (opt.time_cap_s > 0.0) {
+    u.time_cap_s = opt.time_cap_s;
+  } else {
+    const double fr = opt.velocity_mps / std::sqrt(g * D);
+    const SceneSizing pred = size_scene(s, g, fr);
+    const double t_pred = std::isfinite(pred.t_stop_pred_s) ? pred.t_stop_pred_s : 0.0;
+    u.time_cap_s = std::max(10.0 * std::sqrt(D / g), 3.0 * t_pred);
+  }
+  u.steps_per_sample = std::max<std::int64_t>(1, std::llround(1.0 / (opt.sample_rate_hz * u.time_step_s)));
+  return u;
+}
+
+ImpactResult run_impact(const Bed& bed, const ImpactOptions& opt) {
+  const Scene& s = bed.scene;
+  const ImpactSetup u = impact_setup(bed, opt);
   ImpactProgress m;
   m.velocity_mps = opt.velocity_mps;
   m.seed = opt.seed;
   m.sample_rate_hz = opt.sample_rate_hz;
   m.vstar_stop = opt.vstar_stop;
   m.v_peak_mps = opt.velocity_mps;
-
-  // Impact point: uniform in a disc of two bead diameters about the axis (seeded).
-  std::mt19937_64 rng(opt.seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double rho = 2.0 * s.bead_diameter_m * std::sqrt(u(rng)), phi = 2.0 * kPi * u(rng);
-  m.impact_x_m = rho * std::cos(phi), m.impact_y_m = rho * std::sin(phi);
-  // First contact of a sphere moving straight down: the highest centre height at which it
-  // touches a bead.
-  const Beads& b = bed.beads;
-  double zc = -1e300;
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    const double dx = b.x[i] - m.impact_x_m, dy = b.y[i] - m.impact_y_m;
-    const double reach = R + b.r[i];
-    const double h2 = reach * reach - dx * dx - dy * dy;
-    if (h2 > 0.0) zc = std::max(zc, b.z[i] + std::sqrt(h2));
-  }
-  if (zc < -1e299) throw std::invalid_argument("bed has no bead under the impact point");
-  m.release_z_m = zc;
+  m.impact_x_m = u.impact_x_m, m.impact_y_m = u.impact_y_m;
+  m.release_z_m = u.centre_z_m;
+  m.time_step_s = u.time_step_s;
+  m.time_cap_s = u.time_cap_s;
 
   Body p;
-  p.pos = {m.impact_x_m, m.impact_y_m, zc};
+  p.pos = {u.impact_x_m, u.impact_y_m, u.centre_z_m};
   p.vel = {0.0, 0.0, -opt.velocity_mps};
-  p.radius_m = R;
+  p.radius_m = 0.5 * s.projectile_diameter_m;
   p.mass_kg = s.projectile_mass_kg;
-
-  m.time_step_s = time_step_s(s, opt.velocity_mps, opt.sample_rate_hz);
-  if (opt.time_cap_s > 0.0) {
-    m.time_cap_s = opt.time_cap_s;
-  } else {
-    const SceneSizing pred = size_scene(s, g, opt.velocity_mps / std::sqrt(g * D));
-    const double t_pred = std::isfinite(pred.t_stop_pred_s) ? pred.t_stop_pred_s : 0.0;
-    m.time_cap_s = std::max(10.0 * std::sqrt(D / g), 3.0 * t_pred);
-  }
-  Simulation sim(s.contact, Container{0.5 * s.container_diameter_m, true}, b, p,
-                 simulation_options(s, g, m.time_step_s, opt));
+  Simulation sim(s.contact, Container{0.5 * s.container_diameter_m, true}, bed.beads, p,
+                 simulation_options(s, bed.gravity_mps2, m.time_step_s, opt));
   return sample_until_end(bed, std::move(m), sim, opt);
 }
 

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -219,43 +217,6 @@ std::string prepare_deck(const Scene& s, const PrepareOptions& o, const DeckFile
     << "undump bed\n"
     << "print \"regolith: prepare done\"\n";
   return k.str();
-}
-
-ImpactSetup impact_setup(const Bed& bed, const ImpactOptions& opt) {
-  // The same draw and first-contact search as run_impact (impact.cpp), so that both engines start
-  // from the same state.
-  const Scene& s = bed.scene;
-  const double g = bed.gravity_mps2, D = s.projectile_diameter_m, R = 0.5 * D;
-  ImpactSetup u;
-  u.velocity_mps = opt.velocity_mps;
-  u.gravity_mps2 = g;
-  u.sample_rate_hz = opt.sample_rate_hz;
-  u.vstar_stop = opt.vstar_stop;
-  std::mt19937_64 rng(opt.seed);
-  std::uniform_real_distribution<double> uni(0.0, 1.0);
-  const double rho = 2.0 * s.bead_diameter_m * std::sqrt(uni(rng)), phi = 2.0 * kPi * uni(rng);
-  u.impact_x_m = rho * std::cos(phi), u.impact_y_m = rho * std::sin(phi);
-  const Beads& b = bed.beads;
-  double zc = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    const double dx = b.x[i] - u.impact_x_m, dy = b.y[i] - u.impact_y_m;
-    const double reach = R + b.r[i];
-    const double h2 = reach * reach - dx * dx - dy * dy;
-    if (h2 > 0.0) zc = std::max(zc, b.z[i] + std::sqrt(h2));
-  }
-  if (!std::isfinite(zc)) throw std::invalid_argument("bed has no bead under the impact point");
-  u.centre_z_m = zc;
-  u.time_step_s = time_step_s(s, opt.velocity_mps, opt.sample_rate_hz);
-  if (opt.time_cap_s > 0.0) {
-    u.time_cap_s = opt.time_cap_s;
-  } else {
-    const double fr = opt.velocity_mps / std::sqrt(g * D);
-    const SceneSizing pred = size_scene(s, g, fr);
-    const double t_pred = std::isfinite(pred.t_stop_pred_s) ? pred.t_stop_pred_s : 0.0;
-    u.time_cap_s = std::max(10.0 * std::sqrt(D / g), 3.0 * t_pred);
-  }
-  u.steps_per_sample = std::max<std::int64_t>(1, std::llround(1.0 / (opt.sample_rate_hz * u.time_step_s)));
-  return u;
 }
 
 std::string bed_data_file(const Bed& bed, const ImpactSetup& u) {

@@ -16,6 +16,25 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// One sphere-sphere contact (bead-bead, or projectile-bead with the projectile as i): the force on
+// i and the torques on i and j. d = x_i - x_j, dist = |d| < r_i + r_j. Lever arms go to the contact
+// point, the middle of the overlap (as LIGGGHTS). Inline: it is the engine's inner loop.
+struct SphereContact {
+  Vec3 force, torque_i, torque_j;
+};
+inline SphereContact sphere_contact(const PairCoefficients& pc, Vec3 d, double dist, double ri, double rj,
+                                    double r_eff, double m_eff, Vec3 vi, Vec3 vj, Vec3 wi, Vec3 wj,
+                                    ContactHistory& h, double dt) {
+  const Vec3 nrm = (1.0 / dist) * d;
+  const double delta = ri + rj - dist;
+  const double cri = ri - 0.5 * delta, crj = rj - 0.5 * delta;
+  const Vec3 v_rel = vi - vj - cross(cri * wi + crj * wj, nrm);
+  const ContactForce cf = hertz_mindlin_force(pc, delta, r_eff, m_eff, nrm, v_rel, h, dt);
+  const Vec3 c = cross(nrm, cf.force - cf.normal * nrm);
+  const Vec3 roll = rolling_torque(pc, r_eff, cf.elastic, wi - wj, nrm);
+  return {cf.force, (-cri) * c + roll, (-crj) * c - roll};
+}
+
 
 }  // namespace
 
@@ -380,21 +399,10 @@ void Simulation::compute_forces() {
         pair_f_[k] = {}, pair_ti_[k] = {}, pair_tj_[k] = {};
         continue;
       }
-      const double dist = std::sqrt(d2);
-      const Vec3 nrm = (1.0 / dist) * d;
-      const double rj = b_.r[j];
-      const double delta = rs - dist;
-      // Lever arms to the contact point, the middle of the overlap (as LIGGGHTS).
-      const double cri = ri - 0.5 * delta, crj = rj - 0.5 * delta;
-      const double r_eff = pair_r_eff_[k], m_eff = pair_m_eff_[k];
-      const Vec3 wj{b_.wx[j], b_.wy[j], b_.wz[j]};
-      const Vec3 v_rel = vi - Vec3{b_.vx[j], b_.vy[j], b_.vz[j]} - cross(cri * wi + crj * wj, nrm);
-      const ContactForce cf = hertz_mindlin_force(bb_, delta, r_eff, m_eff, nrm, v_rel, hist_[k], dt);
-      pair_f_[k] = cf.force;
-      const Vec3 c = cross(nrm, cf.force - cf.normal * nrm);
-      const Vec3 roll = rolling_torque(bb_, r_eff, cf.elastic, wi - wj, nrm);
-      pair_ti_[k] = (-cri) * c + roll;
-      pair_tj_[k] = (-crj) * c - roll;
+      const SphereContact sc = sphere_contact(bb_, d, std::sqrt(d2), ri, b_.r[j], pair_r_eff_[k], pair_m_eff_[k], vi,
+                                              Vec3{b_.vx[j], b_.vy[j], b_.vz[j]}, wi,
+                                              Vec3{b_.wx[j], b_.wy[j], b_.wz[j]}, hist_[k], dt);
+      pair_f_[k] = sc.force, pair_ti_[k] = sc.torque_i, pair_tj_[k] = sc.torque_j;
     }
   }
 
@@ -413,21 +421,12 @@ void Simulation::compute_forces() {
         p_f_[q] = {}, p_tp_[q] = {}, p_tb_[q] = {};
         continue;
       }
-      const double dist = std::sqrt(d2);
-      const Vec3 nrm = (1.0 / dist) * d;
       const double rj = b_.r[j];
-      const double delta = rs - dist;
-      const double crp = p.radius_m - 0.5 * delta, crj = rj - 0.5 * delta;
-      const double r_eff = p.radius_m * rj / rs;
-      const double m_eff = p.mass_kg * m_[j] / (p.mass_kg + m_[j]);
-      const Vec3 wj{b_.wx[j], b_.wy[j], b_.wz[j]};
-      const Vec3 v_rel = p.vel - Vec3{b_.vx[j], b_.vy[j], b_.vz[j]} - cross(crp * p.omega + crj * wj, nrm);
-      const ContactForce cf = hertz_mindlin_force(bp_, delta, r_eff, m_eff, nrm, v_rel, phist_[q], dt);
-      p_f_[q] = cf.force;
-      const Vec3 c = cross(nrm, cf.force - cf.normal * nrm);
-      const Vec3 roll = rolling_torque(bp_, r_eff, cf.elastic, p.omega - wj, nrm);
-      p_tp_[q] = (-crp) * c + roll;
-      p_tb_[q] = (-crj) * c - roll;
+      const SphereContact sc = sphere_contact(bp_, d, std::sqrt(d2), p.radius_m, rj, p.radius_m * rj / rs,
+                                              p.mass_kg * m_[j] / (p.mass_kg + m_[j]), p.vel,
+                                              Vec3{b_.vx[j], b_.vy[j], b_.vz[j]}, p.omega,
+                                              Vec3{b_.wx[j], b_.wy[j], b_.wz[j]}, phist_[q], dt);
+      p_f_[q] = sc.force, p_tp_[q] = sc.torque_i, p_tb_[q] = sc.torque_j;
     }
   }
 

@@ -56,6 +56,19 @@ struct ImpactResult {
   Bed checkpoint;
 };
 
+// The impact's set-up: the impact point drawn (seeded) within two bead diameters of the axis, the
+// projectile's centre at first contact moving straight down, the time step, time cap and
+// sampling. run_impact starts from it, and so does a LIGGGHTS deck: both engines start from the
+// same state, to the bit.
+struct ImpactSetup {
+  double impact_x_m = 0.0, impact_y_m = 0.0;
+  double centre_z_m = 0.0;             // projectile centre at first contact
+  double velocity_mps = 0.0, gravity_mps2 = 0.0;
+  double time_step_s = 0.0, time_cap_s = 0.0, sample_rate_hz = 1e4, vstar_stop = 1e-2;
+  std::int64_t steps_per_sample = 1;
+};
+ImpactSetup impact_setup(const Bed& bed, const ImpactOptions& opt);
+
 ImpactResult run_impact(const Bed& bed, const ImpactOptions& opt);
 
 // Continues an impact from its checkpoint (ImpactResult::checkpoint, or a version 2 bed file read

@@ -58,17 +58,6 @@ std::string liggghts_header(const Scene& s, double box_top_m, double time_step_s
 // caps each stage. Writes the bed dump and a restart.
 std::string prepare_deck(const Scene& s, const PrepareOptions& opt, const DeckFiles& files = {});
 
-// The impact's set-up, made exactly as run_impact makes it (same impact point draw, same first
-// contact, time step, time cap and sampling), so that both engines start from the same state.
-struct ImpactSetup {
-  double impact_x_m = 0.0, impact_y_m = 0.0;
-  double centre_z_m = 0.0;             // projectile centre at first contact
-  double velocity_mps = 0.0, gravity_mps2 = 0.0;
-  double time_step_s = 0.0, time_cap_s = 0.0, sample_rate_hz = 1e4, vstar_stop = 1e-2;
-  std::int64_t steps_per_sample = 1;
-};
-ImpactSetup impact_setup(const Bed& bed, const ImpactOptions& opt);
-
 // The bed as a LIGGGHTS data file (atom_style granular: id type diameter density x y z), with the
 // projectile as atom N + 1 of type 2 placed at first contact.
 std::string bed_data_file(const Bed& bed, const ImpactSetup& setup);
