@@ -444,7 +444,7 @@ Bed parse_bed(const std::string& text) {
   b.scene.name = get("scene");
   b.method = get("method");
   b.gravity_mps2 = parse_num("gravity_mps2", get("gravity_mps2"));
-  b.seed = static_cast<std::uint64_t>(std::stoull(get("seed")));
+  b.seed = parse_u64("seed", get("seed"));
   b.settled = get("settled") == "true";
   b.settle_time_s = parse_num("settle_time_s", get("settle_time_s"));
   b.steps = static_cast<std::int64_t>(parse_num("steps", get("steps")));

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 
 namespace regolith::dem {
@@ -78,6 +79,20 @@ TEST(BedFile, DamageAndWrongVersionAreRejected) {
   v2.replace(v2.find("bed v1"), 6, "bed v2");
   EXPECT_THROW(parse_bed(v2), std::runtime_error);
   EXPECT_THROW(parse_bed("hello"), std::runtime_error);
+  // A consistent file (checksum recomputed) with a seed that is not a number: named, not a crash.
+  const std::size_t body_at = text.find('\n', text.find("# checksum")) + 1;
+  std::string body = text.substr(body_at);
+  const std::size_t seed_at = body.find("\nseed = ") + 1;
+  body.replace(seed_at, body.find('\n', seed_at) - seed_at, "seed = x1");
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a64(body)));
+  const std::string bad_seed = "# regolith dem bed v1\n# checksum = fnv1a64:" + std::string(hex) + "\n" + body;
+  try {
+    parse_bed(bad_seed);
+    ADD_FAILURE() << "a non-numeric seed was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("seed = 'x1'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PrepareBed, PackingFractionOfGlassBeads) {
