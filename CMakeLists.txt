@@ -28,6 +28,11 @@ endif()
 
 # One library per layer keeps the one-way dependency explicit: a layer can only link what is
 # below it (cli -> model -> integrate).
+
+# What every layer needs the same way: reading a user's input file, the output transaction.
+add_library(regolith_util
+  src/util/input_file.cpp)
+target_include_directories(regolith_util PUBLIC include)
 add_library(regolith_integrate
   src/integrate/trajectory.cpp)
 target_include_directories(regolith_integrate PUBLIC include)
@@ -63,7 +68,7 @@ add_library(regolith_cases
   src/cases/constants_file.cpp
   src/cases/sensitivity.cpp)
 target_include_directories(regolith_cases PUBLIC include)
-target_link_libraries(regolith_cases PUBLIC regolith_model PRIVATE toml11::toml11)
+target_link_libraries(regolith_cases PUBLIC regolith_model regolith_util PRIVATE toml11::toml11)
 
 # The embedded DEM (docs/dem.md): uses the model only to size its scenes.
 find_package(OpenMP REQUIRED)
@@ -76,7 +81,7 @@ add_library(regolith_dem
   src/dem/liggghts_deck.cpp
   src/dem/liggghts_run.cpp)
 target_include_directories(regolith_dem PUBLIC include)
-target_link_libraries(regolith_dem PUBLIC regolith_model OpenMP::OpenMP_CXX)
+target_link_libraries(regolith_dem PUBLIC regolith_model regolith_util OpenMP::OpenMP_CXX)
 # The contact kernel takes five square roots a contact: without errno the compiler emits the
 # hardware instruction alone, not a call guarded by a branch (results are unchanged: sqrt of a
 # negative number never occurs, and would give NaN either way).
@@ -86,7 +91,7 @@ add_library(regolith_telemetry
   src/telemetry/butterworth.cpp
   src/telemetry/measure.cpp)
 target_include_directories(regolith_telemetry PUBLIC include)
-target_link_libraries(regolith_telemetry PUBLIC regolith_model)
+target_link_libraries(regolith_telemetry PUBLIC regolith_model regolith_util)
 
 add_library(regolith_cli
   src/cli/output.cpp
@@ -107,7 +112,7 @@ add_library(regolith_cli
   src/cli/telemetry_command.cpp
   src/cli/telemetry_invert.cpp)
 target_include_directories(regolith_cli PUBLIC include)
-target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion regolith_cases
+target_link_libraries(regolith_cli PUBLIC regolith_util regolith_model regolith_inversion regolith_cases
   regolith_dem regolith_telemetry Boost::program_options Threads::Threads
   nlohmann_json::nlohmann_json)
 

@@ -59,3 +59,9 @@ regolith_test(telemetry_tests
 add_executable(synthetic_trace telemetry/synthetic_trace_main.cpp)
 target_link_libraries(synthetic_trace PRIVATE regolith_model)
 target_include_directories(synthetic_trace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The utility layer (file input, output transaction) links nothing but itself.
+add_executable(util_tests
+  util/input_file_test.cpp)
+target_link_libraries(util_tests PRIVATE regolith_util GTest::gtest_main)
+gtest_discover_tests(util_tests DISCOVERY_TIMEOUT 60)

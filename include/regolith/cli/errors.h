@@ -5,11 +5,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "regolith/util/errors.h"
+
 namespace regolith::cli {
 
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// The same type as every layer's file handling throws, so a command's `catch (InputError&)`
+// also catches "FILE is a directory" from a reader below it.
+using InputError = util::InputError;
 
 constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
