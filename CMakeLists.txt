@@ -31,7 +31,8 @@ endif()
 
 # What every layer needs the same way: reading a user's input file, the output transaction.
 add_library(regolith_util
-  src/util/input_file.cpp)
+  src/util/input_file.cpp
+  src/util/output_transaction.cpp)
 target_include_directories(regolith_util PUBLIC include)
 add_library(regolith_integrate
   src/integrate/trajectory.cpp)

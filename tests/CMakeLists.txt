@@ -62,6 +62,7 @@ target_include_directories(synthetic_trace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The utility layer (file input, output transaction) links nothing but itself.
 add_executable(util_tests
-  util/input_file_test.cpp)
+  util/input_file_test.cpp
+  util/output_transaction_test.cpp)
 target_link_libraries(util_tests PRIVATE regolith_util GTest::gtest_main)
 gtest_discover_tests(util_tests DISCOVERY_TIMEOUT 60)
