@@ -95,6 +95,7 @@ target_include_directories(regolith_telemetry PUBLIC include)
 target_link_libraries(regolith_telemetry PUBLIC regolith_model regolith_util)
 
 add_library(regolith_cli
+  src/cli/command_table.cpp
   src/cli/output.cpp
   src/cli/invert_command.cpp
   src/cli/invert_inputs.cpp

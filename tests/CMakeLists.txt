@@ -66,3 +66,16 @@ add_executable(util_tests
   util/output_transaction_test.cpp)
 target_link_libraries(util_tests PRIVATE regolith_util GTest::gtest_main)
 gtest_discover_tests(util_tests DISCOVERY_TIMEOUT 60)
+
+# The command-line contract on the built executable, generated from the command table
+# (docs/cli.md "Contract test"). Four shards share the cases, so ctest -j2 runs them side by side.
+add_executable(contract_tests cli/contract_test.cpp)
+target_link_libraries(contract_tests PRIVATE regolith_cli GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(contract_tests PRIVATE REGOLITH_BINARY="$<TARGET_FILE:regolith>"
+  REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(contract_tests regolith)
+foreach(shard RANGE 3)
+  add_test(NAME contract_shard_${shard} COMMAND contract_tests)
+  set_tests_properties(contract_shard_${shard} PROPERTIES
+    ENVIRONMENT "GTEST_TOTAL_SHARDS=4;GTEST_SHARD_INDEX=${shard}" TIMEOUT 1500)
+endforeach()

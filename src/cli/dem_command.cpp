@@ -14,6 +14,7 @@
 
 #include "regolith/cli/dem_telemetry.h"
 #include "regolith/cli/errors.h"
+#include "regolith/util/output_transaction.h"
 #include "regolith/cli/output.h"
 #include "regolith/dem/bed.h"
 #include "regolith/dem/impact.h"
@@ -332,6 +333,8 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   }
   if (!vm.count("gravity")) throw InputError("--gravity is required (target gravity [m/s^2], > 0)");
   if (!vm.count("out")) throw InputError("--out is required (the bed file to write)");
+  util::OutputTransaction outputs;
+  outputs.declare("--out", vm["out"].as<std::string>());
   const double g = positive(vm, "gravity", "m/s^2");
   if (g > 100.0) throw InputError("--gravity = " + vm["gravity"].as<std::string>() + " is out of range: (0, 100] m/s^2");
   const Format fmt = format_flag(vm);
@@ -374,7 +377,8 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bar.finish();
-  write_file_atomically(vm["out"].as<std::string>(), dem::serialize_bed(bed), "--out");
+  outputs.stage(vm["out"].as<std::string>(), dem::serialize_bed(bed));
+  outputs.commit();
 
   Json j;
   j["out"] = vm["out"].as<std::string>();
@@ -484,7 +488,14 @@ Json impact_json(const dem::ImpactResult& r, const DemTraceMeasurement& m, const
 }
 
 int report_impact(const po::variables_map& vm, const dem::ImpactResult& r, const dem::Bed& bed, bool lig,
-                  const std::string& interrupt_checkpoint, std::ostream& out, std::ostream& err);
+                  const std::string& interrupt_checkpoint, util::OutputTransaction& outputs,
+                  std::ostream& out, std::ostream& err);
+
+// --trace and --checkpoint, checked before the run (not after minutes of it).
+void declare_impact_outputs(const po::variables_map& vm, util::OutputTransaction& outputs) {
+  for (const char* f : {"trace", "checkpoint"})
+    if (vm.count(f)) outputs.declare(std::string("--") + f, vm[f].as<std::string>());
+}
 
 // dem impact --resume CHECKPOINT: the checkpoint carries the bed and the impact's settings.
 int resume(const po::variables_map& vm, std::ostream& out, std::ostream& err) {
@@ -495,6 +506,9 @@ int resume(const po::variables_map& vm, std::ostream& out, std::ostream& err) {
   if (liggghts_engine(vm)) throw InputError("--engine = liggghts cannot be given with --resume: a checkpoint is the embedded engine's");
   format_flag(vm);
   const std::string path = vm["resume"].as<std::string>();
+  util::OutputTransaction outputs;
+  outputs.add_input("--resume", path);
+  declare_impact_outputs(vm, outputs);
   const dem::Bed cp = load_bed(path, "--resume");
   if (!cp.impact || !cp.contacts)
     throw InputError("--resume = " + path + " is not a resumable checkpoint: " +
@@ -520,7 +534,7 @@ int resume(const po::variables_map& vm, std::ostream& out, std::ostream& err) {
     throw InputError("--resume = " + path + ": " + e.what());
   }
   bar.finish();
-  return report_impact(vm, r, cp, false, path, out, err);
+  return report_impact(vm, r, cp, false, path, outputs, out, err);
 }
 
 int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -549,6 +563,9 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
   if (vm.count("velocity") == vm.count("froude"))
     throw InputError("give exactly one of --velocity [m/s] and --froude");
   format_flag(vm);   // rejected before the run, not after it
+  util::OutputTransaction outputs;
+  outputs.add_input("--bed", vm["bed"].as<std::string>());
+  declare_impact_outputs(vm, outputs);
   dem::ImpactOptions o;
   o.seed = seed_flag(vm);
   o.threads = threads_flag(vm);
@@ -596,20 +613,28 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
     r = dem::run_impact(bed, o);
   }
   bar.finish();
-  return report_impact(vm, r, bed, lig, vm["bed"].as<std::string>() + ".checkpoint", out, err);
+  return report_impact(vm, r, bed, lig, vm["bed"].as<std::string>() + ".checkpoint", outputs, out, err);
 }
 
 // Trace, checkpoint and report of a finished, stopped or interrupted impact, new or resumed.
 int report_impact(const po::variables_map& vm, const dem::ImpactResult& r, const dem::Bed& bed, bool lig,
-                  const std::string& interrupt_checkpoint, std::ostream& out, std::ostream& err) {
+                  const std::string& interrupt_checkpoint, util::OutputTransaction& outputs,
+                  std::ostream& out, std::ostream& err) {
   const Format fmt = format_flag(vm);
   // One trace text: the file --trace writes and what the telemetry layer measures.
   const std::string trace_text = dem_trace_text(r, lig);
-  if (vm.count("trace")) write_file_atomically(vm["trace"].as<std::string>(), trace_text, "--trace");
+  if (vm.count("trace")) outputs.stage(vm["trace"].as<std::string>(), trace_text);
   std::string checkpoint;
-  if (vm.count("checkpoint")) checkpoint = vm["checkpoint"].as<std::string>();
-  else if (r.status == "interrupted") checkpoint = interrupt_checkpoint;
-  if (!checkpoint.empty()) write_file_atomically(checkpoint, dem::serialize_bed(r.checkpoint), "--checkpoint");
+  if (vm.count("checkpoint")) {
+    checkpoint = vm["checkpoint"].as<std::string>();
+  } else if (r.status == "interrupted") {
+    // The documented checkpoint of an interrupted run, beside the bed (a resumed run writes
+    // back to the checkpoint it continued).
+    checkpoint = interrupt_checkpoint;
+    outputs.declare("interrupt checkpoint", checkpoint, /*may_replace_input=*/true);
+  }
+  if (!checkpoint.empty()) outputs.stage(checkpoint, dem::serialize_bed(r.checkpoint));
+  outputs.commit();
   const DemTraceMeasurement m =
       measure_dem_trace(r, trace_text, vm.count("trace") ? vm["trace"].as<std::string>() : "the impact's trace");
   Json j = impact_json(r, m, bed);
@@ -675,6 +700,8 @@ int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
       ("bed-dir", po::value<std::string>(), "keep each gravity's bed file in this folder")
       ("seed", po::value<std::string>()->default_value("1"), "bed seed; impact i uses seed + i")
       ("threads", po::value<std::string>()->default_value("0"), "OpenMP threads (0: all cores)")
+      ("max-stage-time", po::value<std::string>()->default_value("5"),
+       "simulated time cap of each bed's settling or relaxation stage [s] (as in dem prepare)")
       ("quiet", "no progress bar");
   add_scene_options(desc);
   po::variables_map vm;
@@ -696,6 +723,15 @@ int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   const std::vector<double> gs = parse_list("gravity", vm["gravity"].as<std::string>());
   const std::uint64_t seed = seed_flag(vm);
   const int threads = threads_flag(vm);
+  const double max_stage_time_s = positive(vm, "max-stage-time", "s");
+  // Every file the sweep writes, checked before the first bed is made.
+  util::OutputTransaction outputs;
+  auto bed_path = [&](double g) {
+    return vm["bed-dir"].as<std::string>() + "/bed_g" + exact_number(g) + ".bed";
+  };
+  if (vm.count("out")) outputs.declare("--out", vm["out"].as<std::string>());
+  if (vm.count("bed-dir"))
+    for (double g : gs) outputs.declare("--bed-dir", bed_path(g));
   std::string csv = "fr,z_stop_over_d,gravity_mps2,t_stop_scaled,z_stop,t_stop,a_peak,velocity_mps,diameter_m,mass_kg,status,seed,beads,method,flags,extraction\n";
   ProgressBar bar(err, !vm.count("quiet"));
   InterruptGuard guard;
@@ -711,6 +747,7 @@ int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     po_.gravity_mps2 = g;
     po_.seed = seed;
     po_.threads = threads;
+    po_.max_settle_time_s = max_stage_time_s;
     po_.interrupt = &g_interrupt;
     po_.progress = [&](const std::string& phase, double f) { bar.update(f, "bed g " + rounded_number(g, 3) + ": " + phase); };
     announce(err, sc.scene, sc.scene.bead_count(), prepare_time_estimate_s(sc.scene, po_), dem::time_step_s(sc.scene, 1.0),
@@ -718,9 +755,7 @@ int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     const dem::Bed bed = dem::prepare_bed(sc.scene, po_);
     bar.finish();
     if (bed.interrupted) break;
-    if (vm.count("bed-dir"))
-      write_file_atomically(vm["bed-dir"].as<std::string>() + "/bed_g" + exact_number(g) + ".bed",
-                            dem::serialize_bed(bed), "--bed-dir");
+    if (vm.count("bed-dir")) outputs.stage(bed_path(g), dem::serialize_bed(bed));
     for (std::size_t i = 0; i < frs.size(); ++i) {
       dem::ImpactOptions o;
       o.velocity_mps = frs[i] * std::sqrt(g * sc.scene.projectile_diameter_m);
@@ -759,8 +794,9 @@ int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     }
     if (g_interrupt.load()) break;
   }
-  if (vm.count("out")) write_file_atomically(vm["out"].as<std::string>(), csv, "--out");
+  if (vm.count("out")) outputs.stage(vm["out"].as<std::string>(), csv);
   else out << csv;
+  outputs.commit();
   if (g_interrupt.load()) {
     err << "regolith dem sweep: interrupted; the rows written are the impacts that finished\n";
     return kExitInterrupted;

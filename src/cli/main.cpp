@@ -1,66 +1,51 @@
-// regolith: one executable, one subcommand per job (DESIGN.md "Command-line contract").
+// regolith: one executable, one subcommand per job (DESIGN.md "Command-line contract"), dispatched
+// from the command table (cli/command_table.h).
+#include <csignal>
 #include <exception>
 #include <iostream>
 #include <string>
 #include <vector>
 
-#include "regolith/cli/calibrate_command.h"
-#include "regolith/cli/cases_command.h"
-#include "regolith/cli/dem_command.h"
+#include "regolith/cli/command_table.h"
 #include "regolith/cli/errors.h"
-#include "regolith/cli/invert_command.h"
-#include "regolith/cli/predict_command.h"
-#include "regolith/cli/sbc_command.h"
-#include "regolith/cli/sensitivity_command.h"
-#include "regolith/cli/telemetry_command.h"
+#include "regolith/util/output_transaction.h"
 
 namespace {
 
-const char* kUsage =
-    "Usage: regolith COMMAND [OPTIONS]   (regolith COMMAND --help for each)\n\n"
-    "Reads a granular surface from a slow impact (Sunday et al. 2022, A&A, \"A gravity-scaled\n"
-    "collision model for slow interactions\").\n\n"
-    "Commands:\n"
-    "  predict   depth, duration and peak deceleration of one impact, or a --batch of them\n"
-    "  invert    friction angle or bulk density from a measured depth (and duration), with bands\n"
-    "  sbc       simulation-based calibration table of the inversion's intervals\n"
-    "  cases     mission-case table (paper Table 2) from case files: Fr, regime, depth band\n"
-    "  calibrate fit f'_o, h', z'_1 (and alpha, eta) to (Fr, depth) data; rank the Table 1 laws\n"
-    "  sensitivity depth against friction angle, density and Fr (paper Figs. 11-12), CSV and PNG\n"
-    "  telemetry impact speed, depth, duration and peak from an accelerometer trace (--invert)\n"
-    "  demo      the paper's 1 kg, 10 cm sphere on glass beads at Earth and Phobos gravity\n"
-    "  dem       embedded DEM: prepare a bed, run an impact, sweep Froude numbers (docs/dem.md)\n\n"
-    "Example:\n"
-    "  regolith predict --mass 1 --diameter 0.1 --gravity 9.81 --velocity 1 \\\n"
-    "                   --friction-angle 22 --bulk-density 1400\n";
+// A failed write of the results (a full disk, a closed pipe) must not look like success.
+int finish(const std::string& cmd, int rc) {
+  const std::string why = regolith::util::flush_stdout();
+  if (why.empty()) return rc;
+  std::cerr << "regolith " << cmd << ": standard output could not be written: " << why << '\n';
+  return rc == regolith::cli::kExitOk ? regolith::cli::kExitInternal : rc;
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace regolith::cli;
+  // Staged outputs are removed on SIGINT and SIGTERM (exit 130, 143). A closed pipe on standard
+  // output is reported by finish() instead of killing the process with SIGPIPE.
+  regolith::util::install_interrupt_cleanup();
+  std::signal(SIGPIPE, SIG_IGN);
   if (argc < 2) {
-    std::cerr << kUsage;
+    std::cerr << usage_text();
     return kExitBadInput;
   }
   const std::string cmd = argv[1];
   const std::vector<std::string> args(argv + 2, argv + argc);
   try {
     if (cmd == "--help" || cmd == "-h" || cmd == "help") {
-      std::cout << kUsage;
-      return kExitOk;
+      std::cout << usage_text();
+      return finish(cmd, kExitOk);
     }
-    if (cmd == "predict") return predict_command(args, std::cout, std::cerr);
-    if (cmd == "invert") return invert_command(args, std::cout, std::cerr);
-    if (cmd == "sbc") return sbc_command(args, std::cout, std::cerr);
-    if (cmd == "demo") return demo_command(args, std::cout, std::cerr);
-    if (cmd == "dem") return dem_command(args, std::cout, std::cerr);
-    if (cmd == "telemetry") return telemetry_command(args, std::cout, std::cerr);
-    if (cmd == "cases") return cases_command(args, std::cout, std::cerr);
-    if (cmd == "calibrate") return calibrate_command(args, std::cout, std::cerr);
-    if (cmd == "sensitivity") return sensitivity_command(args, std::cout, std::cerr);
-    std::cerr << "regolith: command = " << cmd
-              << " is unknown; commands: predict, invert, telemetry, sbc, cases, calibrate, sensitivity, demo, dem\n";
-    return kExitBadInput;
+    const CommandEntry entry = entry_for_word(cmd);
+    if (!entry) {
+      std::cerr << "regolith: command = " << cmd << " is unknown; commands: " << command_words()
+                << '\n';
+      return kExitBadInput;
+    }
+    return finish(cmd, entry(args, std::cout, std::cerr));
   } catch (const InputError& e) {
     std::cerr << "regolith " << cmd << ": " << e.what() << '\n';
     return kExitBadInput;

@@ -160,7 +160,8 @@ void OutputTransaction::add_input(const std::string& field, const std::string& p
   inputs_.emplace_back(field, path);
 }
 
-void OutputTransaction::declare(const std::string& field, const std::string& path) {
+void OutputTransaction::declare(const std::string& field, const std::string& path,
+                                bool may_replace_input) {
   if (path.empty()) throw InputError(field + " is empty: expected a file path");
   const fs::path target = follow_links(path);
   struct stat st {};
@@ -171,7 +172,7 @@ void OutputTransaction::declare(const std::string& field, const std::string& pat
     write_through = !S_ISREG(st.st_mode);
   }
   for (const auto& [in_field, in_path] : inputs_)
-    if (same_file(target.string(), in_path))
+    if (!may_replace_input && same_file(target.string(), in_path))
       throw InputError(field + " = " + path + " is also the input " + in_field +
                        ": refusing to write over an input");
   for (const auto& o : outputs_)

@@ -32,8 +32,10 @@ class OutputTransaction {
 
   // Declares the output `path` of option `field` (e.g. "--plot"). Throws InputError naming the
   // field when the path is empty, a folder, an input, another declared output, or its folder is
-  // missing or not writable. Declare every output before the work starts.
-  void declare(const std::string& field, const std::string& path);
+  // missing or not writable. Declare every output before the work starts. `may_replace_input`
+  // is for the documented exception only: an interrupted resumed run writes back to the
+  // checkpoint it read.
+  void declare(const std::string& field, const std::string& path, bool may_replace_input = false);
 
   // True when `path` was declared.
   bool declared(const std::string& path) const;
