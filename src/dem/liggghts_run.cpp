@@ -9,6 +9,11 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
+
+#include "regolith/util/output_transaction.h"
+#include "regolith/util/errors.h"
 
 namespace regolith::dem {
 
@@ -32,15 +37,17 @@ std::string read_text(const fs::path& p) {
   return os.str();
 }
 
-void write_text(const fs::path& p, const std::string& text) {
-  // Written whole to a temporary name, then renamed: a reader never sees half a deck.
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out) throw LiggghtsError("cannot write " + tmp.string());
+// The files of one run, through one output transaction: LIGGGHTS never sees half a deck, or a
+// deck without its data file, and a failed write leaves no staging file.
+void write_text(const std::vector<std::pair<fs::path, std::string>>& files) {
+  util::OutputTransaction tx;
+  try {
+    for (const auto& [p, text] : files) tx.declare("LIGGGHTS deck", p.string());
+    for (const auto& [p, text] : files) tx.stage(p.string(), text);
+    tx.commit();
+  } catch (const util::InputError& e) {
+    throw LiggghtsError(std::string("cannot write the run directory: ") + e.what());
   }
-  fs::rename(tmp, p);
 }
 
 fs::path run_dir(const LiggghtsOptions& o) {
@@ -192,7 +199,7 @@ Beads parse_bed_dump(const std::string& text) {
 Bed liggghts_prepare(const Scene& s, const PrepareOptions& opt, const LiggghtsOptions& lo) {
   const fs::path dir = run_dir(lo);
   const DeckFiles files;
-  if (!lo.read_back) write_text(dir / "prepare.in", prepare_deck(s, opt, files));
+  if (!lo.read_back) write_text({{dir / "prepare.in", prepare_deck(s, opt, files)}});
   Bed bed;
   bed.scene = s;
   bed.gravity_mps2 = opt.gravity_mps2;
@@ -230,8 +237,7 @@ ImpactResult liggghts_impact(const Bed& bed, const ImpactOptions& opt, const Lig
   const ImpactSetup u = impact_setup(bed, opt);
   const DeckFiles files;
   if (!lo.read_back) {
-    write_text(dir / files.bed_data, bed_data_file(bed, u));
-    write_text(dir / "impact.in", impact_deck(bed, u, files));
+    write_text({{dir / files.bed_data, bed_data_file(bed, u)}, {dir / "impact.in", impact_deck(bed, u, files)}});
   }
   ImpactResult r;
   r.velocity_mps = opt.velocity_mps;
