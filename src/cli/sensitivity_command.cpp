@@ -14,6 +14,7 @@
 #include "regolith/cases/constants_file.h"
 #include "regolith/cases/sensitivity.h"
 #include "regolith/cli/errors.h"
+#include "regolith/util/output_transaction.h"
 #include "regolith/cli/output.h"
 #include "regolith/model/eq12_closed_form.h"
 
@@ -198,14 +199,24 @@ int sensitivity_command(const std::vector<std::string>& args, std::ostream& out,
       }
     }
 
-    write_file_atomically(prefix + "-fig11.csv", fig11, "--out");
-    write_file_atomically(prefix + "-fig12.csv", fig12, "--out");
-    write_file_atomically(prefix + "-transitions.csv", tr, "--out");
+    // Every file through one output transaction: all of them, or none when one fails.
+    util::OutputTransaction outputs;
+    if (vm.count("constants")) outputs.add_input("--constants", vm["constants"].as<std::string>());
+    if (vm.count("material"))
+      for (const auto& m : vm["material"].as<std::vector<std::string>>()) outputs.add_input("--material", m);
+    const std::string csv11 = prefix + "-fig11.csv", csv12 = prefix + "-fig12.csv";
+    const std::string png11 = prefix + "-fig11.png", png12 = prefix + "-fig12.png";
+    for (const std::string& p : {csv11, csv12, prefix + "-transitions.csv"}) outputs.declare("--out", p);
+    if (vm.count("plot"))
+      for (const std::string& p : {png11, png12}) outputs.declare("--out", p);
+    outputs.stage(csv11, fig11);
+    outputs.stage(csv12, fig12);
+    outputs.stage(prefix + "-transitions.csv", tr);
 
     if (vm.count("plot")) {
-      const std::string png11 = prefix + "-fig11.png", png12 = prefix + "-fig12.png";
-      const std::string tmp11 = png11 + ".tmp" + std::to_string(::getpid());
-      const std::string tmp12 = png12 + ".tmp" + std::to_string(::getpid());
+      // gnuplot reads the staged tables and draws into the staged figures.
+      const std::string tmp11 = outputs.staging_path(png11), tmp12 = outputs.staging_path(png12);
+      const std::string data11 = outputs.staging_path(csv11), data12 = outputs.staging_path(csv12);
       std::ostringstream gp;
       const char* colours[] = {"#000000", "#555555", "#999999", "#d62728", "#2ca02c", "#9467bd"};
       gp << "set terminal pngcairo size 1200,520 enhanced font 'DejaVu Sans,11'\n"
@@ -222,7 +233,7 @@ int sensitivity_command(const std::vector<std::string>& args, std::ostream& out,
         std::string p = "plot ";
         for (std::size_t i = 0; i < s.froude.size(); ++i) {
           const std::string fr = exact_number(s.froude[i]);
-          p += std::string(i ? ", " : "") + gp_quote(prefix + "-fig11.csv") + " using (strcol(1) eq '" + curve +
+          p += std::string(i ? ", " : "") + gp_quote(data11) + " using (strcol(1) eq '" + curve +
                "' && $2 == " + fr + " ? $" + std::to_string(xcol) + " : 1/0):(ok($5)) with lines lw 2 " + dash +
                " lc rgb '" + colours[i % 6] + "' title 'Fr = " + rounded_number(s.froude[i]) + "'";
         }
@@ -280,21 +291,14 @@ int sensitivity_command(const std::vector<std::string>& args, std::ostream& out,
         const std::string ttl = materials[i].name + " (" + rounded_number(materials[i].friction_angle_deg.min) +
                                 (materials[i].friction_angle_deg.min == materials[i].friction_angle_deg.max ? "" : "-" + rounded_number(materials[i].friction_angle_deg.max)) +
                                 " deg, " + rounded_number(materials[i].bulk_density_kgpm3.value) + " kg/m^3)";
-        gp << (i ? ", " : "") << gp_quote(prefix + "-fig12.csv") << " using " << sel << ":(ok($3)):(ok($4)) with filledcurves fs transparent solid 0.35 noborder lc rgb '" << mc[i % 6] << "' notitle, "
-           << gp_quote(prefix + "-fig12.csv") << " using " << sel << ":(ok($3)) with lines lw 2 lc rgb '" << mc[i % 6] << "' title " << gp_quote(ttl) << ", "
-           << gp_quote(prefix + "-fig12.csv") << " using " << sel << ":(ok($4)) with lines lw 1 lc rgb '" << mc[i % 6] << "' notitle";
+        gp << (i ? ", " : "") << gp_quote(data12) << " using " << sel << ":(ok($3)):(ok($4)) with filledcurves fs transparent solid 0.35 noborder lc rgb '" << mc[i % 6] << "' notitle, "
+           << gp_quote(data12) << " using " << sel << ":(ok($3)) with lines lw 2 lc rgb '" << mc[i % 6] << "' title " << gp_quote(ttl) << ", "
+           << gp_quote(data12) << " using " << sel << ":(ok($4)) with lines lw 1 lc rgb '" << mc[i % 6] << "' notitle";
       }
       gp << "\n";
-      try {
-        run_gnuplot(gp.str());
-      } catch (...) {
-        std::remove(tmp11.c_str());   // no half-drawn figure is left behind
-        std::remove(tmp12.c_str());
-        throw;
-      }
-      std::filesystem::rename(tmp11, png11);
-      std::filesystem::rename(tmp12, png12);
+      run_gnuplot(gp.str());   // on failure the transaction removes every staged file
     }
+    outputs.commit();
 
     out << "Eq. 12 closed forms, physical path (alpha " << rounded_number(s.constants.alpha) << ", eta "
         << rounded_number(s.constants.eta) << ", z1' " << rounded_number(s.constants.z1_ratio) << "); "
