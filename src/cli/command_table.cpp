@@ -217,7 +217,7 @@ std::vector<CommandSpec> build_table() {
                demo_command, {},
                {{"help", K::help, ""}, {"plot", K::output_file, ""}}});
   t.push_back({"dem prepare", "embedded DEM: settle a bed of glass beads, relax it to a gravity",
-               dem_prepare, {"table", "json"},
+               dem_prepare, kAllFormats,
                join(std::vector<OptionSpec>{{"help", K::help, ""},
                                             {"gravity", K::number, "m/s^2"},
                                             {"out", K::output_file, ""},
@@ -230,7 +230,7 @@ std::vector<CommandSpec> build_table() {
                                             {"format", K::format, ""}},
                     dem_scene_options(), dem_material_options(), liggghts_options())});
   t.push_back({"dem impact", "embedded DEM: one impact on a bed, z_stop, t_stop, a_peak, a trace",
-               dem_impact, {"table", "json"},
+               dem_impact, kAllFormats,
                join(std::vector<OptionSpec>{{"help", K::help, ""},
                                             {"bed", K::input_file, ""},
                                             {"velocity", K::number, "m/s"},

@@ -3,6 +3,7 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -97,11 +98,53 @@ std::uint64_t seed_flag(const po::variables_map& vm) {
   return static_cast<std::uint64_t>(s);
 }
 
-Format format_flag(const po::variables_map& vm) {
-  const Format f = parse_format(vm["format"].as<std::string>());
-  if (f == Format::csv || f == Format::markdown)
-    throw InputError("--format = " + vm["format"].as<std::string>() + " is not offered here: table or json");
-  return f;
+Format format_flag(const po::variables_map& vm) { return parse_format(vm["format"].as<std::string>()); }
+
+// One cell of a report: strings as they are, numbers exact, lists joined by ';', null empty
+// (a value the run did not measure; the flags say why).
+std::string report_cell(const Json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number_float()) return exact_number(v.get<double>());
+  if (v.is_array()) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : ";") + report_cell(x);
+    return s;
+  }
+  return v.dump();
+}
+
+// The rows of a report, nested objects flattened as "sizing.regime"; `skip` keys left out.
+void report_rows(const Json& j, const std::string& prefix, const std::vector<std::string>& skip,
+                 std::vector<std::pair<std::string, std::string>>& rows) {
+  for (const auto& [k, v] : j.items()) {
+    if (std::find(skip.begin(), skip.end(), k) != skip.end()) continue;
+    if (v.is_object()) report_rows(v, prefix + k + ".", skip, rows);
+    else rows.push_back({prefix + k, report_cell(v)});
+  }
+}
+
+// A prepare or impact report in the chosen format: JSON whole; table and markdown one row a key;
+// CSV one header line of keys and one line of values.
+void print_report(const Json& j, Format fmt, const std::vector<std::string>& skip, std::ostream& out) {
+  if (fmt == Format::json) {
+    out << j.dump(2) << '\n';
+    return;
+  }
+  std::vector<std::pair<std::string, std::string>> kv;
+  report_rows(j, "", skip, kv);
+  if (fmt == Format::csv) {
+    std::string head, row;
+    for (std::size_t i = 0; i < kv.size(); ++i) {
+      head += (i ? "," : "") + csv_field(kv[i].first);
+      row += (i ? "," : "") + csv_field(kv[i].second);
+    }
+    out << head << '\n' << row << '\n';
+    return;
+  }
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& [k, v] : kv) rows.push_back({k, v});
+  out << render_table({"quantity", "value"}, rows, fmt == Format::markdown);
 }
 
 std::string read_file(const std::string& path, const std::string& flag) {
@@ -322,7 +365,7 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       ("relax-threshold", po::value<std::string>()->default_value("1e-6"),
        "the same for each relaxation stage at its own gravity")
       ("quiet", "no progress bar")
-      ("format", po::value<std::string>()->default_value("table"), "table or json");
+      ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv");
   add_scene_options(desc);
   add_engine_options(desc);
   po::variables_map vm;
@@ -406,14 +449,7 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                    {"method", sc.sizing->method}};
   }
   j["method"] = (lig ? "LIGGGHTS bed: " : "embedded DEM bed: ") + bed.method;
-  if (fmt == Format::json) {
-    out << j.dump(2) << '\n';
-  } else {
-    std::vector<std::vector<std::string>> rows;
-    for (auto& [k, v] : j.items())
-      if (!v.is_object()) rows.push_back({k, v.is_string() ? v.get<std::string>() : v.dump()});
-    out << render_table({"quantity", "value"}, rows, false);
-  }
+  print_report(j, fmt, {}, out);
   if (bed.interrupted) {
     err << "regolith dem prepare: interrupted; the bed written is the consistent state at the interruption (settled = false)\n";
     return kExitInterrupted;
@@ -550,7 +586,7 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
       ("checkpoint", po::value<std::string>(), "write the final state (a resumable bed file v2) here")
       ("resume", po::value<std::string>(), "continue the impact of this checkpoint (instead of --bed ...)")
       ("quiet", "no progress bar")
-      ("format", po::value<std::string>()->default_value("table"), "table or json");
+      ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv");
   add_engine_options(desc);
   po::variables_map vm;
   if (!parse_command_line("dem impact", args, desc, vm, err)) return kExitBadInput;
@@ -642,14 +678,7 @@ int report_impact(const po::variables_map& vm, const dem::ImpactResult& r, const
     j["method"] = "LIGGGHTS 3.8 (Hertz, tangential history, rolling friction cdt; end: v* < 1e-2 after the speed peak)";
     j["engine"] = "liggghts";
   }
-  if (fmt == Format::json) {
-    out << j.dump(2) << '\n';
-  } else {
-    std::vector<std::vector<std::string>> rows;
-    for (auto& [k, v] : j.items())
-      if (k != "messages") rows.push_back({k, v.is_string() ? v.get<std::string>() : v.dump()});
-    out << render_table({"quantity", "value"}, rows, false);
-  }
+  print_report(j, fmt, {"messages"}, out);   // the messages go to stderr below
   for (const std::string& line : m.messages) err << "warning: " << line << '\n';
   if (r.status == "interrupted") {
     err << "regolith dem impact: interrupted at t = " << rounded_number(r.checkpoint.time_s, 4)
