@@ -163,14 +163,17 @@ void OutputTransaction::add_input(const std::string& field, const std::string& p
 void OutputTransaction::declare(const std::string& field, const std::string& path,
                                 bool may_replace_input) {
   if (path.empty()) throw InputError(field + " is empty: expected a file path");
-  const fs::path target = follow_links(path);
+  // stat() follows every link, /proc's magic ones too (/dev/stdout names a pipe or a terminal
+  // that has no path to rename over): a target that is not a regular file is opened and written
+  // through the path as given.
   struct stat st {};
   bool write_through = false;
-  if (::stat(target.c_str(), &st) == 0) {
+  if (::stat(path.c_str(), &st) == 0) {
     if (S_ISDIR(st.st_mode))
       throw InputError(field + " = " + path + " is a directory: expected a file path");
     write_through = !S_ISREG(st.st_mode);
   }
+  const fs::path target = write_through ? fs::path(path) : follow_links(path);
   for (const auto& [in_field, in_path] : inputs_)
     if (!may_replace_input && same_file(target.string(), in_path))
       throw InputError(field + " = " + path + " is also the input " + in_field +

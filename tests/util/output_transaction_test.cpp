@@ -236,3 +236,32 @@ TEST(OutputTransaction, AFullDiskOnStandardOutputIsReported) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
 }
+
+// /dev/stdout is a link through /proc to a pipe with no path: it is written through as given.
+TEST(OutputTransaction, DevStdoutIsWrittenThrough) {
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::dup2(fds[1], STDOUT_FILENO);
+    ::close(fds[0]);
+    try {
+      OutputTransaction tx;
+      tx.declare("--trace", "/dev/stdout");
+      tx.stage("/dev/stdout", "through stdout");
+      tx.commit();
+    } catch (...) {
+      ::_exit(1);
+    }
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string got;
+  char buf[256];
+  for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;) got.append(buf, static_cast<std::size_t>(n));
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(got, "through stdout");
+}
