@@ -3,6 +3,8 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -45,6 +47,12 @@ struct InterruptGuard {
   }
   ~InterruptGuard() { std::signal(SIGINT, previous); }
 };
+
+// Progress is for a person watching: drawn only when stderr is the process's own terminal (a log
+// file or a pipe gets none), and never with --quiet.
+bool show_progress(const po::variables_map& vm, const std::ostream& err) {
+  return !vm.count("quiet") && &err == &std::cerr && ::isatty(STDERR_FILENO);
+}
 
 // A one-line progress bar on stderr, redrawn at most five times a second.
 class ProgressBar {
@@ -396,7 +404,7 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   const dem::Scene& s = sc.scene;
   const double dt = dem::time_step_s(s, 1.0);
   announce(err, s, s.bead_count(), prepare_time_estimate_s(s, o), dt, o.threads ? o.threads : 2, "prepare");
-  ProgressBar bar(err, !vm.count("quiet"));
+  ProgressBar bar(err, show_progress(vm, err));
   o.progress = [&](const std::string& phase, double f) { bar.update(f, phase); };
   InterruptGuard guard;
   o.interrupt = &g_interrupt;
@@ -557,7 +565,7 @@ int resume(const po::variables_map& vm, std::ostream& out, std::ostream& err) {
            o.threads ? o.threads : 2, "impact resumed (at most)");
   err << "regolith dem impact: resuming " << path << " (" << p.status << ") at t = " << rounded_number(cp.time_s, 4)
       << " s, step " << cp.contacts->steps << ", " << p.trace.size() << " samples\n";
-  ProgressBar bar(err, !vm.count("quiet"));
+  ProgressBar bar(err, show_progress(vm, err));
   o.progress = [&](double t, double cap, double z, double v) {
     bar.update(t / cap, "t " + rounded_number(t, 3) + " s, z " + rounded_number(z, 3) + " m, v " + rounded_number(v, 3) + " m/s");
   };
@@ -625,7 +633,7 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
   const double dt = dem::time_step_s(bed.scene, o.velocity_mps);
   const double cap_guess = o.time_cap_s > 0 ? o.time_cap_s : 10.0 * std::sqrt(D / g);
   announce(err, bed.scene, bed.beads.size(), cap_guess, dt, o.threads ? o.threads : 2, "impact (at most)");
-  ProgressBar bar(err, !vm.count("quiet"));
+  ProgressBar bar(err, show_progress(vm, err));
   o.progress = [&](double t, double cap, double z, double v) {
     bar.update(t / cap, "t " + rounded_number(t, 3) + " s, z " + rounded_number(z, 3) + " m, v " + rounded_number(v, 3) + " m/s");
   };
@@ -762,7 +770,7 @@ int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   if (vm.count("bed-dir"))
     for (double g : gs) outputs.declare("--bed-dir", bed_path(g));
   std::string csv = "fr,z_stop_over_d,gravity_mps2,t_stop_scaled,z_stop,t_stop,a_peak,velocity_mps,diameter_m,mass_kg,status,seed,beads,method,flags,extraction\n";
-  ProgressBar bar(err, !vm.count("quiet"));
+  ProgressBar bar(err, show_progress(vm, err));
   InterruptGuard guard;
   for (double g : gs) {
     // Auto scenes are sized for the sweep's largest Froude number.
