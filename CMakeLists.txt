@@ -39,7 +39,8 @@ add_library(regolith_model
   src/model/eq12_duration.cpp
   src/model/drag_law.cpp
   src/model/table1_laws.cpp
-  src/model/prediction.cpp)
+  src/model/prediction.cpp
+  src/model/input_ranges.cpp)
 target_include_directories(regolith_model PUBLIC include)
 target_link_libraries(regolith_model PUBLIC regolith_integrate Boost::headers)
 

@@ -14,7 +14,8 @@ regolith_test(model_tests
   model/table1_laws_test.cpp
   model/eq12_accuracy_sweep_test.cpp
   model/eq12_robustness_test.cpp
-  model/prediction_test.cpp)
+  model/prediction_test.cpp
+  model/input_ranges_test.cpp)
 regolith_test(integrate_tests
   integrate/trajectory_test.cpp)
 regolith_test(cli_tests

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "regolith/model/input_ranges.h"
 #include "table1_laws.h"
 
 namespace regolith::model {
@@ -11,7 +12,8 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr const char* kEq12Law = "sunday2022";
 
 LawInfo info_of(const table1::Entry& e) {
-  LawInfo info{e.name, e.reference, e.forces, e.needs_material, {}};
+  LawInfo info{e.name, e.reference, e.forces, e.needs_material, {}, e.uses_area,
+               e.uses_projectile_density};
   for (const auto& p : e.parameters) info.parameters.push_back(p.info);
   return info;
 }
@@ -28,9 +30,12 @@ std::string joined_names(const std::vector<std::string>& names) {
   return s;
 }
 
+const char* range_name(const table1::ParameterSpec& p) {
+  return p.zero_allowed ? "law-param-or-zero" : "law-param";
+}
+
 std::string range_text(const table1::ParameterSpec& p) {
-  return std::string("must be a finite number ") + (p.zero_allowed ? ">= 0" : "> 0") + " (" +
-         p.info.unit + ")";
+  return "must lie in " + model::range_text(input_range(range_name(p)), p.info.unit);
 }
 
 // Keys known to the law, defaults filled in, each value in range.
@@ -54,9 +59,8 @@ table1::ParameterValues checked_parameters(const table1::Entry& law,
                                   ": " + range_text(p));
     const double v = it != given.end() ? it->second : *p.info.default_value;
     const std::string field = "law-param " + p.info.key;
-    const auto problem = p.zero_allowed ? check_non_negative_finite(field, v, p.info.unit)
-                                        : check_positive_finite(field, v, p.info.unit);
-    if (problem) throw std::invalid_argument(*problem);
+    if (auto problem = range_problem(range_name(p), v, field, p.info.unit))
+      throw std::invalid_argument(*problem);
     values[p.info.key] = v;
   }
   return values;
@@ -84,8 +88,9 @@ const std::vector<LawInfo>& law_catalogue() {
     std::vector<LawInfo> v;
     for (const auto& e : table1::entries()) v.push_back(info_of(e));
     // Listed so that help text names it; it takes the regular predict flags, not --law-param.
+    // Its physical path uses the area and rho_p (Eqs. 10-11); its fit path neither.
     v.push_back({kEq12Law, "Sunday et al. 2022 Eq. 12", "f = f_o min(z / z_1, 1); b = 0; h = h",
-                 false, {}});
+                 false, {}, true, true});
     return v;
   }();
   return laws;

@@ -152,8 +152,10 @@ double peak_deceleration_scaled(const ScaledDrag& d, double froude) {
   }
   const double u1 = speed2_at_z1_scaled(d, froude);
   if (u1 > 0.0) return std::max(d0, d.F - 1.0 + d.H * u1);
+  // k z_stop - 1 = k (1 + W) / (2H) >= 0; where 1 + W is tiny (Fr = 0, H >> k) the subtraction
+  // can round below zero, which is no deceleration at all: 0.
   const double k = d.F / d.Z1;
-  return std::max(d0, k * depth_regime1_scaled(d, froude) - 1.0);
+  return std::max({d0, k * depth_regime1_scaled(d, froude) - 1.0, 0.0});
 }
 
 double inertial_crossover_depth_scaled(const ScaledDrag& d, double froude) {

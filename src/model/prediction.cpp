@@ -71,8 +71,8 @@ void fill_from_ode(Prediction& p, const Accel& accel, const FMI& fmi, double v0,
   }
   if (r.status != Termination::stopped) {
     if (r.status != Termination::depth_limit && r.status != Termination::time_limit)
-      throw std::runtime_error(std::string("ODE integration ended without a result: ") +
-                               integrate::termination_name(r.status));
+      throw NumericalLimit(std::string("the ODE could not finish this case (") +
+                           integrate::termination_name(r.status) + " at " + num(r.z_end) + " D)");
     p.regime = "no_arrest";
     p.z_stop_m = p.t_stop_s = p.t_stop_vstar_s = kInf;
     p.a_peak_mps2 = std::max(r.peak_deceleration, 0.0) * u.accel_mps2;
@@ -81,6 +81,8 @@ void fill_from_ode(Prediction& p, const Accel& accel, const FMI& fmi, double v0,
                          integrate::termination_name(r.status) + ")");
     return;
   }
+  if (!(std::isfinite(r.z_end) && std::isfinite(r.t_end)))
+    throw NumericalLimit("the ODE could not finish this case (non-finite stop)");
   p.z_stop_m = r.z_end * u.length_m;
   p.t_stop_s = r.t_end * u.time_s;
   const double t_peak = -accel(0.0, v0) >= 0.0 ? 0.0 : r.watch_t[0];
@@ -121,11 +123,12 @@ Prediction predict_eq12(const Eq12Drag& d, double froude, const PredictOptions& 
   p.f_o_N = d.f_o_N;
   p.h_kgpm = d.h_kgpm;
   p.z_1_m = d.z_1_m;
-  p.fr_transition = fr_transition(s);
-  if (std::isinf(*p.fr_transition))
+  const Regime regime = regime_of(s, froude);
+  // No arrest at this F means no arrest at any Fr: there is no transition to report.
+  if (regime != Regime::no_arrest) p.fr_transition = fr_transition(s);
+  if (p.fr_transition && std::isinf(*p.fr_transition))
     p.warnings.push_back("fr_transition = 10^" + num(log10_fr_transition(s)) +
                          " exceeds the double range");
-  const Regime regime = regime_of(s, froude);
   p.regime = regime_name(regime);
   if (regime == Regime::no_arrest)
     p.warnings.push_back("f_o <= m g: saturated friction never exceeds the weight, the projectile "
@@ -201,16 +204,33 @@ Prediction predict_law(const DragLaw& law, const LawContext& ctx, double froude,
 }
 
 namespace {
+// The sample instants before the end (the end itself is the run's last row), scaled units.
+std::vector<double> sample_times(double t_end, double v0, int n, SampleSpacing spacing) {
+  std::vector<double> times;
+  if (spacing == SampleSpacing::linear || !(t_end > 0.0)) {
+    for (int i = 0; i + 1 < n; ++i) times.push_back(t_end * i / (n - 1));
+    return times;
+  }
+  // Contact time D / v_c in units of sqrt(D / g) is 1 / Fr; a drop from rest (Fr = 0) has the
+  // free-fall scale 1. A thousandth of it resolves the first deceleration; 1e-6 of the run keeps
+  // the ratio between neighbours below 1 % at the default 2000 rows.
+  const double t_contact = v0 > 1.0 ? 1.0 / v0 : 1.0;
+  const double t_first = std::min(1e-3 * t_contact, 1e-6 * t_end);
+  times.push_back(0.0);
+  const double log_ratio = std::log(t_end / t_first);
+  for (int i = 1; i + 1 < n; ++i)
+    times.push_back(t_first * std::exp(log_ratio * (i - 1) / (n - 2)));
+  return times;
+}
+
 template <class Accel>
 Trajectory sampled_run(const Accel& accel, double v0, const std::vector<double>& kinks,
                        const Units& u, int samples, const PredictOptions& opt) {
   integrate::Options o = opt.ode;
   o.z_max = std::min(o.z_max, opt.no_arrest_depth_limit);
-  // First pass finds the end; the second, with the same steps, samples evenly up to it.
+  // First pass finds the end; the second, with the same steps, samples up to it.
   const auto first = integrate::trajectory(accel, v0, kinks, o);
-  std::vector<double> times;
-  const int n = std::max(samples, 2);
-  for (int i = 0; i + 1 < n; ++i) times.push_back(first.t_end * i / (n - 1));
+  const std::vector<double> times = sample_times(first.t_end, v0, std::max(samples, 2), opt.spacing);
   Trajectory tr;
   const auto second = integrate::trajectory(accel, v0, kinks, o, integrate::NoWatch{}, times,
                                             [&](const integrate::Sample& s) {

@@ -449,7 +449,7 @@ const std::vector<Entry>& entries() {
         with_default("f0", "N", 0.0,
                      "intercept of the steady linear force branch; 0: the force starts at zero",
                      kZeroAllowed)},
-       build_kang},
+       build_kang, true, false},
       {"brzinski2013",
        "Table 1 row 3: Brzinski et al. 2013, Phys. Rev. Lett. 111, 168002",
        "f = alpha mu rho_g g pi (D/2 - z/3) z^2 for z <= D/2, "
@@ -484,7 +484,7 @@ const std::vector<Entry>& entries() {
         with_default("eta", "dimensionless", 2.7,
                      "inertial drag factor, multiplied by mu (Katsuragi & Durian; Sunday et al. "
                      "2022 fit: 3.7)")},
-       build_katsuragi_durian},
+       build_katsuragi_durian, true, true},
       {"tsimring_volfson2005",
        "Table 1 row 7: Tsimring & Volfson 2005, Powders & Grains 2, 1215",
        "f = alpha mu rho_g g D min(z, z1)^2 (interpolation chosen here); b = 0; h = h",

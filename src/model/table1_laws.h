@@ -30,6 +30,9 @@ struct Entry {
   std::vector<ParameterSpec> parameters;
   // ctx.projectile and ctx.gravity_mps2 are valid; ctx.material is set when needs_material.
   std::unique_ptr<DragLaw> (*build)(const ParameterValues&, const LawContext&);
+  // Inputs of the projectile beyond its mass and diameter that the law's forces draw on.
+  bool uses_area = false;                 // the cross-section A
+  bool uses_projectile_density = false;   // rho_p
 };
 
 // In the order of the paper's Table 1.

@@ -355,24 +355,28 @@ TEST(Table1LawsCatalogue, PublishedDefaults) {
 TEST(Table1LawsErrors, OutOfRangeParameterNamesKeyValueAndRange) {
   const auto ctx = context(sphere(1.0, 0.1), 9.81, kGlassBeads);
   EXPECT_EQ(message_of("lohse2004", {{"kappa", -3.0}}, ctx),
-            "law-param kappa = -3 is out of range: must be a finite number > 0 (N/m)");
+            "law-param kappa = -3 is out of range: must lie in [1e-12, 1e12] N/m");
   EXPECT_EQ(message_of("clark_behringer2013", {{"h", -1.0}}, ctx),
-            "law-param h = -1 is out of range: must be a finite number >= 0 (kg/m)");
+            "law-param h = -1 is out of range: must lie in [0, 1e12] kg/m");
   EXPECT_EQ(message_of("katsuragi_durian2013", {{"eta", 0.0}}, ctx),
-            "law-param eta = 0 is out of range: must be a finite number > 0 (dimensionless)");
+            "law-param eta = 0 is out of range: must lie in [1e-12, 1e12]");
   EXPECT_EQ(message_of("pacheco_vazquez2011",
                        {{"kappa", 1.0}, {"lambda", std::numeric_limits<double>::infinity()}}, ctx),
-            "law-param lambda = inf is out of range: must be a finite number > 0 (m)");
+            "law-param lambda = inf is out of range: must lie in [1e-12, 1e12] m");
   EXPECT_EQ(message_of("de_bruyn_walsh2004", {{"f0", std::nan("")}, {"b", 1.0}}, ctx),
-            "law-param f0 = nan is out of range: must be a finite number > 0 (N)");
+            "law-param f0 = nan is out of range: must lie in [1e-12, 1e12] N");
+  // The edges: the bound itself is accepted, the next double outside is not.
+  EXPECT_EQ(message_of("lohse2004", {{"kappa", 1e12}}, ctx), "(no exception)");
+  EXPECT_EQ(message_of("lohse2004", {{"kappa", std::nextafter(1e12, 2e12)}}, ctx),
+            "law-param kappa = 1.0000000000000001e12 is out of range: must lie in [1e-12, 1e12] N/m");
 }
 
 TEST(Table1LawsErrors, MissingRequiredParameter) {
   const auto ctx = context(sphere(1.0, 0.1), 9.81, kGlassBeads);
   EXPECT_EQ(message_of("lohse2004", {}, ctx),
-            "law-param kappa is required for lohse2004: must be a finite number > 0 (N/m)");
+            "law-param kappa is required for lohse2004: must lie in [1e-12, 1e12] N/m");
   EXPECT_EQ(message_of("tsimring_volfson2005", {{"alpha", 1.0}, {"h", 1.0}}, ctx),
-            "law-param z1 is required for tsimring_volfson2005: must be a finite number > 0 (m)");
+            "law-param z1 is required for tsimring_volfson2005: must lie in [1e-12, 1e12] m");
 }
 
 TEST(Table1LawsErrors, UnknownLawAndUnknownKey) {

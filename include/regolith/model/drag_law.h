@@ -54,6 +54,10 @@ struct LawInfo {
   std::string forces;        // f, b, h in words
   bool needs_material = false;
   std::vector<LawParameterInfo> parameters;
+  // Projectile inputs beyond mass and diameter that the law uses; an input a law does not use is
+  // reported as a warning, never ignored silently.
+  bool uses_area = false;
+  bool uses_projectile_density = false;
 };
 
 const std::vector<LawInfo>& law_catalogue();

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,11 +17,25 @@ namespace regolith::model {
 
 enum class Method { automatic, closed, ode };
 
+// Where the rows of a sampled trajectory lie in time. `linear`: evenly over the whole run (the
+// default; right for a run that stops). `log`: t = 0, then geometrically from a first instant
+// small enough to resolve the contact (1e-3 of the contact time D / v_c and 1e-6 of the run) to
+// the end, so that a no-arrest run to 1000 D still shows its first milliseconds.
+enum class SampleSpacing { linear, log };
+
+// The integrator could not finish a case (step cap, non-finite state): a limit of the numerical
+// method at extreme inputs, not a physical outcome and not a bad input. The closed forms (method
+// auto or closed) give Eq. 12's depth and duration wherever the inputs are accepted.
+struct NumericalLimit : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 struct PredictOptions {
   Method method = Method::automatic;
   integrate::Options ode;          // scaled units; defaults meet 1e-9 against the closed forms
   double vstar_threshold = 1e-2;   // end criterion of t_stop_vstar (paper Appendix B)
   double no_arrest_depth_limit = 1e3;   // [D] where an ODE run with no arrest is stopped
+  SampleSpacing spacing = SampleSpacing::linear;   // rows of trajectory_eq12 / trajectory_law
 };
 
 // Keys follow DESIGN.md. Quantities the physics leaves unbounded are +infinity (written inf in
@@ -35,6 +50,8 @@ struct Prediction {
   double t_stop_scaled = 0.0;    // t_stop / sqrt(D / g)
   double a_peak_mps2 = 0.0;      // peak deceleration, positive
   double z_h_m = 0.0;            // friction = inertial drag
+  // Eq. 9; empty for no_arrest (no Froude number gives an arrest, so there is no transition)
+  // and for the Table 1 laws.
   std::optional<double> fr_transition;
   std::optional<double> f_o_N, h_kgpm, z_1_m;
   std::string method;            // "closed" or "ode"
@@ -43,7 +60,8 @@ struct Prediction {
   std::vector<std::string> warnings;
 };
 
-// Eq. 12 law. `auto` and `closed` use the closed forms; `ode` integrates the same law.
+// Eq. 12 law. `auto` and `closed` use the closed forms; `ode` integrates the same law. The ODE
+// throws NumericalLimit when it cannot finish.
 Prediction predict_eq12(const Eq12Drag& d, double froude, const PredictOptions& opt = {});
 
 // Any Table 1 law, by the ODE (method must not be `closed`).
@@ -51,8 +69,8 @@ Prediction predict_law(const DragLaw& law, const LawContext& ctx, double froude,
                        const PredictOptions& opt = {});
 
 // A time history in SI units (t, z, v, a with z, v, a positive downward, a kinematic) with
-// `samples` points evenly spaced over the collision, from the ODE. For no arrest it runs to
-// PredictOptions::no_arrest_depth_limit diameters.
+// `samples` points spaced over the collision as PredictOptions::spacing says, from the ODE. For no
+// arrest it runs to PredictOptions::no_arrest_depth_limit diameters.
 struct Trajectory {
   std::vector<integrate::Sample> samples;   // SI
   integrate::Termination status = integrate::Termination::stopped;
