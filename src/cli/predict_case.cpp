@@ -5,21 +5,60 @@
 #include "regolith/cli/errors.h"
 #include "regolith/cli/output.h"
 #include "regolith/cli/predict_command.h"
+#include "regolith/model/input_ranges.h"
 
 namespace regolith::cli {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-void require(const std::optional<std::string>& problem, const FieldNamer& name) {
-  if (problem) throw InputError(name.prefix() + *problem);
+// The value of a field in its accepted range (model/input_ranges.h names the ranges like the
+// flags), or an InputError naming field, value and range.
+double in_range(double v, const std::string& dashed, const FieldNamer& name) {
+  if (auto problem = model::range_problem(dashed, v, name(dashed)))
+    throw InputError(name.prefix() + *problem);
+  return v;
 }
 
-double positive(const std::optional<double>& v, const std::string& field, const std::string& unit,
+double required(const std::optional<double>& v, const std::string& dashed, const std::string& unit,
                 const FieldNamer& name) {
-  if (!v) throw InputError(name.prefix() + name(field) + " is required (" + unit + ")");
-  require(model::check_positive_finite(name(field), *v, unit), name);
-  return *v;
+  if (!v) throw InputError(name.prefix() + name(dashed) + " is required (" + unit + ")");
+  return in_range(*v, dashed, name);
+}
+
+// "--friction-angle and --bulk-density": the given inputs among `dashed`, joined.
+std::string given_names(const std::vector<std::pair<std::string, bool>>& dashed,
+                        const FieldNamer& name) {
+  std::vector<std::string> given;
+  for (const auto& [d, present] : dashed)
+    if (present) given.push_back(name(d));
+  std::string s;
+  for (std::size_t i = 0; i < given.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == given.size() ? " and " : ", ") + given[i];
+  return s;
+}
+
+// Warnings for projectile and material inputs the chosen law (or path) does not use: never
+// ignored silently.
+void warn_unused(const PredictInput& in, const PredictSetup& setup, bool fit_path,
+                 const FieldNamer& name, std::vector<std::string>& warnings) {
+  const model::LawInfo* law = model::find_law(setup.law);
+  const bool eq12 = setup.law == "sunday2022";
+  const bool uses_material = eq12 ? !fit_path : law && law->needs_material;
+  const bool uses_area = eq12 ? !fit_path : law && law->uses_area;
+  const bool uses_density = eq12 ? !fit_path : law && law->uses_projectile_density;
+  const std::string by = eq12 ? "the fit path of law sunday2022" : "law " + setup.law;
+  auto warn = [&](const std::string& names, bool plural) {
+    warnings.push_back(names + (plural ? " are" : " is") + " not used by " + by +
+                       " and had no effect");
+  };
+  if (!uses_material && (in.friction_angle || in.bulk_density))
+    warn(given_names({{"friction-angle", bool(in.friction_angle)},
+                      {"bulk-density", bool(in.bulk_density)}}, name),
+         in.friction_angle && in.bulk_density);
+  // With --area alone the area gives the effective diameter, which every law uses.
+  if (!uses_area && in.area && in.diameter) warn(name("area"), false);
+  if (!uses_density && in.projectile_density) warn(name("projectile-density"), false);
 }
 }  // namespace
 
@@ -38,68 +77,63 @@ std::string FieldNamer::operator()(const std::string& dashed) const {
 PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
                           const FieldNamer& name) {
   auto fail = [&](const std::string& msg) { throw InputError(name.prefix() + msg); };
-  auto check = [&](const std::optional<std::string>& problem) {
-    if (problem) fail(*problem);
-  };
 
+  PreparedCase c;
   model::Projectile proj;
-  proj.mass_kg = positive(in.mass, "mass", "kg", name);
-  if (in.area) {
-    check(model::check_positive_finite(name("area"), *in.area, "m^2"));
-    proj.area_m2 = *in.area;
-  }
+  proj.mass_kg = required(in.mass, "mass", "kg", name);
+  if (in.area) proj.area_m2 = in_range(*in.area, "area", name);
   if (in.diameter) {
-    check(model::check_positive_finite(name("diameter"), *in.diameter, "m"));
-    proj.diameter_m = *in.diameter;
+    proj.diameter_m = in_range(*in.diameter, "diameter", name);
   } else if (in.area) {
     proj.diameter_m = 2.0 * std::sqrt(*in.area / kPi);   // effective diameter D' (paper Sect. 4.3)
+    c.derived.diameter_derived = true;
   } else {
     fail(name("diameter") + " is required (m), or " + name("area") +
          " (m^2) to use the effective diameter 2 sqrt(A/pi)");
   }
-  if (in.projectile_density) {
-    check(model::check_positive_finite(name("projectile-density"), *in.projectile_density,
-                                       "kg/m^3"));
-    proj.density_kgpm3 = *in.projectile_density;
-  }
-  const double g = positive(in.gravity, "gravity", "m/s^2", name);
+  if (in.projectile_density)
+    proj.density_kgpm3 = in_range(*in.projectile_density, "projectile-density", name);
+  c.derived.diameter_m = proj.diameter_m;
+  c.derived.projectile_density_kgpm3 = proj.density();
+  c.derived.density_derived = !in.projectile_density;
+  const double g = required(in.gravity, "gravity", "m/s^2", name);
 
   if (in.velocity && in.froude)
     fail("give " + name("velocity") + " or " + name("froude") + ", not both");
   if (!in.velocity && !in.froude)
     fail(name("velocity") + " (m/s) or " + name("froude") + " is required");
-  double froude = 0.0;
-  if (in.velocity) {
-    check(model::check_non_negative_finite(name("velocity"), *in.velocity, "m/s"));
-    froude = model::froude_number(*in.velocity, g, proj.diameter_m);
-  } else {
-    check(model::check_non_negative_finite(name("froude"), *in.froude, ""));
-    froude = *in.froude;
-  }
-
-  std::optional<model::Material> material;
-  if (in.friction_angle || in.bulk_density) {
-    model::Material m;
-    if (in.friction_angle) {
-      check(model::check_friction_angle_deg(name("friction-angle"), *in.friction_angle));
-      m.friction_angle_rad = *in.friction_angle * kPi / 180.0;
-    }
-    if (in.bulk_density) {
-      check(model::check_positive_finite(name("bulk-density"), *in.bulk_density, "kg/m^3"));
-      m.bulk_density_kgpm3 = *in.bulk_density;
-    }
-    if (in.friction_angle && in.bulk_density) material = m;
-    else if (!in.friction_angle) fail(name("friction-angle") + " is required with " + name("bulk-density") + " (degrees)");
-    else fail(name("bulk-density") + " is required with " + name("friction-angle") + " (kg/m^3)");
-  }
-
-  PreparedCase c;
+  const double froude = in.velocity
+                            ? model::froude_number(in_range(*in.velocity, "velocity", name), g,
+                                                   proj.diameter_m)
+                            : in_range(*in.froude, "froude", name);
   c.froude = froude;
-  c.context = model::LawContext{proj, material, g};
-  if (setup.law == "sunday2022") {
-    const bool fit = in.f0_prime || in.h_prime;
-    const bool physical = material || in.alpha || in.eta;
-    if (fit && physical)
+
+  const model::LawInfo* law = model::find_law(setup.law);
+  const bool eq12 = setup.law == "sunday2022";
+  const bool fit = eq12 && (in.f0_prime || in.h_prime);
+  const bool law_needs_material = eq12 ? !fit : law && law->needs_material;
+  std::optional<model::Material> material;
+  if (in.friction_angle) in_range(*in.friction_angle, "friction-angle", name);
+  if (in.bulk_density) in_range(*in.bulk_density, "bulk-density", name);
+  if (in.friction_angle && in.bulk_density)
+    material = model::Material{*in.friction_angle * kPi / 180.0, *in.bulk_density};
+  else if (law_needs_material && in.bulk_density)
+    fail(name("friction-angle") + " is required with " + name("bulk-density") + " (degrees)");
+  else if (law_needs_material && in.friction_angle)
+    fail(name("bulk-density") + " is required with " + name("friction-angle") + " (kg/m^3)");
+
+  warn_unused(in, setup, fit, name, c.warnings);
+  const bool law_uses_density = eq12 ? !fit : law && law->uses_projectile_density;
+  if (in.area && !in.projectile_density && law_uses_density)
+    c.warnings.push_back(
+        "projectile density " + rounded_number(c.derived.projectile_density_kgpm3, 4) +
+        " kg/m^3 is derived as m / (pi D^3 / 6), a sphere's, while " + name("area") +
+        " describes a lander's face, whose mean density is usually far lower: give " +
+        name("projectile-density"));
+
+  c.context = model::LawContext{proj, law_needs_material ? material : std::nullopt, g};
+  if (eq12) {
+    if (fit && (in.friction_angle || in.bulk_density || in.alpha || in.eta))
       fail("give either " + name("friction-angle") + " and " + name("bulk-density") +
            " (physical path) or " + name("f0-prime") + ", " + name("h-prime") + " and " +
            name("z1-ratio") + " (fit path), not both");
@@ -112,22 +146,22 @@ PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
            " (fit path) are required");
     model::Eq12Drag drag;
     if (fit) {
-      model::FitConstants c;
-      c.f0_prime_kg = positive(in.f0_prime, "f0-prime", "kg", name);
-      c.h_prime_kg = positive(in.h_prime, "h-prime", "kg", name);
-      c.z1_ratio = positive(in.z1_ratio, "z1-ratio", "dimensionless", name);
-      drag = model::fit_drag(proj, g, c);
+      model::FitConstants k;
+      k.f0_prime_kg = required(in.f0_prime, "f0-prime", "kg", name);
+      k.h_prime_kg = required(in.h_prime, "h-prime", "kg", name);
+      k.z1_ratio = required(in.z1_ratio, "z1-ratio", "dimensionless", name);
+      drag = model::fit_drag(proj, g, k);
     } else if (setup.constants) {
       if (in.alpha || in.eta || in.z1_ratio)
         fail("give --constants or " + name("alpha") + ", " + name("eta") + " and " +
              name("z1-ratio") + ", not both");
       drag = model::physical_drag(proj, *material, g, *setup.constants);
     } else {
-      model::ScalingConstants c;
-      if (in.alpha) c.alpha = positive(in.alpha, "alpha", "dimensionless", name);
-      if (in.eta) c.eta = positive(in.eta, "eta", "dimensionless", name);
-      if (in.z1_ratio) c.z1_ratio = positive(in.z1_ratio, "z1-ratio", "dimensionless", name);
-      drag = model::physical_drag(proj, *material, g, c);
+      model::ScalingConstants k;
+      if (in.alpha) k.alpha = in_range(*in.alpha, "alpha", name);
+      if (in.eta) k.eta = in_range(*in.eta, "eta", name);
+      if (in.z1_ratio) k.z1_ratio = in_range(*in.z1_ratio, "z1-ratio", name);
+      drag = model::physical_drag(proj, *material, g, k);
     }
     c.eq12 = drag;
     c.path = fit ? "fit" : "physical";
@@ -153,6 +187,7 @@ model::Prediction predict_prepared(const PreparedCase& c, const PredictSetup& se
   model::Prediction p = c.eq12 ? model::predict_eq12(*c.eq12, c.froude, setup.options)
                                : model::predict_law(*c.law, c.context, c.froude, setup.options);
   p.path = c.path;
+  for (const auto& w : c.warnings) p.warnings.push_back(w);
   for (auto& w : model::calibration_warnings(c.context.projectile, c.context.material, c.froude))
     p.warnings.push_back(w);
   return p;

@@ -4,16 +4,17 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "regolith/cases/constants_file.h"
 #include "regolith/cli/csv.h"
 #include "regolith/cli/errors.h"
 #include "regolith/cli/output.h"
+#include "regolith/model/input_ranges.h"
 
 namespace regolith::cli {
 
@@ -22,9 +23,23 @@ using Json = nlohmann::ordered_json;
 
 namespace {
 
-// The result keys of DESIGN.md, in order, for every output format.
+// The last guard before a number is printed: no NaN reaches any format. A NaN here is a defect
+// of the model (every accepted input has a finite result), reported as an internal error that
+// names the key rather than printed.
+struct NanResult : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+double printable(const char* key, double x) {
+  if (std::isnan(x)) throw NanResult(std::string("result ") + key + " is not a number (NaN)");
+  return x;
+}
+
+const char* source_name(bool derived) { return derived ? "derived" : "given"; }
+
+// The result keys of DESIGN.md, in order, for every output format, with the derived inputs
+// (diameter and projectile density used, and whether they were given or derived).
 template <class Visitor>
-void visit_fields(const model::Prediction& p, Visitor&& v) {
+void visit_fields(const model::Prediction& p, const DerivedInputs& d, Visitor&& v) {
   v.num("froude", p.froude);
   v.str("regime", p.regime);
   v.num("z_stop", p.z_stop_m);
@@ -38,13 +53,17 @@ void visit_fields(const model::Prediction& p, Visitor&& v) {
   v.opt("f_o", p.f_o_N);
   v.opt("h", p.h_kgpm);
   v.opt("z_1", p.z_1_m);
+  v.num("d_eff", d.diameter_m);
+  v.str("d_eff_source", source_name(d.diameter_derived));
+  v.num("rho_p", d.projectile_density_kgpm3);
+  v.str("rho_p_source", source_name(d.density_derived));
   v.str("method", p.method);
   v.list("warnings", p.warnings);
 }
 
 struct JsonFields {
   Json& j;
-  void num(const char* k, double x) { j[k] = std::isinf(x) ? Json(nullptr) : Json(x); }
+  void num(const char* k, double x) { j[k] = std::isinf(printable(k, x)) ? Json(nullptr) : Json(x); }
   void opt(const char* k, const std::optional<double>& x) {
     if (x) num(k, *x);
     else j[k] = nullptr;
@@ -70,7 +89,7 @@ struct CsvCells {
   void num(const char* k, double x) {
     if (skipped(k)) return;
     sep();
-    append_exact_number(out, x);
+    append_exact_number(out, printable(k, x));
   }
   void opt(const char* k, const std::optional<double>& x) {
     if (skipped(k)) return;
@@ -94,10 +113,16 @@ struct CsvCells {
   }
 };
 
-Json to_json(const model::Prediction& p) {
+// JSON text of a document whose strings may hold bytes that are not UTF-8 (a label column, a
+// file name): each invalid byte becomes U+FFFD, so that the output is always valid JSON.
+std::string json_text(const Json& j) {
+  return j.dump(2, ' ', false, Json::error_handler_t::replace);
+}
+
+Json to_json(const model::Prediction& p, const DerivedInputs& d) {
   Json j;
   JsonFields f{j};
-  visit_fields(p, f);
+  visit_fields(p, d, f);
   j["law"] = p.law;
   j["path"] = p.path;
   return j;
@@ -105,39 +130,65 @@ Json to_json(const model::Prediction& p) {
 
 std::vector<std::string> result_keys() {
   std::vector<std::string> keys;
-  visit_fields(model::Prediction{}, CsvHeader{keys});
+  visit_fields(model::Prediction{}, DerivedInputs{}, CsvHeader{keys});
   return keys;
 }
 
-std::string describe(const model::Prediction& p) {
-  auto m = [](double v) { return rounded_number(v, 4); };
+// A number for people; the NaN guard first.
+std::string shown(const char* key, double v) { return rounded_number(printable(key, v), 4); }
+
+// A markdown cell: '|' would end it.
+std::string md_cell(const std::string& s, bool markdown) {
+  if (!markdown || s.find('|') == std::string::npos) return s;
+  std::string out;
+  for (char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
+}
+
+std::string regime_text(const model::Prediction& p) {
+  if (p.regime == "no_arrest")
+    return "no_arrest (f_o <= m g: no arrest at any Fr, so no transition)";
+  if (!p.fr_transition) return p.regime;
+  if (std::isinf(*p.fr_transition)) return p.regime + "  (Fr_t beyond the double range)";
+  if (*p.fr_transition == 0.0) return p.regime + "  (Fr_t = 0: even Fr = 0 passes z_1)";
+  return p.regime + "  (Fr_t = " + shown("fr_transition", *p.fr_transition) + ")";
+}
+
+std::string describe(const model::Prediction& p, const DerivedInputs& d, bool markdown) {
+  auto m = [](const char* key, double v) { return shown(key, v); };
   std::ostringstream os;
   os << "Impact prediction: law " << p.law << (p.path.empty() ? "" : " (" + p.path + " path)")
      << ", method " << p.method << "\n";
+  if (markdown) os << "\n";
   std::vector<std::vector<std::string>> rows;
-  rows.push_back({"Froude number", "Fr", m(p.froude), ""});
-  std::string regime = p.regime;
-  if (p.fr_transition)
-    regime += "  (Fr_t = " + m(*p.fr_transition) + ")";
-  rows.push_back({"regime", "", regime, ""});
+  rows.push_back({"diameter", "d_eff", m("d_eff", d.diameter_m) + " m",
+                  d.diameter_derived ? "derived: D' = 2 sqrt(A / pi)" : "given"});
+  rows.push_back({"projectile density", "rho_p", m("rho_p", d.projectile_density_kgpm3) + " kg/m^3",
+                  d.density_derived ? "derived: m / (pi D^3 / 6), a sphere's" : "given"});
+  rows.push_back({"Froude number", "Fr", m("froude", p.froude), "v / sqrt(g D)"});
+  rows.push_back({"regime", "", regime_text(p), ""});
   if (p.regime == "no_arrest") {
     rows.push_back({"penetration depth", "z_stop", "unbounded", "no arrest: the projectile does not stop"});
     rows.push_back({"duration", "t_stop", "unbounded", ""});
   } else {
-    rows.push_back({"penetration depth", "z_stop", m(p.z_stop_m) + " m", m(p.z_stop_over_d) + " D"});
-    rows.push_back({"duration to v = 0", "t_stop", m(p.t_stop_s) + " s",
-                    m(p.t_stop_scaled) + " sqrt(D/g)"});
-    rows.push_back({"duration to v* < 1e-2", "t_stop_vstar", m(p.t_stop_vstar_s) + " s",
+    rows.push_back({"penetration depth", "z_stop", m("z_stop", p.z_stop_m) + " m",
+                    m("z_stop_over_d", p.z_stop_over_d) + " D"});
+    rows.push_back({"duration to v = 0", "t_stop", m("t_stop", p.t_stop_s) + " s",
+                    m("t_stop_scaled", p.t_stop_scaled) + " sqrt(D/g)"});
+    rows.push_back({"duration to v* < 1e-2", "t_stop_vstar", m("t_stop_vstar", p.t_stop_vstar_s) + " s",
                     "paper Appendix B criterion"});
   }
-  rows.push_back({"peak deceleration", "a_peak", m(p.a_peak_mps2) + " m/s^2", ""});
+  rows.push_back({"peak deceleration", "a_peak", m("a_peak", p.a_peak_mps2) + " m/s^2", ""});
   rows.push_back({"friction = inertial drag at", "z_h",
-                  std::isinf(p.z_h_m) ? "never" : m(p.z_h_m) + " m", ""});
-  if (p.f_o_N) rows.push_back({"saturated friction", "f_o", m(*p.f_o_N) + " N", ""});
-  if (p.h_kgpm) rows.push_back({"inertial drag coefficient", "h", m(*p.h_kgpm) + " kg/m", ""});
-  if (p.z_1_m) rows.push_back({"friction saturation depth", "z_1", m(*p.z_1_m) + " m", ""});
-  os << render_table({"quantity", "key", "value", "note"}, rows, false);
-  for (const auto& w : p.warnings) os << "warning: " << w << "\n";
+                  std::isinf(p.z_h_m) ? "never" : m("z_h", p.z_h_m) + " m", ""});
+  if (p.f_o_N) rows.push_back({"saturated friction", "f_o", m("f_o", *p.f_o_N) + " N", ""});
+  if (p.h_kgpm) rows.push_back({"inertial drag coefficient", "h", m("h", *p.h_kgpm) + " kg/m", ""});
+  if (p.z_1_m) rows.push_back({"friction saturation depth", "z_1", m("z_1", *p.z_1_m) + " m", ""});
+  for (auto& r : rows)
+    for (auto& cell : r) cell = md_cell(cell, markdown);
+  os << render_table({"quantity", "key", "value", "note"}, rows, markdown);
+  if (markdown && !p.warnings.empty()) os << "\n";
+  for (const auto& w : p.warnings) os << (markdown ? "- warning: " : "warning: ") << w << "\n";
   return os.str();
 }
 
@@ -177,13 +228,28 @@ std::string usage() {
         "         [--batch CASES.csv [--keep-going]] [--format table|markdown|json|csv]\n\n"
         "Predicts depth z_stop [m], duration t_stop [s], peak deceleration a_peak [m/s^2] of a\n"
         "projectile hitting a granular surface (Sunday et al. 2022, A&A, Eq. 12, or a Table 1 law).\n\n"
-        "Example (the paper's 1 kg, 10 cm sphere on glass beads at 1 m/s on Phobos):\n"
+        "Example (the paper's 1 kg, 10 cm sphere on glass beads at 0.1 m/s on Phobos):\n"
         "  regolith predict --mass 1 --diameter 0.1 --gravity 0.006 --velocity 0.1 \\\n"
         "                   --friction-angle 22 --bulk-density 1400 --format json\n\n"
         "Batch: one case a row, columns named like the flags with '_' (mass,diameter,gravity,\n"
         "velocity|froude,friction_angle,bulk_density or f0_prime,h_prime,z1_ratio; optional\n"
         "projectile_density, area, alpha, eta; label columns id,label,name,site,note pass through).\n"
-        "Output repeats the input columns and appends every result key.\n\n";
+        "A flag fills a column the file lacks; a flag and a column for the same field is an error.\n"
+        "Output repeats the input columns and appends every result key.\n\n"
+        "Accepted ranges (SI; docs/model.md says why):";
+  std::size_t width = 0;
+  for (const auto& r : model::input_ranges()) {
+    if (std::string(r.name).rfind("law-param", 0) == 0) continue;
+    const std::string item = std::string(r.name) + " " + model::range_text(r);
+    if (width == 0 || width + item.size() > 90) {
+      os << "\n  " << item;
+      width = 2 + item.size();
+    } else {
+      os << ", " << item;
+      width += 2 + item.size();
+    }
+  }
+  os << "\n  law-param [1e-12, 1e12] in its unit ([0, 1e12] where a drag term may be 0)\n\n";
   return os.str();
 }
 
@@ -205,26 +271,51 @@ struct BatchOutcome {
   std::string csv;                            // rows, in order, already formatted
   std::vector<Json> json;
   std::vector<std::vector<std::string>> table;
-  std::optional<std::pair<std::size_t, std::string>> first_error;   // row index, message
+  std::vector<std::string> table_notes;       // "line N: warning: ..." under the table
+  std::size_t rows_with_warnings = 0;
+  struct Failure {
+    std::string message;
+    bool internal = false;                    // not bad input: exit 1
+  };
+  std::optional<Failure> first_error;
 };
 
-int run_batch(const std::string& path, const PredictSetup& setup, bool keep_going, Format fmt,
-              std::ostream& out) {
+// A batch cell as JSON: label columns and anything that is not a finite number stay strings,
+// empty cells are null, numbers are numbers.
+Json cell_json(std::string_view cell, bool label) {
+  if (label) return Json(std::string(cell));
+  if (cell.empty()) return Json(nullptr);
+  const auto v = parse_double(cell);
+  if (v && std::isfinite(*v)) return Json(*v);
+  return Json(std::string(cell));
+}
+
+int run_batch(const std::string& path, const PredictSetup& setup, const PredictInput& flags,
+              bool keep_going, Format fmt, std::ostream& out, std::ostream& err) {
   const CsvTable t = read_csv_file(path);
+  const FieldNamer column_name{nullptr, 0, false};
   std::vector<std::pair<int, std::optional<double> PredictInput::*>> columns;
+  std::vector<int> label_columns;
   for (std::size_t c = 0; c < t.header.size(); ++c) {
     const std::string& h = t.header[c];
-    if (is_label_column(h)) continue;
+    if (is_label_column(h)) {
+      label_columns.push_back(static_cast<int>(c));
+      continue;
+    }
     bool known = false;
     for (const auto& [dashed, member] : case_fields()) {
-      if (FieldNamer{nullptr, 0, false}(dashed) == h) {
+      if (column_name(dashed) == h) {
+        if (flags.*member)
+          throw InputError("--" + dashed + " and column " + h + " of " + path +
+                           " both give " + h + ": give it once (a flag only fills a column the "
+                           "file lacks)");
         columns.emplace_back(static_cast<int>(c), member);
         known = true;
       }
     }
     if (!known) {
       std::string names;
-      for (const auto& f : case_fields()) names += (names.empty() ? "" : ", ") + FieldNamer{nullptr, 0, false}(f.first);
+      for (const auto& f : case_fields()) names += (names.empty() ? "" : ", ") + column_name(f.first);
       throw InputError(path + ": column '" + h + "' is not a case field; accepted: " + names +
                        " (and label columns id, label, name, site, note)");
     }
@@ -237,6 +328,7 @@ int run_batch(const std::string& path, const PredictSetup& setup, bool keep_goin
   const std::size_t n = t.lines.size();
   const unsigned threads = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
   std::vector<BatchOutcome> parts(threads);
+  // Runs in a worker thread: nothing may escape it (an exception there would end the process).
   auto work = [&](unsigned part) {
     BatchOutcome& o = parts[part];
     const std::size_t lo = n * part / threads, hi = n * (part + 1) / threads;
@@ -251,7 +343,11 @@ int run_batch(const std::string& path, const PredictSetup& setup, bool keep_goin
       try {
         t.cells(r, cells, scratch);
       } catch (const InputError& e) {   // a ragged row is a malformed file: always stop
-        o.first_error = std::make_pair(r, std::string(e.what()));
+        o.first_error = BatchOutcome::Failure{e.what(), false};
+        return;
+      } catch (const std::exception& e) {
+        o.first_error = BatchOutcome::Failure{t.source + " line " + std::to_string(line_number) +
+                                                  ": " + e.what(), true};
         return;
       }
       line.clear();
@@ -261,48 +357,92 @@ int run_batch(const std::string& path, const PredictSetup& setup, bool keep_goin
       }
       auto row_json = [&] {
         Json j;
-        for (std::size_t c = 0; c < t.header.size(); ++c) j[t.header[c]] = std::string(cells[c]);
+        for (std::size_t c = 0; c < t.header.size(); ++c) {
+          const bool label = std::find(label_columns.begin(), label_columns.end(),
+                                       static_cast<int>(c)) != label_columns.end();
+          j[t.header[c]] = cell_json(cells[c], label);
+        }
         return j;
       };
+      auto labels = [&] {
+        std::vector<std::string> l{std::to_string(line_number)};
+        for (int c : label_columns) l.push_back(md_cell(std::string(cells[c]), fmt == Format::markdown));
+        return l;
+      };
+      auto row_failed = [&](const std::string& message) {
+        if (fmt == Format::csv) {
+          for (std::size_t k = 0; k < keys.size() - skip.size(); ++k) line += ',';
+          o.csv += line + ',' + csv_field(message) + '\n';
+        } else if (fmt == Format::json) {
+          Json j = row_json();
+          j["error"] = message;
+          o.json.push_back(std::move(j));
+        } else {
+          auto row = labels();
+          row.insert(row.end(), {"", "error", "", "", "", "", ""});
+          o.table.push_back(std::move(row));
+          o.table_notes.push_back("line " + std::to_string(line_number) + ": error: " +
+                                  md_cell(message, fmt == Format::markdown));
+        }
+      };
       try {
-        PredictInput in;
+        PredictInput in = flags;
         for (const auto& [col, member] : columns)
           if (!cells[col].empty()) in.*member = parse_number_cell(t, r, col, cells[col]);
         const FieldNamer name{&t.source, line_number, false};
-        const model::Prediction p = predict_case(in, setup, name);
+        const PreparedCase prepared = prepare_case(in, setup, name);
+        const model::Prediction p = predict_prepared(prepared, setup);
+        if (!p.warnings.empty()) ++o.rows_with_warnings;
         if (fmt == Format::csv) {
-          CsvCells cells{line, skip};
-          visit_fields(p, cells);
+          const std::size_t mark = line.size();
+          try {
+            CsvCells out_cells{line, skip};
+            visit_fields(p, prepared.derived, out_cells);
+          } catch (...) {
+            line.resize(mark);   // a half-written row must not stay
+            throw;
+          }
           if (keep_going) line += ',';
           o.csv += line;
           o.csv += '\n';
         } else if (fmt == Format::json) {
           Json j = row_json();
           JsonFields f{j};
-          visit_fields(p, f);
+          visit_fields(p, prepared.derived, f);
           j["law"] = p.law;
           j["path"] = p.path;
           o.json.push_back(std::move(j));
         } else {
-          o.table.push_back({std::to_string(line_number), rounded_number(p.froude), p.regime,
-                             rounded_number(p.z_stop_m), rounded_number(p.t_stop_s),
-                             rounded_number(p.a_peak_mps2), p.method});
+          auto row = labels();
+          const bool bounded = p.regime != "no_arrest";
+          row.insert(row.end(),
+                     {shown("froude", p.froude), p.regime,
+                      bounded ? shown("z_stop", p.z_stop_m) : "unbounded",
+                      bounded ? shown("t_stop", p.t_stop_s) : "unbounded",
+                      shown("a_peak", p.a_peak_mps2),
+                      shown("rho_p", prepared.derived.projectile_density_kgpm3) +
+                          (prepared.derived.density_derived ? " (derived)" : ""),
+                      p.method});
+          o.table.push_back(std::move(row));
+          for (const auto& w : p.warnings)
+            o.table_notes.push_back("line " + std::to_string(line_number) + ": warning: " +
+                                    md_cell(w, fmt == Format::markdown));
         }
       } catch (const InputError& e) {
         if (!keep_going) {
-          o.first_error = std::make_pair(r, std::string(e.what()));
+          o.first_error = BatchOutcome::Failure{e.what(), false};
           return;
         }
-        if (fmt == Format::csv) {
-          for (std::size_t k = 0; k < keys.size() - skip.size(); ++k) line += ',';
-          o.csv += line + ',' + csv_field(e.what()) + '\n';
-        } else if (fmt == Format::json) {
-          Json j = row_json();
-          j["error"] = e.what();
-          o.json.push_back(std::move(j));
-        } else {
-          o.table.push_back({std::to_string(line_number), "", "error", "", "", "", e.what()});
+        row_failed(e.what());
+      } catch (const std::exception& e) {
+        // Not the input's fault (the ODE's limits, a defect): the line is still named.
+        const std::string message =
+            t.source + " line " + std::to_string(line_number) + ": " + e.what();
+        if (!keep_going) {
+          o.first_error = BatchOutcome::Failure{message, true};
+          return;
         }
+        row_failed(message);
       }
     }
   };
@@ -310,9 +450,14 @@ int run_batch(const std::string& path, const PredictSetup& setup, bool keep_goin
   for (unsigned i = 1; i < threads; ++i) pool.emplace_back(work, i);
   work(0);
   for (auto& th : pool) th.join();
-  for (const auto& part : parts)
-    if (part.first_error) throw InputError(part.first_error->second);   // parts are in row order
+  for (const auto& part : parts)   // parts are in row order
+    if (part.first_error) {
+      if (part.first_error->internal) throw std::runtime_error(part.first_error->message);
+      throw InputError(part.first_error->message);
+    }
 
+  std::size_t warned = 0;
+  for (const auto& part : parts) warned += part.rows_with_warnings;
   if (fmt == Format::csv) {
     std::string header;
     for (std::size_t c = 0; c < t.header.size(); ++c) header += (c ? "," : "") + csv_field(t.header[c]);
@@ -325,14 +470,30 @@ int run_batch(const std::string& path, const PredictSetup& setup, bool keep_goin
     Json arr = Json::array();
     for (auto& part : parts)
       for (auto& j : part.json) arr.push_back(std::move(j));
-    out << arr.dump(2) << '\n';
+    out << json_text(arr) << '\n';
   } else {
+    const bool markdown = fmt == Format::markdown;
+    std::vector<std::string> header{"line"};
+    for (int c : label_columns) header.push_back(md_cell(t.header[c], markdown));
+    header.insert(header.end(), {"Fr", "regime", "z_stop [m]", "t_stop [s]", "a_peak [m/s^2]",
+                                 "rho_p [kg/m^3]", "method"});
     std::vector<std::vector<std::string>> rows;
     for (auto& part : parts)
       for (auto& r : part.table) rows.push_back(std::move(r));
-    out << render_table({"line", "Fr", "regime", "z_stop [m]", "t_stop [s]", "a_peak [m/s^2]", "method"},
-                        rows, fmt == Format::markdown);
+    out << render_table(header, rows, markdown);
+    bool first = true;
+    for (const auto& part : parts)
+      for (const auto& note : part.table_notes) {
+        if (first && markdown) out << "\n";
+        first = false;
+        out << (markdown ? "- " : "") << note << '\n';
+      }
   }
+  // One line, not one a row: a batch of a million cases must not flood the terminal.
+  if (warned > 0)
+    err << "regolith predict: warning: " << warned << " of " << n << " rows carry warnings ("
+        << (fmt == Format::csv || fmt == Format::json ? "the warnings key" : "listed under the table")
+        << ")\n";
   return kExitOk;
 }
 
@@ -390,7 +551,11 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
        "auto (closed form where exact), closed, ode")
       ("rtol", po::value<std::string>(), "ODE relative tolerance per step (default 1e-12)")
       ("trajectory", po::value<std::string>(), "write the time history t,z,v,a to FILE.csv (ODE)")
-      ("samples", po::value<std::string>()->default_value("2000"), "rows of --trajectory, evenly spaced in time")
+      ("samples", po::value<std::string>()->default_value("2000"), "rows of --trajectory")
+      ("trajectory-spacing", po::value<std::string>()->default_value("linear"),
+       "rows of --trajectory in time: linear (evenly over the run) or log (t = 0, then "
+       "geometrically from 1e-3 of the contact time D / v to the end: resolves the contact of a "
+       "long no-arrest run)")
       ("batch", po::value<std::string>(), "CASES.csv: one case a row")
       ("keep-going", "in --batch, write bad rows with an error column instead of stopping")
       ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv");
@@ -432,6 +597,12 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
       } catch (const cases::CaseFileError& e) {
         throw InputError(std::string("--constants: ") + e.what());
       }
+      const std::string where = "--constants " + setup.constants_file + ": ";
+      for (const auto& [range, value] : {std::pair<const char*, double>{"alpha", setup.constants->alpha},
+                                         {"eta", setup.constants->eta},
+                                         {"z1-ratio", setup.constants->z1_ratio}})
+        if (auto problem = model::range_problem(range, value))
+          throw InputError(where + *problem);
     }
     setup.options.method = parse_method(vm["method"].as<std::string>());
     if (vm.count("rtol")) {
@@ -442,18 +613,26 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
       setup.options.ode.atol = rtol * 1e-3;
     }
 
-    if (vm.count("batch")) {
-      if (vm.count("trajectory")) throw InputError("--trajectory cannot be combined with --batch");
-      for (const auto& [dashed, member] : case_fields())
-        if (vm.count(dashed))
-          throw InputError("--" + dashed + " cannot be combined with --batch: give it as a column");
-      return run_batch(vm["batch"].as<std::string>(), setup, vm.count("keep-going") > 0, fmt, out);
-    }
-    if (vm.count("keep-going")) throw InputError("--keep-going only applies to --batch");
+    const std::string spacing = vm["trajectory-spacing"].as<std::string>();
+    if (spacing == "log") setup.options.spacing = model::SampleSpacing::log;
+    else if (spacing != "linear")
+      throw InputError("--trajectory-spacing = " + spacing + " is not accepted: use linear or log");
+    if (!vm["trajectory-spacing"].defaulted() && !vm.count("trajectory"))
+      throw InputError("--trajectory-spacing only applies to --trajectory");
+    if (!vm["samples"].defaulted() && !vm.count("trajectory"))
+      throw InputError("--samples only applies to --trajectory");
 
     PredictInput in;
     for (const auto& [dashed, member] : case_fields())
       if (vm.count(dashed)) in.*member = parse_flag_number(dashed, vm[dashed].as<std::string>());
+
+    if (vm.count("batch")) {
+      if (vm.count("trajectory")) throw InputError("--trajectory cannot be combined with --batch");
+      return run_batch(vm["batch"].as<std::string>(), setup, in, vm.count("keep-going") > 0, fmt,
+                       out, err);
+    }
+    if (vm.count("keep-going")) throw InputError("--keep-going only applies to --batch");
+
     const double samples = parse_flag_number("samples", vm["samples"].as<std::string>());
     if (!(samples >= 2 && samples <= 1e7 && samples == std::floor(samples)))
       throw InputError("--samples = " + vm["samples"].as<std::string>() +
@@ -468,32 +647,41 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
       write_file_atomically(vm["trajectory"].as<std::string>(), trace, "--trajectory");
     }
 
+    // Formatted in full before anything is written, so that a failure prints nothing.
+    std::string text;
     switch (fmt) {
       case Format::json: {
-        Json j = to_json(p);
+        Json j = to_json(p, prepared.derived);
         if (setup.constants) j["constants"] = setup.constants_file;
-        out << j.dump(2) << '\n';
+        text = json_text(j) + '\n';
         break;
       }
       case Format::csv: {
         std::string header, row;
         const auto keys = result_keys();
         for (std::size_t i = 0; i < keys.size(); ++i) header += (i ? "," : "") + keys[i];
-        CsvCells cells{row, {}};
-        visit_fields(p, cells);
-        out << header << '\n' << row.substr(1) << '\n';
+        const std::vector<std::string> no_skip;
+        CsvCells cells{row, no_skip};
+        visit_fields(p, prepared.derived, cells);
+        text = header + '\n' + row.substr(1) + '\n';
         break;
       }
       case Format::table:
       case Format::markdown:
-        out << describe(p);
-        if (setup.constants) out << "constants: " << setup.constants_file << "\n";
+        text = describe(p, prepared.derived, fmt == Format::markdown);
+        if (setup.constants) text += "constants: " + setup.constants_file + "\n";
         break;
     }
+    for (const auto& w : p.warnings) err << "regolith predict: warning: " << w << '\n';
+    out << text;
     return kExitOk;
   } catch (const InputError& e) {
     err << "regolith predict: " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const model::NumericalLimit& e) {
+    err << "regolith predict: " << e.what()
+        << "; the closed forms (--method auto, law sunday2022) are exact for every accepted input\n";
+    return kExitInternal;
   }
 }
 

@@ -86,22 +86,22 @@ TEST(PredictCommand, BadInputIsOneLineNamingTheFieldAndExit2) {
   const std::vector<Bad> cases{
       {{"--mass", "0", "--diameter", "0.1", "--gravity", "9.81", "--velocity", "1",
         "--friction-angle", "22", "--bulk-density", "1400"},
-       "--mass = 0 is out of range: must be a finite number > 0 (kg)"},
+       "--mass = 0 is out of range: must lie in [1e-9, 1e12] kg"},
       {{"--mass", "1", "--diameter", "nan", "--gravity", "9.81", "--velocity", "1",
         "--friction-angle", "22", "--bulk-density", "1400"},
-       "--diameter = nan is out of range: must be a finite number > 0 (m)"},
+       "--diameter = nan is out of range: must lie in [1e-6, 1e4] m"},
       {{"--mass", "1", "--diameter", "0.1", "--gravity", "inf", "--velocity", "1",
         "--friction-angle", "22", "--bulk-density", "1400"},
-       "--gravity = inf is out of range: must be a finite number > 0 (m/s^2)"},
+       "--gravity = inf is out of range: must lie in [1e-9, 1e4] m/s^2"},
       {{"--mass", "1", "--diameter", "0.1", "--gravity", "9.81", "--velocity=-1",
         "--friction-angle", "22", "--bulk-density", "1400"},
-       "--velocity = -1 is out of range: must be a finite number >= 0 (m/s)"},
+       "--velocity = -1 is out of range: must lie in [0, 1e4] m/s"},
       {{"--mass", "1", "--diameter", "0.1", "--gravity", "9.81", "--velocity", "1",
         "--friction-angle", "90", "--bulk-density", "1400"},
-       "--friction-angle = 90 is out of range: must lie in (0, 90) degrees"},
+       "--friction-angle = 90 is out of range: must lie in [1, 89] deg"},
       {{"--mass", "1", "--diameter", "0.1", "--gravity", "9.81", "--velocity", "1",
         "--friction-angle", "22", "--bulk-density=-5"},
-       "--bulk-density = -5 is out of range: must be a finite number > 0 (kg/m^3)"},
+       "--bulk-density = -5 is out of range: must lie in [1, 3e4] kg/m^3"},
       {{"--mass", "abc", "--diameter", "0.1", "--gravity", "9.81", "--velocity", "1",
         "--friction-angle", "22", "--bulk-density", "1400"},
        "--mass = 'abc' is not a number"},
@@ -185,7 +185,8 @@ TEST(PredictCommand, BatchKeepsInputColumnsAndAppendsKeys) {
   std::getline(lines, row2);
   EXPECT_EQ(header,
             "id,mass,diameter,gravity,froude,friction_angle,bulk_density,regime,z_stop,t_stop,"
-            "t_stop_vstar,z_stop_over_d,t_stop_scaled,fr_transition,a_peak,z_h,f_o,h,z_1,method,"
+            "t_stop_vstar,z_stop_over_d,t_stop_scaled,fr_transition,a_peak,z_h,f_o,h,z_1,d_eff,"
+            "d_eff_source,rho_p,rho_p_source,method,"
             "warnings");
   EXPECT_EQ(row1.substr(0, 25), "a,1,0.1,9.81,0,22,1400,I,");
   EXPECT_EQ(row2.substr(0, 27), "b,1,0.1,0.001,3,22,1400,II,");
@@ -209,7 +210,7 @@ TEST(PredictCommand, BatchBadRowStopsWithLineAndWritesNothing) {
                          "1,0.1,9.81,1,95,1400\n";
   const Outcome m = predict({"--batch", path, "--format", "csv"});
   EXPECT_EQ(m.rc, 2);
-  EXPECT_NE(m.err.find(path + " line 3: mass = -1 is out of range: must be a finite number > 0 (kg)"),
+  EXPECT_NE(m.err.find(path + " line 3: mass = -1 is out of range: must lie in [1e-9, 1e12] kg"),
             std::string::npos)
       << m.err;
   const Outcome k = predict({"--batch", path, "--format", "csv", "--keep-going"});

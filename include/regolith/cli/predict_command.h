@@ -40,17 +40,27 @@ struct FieldNamer {
   std::string operator()(const std::string& dashed) const;
 };
 
+// Inputs of a case that were not given but derived, shown in every output format.
+struct DerivedInputs {
+  double diameter_m = 0.0;              // D, or the effective D' = 2 sqrt(A / pi)
+  bool diameter_derived = false;        // from --area
+  double projectile_density_kgpm3 = 0.0;
+  bool density_derived = false;         // m / (pi D^3 / 6), a sphere's
+};
+
 // One validated case, ready for the model layer.
 struct PreparedCase {
   double froude = 0.0;
+  DerivedInputs derived;
+  std::vector<std::string> warnings;    // about the inputs (unused by the law, derived density)
   model::LawContext context;
   std::optional<model::Eq12Drag> eq12;      // law sunday2022
   std::unique_ptr<model::DragLaw> law;      // a Table 1 law
   std::string path;                         // "physical", "fit" or "law_params"
 };
 
-// Validates one case. Throws InputError with one line naming the field, its value and the
-// accepted range.
+// Validates one case against the model's input ranges (model/input_ranges.h). Throws InputError
+// with one line naming the field, its value and the accepted range.
 PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
                           const FieldNamer& name);
 model::Prediction predict_prepared(const PreparedCase& c, const PredictSetup& setup);
