@@ -6,6 +6,7 @@
 
 #include "regolith/model/eq12_closed_form.h"
 #include "regolith/model/eq12_duration.h"
+#include "regolith/model/input_ranges.h"
 
 namespace regolith::cases {
 
@@ -21,6 +22,38 @@ bool any_assumption(const MissionCase& c) {
     if (*q) a = a || (*q)->assumption;
   return a;
 }
+
+// Every number of the case inside the model's accepted ranges (model/input_ranges.h), so that
+// an accepted case gives a finite table row. Names follow the case file's keys.
+void check_case_ranges(const MissionCase& c) {
+  const std::string& f = c.file;
+  auto check = [&](const char* range, double v, const std::string& key, const std::string& file) {
+    if (auto problem = model::range_problem(range, v, key)) throw CaseFileError(file + ": " + *problem);
+  };
+  const ProjectileCase& p = c.projectile;
+  check("mass", p.mass_kg.value, "projectile.mass", f);
+  if (p.area_m2) check("area", p.area_m2->value, "projectile.area", f);
+  if (p.effective_diameter_m)
+    check("diameter", p.effective_diameter_m->value, "projectile.effective_diameter", f);
+  check("diameter", p.effective_diameter(), "projectile effective diameter D'", f);
+  if (p.density_kgpm3) check("projectile-density", p.density_kgpm3->value, "projectile.density", f);
+  else if (p.volume_m3)
+    check("projectile-density", p.density(), "projectile density mass / volume", f);
+  check("velocity", c.impact_speed_mps.value, "impact.speed", f);
+  check("gravity", c.gravity_mps2.value, "impact.gravity", f);
+  const MaterialCase& m = c.material;
+  check("bulk-density", m.bulk_density_kgpm3.value, "bulk_density", m.file);
+  check("friction-angle", m.friction_angle_deg.min, "friction_angle.min", m.file);
+  check("friction-angle", m.friction_angle_deg.max, "friction_angle.max", m.file);
+}
+
+void check_constants(const TableOptions& opt) {
+  for (const auto& [range, value] :
+       {std::pair<const char*, double>{"alpha", opt.constants.alpha},
+        {"eta", opt.constants.eta}, {"z1-ratio", opt.constants.z1_ratio}})
+    if (auto problem = model::range_problem(range, value, std::string("constants ") + range))
+      throw CaseFileError(*problem);
+}
 }  // namespace
 
 const char* validity_of(double froude) {
@@ -28,6 +61,8 @@ const char* validity_of(double froude) {
 }
 
 CaseRow evaluate_case(const MissionCase& c, const TableOptions& opt) {
+  check_case_ranges(c);
+  check_constants(opt);
   CaseRow r;
   r.file = c.file;
   r.mission = c.mission;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 
 #include "regolith/cases/case_file.h"
 #include "regolith/cases/case_table.h"
@@ -47,9 +48,16 @@ void visit_row(const cases::CaseRow& r, Visitor&& v) {
   v.str("file", r.file);
 }
 
+// The last guard before a number is printed: no NaN reaches any format (every accepted case has
+// a finite or unbounded result; a NaN would be a defect, reported naming the key).
+double printable(const char* key, double x) {
+  if (std::isnan(x)) throw std::runtime_error(std::string("result ") + key + " is not a number (NaN)");
+  return x;
+}
+
 struct JsonRow {
   Json& j;
-  void num(const char* k, double x) { j[k] = std::isinf(x) ? Json(nullptr) : Json(x); }
+  void num(const char* k, double x) { j[k] = std::isinf(printable(k, x)) ? Json(nullptr) : Json(x); }
   void str(const char* k, const std::string& s) { j[k] = s; }
   void flag(const char* k, bool b) { j[k] = b; }
 };
@@ -61,9 +69,9 @@ struct CsvRow {
     if (!first) out += ',';
     first = false;
   }
-  void num(const char*, double x) {
+  void num(const char* k, double x) {
     sep();
-    append_exact_number(out, x);
+    append_exact_number(out, printable(k, x));
   }
   void str(const char*, const std::string& s) {
     sep();
@@ -89,6 +97,8 @@ struct CsvHeader {
 };
 
 std::string band(double lo, double hi, const char* unit) {
+  printable("band", lo);
+  printable("band", hi);
   if (std::isinf(hi)) return std::isinf(lo) ? "unbounded" : rounded_number(lo, 3) + "-unbounded";
   if (lo == hi) return rounded_number(lo, 3) + " " + unit;
   return rounded_number(lo, 3) + "-" + rounded_number(hi, 3) + " " + unit;
@@ -158,7 +168,8 @@ int cases_command(const std::vector<std::string>& args, std::ostream& out, std::
           visit_row(r, JsonRow{j});
           arr.push_back(std::move(j));
         }
-        out << arr.dump(2) << '\n';
+        // Invalid UTF-8 in a case's text (mission, event, note) becomes U+FFFD: valid JSON.
+        out << arr.dump(2, ' ', false, Json::error_handler_t::replace) << '\n';
         break;
       }
       case Format::csv: {

@@ -381,8 +381,7 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
           auto row = labels();
           row.insert(row.end(), {"", "error", "", "", "", "", ""});
           o.table.push_back(std::move(row));
-          o.table_notes.push_back("line " + std::to_string(line_number) + ": error: " +
-                                  md_cell(message, fmt == Format::markdown));
+          o.table_notes.push_back("error: " + md_cell(message, fmt == Format::markdown));
         }
       };
       try {

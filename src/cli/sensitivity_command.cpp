@@ -12,10 +12,12 @@
 #include <unistd.h>
 
 #include "regolith/cases/constants_file.h"
+#include "regolith/cases/case_table.h"
 #include "regolith/cases/sensitivity.h"
 #include "regolith/cli/errors.h"
 #include "regolith/cli/output.h"
 #include "regolith/model/eq12_closed_form.h"
+#include "regolith/model/input_ranges.h"
 
 namespace regolith::cli {
 
@@ -41,26 +43,42 @@ std::string usage() {
          "PREFIX-fig12.png (gnuplot). --observed-depth reads the angle and the density off the\n"
          "Fig. 11 curves (the one-parameter inversion without its uncertainty).\n\n"
          "Example (the paper's figures, a 3 cm reading):\n"
-         "  regolith sensitivity --plot --observed-depth 0.03 --out docs/figures/sensitivity\n\n";
+         "  regolith sensitivity --plot --observed-depth 0.03 --out /tmp/sensitivity\n\n"
+         "Every CSV row carries validity: 'tested' for Fr <= 10 (paper Sect. 4.2), 'extrapolated'\n"
+         "beyond, which is also said on stderr and on the figures.\n\n";
 }
 
-std::pair<double, double> parse_range(const std::string& flag, const std::string& text) {
+// LO:HI with both ends inside the model's accepted range of `range` (model/input_ranges.h).
+std::pair<double, double> parse_range(const std::string& flag, const std::string& text,
+                                      const char* range) {
   const auto colon = text.find(':');
   if (colon == std::string::npos) throw InputError("--" + flag + " = " + text + " is not LO:HI");
   const double lo = parse_flag_number(flag, text.substr(0, colon));
   const double hi = parse_flag_number(flag, text.substr(colon + 1));
-  if (!(std::isfinite(lo) && std::isfinite(hi) && lo > 0.0 && lo < hi))
-    throw InputError("--" + flag + " = " + text + " is out of range: need 0 < LO < HI, finite");
+  for (double v : {lo, hi})
+    if (model::range_problem(range, v))
+      throw InputError("--" + flag + " = " + text + " is out of range: LO and HI must lie in " +
+                       model::range_text(model::input_range(range)));
+  if (!(lo < hi)) throw InputError("--" + flag + " = " + text + " is out of range: need LO < HI");
   return {lo, hi};
 }
 
-double positive_flag(const po::variables_map& vm, const std::string& flag, const std::string& unit) {
+// A flag's number inside the model's accepted range `range`.
+double ranged_flag(const po::variables_map& vm, const std::string& flag, const char* range) {
   const double v = parse_flag_number(flag, vm[flag].as<std::string>());
-  if (auto e = model::check_positive_finite("--" + flag, v, unit)) throw InputError(*e);
+  if (auto e = model::range_problem(range, v, "--" + flag)) throw InputError(*e);
   return v;
 }
 
-std::string cell(double v) { return exact_number(v); }
+// The last guard before a number is written: no NaN reaches a file (every accepted input has a
+// finite or unbounded depth; a NaN would be a defect, reported rather than written).
+std::string cell(double v) {
+  if (std::isnan(v)) throw std::runtime_error("a sensitivity result is not a number (NaN)");
+  return exact_number(v);
+}
+
+// The paper tested the model for Fr <= 10 (Sect. 4.2-4.3): every row says which side it is on.
+const char* validity(double froude) { return cases::validity_of(froude); }
 
 // Runs gnuplot on `script`; the PNGs it names are written to temporary names and renamed by the
 // caller. Throws std::runtime_error when gnuplot fails.
@@ -117,40 +135,44 @@ int sensitivity_command(const std::vector<std::string>& args, std::ostream& out,
   }
   try {
     cases::SensitivitySetup s;
-    s.projectile.mass_kg = positive_flag(vm, "mass", "kg");
-    s.projectile.diameter_m = positive_flag(vm, "diameter", "m");
+    s.projectile.mass_kg = ranged_flag(vm, "mass", "mass");
+    s.projectile.diameter_m = ranged_flag(vm, "diameter", "diameter");
     if (vm.count("projectile-density"))
-      s.projectile.density_kgpm3 = positive_flag(vm, "projectile-density", "kg/m^3");
+      s.projectile.density_kgpm3 = ranged_flag(vm, "projectile-density", "projectile-density");
     s.froude.clear();
     {
       std::stringstream list(vm["froude"].as<std::string>());
       std::string item;
       while (std::getline(list, item, ',')) {
         const double fr = parse_flag_number("froude", item);
-        if (auto e = model::check_non_negative_finite("--froude", fr, "")) throw InputError(*e);
+        if (auto e = model::range_problem("froude", fr, "--froude")) throw InputError(*e);
         s.froude.push_back(fr);
       }
       if (s.froude.empty() || s.froude.size() > 20)
         throw InputError("--froude = " + vm["froude"].as<std::string>() + " must list 1 to 20 numbers");
     }
-    s.fixed_bulk_density_kgpm3 = positive_flag(vm, "bulk-density", "kg/m^3");
+    s.fixed_bulk_density_kgpm3 = ranged_flag(vm, "bulk-density", "bulk-density");
     s.fixed_friction_angle_deg = parse_flag_number("friction-angle", vm["friction-angle"].as<std::string>());
-    if (auto e = model::check_friction_angle_deg("--friction-angle", s.fixed_friction_angle_deg)) throw InputError(*e);
-    std::tie(s.phi_lo_deg, s.phi_hi_deg) = parse_range("friction-angle-range", vm["friction-angle-range"].as<std::string>());
-    if (s.phi_hi_deg >= 90.0)
-      throw InputError("--friction-angle-range = " + vm["friction-angle-range"].as<std::string>() + " is out of range: must lie in (0, 90) deg");
-    std::tie(s.rho_lo_kgpm3, s.rho_hi_kgpm3) = parse_range("bulk-density-range", vm["bulk-density-range"].as<std::string>());
+    if (auto e = model::range_problem("friction-angle", s.fixed_friction_angle_deg, "--friction-angle")) throw InputError(*e);
+    std::tie(s.phi_lo_deg, s.phi_hi_deg) = parse_range("friction-angle-range", vm["friction-angle-range"].as<std::string>(), "friction-angle");
+    std::tie(s.rho_lo_kgpm3, s.rho_hi_kgpm3) = parse_range("bulk-density-range", vm["bulk-density-range"].as<std::string>(), "bulk-density");
     const double samples = parse_flag_number("samples", vm["samples"].as<std::string>());
     if (!(samples >= 2 && samples <= 100000 && samples == std::floor(samples)))
       throw InputError("--samples = " + vm["samples"].as<std::string>() + " is out of range: an integer in [2, 100000]");
     s.samples = static_cast<int>(samples);
-    const double fr_max = positive_flag(vm, "fr-max", "");
+    const double fr_max = ranged_flag(vm, "fr-max", "froude");
+    if (!(fr_max > 0.0)) throw InputError("--fr-max = " + vm["fr-max"].as<std::string>() + " is out of range: must be > 0");
     if (vm.count("constants")) {
       try {
         s.constants = cases::read_constants_file(vm["constants"].as<std::string>()).scaling.value;
       } catch (const cases::CaseFileError& e) {
         throw InputError(std::string("--constants: ") + e.what());
       }
+      for (const auto& [range, value] :
+           {std::pair<const char*, double>{"alpha", s.constants.alpha}, {"eta", s.constants.eta},
+            {"z1-ratio", s.constants.z1_ratio}})
+        if (auto e = model::range_problem(range, value))
+          throw InputError("--constants " + vm["constants"].as<std::string>() + ": " + *e);
     }
     std::optional<double> observed;
     if (vm.count("observed-depth")) {
@@ -165,18 +187,37 @@ int sensitivity_command(const std::vector<std::string>& args, std::ostream& out,
       throw InputError(std::string("--material: ") + e.what() +
                        (vm.count("material") ? "" : " (the default materials are read from mission_cases/materials/: run from the source tree or give --material)"));
     }
+    for (const auto& m : materials) {
+      const std::string where = "--material " + m.file + ": ";
+      if (auto e = model::range_problem("bulk-density", m.bulk_density_kgpm3.value, "bulk_density")) throw InputError(where + *e);
+      if (auto e = model::range_problem("friction-angle", m.friction_angle_deg.min, "friction_angle.min")) throw InputError(where + *e);
+      if (auto e = model::range_problem("friction-angle", m.friction_angle_deg.max, "friction_angle.max")) throw InputError(where + *e);
+    }
+    // Beyond the tested range: said on stderr, in every CSV row (validity) and on the figures.
+    std::vector<std::string> untested;
+    for (double fr : s.froude)
+      if (fr > cases::kTestedFroudeMax) untested.push_back(rounded_number(fr));
+    if (!untested.empty() || fr_max > cases::kTestedFroudeMax) {
+      std::string list;
+      for (const auto& u : untested) list += (list.empty() ? "" : ", ") + u;
+      err << "regolith sensitivity: warning: "
+          << (untested.empty() ? "" : "--froude " + list + (fr_max > cases::kTestedFroudeMax ? " and " : ""))
+          << (fr_max > cases::kTestedFroudeMax ? "--fr-max " + rounded_number(fr_max) : "")
+          << " beyond Fr = 10, the range the model was tested on (paper Sect. 4.2-4.3): "
+             "extrapolated (validity column 'extrapolated')\n";
+    }
     const std::string prefix = vm["out"].as<std::string>();
 
     // Fig. 11.
-    std::string fig11 = "curve,froude,friction_angle_deg,bulk_density_kgpm3,z_stop_m,regime\n";
+    std::string fig11 = "curve,froude,friction_angle_deg,bulk_density_kgpm3,z_stop_m,regime,validity\n";
     for (const auto& p : cases::depth_vs_friction_angle(s))
-      fig11 += "friction_angle," + cell(p.froude) + "," + cell(p.x) + "," + cell(s.fixed_bulk_density_kgpm3) + "," + cell(p.z_stop_m) + "," + p.regime + "\n";
+      fig11 += "friction_angle," + cell(p.froude) + "," + cell(p.x) + "," + cell(s.fixed_bulk_density_kgpm3) + "," + cell(p.z_stop_m) + "," + p.regime + "," + validity(p.froude) + "\n";
     for (const auto& p : cases::depth_vs_bulk_density(s))
-      fig11 += "bulk_density," + cell(p.froude) + "," + cell(s.fixed_friction_angle_deg) + "," + cell(p.x) + "," + cell(p.z_stop_m) + "," + p.regime + "\n";
+      fig11 += "bulk_density," + cell(p.froude) + "," + cell(s.fixed_friction_angle_deg) + "," + cell(p.x) + "," + cell(p.z_stop_m) + "," + p.regime + "," + validity(p.froude) + "\n";
     // Fig. 12.
-    std::string fig12 = "material,froude,z_stop_over_d_lo,z_stop_over_d_hi\n";
+    std::string fig12 = "material,froude,z_stop_over_d_lo,z_stop_over_d_hi,validity\n";
     for (const auto& p : cases::depth_vs_froude(s, materials, fr_max, s.samples))
-      fig12 += csv_field(p.material) + "," + cell(p.froude) + "," + cell(p.z_over_d_lo) + "," + cell(p.z_over_d_hi) + "\n";
+      fig12 += csv_field(p.material) + "," + cell(p.froude) + "," + cell(p.z_over_d_lo) + "," + cell(p.z_over_d_hi) + "," + validity(p.froude) + "\n";
     const auto trans = cases::transitions(s, materials);
     std::string tr = "material,friction_angle_lo_deg,friction_angle_hi_deg,bulk_density_kgpm3,fr_transition_lo,fr_transition_hi\n";
     for (std::size_t i = 0; i < trans.size(); ++i)
@@ -224,7 +265,8 @@ int sensitivity_command(const std::vector<std::string>& args, std::ostream& out,
           const std::string fr = exact_number(s.froude[i]);
           p += std::string(i ? ", " : "") + gp_quote(prefix + "-fig11.csv") + " using (strcol(1) eq '" + curve +
                "' && $2 == " + fr + " ? $" + std::to_string(xcol) + " : 1/0):(ok($5)) with lines lw 2 " + dash +
-               " lc rgb '" + colours[i % 6] + "' title 'Fr = " + rounded_number(s.froude[i]) + "'";
+               " lc rgb '" + colours[i % 6] + "' title 'Fr = " + rounded_number(s.froude[i]) +
+               (s.froude[i] > cases::kTestedFroudeMax ? " (untested, > 10)" : "") + "'";
         }
         return p;
       };

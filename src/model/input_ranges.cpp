@@ -22,11 +22,11 @@ std::string tidy_exponent(std::string s) {
 }
 
 // The fewest digits that read back to the value, so that a value just outside a bound never
-// prints as the bound itself; from 1e4 up and below 1e-2 in exponent form.
-std::string value_text(double v) {
+// prints as the bound itself; in exponent form from `big` up and below `small`.
+std::string shortest_text(double v, double big, double small) {
   char buf[40];
   const double a = std::fabs(v);
-  const bool exponent = a != 0.0 && std::isfinite(v) && (a >= 1e4 || a < 1e-2);
+  const bool exponent = a != 0.0 && std::isfinite(v) && (a >= big || a < small);
   for (int digits = 1; digits <= 17; ++digits) {
     if (exponent) std::snprintf(buf, sizeof buf, "%.*e", digits - 1, v);
     else std::snprintf(buf, sizeof buf, "%.*g", digits, v);
@@ -36,7 +36,9 @@ std::string value_text(double v) {
   return tidy_exponent(buf);
 }
 
-std::string bound_text(double v) { return value_text(v); }
+// A value as typed (30001, 0.005), a bound as a power of ten where it is one (3e4, 1e-3).
+std::string value_text(double v) { return shortest_text(v, 1e6, 1e-4); }
+std::string bound_text(double v) { return shortest_text(v, 1e4, 1e-2); }
 }  // namespace
 
 const std::vector<InputRange>& input_ranges() {
@@ -63,8 +65,10 @@ const std::vector<InputRange>& input_ranges() {
       {"bulk-density", "kg/m^3", 1.0, 3e4,
        "lighter than any granular bed (cometary dust: about 100) to a bed of the densest grains "
        "(osmium: 22600)"},
-      {"projectile-density", "kg/m^3", 1.0, 1e5,
-       "aerogel to beyond the densest solid; a lander's mean density lies inside"},
+      {"projectile-density", "kg/m^3", 1e-3, 1e9,
+       "an effective density m / V, not a material's: a light lander's is tens of kg/m^3, a "
+       "spacecraft pushing a small sampler head reaches 1.2e5 (OSIRIS-REx TAG); the bounds are "
+       "those of m / (pi D^3 / 6) over the accepted m and D, trimmed to twelve decades"},
       {"alpha", "", 1e-3, 1e4,
        "more than three decades either side of Eq. 12's 19.6 (fits fall within a factor 2)"},
       {"eta", "", 1e-3, 1e4,

@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
+#include <fstream>
 #include <sstream>
+#include <unistd.h>
 
 #include "cli/command_outcome.h"
 
@@ -82,6 +85,61 @@ TEST(CasesCommand, BadInputIsExitTwoWithOneLine) {
   EXPECT_EQ(material.rc, 2);
   EXPECT_NE(material.err.find("schema = 'regolith-material-1' is not accepted here"), std::string::npos)
       << material.err;
+}
+
+// A copy of a shipped case with one value replaced, in a temporary folder beside a copy of the
+// materials it refers to.
+std::string edited_case(const std::string& name, const std::string& from, const std::string& to) {
+  const std::filesystem::path dir = ::testing::TempDir() + "regolith_cases_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy(kCases + "materials", dir / "materials",
+                        std::filesystem::copy_options::recursive |
+                            std::filesystem::copy_options::skip_existing);
+  std::ifstream in(kCases + "hayabusa2-mascot.toml");
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string t = text.str();
+  const auto at = t.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) t.replace(at, from.size(), to);
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << t;
+  return path;
+}
+
+TEST(CasesCommand, ValuesOutsideTheModelRangesAreExitTwoNamingFileAndKey) {
+  // Gravity 1e308 used to reach Boost as a NaN and end in an uncaught exception.
+  const std::string huge = edited_case("g-huge.toml", "value = 1.4e-4", "value = 1e308");
+  const Outcome r = cases({huge, "--format", "json"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, "regolith cases: " + huge +
+                       ": impact.gravity = 1e308 is out of range: must lie in [1e-9, 1e4] m/s^2\n");
+  // The edge itself is accepted and gives whole numbers in every format.
+  const std::string edge = edited_case("g-edge.toml", "value = 1.4e-4", "value = 1e-9");
+  for (const char* f : {"table", "markdown", "json", "csv"}) {
+    const Outcome e = cases({edge, "--format", f});
+    EXPECT_EQ(e.rc, 0) << f << " " << e.err;
+    EXPECT_EQ(e.out.find("nan"), std::string::npos) << f;
+  }
+  const std::string speed = edited_case("v.toml", "value = 0.12", "value = 2e4");
+  EXPECT_NE(cases({speed}).err.find("impact.speed = 20000 is out of range: must lie in [0, 1e4] m/s"),
+            std::string::npos);
+}
+
+TEST(CasesCommand, InvalidUtf8InACaseIsNeverAnInternalError) {
+  const std::string path = edited_case("utf8.toml", "MASCOT landing", "MASCOT \xff landing");
+  const Outcome r = cases({path, "--format", "json"});
+  // Either the reader refuses the bytes (exit 2, one line) or the JSON carries U+FFFD; never an
+  // internal error.
+  if (r.rc == 2) {
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(path), std::string::npos) << r.err;
+    return;
+  }
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);   // throws on invalid UTF-8
+  EXPECT_EQ(j[0]["event"], "MASCOT \xef\xbf\xbd landing");
 }
 
 }  // namespace

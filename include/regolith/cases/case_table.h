@@ -39,7 +39,9 @@ struct TableOptions {
 };
 
 // Angles at which the band is taken: the ends of the range and evenly spaced points between
-// (the depth falls monotonically with the angle, the duration need not).
+// (the depth falls monotonically with the angle, the duration need not). Throws CaseFileError
+// naming the file and key when a number lies outside the model's accepted range
+// (model/input_ranges.h), before anything is computed.
 CaseRow evaluate_case(const MissionCase& c, const TableOptions& opt = {});
 
 constexpr double kTestedFroudeMax = 10.0;   // paper Sect. 4.2, Fig. 12
