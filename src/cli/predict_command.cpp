@@ -249,7 +249,8 @@ std::string usage() {
       width += 2 + item.size();
     }
   }
-  os << "\n  law-param [1e-12, 1e12] in its unit ([0, 1e12] where a drag term may be 0)\n\n";
+  os << "\n  law-param " << model::range_text(model::input_range("law-param")) << " in its unit ("
+     << model::range_text(model::input_range("law-param-or-zero")) << " where a drag term may be 0)\n\n";
   return os.str();
 }
 
@@ -266,6 +267,12 @@ std::string law_help() {
   }
   return os.str();
 }
+
+// A batch row that failed for a reason other than its input (the ODE's limits, a defect): exit 1,
+// the line named.
+struct BatchRowFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 struct BatchOutcome {
   std::string csv;                            // rows, in order, already formatted
@@ -451,7 +458,7 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
   for (auto& th : pool) th.join();
   for (const auto& part : parts)   // parts are in row order
     if (part.first_error) {
-      if (part.first_error->internal) throw std::runtime_error(part.first_error->message);
+      if (part.first_error->internal) throw BatchRowFailure(part.first_error->message);
       throw InputError(part.first_error->message);
     }
 
@@ -677,6 +684,9 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
   } catch (const InputError& e) {
     err << "regolith predict: " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const BatchRowFailure& e) {
+    err << "regolith predict: " << e.what() << '\n';
+    return kExitInternal;
   } catch (const model::NumericalLimit& e) {
     err << "regolith predict: " << e.what()
         << "; the closed forms (--method auto, law sunday2022) are exact for every accepted input\n";
