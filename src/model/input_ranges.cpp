@@ -52,7 +52,7 @@ const std::vector<InputRange>& input_ranges() {
        "a micron grain to a 10 km body; D^3 (the sphere's volume) stays a normal double"},
       {"area", "m^2", 1e-12, 1e8, "the cross-sections pi D^2 / 4 of the accepted diameters"},
       {"gravity", "m/s^2", 1e-9, 1e4,
-       "below any body's surface gravity (a 1 m rubble pile has 1e-7) to centrifuge tests; "
+       "below any body's surface gravity (a 1 m rubble pile: about 3e-7) to centrifuge tests; "
        "sqrt(D / g) and sqrt(g D), the units of time and speed, stay normal doubles"},
       {"velocity", "m/s", 0.0, 1e4,
        "at rest to 10 km/s, far beyond a slow impact; keeps Fr below 3.2e11"},
@@ -78,7 +78,7 @@ const std::vector<InputRange>& input_ranges() {
       {"f0-prime", "kg", 1e-12, 1e15,
        "F = f'_o / m from 1e-24 to 1e24 over the accepted masses, where the closed forms hold"},
       {"h-prime", "kg", 1e-20, 1e15,
-       "H = h' / m from 1e-32 to 1e24 over the accepted masses (tested to h' = 1e-8 m)"},
+       "H = h' / m from 1e-32 to 1e24 over the accepted masses (accuracy tested to h' = 1e-8 m)"},
       {"law-param", "", 1e-12, 1e12,
        "a Table 1 constant in its SI unit: twelve decades either side of 1 keep its forces, "
        "divided by m g, normal doubles"},

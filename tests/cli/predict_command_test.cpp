@@ -315,6 +315,16 @@ TEST(PredictEdges, EveryRangeBoundIsAcceptedFiniteAndTheNextDoubleOutsideIsExit2
   }
 }
 
+TEST(PredictEdges, TheDocsListEveryRangeAsTheCodeHasIt) {
+  std::ifstream f(std::string(REGOLITH_SOURCE_DIR) + "/docs/model.md");
+  std::ostringstream text;
+  text << f.rdbuf();
+  for (const auto& r : model::input_ranges())
+    EXPECT_NE(text.str().find("| `" + std::string(r.name) + "` | " + model::range_text(r) + " | "),
+              std::string::npos)
+        << r.name << " " << model::range_text(r);
+}
+
 TEST(PredictEdges, BatchRowsOfExtremeValuesAreNamedNotNaN) {
   // These rows used to print z_stop=-nan or t_stop=-nan with exit 0.
   const std::string header = "mass,diameter,gravity,velocity,friction_angle,bulk_density\n";
