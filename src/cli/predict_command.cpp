@@ -623,10 +623,17 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
     if (spacing == "log") setup.options.spacing = model::SampleSpacing::log;
     else if (spacing != "linear")
       throw InputError("--trajectory-spacing = " + spacing + " is not accepted: use linear or log");
-    if (!vm["trajectory-spacing"].defaulted() && !vm.count("trajectory"))
-      throw InputError("--trajectory-spacing only applies to --trajectory");
-    if (!vm["samples"].defaulted() && !vm.count("trajectory"))
-      throw InputError("--samples only applies to --trajectory");
+    // Options that the run will not use: warnings, never silent.
+    std::vector<std::string> unused;
+    for (const char* option : {"samples", "trajectory-spacing"})
+      if (!vm[option].defaulted() && !vm.count("trajectory"))
+        unused.push_back(std::string("--") + option + " is not used without --trajectory and had no effect");
+    const bool closed_only = setup.options.method == model::Method::closed ||
+                             (setup.options.method == model::Method::automatic &&
+                              setup.law == "sunday2022" && !vm.count("trajectory"));
+    if (vm.count("rtol") && closed_only)
+      unused.push_back("--rtol is not used by the closed forms (method " +
+                       vm["method"].as<std::string>() + ", law sunday2022) and had no effect");
 
     PredictInput in;
     for (const auto& [dashed, member] : case_fields())
@@ -634,6 +641,7 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
 
     if (vm.count("batch")) {
       if (vm.count("trajectory")) throw InputError("--trajectory cannot be combined with --batch");
+      for (const auto& w : unused) err << "regolith predict: warning: " << w << '\n';
       return run_batch(vm["batch"].as<std::string>(), setup, in, vm.count("keep-going") > 0, fmt,
                        out, err);
     }
@@ -644,7 +652,8 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
       throw InputError("--samples = " + vm["samples"].as<std::string>() +
                        " is out of range: must be an integer in [2, 10000000]");
     const PreparedCase prepared = prepare_case(in, setup, FieldNamer{});
-    const model::Prediction p = predict_prepared(prepared, setup);
+    model::Prediction p = predict_prepared(prepared, setup);
+    p.warnings.insert(p.warnings.end(), unused.begin(), unused.end());
 
     if (vm.count("trajectory")) {
       const model::Trajectory tr =

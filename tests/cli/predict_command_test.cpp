@@ -592,7 +592,14 @@ TEST(PredictTrajectory, LogSpacingResolvesTheContactOfALongRun) {
   const Outcome bad = predict(with(fluffy, {"--trajectory", log, "--trajectory-spacing", "cubic"}));
   EXPECT_EQ(bad.rc, 2);
   EXPECT_EQ(bad.err, "regolith predict: --trajectory-spacing = cubic is not accepted: use linear or log\n");
-  EXPECT_EQ(predict(with(kPaperCase, {"--velocity", "1", "--trajectory-spacing", "log"})).rc, 2);
+  // Without --trajectory the option has nothing to act on: a warning, never silent.
+  const Outcome unused = predict(with(kPaperCase, {"--velocity", "1", "--trajectory-spacing", "log",
+                                                   "--rtol", "1e-8", "--format", "json"}));
+  ASSERT_EQ(unused.rc, 0) << unused.err;
+  const auto w = nlohmann::json::parse(unused.out)["warnings"];
+  EXPECT_EQ(w[0], "--trajectory-spacing is not used without --trajectory and had no effect");
+  EXPECT_EQ(w[1], "--rtol is not used by the closed forms (method auto, law sunday2022) and had no effect");
+  EXPECT_NE(unused.err.find("warning: --trajectory-spacing is not used"), std::string::npos);
 }
 
 TEST(DemoCommand, PrintsBothGravities) {
