@@ -18,9 +18,13 @@ double log_uniform(std::mt19937_64& rng, double lo, double hi) {
 
 void expect_no_nan(const Prediction& p, int i) {
   for (double v : {p.froude, p.z_stop_m, p.t_stop_s, p.t_stop_vstar_s, p.z_stop_over_d,
-                   p.t_stop_scaled, p.a_peak_mps2, p.z_h_m, *p.fr_transition, *p.f_o_N, *p.h_kgpm,
-                   *p.z_1_m})
+                   p.t_stop_scaled, p.a_peak_mps2, p.z_h_m, *p.f_o_N, *p.h_kgpm, *p.z_1_m})
     ASSERT_FALSE(std::isnan(v)) << "case " << i;
+  // A transition exists exactly when the impact can arrest.
+  ASSERT_EQ(p.fr_transition.has_value(), p.regime != "no_arrest") << "case " << i;
+  if (p.fr_transition) {
+    ASSERT_FALSE(std::isnan(*p.fr_transition)) << "case " << i;
+  }
   if (p.regime == "no_arrest") {
     EXPECT_TRUE(std::isinf(p.z_stop_m) && std::isinf(p.t_stop_s)) << i;
   } else {
