@@ -96,6 +96,7 @@ add_library(regolith_cli
   src/cli/gnuplot.cpp
   src/cli/sbc_command.cpp
   src/cli/demo_command.cpp
+  src/cli/progress.cpp
   src/cli/predict_command.cpp
   src/cli/predict_case.cpp
   src/cli/cases_command.cpp

@@ -21,6 +21,7 @@ regolith_test(cli_tests
   cli/predict_command_test.cpp
   cli/invert_command_test.cpp
   cli/sbc_command_test.cpp
+  cli/progress_test.cpp
   cli/cases_command_test.cpp
   cli/predict_constants_test.cpp
   cli/calibrate_command_test.cpp

@@ -12,10 +12,15 @@ namespace regolith::cli {
 
 // The built-in default case: the forward model's Froude collapse, then the tool's main job, a
 // friction angle with bands from a measured depth, with its figure.
-int demo_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int demo_command(const std::vector<std::string>& all_args, std::ostream& out, std::ostream& err) {
   std::string plot = "regolith-demo-posterior.png";
+  // --quiet is accepted as by every command; the demo takes well under a second and shows no
+  // progress counter anyway.
+  std::vector<std::string> args;
+  for (const auto& a : all_args)
+    if (a != "--quiet") args.push_back(a);
   if (!args.empty() && args[0] == "--help") {
-    out << "Usage: regolith demo [--plot FILE.png]\n\n"
+    out << "Usage: regolith demo [--plot FILE.png] [--quiet]\n\n"
            "1. Predicts the paper's 1 kg, 10 cm sphere on glass beads (22 deg, 1400 kg/m^3) at\n"
            "   Earth (9.81 m/s^2) and Phobos (0.006 m/s^2, paper Table 2) gravity for Fr 0, 1, 3, 10.\n"
            "2. Inverts a depth measured on Phobos (7.4 +/- 0.5 cm at 0.1 +/- 0.005 m/s, bulk\n"

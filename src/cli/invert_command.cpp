@@ -1,18 +1,22 @@
 #include "regolith/cli/invert_command.h"
 
 #include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/policies/error_handling.hpp>
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <map>
 #include <optional>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 
 #include "regolith/cases/constants_file.h"
 #include "regolith/cli/csv.h"
@@ -20,6 +24,7 @@
 #include "regolith/cli/invert_inputs.h"
 #include "regolith/cli/invert_report.h"
 #include "regolith/cli/output.h"
+#include "regolith/cli/progress.h"
 #include "regolith/inversion/ensemble_sampler.h"
 #include "regolith/inversion/grid_posterior.h"
 #include "regolith/inversion/laplace_fit.h"
@@ -34,7 +39,7 @@ using Json = nlohmann::ordered_json;
 namespace {
 
 std::string usage() {
-  return "Usage: regolith invert --mass KG --diameter M --gravity M/S2\n"
+  return "Usage: regolith invert --mass KG (--diameter M | --area M2) --gravity M/S2\n"
          "         (--velocity M/S [--velocity-sigma M/S] | --froude FR)\n"
          "         --depth M --depth-sigma M [--duration S --duration-sigma S]\n"
          "         --solve-for friction-angle|bulk-density|both\n"
@@ -47,7 +52,7 @@ std::string usage() {
          "         [--projectile-density KG/M3] [--area M2]\n"
          "         [--method grid|mcmc|lsq] [--nuisance-points N] [--seed S] [--samples FILE.csv]\n"
          "         [--posterior FILE.csv] [--plot FILE.png]\n"
-         "         [--batch OBS.csv [--keep-going]] [--format table|markdown|json|csv]\n\n"
+         "         [--batch OBS.csv [--keep-going]] [--format table|markdown|json|csv] [--quiet]\n\n"
          "Inverts a measured penetration depth (from first contact) and optionally a collision\n"
          "duration (compared with the model's t_stop_vstar) for the regolith's friction angle, its\n"
          "bulk density, or both: Sunday et al. 2022 Eq. 12, Gaussian likelihood, uniform prior,\n"
@@ -55,10 +60,13 @@ std::string usage() {
          "nuisance marginalized by Gauss-Hermite quadrature, stated in the output. Reports median,\n"
          "MAP, equal-tailed 68 % and 95 % intervals and flags (docs/inversion.md).\n"
          "`both` needs a second observable (a duration, or several impacts of one --batch site):\n"
-         "from one depth alone it is flagged degenerate.\n\n"
+         "from one depth alone it is flagged degenerate. Every format shows the derived inputs\n"
+         "(projectile density, D' from --area alone, Fr, regime at the median) and the caveats\n"
+         "(e.g. Fr > 10, beyond the tested range: flag beyond_tested_froude).\n\n"
          "Batch: one impact a row, columns named like the flags with '_' (mass, diameter,\n"
          "velocity|froude, depth, depth_sigma, ..., solve_for, friction_angle|bulk_density);\n"
-         "flags given on the command line fill columns a file lacks. Without a `site` column each\n"
+         "flags given on the command line fill columns a file lacks (a flag and a column for the\n"
+         "same field is an error). Without a `site` column each\n"
          "row is inverted alone and its output row repeats the input with median, map, ci68_lo,\n"
          "ci68_hi, ci95_lo, ci95_hi, method, flags appended (for both: prefixed friction_angle_ and\n"
          "bulk_density_). Rows sharing a `site` are one surface: one posterior and one output row\n"
@@ -79,6 +87,7 @@ struct Settings {
   inversion::LaplaceOptions lsq;
   std::string samples_path;          // --samples FILE.csv (mcmc)
   std::string* samples_text = nullptr;   // where mcmc leaves that file's text, written last
+  std::function<void(long, long)> progress;   // long single inversions (both, mcmc); may be empty
 };
 
 // The chi^2 check every method reports the same way: more observables than free parameters, and
@@ -195,6 +204,14 @@ std::string samples_csv(const inversion::McmcPosterior& m) {
   return s;
 }
 
+// "line 3: " for a batch row, "" for the command line.
+std::string site_label(const inversion::SiteProblem& site) {
+  if (site.impacts.empty() || site.impacts[0].label.rfind("line", 0) != 0) return "";
+  std::string s;
+  for (const auto& im : site.impacts) s += (s.empty() ? "" : ", ") + im.label;
+  return s + ": ";
+}
+
 // One site's posterior by the chosen method. Throws InputError for a problem no parameter value
 // explains (message from the method).
 inversion::SitePosterior solve(const inversion::SiteProblem& site, const Settings& s) {
@@ -206,24 +223,28 @@ inversion::SitePosterior solve(const inversion::SiteProblem& site, const Setting
         opt.nuisance_points = s.grid.nuisance_points;
         return from_single_impact(p, inversion::grid_posterior(p, opt));
       }
-      return inversion::site_grid_posterior(inversion::JointModel(site), s.grid);
+      inversion::SiteGridOptions grid = s.grid;
+      grid.progress = s.progress;
+      return inversion::site_grid_posterior(inversion::JointModel(site), grid);
     }
     if (s.method == "mcmc") {
       std::mt19937_64 rng(s.seed);
       const inversion::JointModel model(site);
-      const inversion::McmcPosterior m = inversion::sample_posterior(model, s.mcmc, rng);
+      inversion::EnsembleOptions mcmc = s.mcmc;
+      mcmc.progress = s.progress;
+      const inversion::McmcPosterior m = inversion::sample_posterior(model, mcmc, rng);
       inversion::SitePosterior post = from_parameters(site, m.parameters);
       const auto& c = m.chain;
-      post.diagnostics = {{"walkers", double(c.walkers)},
-                          {"steps", double(c.steps)},
-                          {"burn_in_steps", double(c.burn_in_steps)},
-                          {"acceptance_fraction", c.acceptance_fraction},
-                          {"autocorrelation_time_steps", c.max_autocorrelation_time_steps}};
+      post.diagnostics = {{"walkers", double(c.walkers), true},
+                          {"steps", double(c.steps), true},
+                          {"burn_in_steps", double(c.burn_in_steps), true},
+                          {"acceptance_fraction", c.acceptance_fraction, false},
+                          {"autocorrelation_time_steps", c.max_autocorrelation_time_steps, false}};
       for (int k = 0; k < model.free_dimension(); ++k) {
         const auto& cs = c.coordinates[k];
         const std::string pre = post.parameters[k].name + "_";
-        post.diagnostics.push_back({pre + "effective_sample_size", cs.effective_sample_size});
-        post.diagnostics.push_back({pre + "split_rhat", cs.split_rhat});
+        post.diagnostics.push_back({pre + "effective_sample_size", cs.effective_sample_size, false});
+        post.diagnostics.push_back({pre + "split_rhat", cs.split_rhat, false});
       }
       post.evaluations = c.evaluations;
       if (model.free_dimension() == 1) post.curve = histogram(c.samples, c.dimension, 60);
@@ -234,7 +255,7 @@ inversion::SitePosterior solve(const inversion::SiteProblem& site, const Setting
       const inversion::JointModel model(site);
       const inversion::LaplaceFit f = inversion::laplace_fit(model, s.lsq);
       inversion::SitePosterior post = from_parameters(site, f.parameters);
-      post.diagnostics = {{"condition_number", f.condition_number}};
+      post.diagnostics = {{"condition_number", f.condition_number, false}};
       post.evaluations = f.evaluations;
       consistency_flag(post, f.min_chi2, observables(site) - model.free_dimension());
       if (model.free_dimension() == 1) post.curve = laplace_curve(post.parameters[0], f.sd[0]);
@@ -246,6 +267,18 @@ inversion::SitePosterior solve(const inversion::SiteProblem& site, const Setting
     throw InputError(std::string("--method grid: ") + e.what());
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
+  } catch (const std::domain_error& e) {
+    // A special function given a NaN or an overflow (Boost's evaluation and domain errors
+    // derive from these): inputs the accepted ranges let through but the arithmetic does not
+    // hold for. Named as such, exit 2, never an internal error.
+    throw InputError(site_label(site) + "the model's arithmetic breaks down at these inputs (" +
+                     e.what() + "); they lie far outside the tested range");
+  } catch (const std::overflow_error& e) {
+    throw InputError(site_label(site) + "the model's arithmetic breaks down at these inputs (" +
+                     e.what() + "); they lie far outside the tested range");
+  } catch (const boost::math::evaluation_error& e) {
+    throw InputError(site_label(site) + "the model's arithmetic breaks down at these inputs (" +
+                     e.what() + "); they lie far outside the tested range");
   }
   throw InputError("--method = " + s.method + " is not accepted: use grid, mcmc or lsq");
 }
@@ -283,19 +316,152 @@ std::string underscored(std::string s) {
   return s;
 }
 
+// Label columns: passed through to the output, never read as inputs.
+bool is_label_column(const std::string& h) {
+  return h == "site" || h == "id" || h == "label" || h == "name" || h == "note";
+}
+
+// One output row of a batch: its leading cells (the input row, or site, impacts, lines), then
+// either a report or an error.
+struct BatchRow {
+  std::vector<std::string> lead;
+  std::string lines;                     // the file lines it came from, ';'-joined
+  std::optional<InvertReport> report;
+  std::string error;
+};
+
+// A JSON value for an input cell: a number where it reads as one, else its text.
+Json cell_json(const std::string& cell) {
+  const auto v = parse_double(cell);
+  if (v && std::isfinite(*v)) return Json(*v);
+  return Json(cell);
+}
+
+void write_batch(const std::vector<BatchRow>& rows, const std::vector<std::string>& lead_header,
+                 bool sites, inversion::FreeSet free_set, bool keep_going, Format fmt,
+                 std::ostream& out) {
+  switch (fmt) {
+    case Format::json: {
+      Json arr = Json::array();
+      for (const auto& r : rows) {
+        Json j;
+        if (sites) {
+          j["site"] = r.lead[0];
+          j["impacts"] = std::stol(r.lead[1]);
+        } else {
+          for (std::size_t c = 0; c < lead_header.size(); ++c)
+            j[lead_header[c]] = is_label_column(lead_header[c]) ? Json(r.lead[c])
+                                                                : cell_json(r.lead[c]);
+        }
+        j["lines"] = r.lines;
+        if (r.report) {
+          // Named: items() of a temporary would walk a destroyed object.
+          const Json result = report_json(*r.report);
+          for (const auto& el : result.items()) j[el.key()] = el.value();
+        } else {
+          j["error"] = r.error;
+        }
+        arr.push_back(std::move(j));
+      }
+      // Labels may hold invalid UTF-8: replaced by U+FFFD, so the output is valid JSON.
+      out << arr.dump(2, ' ', false, Json::error_handler_t::replace) << '\n';
+      return;
+    }
+    case Format::csv: {
+      std::string text;
+      for (std::size_t c = 0; c < lead_header.size(); ++c)
+        text += (c ? "," : "") + csv_field(lead_header[c]);
+      const auto columns = batch_result_columns(free_set);
+      for (const auto& c : columns) text += "," + c;
+      if (keep_going) text += ",error";
+      text += '\n';
+      for (const auto& r : rows) {
+        std::string row;
+        for (std::size_t c = 0; c < r.lead.size(); ++c) {
+          if (c) row += ',';
+          append_csv_field(row, r.lead[c]);
+        }
+        if (r.report) {
+          append_batch_result(row, *r.report);
+          if (keep_going) row += ',';
+        } else {
+          row.append(columns.size(), ',');
+          row += "," + csv_field(r.error);
+        }
+        text += row + '\n';
+      }
+      out << text;
+      return;
+    }
+    case Format::table:
+    case Format::markdown: {
+      const bool md = fmt == Format::markdown;
+      // Markdown cells cannot hold a bare '|': escaped, so that every row has one column count.
+      auto cell = [md](std::string c) {
+        if (!md) return c;
+        std::string e;
+        for (char ch : c) {
+          if (ch == '|') e += '\\';
+          e += ch;
+        }
+        return e;
+      };
+      std::vector<std::string> header;
+      std::vector<std::size_t> lead_cols;   // which lead cells a table shows
+      if (sites) {
+        header = {"site", "impacts", "lines"};
+        lead_cols = {0, 1};
+      } else {
+        header = {"line"};
+        for (std::size_t c = 0; c < lead_header.size(); ++c)
+          if (is_label_column(lead_header[c])) {
+            header.push_back(lead_header[c]);
+            lead_cols.push_back(c);
+          }
+      }
+      for (const auto& h : batch_table_header(free_set)) header.push_back(h);
+      if (keep_going) header.push_back("error");
+      std::vector<std::vector<std::string>> cells;
+      for (const auto& r : rows) {
+        std::vector<std::string> c;
+        for (std::size_t k : lead_cols) c.push_back(cell(r.lead[k]));
+        if (sites) c.push_back(r.lines);
+        else c.insert(c.begin(), r.lines);
+        if (r.report) {
+          for (auto& x : batch_table_cells(*r.report)) c.push_back(cell(x));
+          if (keep_going) c.push_back("");
+        } else {
+          c.resize(header.size() - 1);
+          c.push_back(cell(r.error));
+        }
+        cells.push_back(std::move(c));
+      }
+      out << render_table(header, cells, md);
+      return;
+    }
+  }
+}
+
 int run_batch(const std::string& path, const po::variables_map& vm, const Settings& settings,
-              bool keep_going, Format fmt, std::ostream& out) {
+              bool keep_going, Format fmt, std::ostream& out, std::ostream& err, bool quiet) {
   const CsvTable t = read_csv_file(path);
   std::map<std::string, int> col;
   for (std::size_t c = 0; c < t.header.size(); ++c) {
     const std::string& h = t.header[c];
-    bool known = h == "site" || h == "id" || h == "label" || h == "name" || h == "note";
+    bool known = is_label_column(h);
     for (const auto& k : invert_input_keys()) known = known || h == underscored(k.key);
     if (!known)
       throw InputError(path + ": column '" + h + "' is not an input of regolith invert (see "
                        "regolith invert --help)");
     col[h] = static_cast<int>(c);
   }
+  // A flag fills a column the file lacks; a flag and a column for the same field would leave
+  // one of them silently unused.
+  for (const auto& k : invert_input_keys())
+    if (vm.count(k.key) && col.count(underscored(k.key)))
+      throw InputError(std::string("--") + k.key + " cannot be combined with the " +
+                       underscored(k.key) + " column of " + path +
+                       ": give it once (a flag fills only a column the file lacks)");
   const int site_col = col.count("site") ? col["site"] : -1;
   std::vector<std::string_view> cells;
   std::vector<std::string> scratch;
@@ -335,30 +501,25 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
     groups[key].push_back(r);
   }
 
-  std::string csv;
-  Json arr = Json::array();
+  Progress progress(err, std::string("regolith invert: ") + (site_col >= 0 ? "sites" : "rows"),
+                    static_cast<long>(order.size()), progress_wanted(err, quiet));
+  std::vector<BatchRow> out_rows;
   std::optional<inversion::FreeSet> free_set;
   for (const auto& key : order) {
     const auto& rows = groups[key];
-    std::vector<std::string> first_values;
-    std::string lines;
-    for (std::size_t r : rows) lines += (lines.empty() ? "" : ";") + std::to_string(t.lines[r].number);
-    // An output row starts with the site's name, impact count and lines, or the input row itself.
-    auto row_start = [&] {
-      std::string row;
-      if (site_col >= 0) {
-        append_csv_field(row, key);
-        row += "," + std::to_string(rows.size()) + ",";
-        append_csv_field(row, lines);
-      } else {
-        const auto& line = t.lines[rows[0]];
-        row.append(t.text, line.begin, line.end - line.begin);
-      }
-      return row;
-    };
+    BatchRow row;
+    for (std::size_t r : rows)
+      row.lines += (row.lines.empty() ? "" : ";") + std::to_string(t.lines[r].number);
+    if (site_col >= 0) {
+      row.lead = {key, std::to_string(rows.size()), row.lines};
+    } else {
+      t.cells(rows[0], cells, scratch);
+      row.lead.assign(cells.begin(), cells.end());
+    }
     try {
       inversion::SiteProblem site;
-      std::vector<std::string> values;
+      std::vector<bool> from_area;
+      std::vector<std::string> values, first_values;
       for (std::size_t n = 0; n < rows.size(); ++n) {
         const FieldSource src = row_source(rows[n], values);
         if (n == 0) {
@@ -377,56 +538,55 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
                              " (a site shares gravity, known property, priors and constants)");
           }
         }
+        bool area_only = false;
         site.impacts.push_back(read_impact(src, "line " + std::to_string(t.lines[rows[n]].number),
-                                           site.gravity_mps2.value));
+                                           site.gravity_mps2.value, &area_only));
+        from_area.push_back(area_only);
       }
       if (free_set && *free_set != site.solve_for)
         throw InputError(path + " line " + std::to_string(t.lines[rows[0]].number) +
                          ": solve_for differs from earlier rows (one batch solves for one set)");
       free_set = site.solve_for;
-      const inversion::SitePosterior post = solve_checked(site, settings);
-      if (fmt == Format::json) {
-        Json j;
-        if (site_col >= 0) j["site"] = key;
-        j["lines"] = lines;
-        std::ostringstream os;
-        print_posterior(post, Format::json, os);
-        for (auto& [k, v] : Json::parse(os.str()).items()) j[k] = v;
-        arr.push_back(j);
-      } else {
-        std::string row = row_start();
-        append_batch_result(row, post);
-        if (keep_going) row += ",";
-        csv += row + '\n';
-      }
+      row.report = make_report(site, from_area, solve_checked(site, settings));
     } catch (const InputError& e) {
       if (!keep_going) throw;
-      if (fmt == Format::json) {
-        arr.push_back(Json{{"site", key}, {"lines", lines}, {"error", e.what()}});
-      } else {
-        std::string row = row_start();
-        for (std::size_t k = 0; k < batch_result_columns(free_set.value_or(
-                                        inversion::FreeSet::friction_angle)).size(); ++k)
-          row += ',';
-        csv += row + "," + csv_field(e.what()) + '\n';
-      }
+      row.error = e.what();
     }
+    out_rows.push_back(std::move(row));
+    progress.step();
   }
-  if (fmt == Format::json) {
-    out << arr.dump(2) << '\n';
-    return kExitOk;
-  }
-  std::string header;
-  if (site_col >= 0) {
-    header = "site,impacts,lines";
-  } else {
-    for (std::size_t c = 0; c < t.header.size(); ++c) header += (c ? "," : "") + csv_field(t.header[c]);
-  }
-  for (const auto& c : batch_result_columns(free_set.value_or(inversion::FreeSet::friction_angle)))
-    header += "," + c;
-  if (keep_going) header += ",error";
-  out << header << '\n' << csv;
+  progress.finish();
+  std::vector<std::string> lead_header;
+  if (site_col >= 0) lead_header = {"site", "impacts", "lines"};
+  else lead_header = t.header;
+  write_batch(out_rows, lead_header, site_col >= 0,
+              free_set.value_or(inversion::FreeSet::friction_angle), keep_going, fmt, out);
   return kExitOk;
+}
+
+// Two outputs to one path, or an output over an input: refused before any work, naming both
+// flags. Paths are compared as the files they name (a relative and an absolute spelling of one
+// file are the same), also when the file does not exist yet.
+void check_distinct_paths(const std::vector<std::pair<std::string, std::string>>& outputs,
+                          const std::vector<std::pair<std::string, std::string>>& inputs) {
+  namespace fs = std::filesystem;
+  auto same = [](const std::string& a, const std::string& b) {
+    std::error_code ea, eb;
+    const fs::path pa = fs::weakly_canonical(fs::path(a), ea), pb = fs::weakly_canonical(fs::path(b), eb);
+    if (!ea && !eb && pa == pb) return true;
+    std::error_code ee;
+    return fs::exists(a, ee) && fs::exists(b, ee) && fs::equivalent(a, b, ee);
+  };
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    for (std::size_t k = i + 1; k < outputs.size(); ++k)
+      if (same(outputs[i].second, outputs[k].second))
+        throw InputError(outputs[i].first + " and " + outputs[k].first + " name the same file " +
+                         outputs[i].second + ": give each output its own path");
+    for (const auto& [flag, path] : inputs)
+      if (same(outputs[i].second, path))
+        throw InputError(outputs[i].first + " = " + outputs[i].second + " is the input " + flag +
+                         ": an output never overwrites an input");
+  }
 }
 
 }  // namespace
@@ -454,7 +614,8 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
       ("plot", po::value<std::string>(), "draw the posterior with its bands to FILE.png")
       ("batch", po::value<std::string>(), "invert every row (or site) of OBS.csv")
       ("keep-going", "with --batch: report a bad row in an error column and go on")
-      ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv");
+      ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv")
+      ("quiet", "no progress counter on the terminal (nothing else changes)");
 
   po::variables_map vm;
   if (!parse_command_line("invert", args, desc, vm, err)) return kExitBadInput;
@@ -498,12 +659,22 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
       settings.grid.nuisance_points = static_cast<int>(n);
     }
 
+    const bool quiet = vm.count("quiet") > 0;
+    // Every file the command reads or writes, for the same-path check before any work.
+    std::vector<std::pair<std::string, std::string>> outputs, inputs;
+    for (const char* f : {"posterior", "plot", "samples"})
+      if (vm.count(f)) outputs.emplace_back(std::string("--") + f, vm[f].as<std::string>());
+    for (const char* f : {"batch", "constants"})
+      if (vm.count(f)) inputs.emplace_back(std::string("--") + f, vm[f].as<std::string>());
+    check_distinct_paths(outputs, inputs);
+
     if (vm.count("batch")) {
       for (const char* f : {"posterior", "plot", "samples"})
         if (vm.count(f))
           throw InputError(std::string("--") + f + " applies to one inversion, not to --batch");
       std::ostringstream os;
-      run_batch(vm["batch"].as<std::string>(), vm, settings, vm.count("keep-going") > 0, fmt, os);
+      run_batch(vm["batch"].as<std::string>(), vm, settings, vm.count("keep-going") > 0, fmt, os,
+                err, quiet);
       out << os.str();
       return kExitOk;
     }
@@ -517,20 +688,30 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
     flags.name = [](const std::string& key) { return "--" + key; };
     inversion::SiteProblem site = read_site(flags);
     apply_constants_file(vm, site);
-    site.impacts.push_back(read_impact(flags, "the impact", site.gravity_mps2.value));
+    bool area_only = false;
+    site.impacts.push_back(read_impact(flags, "the impact", site.gravity_mps2.value, &area_only));
     if ((vm.count("plot") || vm.count("posterior")) && settings.method != "grid" &&
         site.solve_for == inversion::FreeSet::both)
       throw InputError("--plot and --posterior with --solve-for both need --method grid (for "
                        "mcmc, --samples FILE.csv has the joint samples)");
     std::string samples;
     if (!settings.samples_path.empty()) settings.samples_text = &samples;
-    const inversion::SitePosterior post = solve_checked(site, settings);
+    // Progress for the runs that take seconds: the 2-D grid and the sampler.
+    const bool long_run = settings.method == "mcmc" ||
+                          (settings.method == "grid" && site.solve_for == inversion::FreeSet::both);
+    Progress progress(err, settings.method == "mcmc" ? "regolith invert: mcmc steps"
+                                                     : "regolith invert: grid stages",
+                      0, long_run && progress_wanted(err, quiet));
+    settings.progress = progress.callback();
+    const InvertReport report = make_report(site, {area_only}, solve_checked(site, settings));
+    progress.finish();
+    const inversion::SitePosterior& post = report.post;
 
     std::ostringstream os;
-    print_posterior(post, fmt, os);
+    print_report(report, fmt, os);
     // The figure first: if a file after it cannot be written, what was written goes too, so
     // that a failed command leaves no output behind.
-    if (vm.count("plot")) plot_posterior(post, vm["plot"].as<std::string>(), "--plot");
+    if (vm.count("plot")) plot_report(report, vm["plot"].as<std::string>(), "--plot");
     try {
       if (vm.count("posterior"))
         write_file_atomically(vm["posterior"].as<std::string>(), posterior_csv(post),

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "regolith/cli/errors.h"
 #include "regolith/cli/output.h"
@@ -11,8 +12,54 @@ namespace regolith::cli {
 
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 void require(const std::optional<std::string>& problem) {
   if (problem) throw InputError(*problem);
+}
+
+}  // namespace
+
+// Where the inversion's arithmetic holds: the accepted range of every number it reads, checked
+// after the basic ones (a number, positive, finite) so that an extreme value is named with its
+// range instead of reaching the forward model's special functions as an overflow or a NaN. The
+// bounds are generous (the model is tested on m 0.1-100 kg, D 2 cm-1 m, g 1e-5-10 m/s^2,
+// Fr 0-15) and sit where the Eq. 12 closed forms, their durations and the quadratures still
+// return finite numbers in bounded work (docs/inversion.md, "Accepted ranges"). `sigma_of_value`:
+// the largest 1-sigma as a fraction of the value (a Gaussian wider than its mean is mostly
+// truncated away and no longer describes a measurement).
+const std::vector<AcceptedRange>& invert_accepted_ranges() {
+  static const std::vector<AcceptedRange> ranges{
+      {"mass", 1e-9, 1e9, "kg", 1.0},
+      {"diameter", 1e-6, 1e4, "m", 1.0},
+      {"area", 1e-12, 1e8, "m^2", 0.0},
+      {"projectile-density", 1e-2, 1e7, "kg/m^3", 0.0},
+      {"gravity", 1e-7, 1e3, "m/s^2", 1.0},
+      {"velocity", 0.0, 1e4, "m/s", 0.0},
+      {"velocity-sigma", 0.0, 1e4, "m/s", 0.0},
+      {"froude", 0.0, 1e3, "", 0.0},
+      {"depth", 0.0, 1e6, "m", 0.0},
+      {"duration", 0.0, 1e7, "s", 0.0},
+      {"bulk-density", 10.0, 1e5, "kg/m^3", 1.0},
+      {"friction-angle-sigma", 0.0, 45.0, "deg", 0.0},
+      {"alpha", 1e-3, 1e3, "dimensionless", 1.0},
+      {"eta", 1e-3, 1e3, "dimensionless", 1.0},
+      {"z1-ratio", 1e-3, 10.0, "dimensionless", 1.0}};
+  return ranges;
+}
+
+namespace {
+
+const AcceptedRange* accepted_range(const std::string& key) {
+  for (const auto& r : invert_accepted_ranges())
+    if (key == r.key) return &r;
+  return nullptr;
+}
+
+std::string range_text(const AcceptedRange& r) {
+  auto num = [](double v) { return model::message_number(v); };
+  return "must lie in [" + num(r.lo) + ", " + num(r.hi) + "]" +
+         (std::string(r.unit).empty() ? "" : std::string(" ") + r.unit);
 }
 
 class Reader {
@@ -30,32 +77,57 @@ class Reader {
     if (!has(k)) throw InputError(name(k) + " is required (" + unit + ")");
     const double v = number(k);
     require(model::check_positive_finite(name(k), v, unit));
+    in_range(k, v);
     return v;
   }
   double non_negative(const std::string& k, const std::string& unit) const {
     const double v = number(k);
     require(model::check_non_negative_finite(name(k), v, unit));
+    in_range(k, v);
     return v;
+  }
+  // The accepted range of key k (nothing to check when it has none).
+  void in_range(const std::string& k, double v) const {
+    const AcceptedRange* r = accepted_range(k);
+    if (r && !(v >= r->lo && v <= r->hi))
+      throw InputError(name(k) + " = " + model::message_number(v) + " is out of range: " +
+                       range_text(*r));
   }
   // value and optional sigma ("k" and "k-sigma"); a sigma without its value is an error.
   inversion::Measured measured(const std::string& k, const std::string& unit) const {
     inversion::Measured m;
     m.value = positive(k, unit);
-    if (has(k + "-sigma")) m.sigma = positive(k + "-sigma", unit);
+    if (has(k + "-sigma")) m.sigma = sigma(k, m.value, unit);
     return m;
   }
-  inversion::Prior range(const std::string& k, double floor, double ceiling,
+  // The 1-sigma of key k: positive, finite, and at most its range's fraction of the value.
+  double sigma(const std::string& k, double value, const std::string& unit) const {
+    const double sd = positive(k + "-sigma", unit);
+    const AcceptedRange* r = accepted_range(k);
+    if (r && r->sigma_of_value > 0.0 && !(sd <= r->sigma_of_value * value)) {
+      const std::string most = r->sigma_of_value == 1.0
+                                   ? name(k)
+                                   : model::message_number(r->sigma_of_value) + " x " + name(k);
+      throw InputError(name(k + "-sigma") + " = " + model::message_number(sd) +
+                       " is out of range: must lie in (0, " +
+                       model::message_number(r->sigma_of_value * value) + "] " + unit +
+                       " (at most " + most + ")");
+    }
+    return sd;
+  }
+  // LO:HI with floor < LO < HI < ceiling (or <= with `inclusive`).
+  inversion::Prior range(const std::string& k, double floor, double ceiling, bool inclusive,
                          const std::string& accepted) const {
     const std::string text = *s_.get(k);
     const auto colon = text.find(':');
     const auto lo = colon == std::string::npos ? std::nullopt : parse_double(text.substr(0, colon));
     const auto hi = colon == std::string::npos ? std::nullopt : parse_double(text.substr(colon + 1));
     if (!lo || !hi) throw InputError(name(k) + " = '" + text + "' is not LO:HI (" + accepted + ")");
-    if (!(std::isfinite(*lo) && std::isfinite(*hi) && *lo < *hi && *lo > floor && *hi < ceiling))
+    const bool inside = inclusive ? *lo >= floor && *hi <= ceiling : *lo > floor && *hi < ceiling;
+    if (!(std::isfinite(*lo) && std::isfinite(*hi) && *lo < *hi && inside))
       throw InputError(name(k) + " = " + text + " is out of range: must be LO:HI with " + accepted);
     return {*lo, *hi};
   }
-
  private:
   const FieldSource& s_;
 };
@@ -96,23 +168,54 @@ const std::vector<InputKey>& invert_input_keys() {
 }
 
 inversion::Impact read_impact(const FieldSource& src, const std::string& label,
-                              double gravity_mps2) {
+                              double gravity_mps2, bool* diameter_from_area) {
   const Reader r(src);
   inversion::Impact im;
   im.label = label;
   im.mass_kg = r.measured("mass", "kg");
-  im.diameter_m = r.measured("diameter", "m");
   if (r.has("area")) im.area_m2 = r.positive("area", "m^2");
-  if (r.has("projectile-density"))
+  const bool from_area = !r.has("diameter") && im.area_m2;
+  if (from_area) {
+    if (r.has("diameter-sigma"))
+      throw InputError(r.name("diameter-sigma") + " needs " + r.name("diameter") +
+                       " (with " + r.name("area") + " alone the diameter is D' = 2 sqrt(A/pi))");
+    im.diameter_m.value = 2.0 * std::sqrt(*im.area_m2 / kPi);   // effective D' (paper Sect. 4.3)
+  } else if (r.has("diameter")) {
+    im.diameter_m = r.measured("diameter", "m");
+  } else {
+    throw InputError(r.name("diameter") + " is required (m), or " + r.name("area") +
+                     " (m^2) to use the effective diameter 2 sqrt(A/pi)");
+  }
+  if (diameter_from_area) *diameter_from_area = from_area;
+  if (r.has("projectile-density")) {
     im.projectile_density_kgpm3 = r.positive("projectile-density", "kg/m^3");
+  } else {
+    // The sphere's density the model falls back to: an absurd one (a 1 kg sphere 1e23 m wide)
+    // is a mistyped diameter, not a projectile.
+    const double rho_p = im.mass_kg.value / (kPi * std::pow(im.diameter_m.value, 3) / 6.0);
+    const AcceptedRange& a = *accepted_range("projectile-density");
+    if (!(rho_p >= a.lo && rho_p <= a.hi))
+      throw InputError("the projectile density m / (pi D^3 / 6) = " + model::message_number(rho_p) +
+                       " kg/m^3 from " + r.name("mass") + " and " +
+                       r.name(from_area ? "area" : "diameter") + " is out of range: " +
+                       range_text(a) + " (give " + r.name("projectile-density") +
+                       " for a projectile that is not a solid sphere)");
+  }
   if (r.has("velocity") && r.has("froude"))
     throw InputError("give " + r.name("velocity") + " or " + r.name("froude") + ", not both");
+  const double speed_scale = std::sqrt(gravity_mps2 * im.diameter_m.value);
   if (r.has("velocity")) {
     im.velocity_mps.value = r.non_negative("velocity", "m/s");
+    const double fr = im.velocity_mps.value / speed_scale;
+    const AcceptedRange& a = *accepted_range("froude");
+    if (!(fr <= a.hi))
+      throw InputError(r.name("velocity") + " = " + model::message_number(im.velocity_mps.value) +
+                       " m/s is out of range: its Froude number v / sqrt(g D) = " +
+                       model::message_number(fr) + " (with " + r.name("gravity") + " and " +
+                       r.name(from_area ? "area" : "diameter") + ") " + range_text(a));
   } else if (r.has("froude")) {
     // A Froude number fixes the speed at the nominal gravity and diameter.
-    im.velocity_mps.value =
-        r.non_negative("froude", "") * std::sqrt(gravity_mps2 * im.diameter_m.value);
+    im.velocity_mps.value = r.non_negative("froude", "") * speed_scale;
   } else {
     throw InputError(r.name("velocity") + " (m/s) or " + r.name("froude") + " is required");
   }
@@ -179,11 +282,13 @@ inversion::SiteProblem read_site(const FieldSource& src) {
   }
   if (phi_free && r.has("friction-angle-range"))
     s.friction_angle_prior =
-        r.range("friction-angle-range", 0.0, 90.0, "0 < LO < HI < 90 (degrees)");
-  if (rho_free && r.has("bulk-density-range"))
-    s.bulk_density_prior = r.range("bulk-density-range", 0.0,
-                                   std::numeric_limits<double>::infinity(),
-                                   "0 < LO < HI, finite (kg/m^3)");
+        r.range("friction-angle-range", 0.0, 90.0, false, "0 < LO < HI < 90 (degrees)");
+  if (rho_free && r.has("bulk-density-range")) {
+    const AcceptedRange& a = *accepted_range("bulk-density");
+    s.bulk_density_prior = r.range("bulk-density-range", a.lo, a.hi, true,
+                                   model::message_number(a.lo) + " <= LO < HI <= " +
+                                       model::message_number(a.hi) + " (kg/m^3)");
+  }
 
   double* value[3] = {&s.constants.value.alpha, &s.constants.value.eta,
                       &s.constants.value.z1_ratio};
@@ -191,7 +296,7 @@ inversion::SiteProblem read_site(const FieldSource& src) {
   for (int a = 0; a < 3; ++a) {
     if (r.has(key[a])) *value[a] = r.positive(key[a], "dimensionless");
     if (r.has(std::string(key[a]) + "-sigma")) {
-      const double sd = r.positive(std::string(key[a]) + "-sigma", "dimensionless");
+      const double sd = r.sigma(key[a], *value[a], "dimensionless");
       s.constants.covariance[a][a] = sd * sd;
     }
   }

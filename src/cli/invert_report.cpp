@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "regolith/cli/gnuplot.h"
+#include "regolith/model/eq12_closed_form.h"
+#include "regolith/model/prediction.h"
 
 namespace regolith::cli {
 
@@ -65,35 +67,157 @@ SitePosterior from_single_impact(const inversion::Problem& p, const inversion::P
   return s;
 }
 
-void print_posterior(const SitePosterior& post, Format fmt, std::ostream& out) {
+namespace {
+
+std::string density_text(const ImpactInputs& in) {
+  return rounded_number(in.projectile_density_kgpm3, 5) + " kg/m^3" +
+         (in.density_from_sphere ? " (derived: m / sphere volume)" : "");
+}
+
+std::string diameter_text(const ImpactInputs& in) {
+  return rounded_number(in.diameter_m, 5) + " m" +
+         (in.diameter_from_area ? " (derived: D' = 2 sqrt(A/pi))" : "");
+}
+
+// The derived inputs of a report, one field over its impacts (`;`-joined for a site).
+template <class F>
+std::string over_impacts(const InvertReport& r, F&& f) {
+  std::string s;
+  for (std::size_t i = 0; i < r.inputs.size(); ++i) s += (i ? ";" : "") + f(r.inputs[i]);
+  return s;
+}
+
+const std::vector<std::string>& derived_columns() {
+  static const std::vector<std::string> c{"diameter_used",      "diameter_source",
+                                          "projectile_density_used", "projectile_density_source",
+                                          "froude",             "regime",
+                                          "warnings"};
+  return c;
+}
+
+void append_derived(std::string& row, const InvertReport& r) {
+  auto exact = [](double v) { return exact_number(v); };
+  row += ',' + over_impacts(r, [&](const ImpactInputs& in) { return exact(in.diameter_m); });
+  row += ',' + over_impacts(r, [](const ImpactInputs& in) {
+    return std::string(in.diameter_from_area ? "area" : "given");
+  });
+  row += ',' + over_impacts(r, [&](const ImpactInputs& in) {
+    return exact(in.projectile_density_kgpm3);
+  });
+  row += ',' + over_impacts(r, [](const ImpactInputs& in) {
+    return std::string(in.density_from_sphere ? "sphere" : "given");
+  });
+  row += ',' + over_impacts(r, [&](const ImpactInputs& in) { return exact(in.froude); });
+  row += ',' + over_impacts(r, [](const ImpactInputs& in) { return in.regime; });
+  row += ',';
+  append_csv_field(row, joined(r.warnings, "; "));
+}
+
+}  // namespace
+
+InvertReport make_report(const inversion::SiteProblem& site,
+                         const std::vector<bool>& diameter_from_area, SitePosterior post) {
+  InvertReport r;
+  // The material at the posterior median (the known property at its value).
+  double phi_deg = site.friction_angle_deg.value, rho_g = site.bulk_density_kgpm3.value;
+  for (const auto& ps : post.parameters) {
+    if (ps.name == "friction_angle") phi_deg = ps.median;
+    if (ps.name == "bulk_density") rho_g = ps.median;
+  }
+  model::Material mat;
+  mat.friction_angle_rad = phi_deg * 3.14159265358979323846 / 180.0;
+  mat.bulk_density_kgpm3 = rho_g;
+  const double g = site.gravity_mps2.value;
+  const bool several = site.impacts.size() > 1 || site.impacts.at(0).label.rfind("line", 0) == 0;
+  bool beyond = false;
+  for (std::size_t i = 0; i < site.impacts.size(); ++i) {
+    const inversion::Impact& im = site.impacts[i];
+    model::Projectile proj;
+    proj.mass_kg = im.mass_kg.value;
+    proj.diameter_m = im.diameter_m.value;
+    proj.area_m2 = im.area_m2;
+    proj.density_kgpm3 = im.projectile_density_kgpm3;
+    ImpactInputs in;
+    in.label = im.label;
+    in.diameter_m = proj.diameter_m;
+    in.diameter_from_area = i < diameter_from_area.size() && diameter_from_area[i];
+    in.projectile_density_kgpm3 = proj.density();
+    in.density_from_sphere = !im.projectile_density_kgpm3;
+    in.froude = model::froude_number(im.velocity_mps.value, g, proj.diameter_m);
+    const model::ScaledDrag d =
+        model::scaled(model::physical_drag(proj, mat, g, site.constants.value));
+    in.regime = model::regime_name(model::regime_of(d, in.froude));
+    const std::string pre = several ? im.label + ": " : "";
+    for (const auto& w : model::calibration_warnings(proj, mat, in.froude)) r.warnings.push_back(pre + w);
+    if (im.area_m2 && in.density_from_sphere)
+      r.warnings.push_back(pre + "an area is given but the projectile density is a sphere's, m / (pi D^3 / 6) = " +
+                           rounded_number(in.projectile_density_kgpm3, 4) +
+                           " kg/m^3: a lander or a pad is not a sphere: give --projectile-density (column projectile_density)");
+    beyond = beyond || in.froude > kTestedFroudeMax;
+    r.inputs.push_back(in);
+  }
+  if (beyond && std::find(post.flags.begin(), post.flags.end(), "beyond_tested_froude") ==
+                    post.flags.end())
+    post.flags.push_back("beyond_tested_froude");
+  r.post = std::move(post);
+  return r;
+}
+
+Json report_json(const InvertReport& r) {
+  const SitePosterior& post = r.post;
+  const bool two = post.parameters.size() == 2;
+  Json j;
+  j["solve_for"] = inversion::free_set_name(post.solve_for);
+  for (const auto& ps : post.parameters) {
+    const std::string pre = two ? ps.name + "_" : "";
+    if (!two) j["unit"] = ps.unit;
+    else j[pre + "unit"] = ps.unit;
+    j[pre + "median"] = number_or_null(ps.median);
+    j[pre + "map"] = number_or_null(ps.map);
+    j[pre + "ci68"] = {number_or_null(ps.ci68_lo), number_or_null(ps.ci68_hi)};
+    j[pre + "ci95"] = {number_or_null(ps.ci95_lo), number_or_null(ps.ci95_hi)};
+    j[pre + "prior"] = {ps.prior.lo, ps.prior.hi};
+  }
+  j["method"] = post.method;
+  j["nuisance"] = post.nuisance;
+  j["flags"] = post.flags;
+  j["messages"] = post.messages;
+  if (!r.inputs.empty()) {
+    j["warnings"] = r.warnings;
+    Json d = Json::array();
+    for (const auto& in : r.inputs)
+      d.push_back({{"impact", in.label},
+                   {"diameter", in.diameter_m},
+                   {"diameter_source", in.diameter_from_area ? "area" : "given"},
+                   {"projectile_density", in.projectile_density_kgpm3},
+                   {"projectile_density_source", in.density_from_sphere ? "sphere" : "given"},
+                   {"froude", in.froude},
+                   {"regime", in.regime}});
+    j["derived_inputs"] = d;
+  }
+  if (post.reachable_depth_lo_m)
+    j["reachable_depth"] = {number_or_null(*post.reachable_depth_lo_m),
+                            number_or_null(*post.reachable_depth_hi_m)};
+  j["min_chi2"] = post.min_chi2 ? number_or_null(*post.min_chi2) : Json(nullptr);
+  j["chi2_dof"] = post.chi2_dof;
+  for (const auto& dg : post.diagnostics) {
+    // Counts (walkers, steps) are integers in JSON, as they are in the options.
+    if (dg.count && std::isfinite(dg.value)) j[dg.name] = static_cast<long long>(dg.value);
+    else j[dg.name] = number_or_null(dg.value);
+  }
+  j["evaluations"] = post.evaluations;
+  return j;
+}
+
+void print_report(const InvertReport& r, Format fmt, std::ostream& out) {
+  const SitePosterior& post = r.post;
   const bool two = post.parameters.size() == 2;
   const std::string flags = joined(post.flags, ";");
   switch (fmt) {
     case Format::json: {
-      Json j;
-      j["solve_for"] = inversion::free_set_name(post.solve_for);
-      for (const auto& ps : post.parameters) {
-        const std::string pre = two ? ps.name + "_" : "";
-        if (!two) j["unit"] = ps.unit;
-        else j[pre + "unit"] = ps.unit;
-        j[pre + "median"] = ps.median;
-        j[pre + "map"] = ps.map;
-        j[pre + "ci68"] = {ps.ci68_lo, ps.ci68_hi};
-        j[pre + "ci95"] = {ps.ci95_lo, ps.ci95_hi};
-        j[pre + "prior"] = {ps.prior.lo, ps.prior.hi};
-      }
-      j["method"] = post.method;
-      j["nuisance"] = post.nuisance;
-      j["flags"] = post.flags;
-      j["messages"] = post.messages;
-      if (post.reachable_depth_lo_m)
-        j["reachable_depth"] = {number_or_null(*post.reachable_depth_lo_m),
-                                number_or_null(*post.reachable_depth_hi_m)};
-      j["min_chi2"] = post.min_chi2 ? Json(*post.min_chi2) : Json(nullptr);
-      j["chi2_dof"] = post.chi2_dof;
-      for (const auto& [k, v] : post.diagnostics) j[k] = number_or_null(v);
-      j["evaluations"] = post.evaluations;
-      out << j.dump(2) << '\n';
+      // Text a user passed in (labels) may hold invalid UTF-8: replaced by U+FFFD, so that the
+      // output is always valid JSON.
+      out << report_json(r).dump(2, ' ', false, Json::error_handler_t::replace) << '\n';
       break;
     }
     case Format::csv: {
@@ -111,6 +235,10 @@ void print_posterior(const SitePosterior& post, Format fmt, std::ostream& out) {
       }
       head += ",method,nuisance,flags";
       row += "," + post.method + "," + csv_field(post.nuisance) + "," + csv_field(flags);
+      if (!r.inputs.empty()) {
+        for (const auto& c : derived_columns()) head += "," + c;
+        append_derived(row, r);
+      }
       out << head << '\n' << row << '\n';
       break;
     }
@@ -140,14 +268,31 @@ void print_posterior(const SitePosterior& post, Format fmt, std::ostream& out) {
         rows.push_back({"min chi^2 (" + std::to_string(post.chi2_dof) + " dof)", m(*post.min_chi2)});
       // A diagnostic the method could not define (e.g. R-hat of a chain that never moved) is
       // shown as such, as JSON shows it null.
-      for (const auto& [k, v] : post.diagnostics)
-        rows.push_back({k, std::isnan(v) ? std::string("undefined") : m(v)});
+      for (const auto& dg : post.diagnostics)
+        rows.push_back({dg.name, std::isnan(dg.value) ? std::string("undefined")
+                                 : dg.count ? std::to_string(static_cast<long long>(dg.value))
+                                            : m(dg.value)});
+      const bool several = r.inputs.size() > 1;
+      for (const auto& in : r.inputs) {
+        const std::string pre = several ? in.label + " " : "";
+        rows.push_back({pre + "diameter", diameter_text(in)});
+        rows.push_back({pre + "projectile density", density_text(in)});
+        rows.push_back({pre + "Fr", m(in.froude)});
+        rows.push_back({pre + "regime (at the median)", in.regime});
+      }
       os << render_table({"quantity", "value"}, rows, fmt == Format::markdown);
       for (const auto& msg : post.messages) os << "note: " << msg << "\n";
+      for (const auto& w : r.warnings) os << "warning: " << w << "\n";
       out << os.str();
       break;
     }
   }
+}
+
+void print_posterior(const SitePosterior& post, Format fmt, std::ostream& out) {
+  InvertReport r;
+  r.post = post;
+  print_report(r, fmt, out);
 }
 
 std::string posterior_csv(const SitePosterior& post) {
@@ -205,8 +350,53 @@ std::vector<double> spacing(const std::vector<double>& x) {
 
 }  // namespace
 
-void plot_posterior(const SitePosterior& post, const std::string& path, const std::string& field) {
+namespace {
+
+// A gnuplot single-quoted string: a quote inside is doubled.
+std::string quoted(const std::string& text) {
+  std::string q = "'";
+  for (char c : text) {
+    q += c;
+    if (c == '\'') q += '\'';
+  }
+  return q + "'";
+}
+
+// The caveats printed under a figure: flags, then warnings, one label line each (at most 6, the
+// rest counted), in red and without enhanced-text markup (a '^' or '_' stays as written).
+std::string caveat_labels(const InvertReport& r, double bottom_screen) {
+  std::vector<std::string> lines;
+  if (!r.post.flags.empty()) lines.push_back("flags: " + joined(r.post.flags, ", "));
+  for (const auto& w : r.warnings) lines.push_back("warning: " + w);
+  const std::size_t shown = std::min<std::size_t>(lines.size(), 6);
+  if (lines.size() > shown) {
+    lines[shown - 1] = std::to_string(lines.size() - shown + 1) + " more caveats: see the text output";
+  }
+  std::ostringstream sc;
+  for (std::size_t i = 0; i < shown; ++i)
+    sc << "set label " << 100 + i << " " << quoted(lines[i]) << " at screen 0.01, screen "
+       << bottom_screen - 0.025 * static_cast<double>(i)
+       << " left front noenhanced font ',8' tc rgb '#b00000'\n";
+  return sc.str();
+}
+
+std::size_t caveat_count(const InvertReport& r) {
+  return std::min<std::size_t>((r.post.flags.empty() ? 0 : 1) + r.warnings.size(), 6);
+}
+
+bool has_flag(const SitePosterior& post, const std::string& f) {
+  return std::find(post.flags.begin(), post.flags.end(), f) != post.flags.end();
+}
+
+}  // namespace
+
+FigureScript figure_script(const InvertReport& r) {
+  FigureScript fig;
+  const SitePosterior& post = r.post;
   auto num = [](double v) { return exact_number(v); };
+  const std::size_t caveats = caveat_count(r);
+  // Room under the plot for the caveat lines (screen fraction).
+  const double caveat_room = caveats ? 0.03 + 0.025 * static_cast<double>(caveats) : 0.0;
   if (post.parameters.size() == 1) {
     const auto& ps = post.parameters[0];
     std::string rows;
@@ -220,14 +410,28 @@ void plot_posterior(const SitePosterior& post, const std::string& path, const st
        << " " << ps.unit << "'\nset key top right\nset grid\n"
        << "set style fill transparent solid 0.25 noborder\n"
        << "set arrow from " << num(ps.median) << ", graph 0 to " << num(ps.median)
-       << ", graph 1 nohead lc rgb 'black' dt 2\n"
-       << "plot $density using 1:(($1 >= " << num(ps.ci95_lo) << " && $1 <= " << num(ps.ci95_hi)
+       << ", graph 1 nohead lc rgb 'black' dt 2\n";
+    if (caveats) sc << "set bmargin at screen " << 0.1 + caveat_room << "\n" << caveat_labels(r, caveat_room);
+    // A posterior against a prior bound: the bound drawn, so that the cut is visible.
+    if (has_flag(post, "at_prior_bound")) {
+      const double b = std::abs(ps.median - ps.prior.lo) < std::abs(ps.prior.hi - ps.median)
+                           ? ps.prior.lo
+                           : ps.prior.hi;
+      sc << "set arrow from " << num(b) << ", graph 0 to " << num(b)
+         << ", graph 1 nohead front lc rgb '#b00000' lw 2\n"
+         << "set label " << quoted("prior bound") << " at " << num(b)
+         << ", graph 0.5 rotate by 90 offset -1,0 center front tc rgb '#b00000'\n";
+    }
+    sc << "plot $density using 1:(($1 >= " << num(ps.ci95_lo) << " && $1 <= " << num(ps.ci95_hi)
        << ") ? $2 : 1/0) with filledcurves y1=0 lc rgb '#6baed6' title '95 %', \\\n"
        << "     $density using 1:(($1 >= " << num(ps.ci68_lo) << " && $1 <= " << num(ps.ci68_hi)
        << ") ? $2 : 1/0) with filledcurves y1=0 lc rgb '#2171b5' title '68 %', \\\n"
        << "     $density using 1:2 with lines lw 2 lc rgb 'black' title 'posterior'\n";
-    render_png(path, field, 800, 500, {{"density", rows}}, sc.str());
-    return;
+    fig.width_px = 800;
+    fig.height_px = 500 + static_cast<int>(25 * caveats);
+    fig.blocks = {{"density", rows}};
+    fig.script = sc.str();
+    return fig;
   }
   // 2-D: density map with HPD contours, marginals above and to the right.
   const std::size_t nx = post.x_nodes.size(), ny = post.y_nodes.size();
@@ -246,32 +450,56 @@ void plot_posterior(const SitePosterior& post, const std::string& path, const st
   std::string mx, my;
   for (const auto& s : post.marginals[0]) mx += num(s.x) + " " + num(s.density) + "\n";
   for (const auto& s : post.marginals[1]) my += num(s.x) + " " + num(s.density) + "\n";
+  const std::string ux = post.parameters[0].unit, uy = post.parameters[1].unit;
+  // Panels stacked above the caveat lines: the map's bottom edge moves up by their room.
+  const double b0 = 0.1 + caveat_room, top = 0.72, split = 0.74;
   std::ostringstream sc;
-  sc << "set multiplot\n"
-     // Contour lines computed into a table first, then drawn over the map.
-     << "set contour base\nunset surface\nset view map\nset cntrparam levels discrete "
-     << num(l95) << "," << num(l68) << "\nset table $contours\nsplot $grid using 1:2:3 with lines\n"
-     << "unset table\nunset contour\nset surface\n"
-     << "set size 0.72,0.72\nset origin 0.0,0.0\nset lmargin at screen 0.1\nset rmargin at screen 0.72\n"
-     << "set bmargin at screen 0.1\nset tmargin at screen 0.72\n"
-     << "set xlabel 'friction angle [deg]'\nset ylabel 'bulk density [kg/m^3]'\n"
+  sc << "set multiplot\n";
+  if (caveats) sc << caveat_labels(r, caveat_room);
+  // Each credible contour computed into its own table, so that each gets its own style and key.
+  sc << "set contour base\nunset surface\nset view map\n";
+  for (const auto& [name, level] : {std::pair<const char*, double>{"c95", l95}, {"c68", l68}})
+    sc << "set cntrparam levels discrete " << num(level) << "\nset table $" << name
+       << "\nsplot $grid using 1:2:3 with lines\nunset table\n";
+  sc << "unset contour\nset surface\n"
+     << "set lmargin at screen 0.1\nset rmargin at screen 0.72\n"
+     << "set bmargin at screen " << b0 << "\nset tmargin at screen " << top << "\n"
+     << "set xlabel 'friction angle [" << ux << "]'\nset ylabel 'bulk density [" << uy << "]'\n"
      << "set xrange [" << num(post.x_nodes.front()) << ":" << num(post.x_nodes.back()) << "]\n"
      << "set yrange [" << num(post.y_nodes.front()) << ":" << num(post.y_nodes.back()) << "]\n"
      << "unset colorbox\nset palette defined (0 'white', 1 '#6baed6', 2 '#08306b')\n"
-     << "set key bottom left\n"
-     << "plot $grid using 1:2:3 with image notitle, $contours using 1:2 with lines lw 2 "
-        "lc rgb 'black' title '68 % and 95 % HPD'\n"
-     << "unset key\nset lmargin at screen 0.1\nset rmargin at screen 0.72\n"
-     << "set bmargin at screen 0.74\nset tmargin at screen 0.95\nset format x ''\nunset xlabel\n"
-     << "set ylabel 'density'\nset autoscale y\nset title 'regolith invert: " << post.method
-     << ", both (joint posterior and marginals)'\n"
+     << "set key bottom left box opaque\n"
+     << "plot $grid using 1:2:3 with image notitle, \\\n"
+     << "     $c68 using 1:2 with lines lw 2.5 lc rgb 'black' dt 1 title '68 % HPD', \\\n"
+     << "     $c95 using 1:2 with lines lw 2 lc rgb '#d95f02' dt 2 title '95 % HPD'\n"
+     << "unset key\nunset label\nset lmargin at screen 0.1\nset rmargin at screen 0.72\n"
+     << "set bmargin at screen " << split << "\nset tmargin at screen 0.95\nset format x ''\nunset xlabel\n"
+     << "set ylabel 'density [1/" << ux << "]'\nset autoscale y\nset title 'regolith invert: "
+     << post.method << ", both (joint posterior and marginals)'\n"
      << "plot $mx using 1:2 with lines lw 2 lc rgb '#08306b'\n"
-     << "unset title\nset format x '%g'\nset lmargin at screen 0.74\nset rmargin at screen 0.95\n"
-     << "set bmargin at screen 0.1\nset tmargin at screen 0.72\nset format y ''\nunset ylabel\n"
-     << "set xlabel 'density'\nset autoscale x\nunset xtics\n"
+     << "unset title\nset format x '%g'\nset lmargin at screen " << split
+     << "\nset rmargin at screen 0.95\n"
+     << "set bmargin at screen " << b0 << "\nset tmargin at screen " << top
+     << "\nset format y ''\nunset ylabel\n"
+     << "set xlabel 'density [1/(" << uy << ")]'\nset autoscale x\nset xtics rotate by -45 font ',7'\n"
      << "set yrange [" << num(post.y_nodes.front()) << ":" << num(post.y_nodes.back()) << "]\n"
      << "plot $my using 2:1 with lines lw 2 lc rgb '#08306b'\nunset multiplot\n";
-  render_png(path, field, 800, 800, {{"grid", grid}, {"mx", mx}, {"my", my}}, sc.str());
+  fig.width_px = 800;
+  fig.height_px = 800 + static_cast<int>(25 * caveats);
+  fig.blocks = {{"grid", grid}, {"mx", mx}, {"my", my}};
+  fig.script = sc.str();
+  return fig;
+}
+
+void plot_report(const InvertReport& r, const std::string& path, const std::string& field) {
+  const FigureScript fig = figure_script(r);
+  render_png(path, field, fig.width_px, fig.height_px, fig.blocks, fig.script);
+}
+
+void plot_posterior(const SitePosterior& post, const std::string& path, const std::string& field) {
+  InvertReport r;
+  r.post = post;
+  plot_report(r, path, field);
 }
 
 std::vector<std::string> batch_result_columns(FreeSet f) {
@@ -285,17 +513,51 @@ std::vector<std::string> batch_result_columns(FreeSet f) {
   }
   out.push_back("method");
   out.push_back("flags");
+  for (const auto& c : derived_columns()) out.push_back(c);
   return out;
 }
 
-void append_batch_result(std::string& row, const SitePosterior& post) {
-  for (const auto& ps : post.parameters)
+void append_batch_result(std::string& row, const InvertReport& r) {
+  for (const auto& ps : r.post.parameters)
     for (double x : {ps.median, ps.map, ps.ci68_lo, ps.ci68_hi, ps.ci95_lo, ps.ci95_hi}) {
       row += ',';
       append_exact_number(row, x);
     }
-  row += "," + post.method + ",";
-  append_csv_field(row, joined(post.flags, ";"));
+  row += "," + r.post.method + ",";
+  append_csv_field(row, joined(r.post.flags, ";"));
+  append_derived(row, r);
+}
+
+std::vector<std::string> batch_table_header(FreeSet f) {
+  std::vector<std::string> h;
+  auto param = [&](const std::string& name, const std::string& unit) {
+    h.push_back(name + " median [" + unit + "]");
+    h.push_back(name + " 68 % interval");
+    h.push_back(name + " 95 % interval");
+  };
+  if (f != FreeSet::bulk_density) param("friction-angle", "deg");
+  if (f != FreeSet::friction_angle) param("bulk-density", "kg/m^3");
+  for (const char* c : {"Fr", "regime", "projectile density [kg/m^3]", "flags", "warnings"})
+    h.push_back(c);
+  return h;
+}
+
+std::vector<std::string> batch_table_cells(const InvertReport& r) {
+  auto m = [](double x) { return rounded_number(x, 5); };
+  std::vector<std::string> c;
+  for (const auto& ps : r.post.parameters) {
+    c.push_back(m(ps.median));
+    c.push_back("[" + m(ps.ci68_lo) + ", " + m(ps.ci68_hi) + "]");
+    c.push_back("[" + m(ps.ci95_lo) + ", " + m(ps.ci95_hi) + "]");
+  }
+  c.push_back(over_impacts(r, [&](const ImpactInputs& in) { return m(in.froude); }));
+  c.push_back(over_impacts(r, [](const ImpactInputs& in) { return in.regime; }));
+  c.push_back(over_impacts(r, [&](const ImpactInputs& in) {
+    return m(in.projectile_density_kgpm3) + (in.density_from_sphere ? " (sphere)" : "");
+  }));
+  c.push_back(r.post.flags.empty() ? "none" : joined(r.post.flags, ";"));
+  c.push_back(joined(r.warnings, "; "));
+  return c;
 }
 
 }  // namespace regolith::cli

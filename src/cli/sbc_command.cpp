@@ -6,11 +6,13 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <ostream>
 #include <sstream>
 
 #include "regolith/cli/errors.h"
 #include "regolith/cli/output.h"
+#include "regolith/cli/progress.h"
 #include "regolith/inversion/coverage.h"
 
 namespace regolith::cli {
@@ -20,15 +22,17 @@ namespace po = boost::program_options;
 namespace {
 
 const char* kUsage =
-    "Usage: regolith sbc [--draws N] [--seed S] [--threads T] [--format table|markdown|json|csv]\n\n"
+    "Usage: regolith sbc [--draws N] [--seed S] [--threads T] [--format table|markdown|json|csv]\n"
+    "                    [--quiet]\n\n"
     "Simulation-based calibration of `regolith invert --method grid`: for each standard setting\n"
     "(the paper's 1 kg, 10 cm sphere; friction angle at Fr 0.5, 3, 10 and g 9.81, 0.006 m/s^2,\n"
     "depth alone and with duration; bulk density from depth; a 5 % speed nuisance) draws the\n"
     "truth from the prior, simulates an observation with 5 % Gaussian noise, inverts it and counts\n"
     "how often the 68 % and 95 % intervals hold the truth. `pass` compares the coverage with\n"
     "68 +/- 3 % and 95 +/- 2 % at 2,000 draws or more, else with 3.5 binomial standard errors.\n"
-    "Deterministic for a seed, whatever the thread count.\n\n"
-    "Example (the table in docs/inversion.md, about a minute on two cores):\n"
+    "Deterministic for a seed, whatever the thread count. On a terminal, stderr shows the draws\n"
+    "done so far (--quiet: not).\n\n"
+    "Example (the table in docs/inversion.md, about 2.5 minutes on two cores):\n"
     "  regolith sbc --draws 2000 --seed 100 --format markdown\n\n";
 
 }  // namespace
@@ -39,7 +43,8 @@ int sbc_command(const std::vector<std::string>& args, std::ostream& out, std::os
       ("draws", po::value<std::string>()->default_value("2000"), "draws per setting (>= 10)")
       ("seed", po::value<std::string>()->default_value("100"), "seed of the first setting")
       ("threads", po::value<std::string>()->default_value("2"), "worker threads (1-64)")
-      ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv");
+      ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv")
+      ("quiet", "no progress counter on the terminal (nothing else changes)");
   po::variables_map vm;
   if (!parse_command_line("sbc", args, desc, vm, err)) return kExitBadInput;
   if (vm.count("help")) {
@@ -65,9 +70,14 @@ int sbc_command(const std::vector<std::string>& args, std::ostream& out, std::os
     std::string csv = "setting,draws,coverage68,coverage95,band68,band95,inconsistent,pass,wall_s\n";
     std::uint64_t s = seed;
     bool all = true;
-    for (const auto& setting : inversion::standard_coverage_settings()) {
+    const auto settings = inversion::standard_coverage_settings();
+    Progress progress(err, "regolith sbc: draws", static_cast<long>(settings.size()) * draws,
+                      progress_wanted(err, vm.count("quiet") > 0));
+    const std::function<void()> on_draw = [&progress] { progress.step(); };
+    for (const auto& setting : settings) {
       const auto t0 = std::chrono::steady_clock::now();
-      const inversion::CoverageResult r = inversion::coverage_check(setting, draws, ++s, threads);
+      const inversion::CoverageResult r =
+          inversion::coverage_check(setting, draws, ++s, threads, on_draw);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       // Project bounds at full count; below it 3.5 binomial standard errors.
       const bool full = draws >= 2000;
@@ -91,6 +101,7 @@ int sbc_command(const std::vector<std::string>& args, std::ostream& out, std::os
              exact_number(b95) + "," + std::to_string(r.inconsistent) + "," +
              (pass ? "pass" : "fail") + "," + exact_number(wall) + "\n";
     }
+    progress.finish();
     switch (fmt) {
       case Format::json: out << arr.dump(2) << '\n'; break;
       case Format::csv: out << csv; break;

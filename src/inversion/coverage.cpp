@@ -43,7 +43,7 @@ std::string describe(const CoverageSetting& s) {
 }
 
 CoverageResult coverage_check(const CoverageSetting& s, int draws, std::uint64_t seed,
-                              int threads) {
+                              int threads, const std::function<void()>& on_draw) {
   Problem p;
   p.target = s.target;
   p.known.projectile.mass_kg = 1.0;
@@ -81,11 +81,13 @@ CoverageResult coverage_check(const CoverageSetting& s, int draws, std::uint64_t
       try {
         post = grid_posterior(problems[i]);
       } catch (const NoPosterior&) {
+        if (on_draw) on_draw();
         continue;   // counts as not covered: a calibrated method must not do this
       }
       flagged[i] = std::count(post.flags.begin(), post.flags.end(), "observations_inconsistent") > 0;
       in68[i] = post.ci68_lo <= truth[i] && truth[i] <= post.ci68_hi;
       in95[i] = post.ci95_lo <= truth[i] && truth[i] <= post.ci95_hi;
+      if (on_draw) on_draw();
     }
   };
   threads = std::max(1, threads);

@@ -248,7 +248,11 @@ EnsembleResult run_ensemble(const LogDensityFn& f, const std::vector<double>& st
   for (;;) {
     e.chain.reserve(static_cast<std::size_t>(target) * e.walkers * dim);
     e.chain_lp.reserve(static_cast<std::size_t>(target) * e.walkers);
-    while (static_cast<long>(e.accepted.size()) < target) step(e, f, opt.stretch_a, rng, trial);
+    while (static_cast<long>(e.accepted.size()) < target) {
+      step(e, f, opt.stretch_a, rng, trial);
+      const long done = static_cast<long>(e.accepted.size());
+      if (opt.progress && (done % 64 == 0 || done == target)) opt.progress(done, target);
+    }
     const long n = static_cast<long>(e.accepted.size());
     // Burn-in from tau on the second half (nearer stationarity), at most half the run.
     const long half = n / 2;

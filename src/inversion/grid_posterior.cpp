@@ -189,7 +189,9 @@ double Likelihood::inner_log_integral(double x, double outer) const {
   const model::ScaledDrag fixed_drag = fr_axis ? drag_of(p_, x, outer) : model::ScaledDrag{};
   // Residuals (z - z_obs) / sigma_z and (t - t_obs) / sigma_t at standardized u; false when the
   // nuisance is outside its range or the impact does not arrest.
+  int spent = 0;   // forward evaluations of the mode search, against kModeSearchBudget
   auto residuals = [&](double u, double& rz, double& rt) {
+    ++spent;
     const double val = mean + sd * u;
     rt = 0.0;
     if (fr_axis ? !froude_valid(p_, val) : !property_valid(p_, val)) return false;
@@ -245,14 +247,19 @@ double Likelihood::inner_log_integral(double x, double outer) const {
     if (hu == -kInf) return -kInf;
   }
   double scale = 1.0;
+  bool capped = false;
   for (int it = 0; it < 60; ++it) {
+    if (spent >= kModeSearchBudget) {
+      capped = true;
+      break;
+    }
     double grad, hess;
     if (!gauss_newton(u, grad, hess)) break;
     scale = 1.0 / std::sqrt(hess);
     double step = std::clamp(grad / hess, -2.0, 2.0);
     if (std::abs(step) <= 1e-6 * scale) break;
     double un = u + step, hn = h(un);
-    for (int bt = 0; bt < 40 && !(hn >= hu); ++bt) {
+    for (int bt = 0; bt < 40 && !(hn >= hu) && spent < kModeSearchBudget; ++bt) {
       step *= 0.5;
       un = u + step;
       hn = h(un);
@@ -261,6 +268,7 @@ double Likelihood::inner_log_integral(double x, double outer) const {
     u = un;
     hu = hn;
   }
+  if (capped) ++capped_searches_;
   double grad, hess;
   if (gauss_newton(u, grad, hess)) scale = 1.0 / std::sqrt(hess);
   LogSumExp sum;
@@ -540,6 +548,15 @@ Posterior grid_posterior(const Problem& p, const GridOptions& opt) {
   const double map = s->map;
 
   flag_1d(*s, lo, hi, "", unit, post.flags, post.messages);
+  if (like.capped_searches() > 0) {
+    post.flags.push_back("nuisance_search_capped");
+    post.messages.push_back(
+        "nuisance_search_capped: in " + std::to_string(like.capped_searches()) + " of " +
+        std::to_string(like.evaluations()) + " likelihood evaluations the adaptive search for the " +
+        "nuisance's mode stopped at its budget of " + std::to_string(Likelihood::kModeSearchBudget) +
+        " model evaluations (the observations lie far outside what the model reaches); the "
+        "posterior there is approximate");
+  }
 
   if (p.obs.duration_s) {
     const double chi2 = profile_chi2(p, map);

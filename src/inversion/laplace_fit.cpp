@@ -11,6 +11,8 @@
 #include <memory>
 #include <sstream>
 
+#include "regolith/inversion/site_grid.h"
+
 namespace regolith::inversion {
 
 namespace {
@@ -233,7 +235,7 @@ LaplaceFit laplace_fit(const JointModel& m, const LaplaceOptions& opt) {
   std::string nuisance = "none";
   if (m.nuisance_dimension() > 0) {
     nuisance = "maximized jointly:";
-    for (int k = nf; k < n; ++k) nuisance += " " + co[k].name;
+    for (int k = nf; k < n; ++k) nuisance += std::string(k > nf ? ", " : " ") + nuisance_name(m, k);
   }
   const bool angle_free = m.problem().solve_for != FreeSet::bulk_density;
   out.profile_drop.assign(nf, {kInf, kInf, kInf, kInf});

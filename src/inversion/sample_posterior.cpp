@@ -7,6 +7,7 @@
 
 #include "regolith/inversion/ensemble_sampler.h"
 #include "regolith/inversion/posterior_1d.h"
+#include "regolith/inversion/site_grid.h"
 
 namespace regolith::inversion {
 
@@ -132,7 +133,7 @@ McmcPosterior sample_posterior(const JointModel& m, const EnsembleOptions& opt,
   if (m.nuisance_dimension() > 0) {
     nuisance = "sampled jointly:";
     for (int k = m.free_dimension(); k < m.dimension(); ++k)
-      nuisance += " " + out.coordinates[k].name;
+      nuisance += std::string(k > m.free_dimension() ? ", " : " ") + nuisance_name(m, k);
   }
   const EnsembleResult& ch = out.chain;
   const std::size_t count = ch.samples.size() / ch.dimension;
@@ -152,9 +153,10 @@ McmcPosterior sample_posterior(const JointModel& m, const EnsembleOptions& opt,
     p.support_lo = c.min;
     p.support_hi = c.max;
     p.evaluations = ch.evaluations;
+    const std::string param = target_name(p.target);
     if (ch.chain_too_short) {
       p.flags.push_back("chain_too_short");
-      p.messages.push_back(ch.message);
+      p.messages.push_back("chain_too_short: " + param + ": " + ch.message);
     }
     std::vector<double> v(count);
     for (std::size_t i = 0; i < count; ++i) v[i] = ch.samples[i * ch.dimension + k];
@@ -167,12 +169,18 @@ McmcPosterior sample_posterior(const JointModel& m, const EnsembleOptions& opt,
         if (std::find(p.flags.begin(), p.flags.end(), "at_prior_bound") == p.flags.end())
           p.flags.push_back("at_prior_bound");
         std::ostringstream msg;
-        msg << "sampled density at the " << (side == 0 ? "lower" : "upper") << " prior bound "
-            << bound << " is " << ratio << " of its peak (> e^-2): the bound cuts the posterior";
+        msg << "at_prior_bound: " << param << ": the sampled density at the "
+            << (side == 0 ? "lower" : "upper") << " prior bound " << model::message_number(bound)
+            << " " << target_unit(p.target) << " is " << model::message_number(ratio, 3)
+            << " of its peak (> e^-2): the bound cuts the posterior";
         p.messages.push_back(msg.str());
       }
     }
-    if (c.ci68_hi - c.ci68_lo > 0.5 * (co.hi - co.lo)) p.flags.push_back("unconstrained");
+    if (c.ci68_hi - c.ci68_lo > 0.5 * (co.hi - co.lo)) {
+      p.flags.push_back("unconstrained");
+      p.messages.push_back("unconstrained: " + param + ": the 68 % interval spans more than half "
+                           "the prior range; the data barely constrain it");
+    }
     out.parameters.push_back(p);
   }
   return out;

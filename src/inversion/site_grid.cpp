@@ -18,6 +18,9 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxPointsPerAxis = 24;
+// How many rows of the 2-D tensor grid one nested marginal takes about as long as (for the
+// progress counter only).
+constexpr long kMarginalStageRows = 64;
 
 std::string num(double v) { return model::message_number(v); }
 
@@ -119,10 +122,6 @@ double effect_ratio(const JointModel& m, std::vector<double> theta, int axis) {
   return r;
 }
 
-std::string axis_label(const JointModel& m, int axis) {
-  std::string n = m.coordinates()[axis].name;
-  return n.rfind("u_", 0) == 0 ? n.substr(2) : n;
-}
 
 // The least chi^2 over every coordinate (nuisance prior terms included), from `start`, by
 // BOBYQA: the posterior predictive check behind observations_inconsistent.
@@ -210,6 +209,17 @@ void marginal_curve(const std::vector<double>& x, const std::vector<double>& w,
 
 }  // namespace
 
+std::string nuisance_name(const JointModel& m, int axis) {
+  std::string n = m.coordinates()[axis].name;
+  if (n.rfind("u_", 0) == 0) n = n.substr(2);
+  if (m.problem().impacts.size() == 1) {
+    const auto bracket = n.find('[');
+    if (bracket != std::string::npos) n = n.substr(0, bracket);
+  }
+  std::replace(n.begin(), n.end(), '_', '-');
+  return n;
+}
+
 SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& opt) {
   const SiteProblem& p = m.problem();
   SitePosterior post;
@@ -276,7 +286,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
   auto describe = [&](const std::vector<int>& axes, const std::vector<int>& pts) {
     for (std::size_t a = 0; a < axes.size(); ++a) {
       if (!desc.empty()) desc += " x ";
-      desc += std::to_string(pts[a]) + " (" + axis_label(m, axes[a]) + ")";
+      desc += "gauss-hermite " + std::to_string(pts[a]) + " points (" + nuisance_name(m, axes[a]) + ")";
     }
   };
   const std::vector<int> shared_axes = m.shared_nuisances();
@@ -297,7 +307,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     describe(axes, pts);
     per_impact.push_back(tensor_rule(axes, pts));
   }
-  post.nuisance = desc.empty() ? "none" : "gauss-hermite " + desc + " points";
+  post.nuisance = desc.empty() ? "none" : desc;
   const Marginal marginal(m, tensor_rule(shared_axes, shared_pts), std::move(per_impact));
   const long evals_before = m.evaluations();
 
@@ -327,7 +337,18 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     double lmax = -kInf;
     std::vector<double> xmap = x0;
     const int nc = std::max(9, opt.coarse_2d);
+    // Progress in stages: 4 coarse passes, the tensor grid's rows, then the two nested
+    // marginals, each weighted as many rows as it takes about as long (measured).
+    const long rows = 8L * opt.panels_2d;
+    const long marginal_weight = kMarginalStageRows;
+    const long stages = 4 + rows + 2 * marginal_weight;
+    long stage = 0;
+    auto advance = [&](long to) {
+      stage = to;
+      if (opt.progress) opt.progress(stage, stages);
+    };
     for (int pass = 0; pass < 4; ++pass) {
+      advance(pass);
       std::vector<double> ll(nc * nc);
       double best = -kInf;
       double xy[2];
@@ -368,6 +389,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
       std::copy(&nb[0][0], &nb[0][0] + 4, &box[0][0]);
       if (shrink > 0.25) break;
     }
+    advance(4);
     Grid2d g;
     panel_nodes(box[0][0], box[0][1], opt.panels_2d, g.x, g.wx);
     panel_nodes(box[1][0], box[1][1], opt.panels_2d, g.y, g.wy);
@@ -375,6 +397,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     g.ll.resize(nx * ny);
     for (std::size_t i = 0; i < nx; ++i)
       for (std::size_t j = 0; j < ny; ++j) {
+        if (j == 0) advance(4 + static_cast<long>(i));
         const double xy[2] = {g.x[i], g.y[j]};
         g.ll[i * ny + j] = marginal(xy);
         if (g.ll[i * ny + j] > lmax) {
@@ -440,6 +463,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     GridOptions outer = opt.grid;
     outer.panels = 16;
     for (int k = 0; k < 2; ++k) {
+      advance(4 + rows + k * marginal_weight);
       const int o = 1 - k;
       auto ll_k = [&](double v) {
         auto ll_other = [&](double w) {
@@ -466,6 +490,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
       post.parameters.push_back(ps);
       flag_1d(*s, priors[k].lo, priors[k].hi, names[k], units[k], post.flags, post.messages);
     }
+    advance(stages);
     // One depth cannot separate the pair (MODEL-NOTES "Sensitivity"); nor can observables whose
     // gradients in (phi, rho_g) are parallel. The test: the observables' Jacobian at the MAP, in
     // observation sigmas, and its singular values.

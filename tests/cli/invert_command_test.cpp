@@ -5,12 +5,16 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <unistd.h>
 
 #include "cli/command_outcome.h"
+#include "regolith/cli/invert_report.h"
+#include "regolith/inversion/site_grid.h"
 
 namespace regolith::cli {
 namespace {
@@ -59,7 +63,9 @@ TEST(InvertCommand, NuisanceIsStatedAndCsvHasTheKeys) {
                                         "--bulk-density-sigma", "100", "--format", "csv"}));
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(r.out.substr(0, r.out.find('\n')),
-            "solve_for,unit,median,map,ci68_lo,ci68_hi,ci95_lo,ci95_hi,method,nuisance,flags");
+            "solve_for,unit,median,map,ci68_lo,ci68_hi,ci95_lo,ci95_hi,method,nuisance,flags,"
+            "diameter_used,diameter_source,projectile_density_used,projectile_density_source,"
+            "froude,regime,warnings");
   EXPECT_NE(r.out.find("gauss-hermite"), std::string::npos);
   EXPECT_NE(r.out.find("(bulk-density)"), std::string::npos);
 }
@@ -150,7 +156,7 @@ TEST(InvertCommand, BadInputIsOneLineNamingTheFieldAndExit2) {
        "--friction-angle = 90 is out of range: must lie in (0, 90) degrees"},
       {with(kBase, {"--solve-for", "bulk-density", "--friction-angle", "22", "--bulk-density-range",
                     "0:3000"}),
-       "--bulk-density-range = 0:3000 is out of range: must be LO:HI with 0 < LO < HI, finite (kg/m^3)"},
+       "--bulk-density-range = 0:3000 is out of range: must be LO:HI with 10 <= LO < HI <= 100000 (kg/m^3)"},
       {{"--mass", "1", "--diameter", "0.1", "--gravity", "0.006", "--froude", "4", "--depth",
         "0.07", "--depth-sigma", "0.005", "--velocity-sigma", "0.01", "--solve-for",
         "friction-angle", "--bulk-density", "1400"},
@@ -219,7 +225,8 @@ TEST(InvertCommand, BatchRowsAppendTheResultColumns) {
   const auto l = lines_of(r.out);
   ASSERT_EQ(l.size(), 3u) << r.out;
   EXPECT_EQ(l[0], "id,mass,diameter,velocity,depth,depth_sigma,median,map,ci68_lo,ci68_hi,"
-                  "ci95_lo,ci95_hi,method,flags");
+                  "ci95_lo,ci95_hi,method,flags,diameter_used,diameter_source,"
+                  "projectile_density_used,projectile_density_source,froude,regime,warnings");
   EXPECT_EQ(l[1].rfind("a,1,0.1,0.1,0.07389602834437785,0.005,", 0), 0u) << l[1];
   // The same row inverted alone gives the same numbers.
   const Outcome one = invert(with(kBase, {"--solve-for", "friction-angle", "--bulk-density",
@@ -239,7 +246,7 @@ TEST(InvertCommand, BatchSitesCombineImpactsIntoOnePosterior) {
              "north,1,0.1,0.3,0.12,0.004\n"
              "south,1,0.1,0.1,0.06,0.004\n");
   const Outcome r = invert({"--batch", path, "--gravity", "0.0057", "--solve-for",
-                            "friction-angle", "--bulk-density", "1400"});
+                            "friction-angle", "--bulk-density", "1400", "--format", "csv"});
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto l = lines_of(r.out);
   ASSERT_EQ(l.size(), 3u) << r.out;
@@ -268,7 +275,8 @@ TEST(InvertCommand, BatchBadRowNamesItsLineOrIsReportedWithKeepGoing) {
              "1,0.1,0.1,0.0739,0.005\n"
              "1,0.1,0.1,0.0739,-1\n");
   const std::vector<std::string> common{"--batch", path, "--gravity", "0.006", "--solve-for",
-                                        "friction-angle", "--bulk-density", "1400"};
+                                        "friction-angle", "--bulk-density", "1400", "--format",
+                                        "csv"};
   const Outcome r = invert(common);
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("line 3: depth_sigma = -1 is out of range"), std::string::npos) << r.err;
@@ -411,6 +419,453 @@ TEST(InvertCommand, HelpHasAnExample) {
   const Outcome r = invert({"--help"});
   EXPECT_EQ(r.rc, 0);
   EXPECT_NE(r.out.find("regolith invert --mass 1"), std::string::npos);
+}
+
+// ---- Batch output in every format, caveats, inputs at the edges ----------------------------
+
+const std::vector<std::string> kPhiKnownRho{"--gravity", "0.006", "--solve-for", "friction-angle",
+                                            "--bulk-density", "1400"};
+
+// Markdown: the same number of unescaped '|' on every line (one column count).
+void expect_one_markdown_column_count(const std::string& text) {
+  const auto l = lines_of(text);
+  ASSERT_GE(l.size(), 3u) << text;
+  auto bars = [](const std::string& line) {
+    int n = 0;
+    for (std::size_t i = 0; i < line.size(); ++i)
+      if (line[i] == '|' && (i == 0 || line[i - 1] != '\\')) ++n;
+    return n;
+  };
+  for (const auto& line : l) EXPECT_EQ(bars(line), bars(l[0])) << line;
+}
+
+// Plain table: every line padded to the same columns, so of one length.
+void expect_one_table_width(const std::string& text) {
+  const auto l = lines_of(text);
+  ASSERT_GE(l.size(), 2u) << text;
+  for (const auto& line : l) EXPECT_EQ(line.size(), l[0].size()) << line;
+}
+
+struct BatchFile {
+  std::string name, text;
+  std::vector<std::string> extra;   // flags besides the file
+  std::size_t rows;                 // output rows expected
+};
+
+std::vector<BatchFile> batch_files() {
+  const std::string one = "id,mass,diameter,velocity,depth,depth_sigma\n"
+                          "a,1,0.1,0.1,0.0739,0.005\n";
+  std::string many = "id,mass,diameter,velocity,depth,depth_sigma\n";
+  for (int i = 0; i < 5; ++i)
+    many += "r" + std::to_string(i) + ",1,0.1," + std::to_string(0.05 + 0.02 * i) + ",0.06,0.005\n";
+  const std::string sites = "site,mass,diameter,velocity,depth,depth_sigma\n"
+                            "north,1,0.1,0.05,0.03,0.004\n"
+                            "north,1,0.1,0.3,0.12,0.004\n"
+                            "south,1,0.1,0.1,0.06,0.004\n";
+  const std::string both = "id,mass,diameter,velocity,depth,depth_sigma,duration,duration_sigma\n"
+                           "a,1,0.1,0.1,0.0739,0.003,2.31,0.05\n";
+  const std::string bad = "id,mass,diameter,velocity,depth,depth_sigma\n"
+                          "a,1,0.1,0.1,0.0739,0.005\n"
+                          "b,1,0.1,0.1,0.0739,-1\n";
+  return {{"one", one, kPhiKnownRho, 1},
+          {"many", many, kPhiKnownRho, 5},
+          {"sites", sites, kPhiKnownRho, 2},
+          {"both", both, {"--gravity", "0.006", "--solve-for", "both"}, 1},
+          {"keep-going", bad, with(kPhiKnownRho, {"--keep-going"}), 2}};
+}
+
+TEST(InvertCommand, BatchJsonParsesForEveryKindOfFile) {
+  // Formerly a segmentation fault: the rows' JSON walked a destroyed temporary.
+  for (const auto& f : batch_files()) {
+    const std::string path = temp_path("json_" + f.name + ".csv");
+    write_text(path, f.text);
+    const Outcome r = invert(with({"--batch", path, "--format", "json"}, f.extra));
+    ASSERT_EQ(r.rc, 0) << f.name << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_TRUE(j.is_array()) << f.name;
+    ASSERT_EQ(j.size(), f.rows) << f.name;
+    for (const auto& row : j) {
+      EXPECT_TRUE(row.contains("lines")) << f.name;
+      EXPECT_TRUE(row.contains("error") || row.contains("flags")) << f.name;
+      if (row.contains("flags")) {
+        EXPECT_TRUE(row.contains("derived_inputs")) << f.name;
+        EXPECT_TRUE(row.contains("warnings")) << f.name;
+      }
+    }
+    if (f.name == "sites") {
+      EXPECT_EQ(j[0]["site"], "north");
+    }
+    if (f.name == "one") {
+      EXPECT_EQ(j[0]["id"], "a");
+      EXPECT_TRUE(j[0]["mass"].is_number());   // numeric cells as numbers
+    }
+    if (f.name == "keep-going") {
+      EXPECT_NE(j[1]["error"].get<std::string>().find("depth_sigma = -1 is out of range"),
+                std::string::npos);
+    }
+    std::remove(path.c_str());
+  }
+}
+
+TEST(InvertCommand, BatchTableAndMarkdownAreTablesOfOneColumnCount) {
+  // Formerly CSV whatever --format said.
+  for (const auto& f : batch_files()) {
+    const std::string path = temp_path("table_" + f.name + ".csv");
+    write_text(path, f.text);
+    const Outcome md = invert(with({"--batch", path, "--format", "markdown"}, f.extra));
+    ASSERT_EQ(md.rc, 0) << f.name << ": " << md.err;
+    EXPECT_EQ(md.out.rfind("| ", 0), 0u) << md.out;
+    EXPECT_EQ(lines_of(md.out).size(), f.rows + 2) << md.out;   // header, rule, rows
+    expect_one_markdown_column_count(md.out);
+    const Outcome t = invert(with({"--batch", path, "--format", "table"}, f.extra));
+    ASSERT_EQ(t.rc, 0) << f.name << ": " << t.err;
+    EXPECT_EQ(lines_of(t.out).size(), f.rows + 1) << t.out;
+    EXPECT_EQ(t.out.find("mass,diameter"), std::string::npos) << t.out;   // not the CSV
+    expect_one_table_width(t.out);
+    EXPECT_NE(t.out.find("median"), std::string::npos) << t.out;
+    std::remove(path.c_str());
+  }
+}
+
+TEST(InvertCommand, BatchMarkdownEscapesABarInALabel) {
+  const std::string path = temp_path("bar.csv");
+  write_text(path, "label,mass,diameter,velocity,depth,depth_sigma\n"
+                   "a|b,1,0.1,0.1,0.0739,0.005\n");
+  const Outcome r = invert(with({"--batch", path, "--format", "markdown"}, kPhiKnownRho));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("a\\|b"), std::string::npos) << r.out;
+  expect_one_markdown_column_count(r.out);
+  std::remove(path.c_str());
+}
+
+TEST(InvertCommand, BatchFlagAndColumnForOneFieldIsExit2NamingBoth) {
+  const std::string path = temp_path("gravity_col.csv");
+  write_text(path, "gravity,mass,diameter,velocity,depth,depth_sigma\n"
+                   "0.006,1,0.1,0.1,0.0739,0.005\n");
+  const Outcome r = invert({"--batch", path, "--gravity", "1", "--solve-for", "friction-angle",
+                            "--bulk-density", "1400"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_NE(r.err.find("--gravity cannot be combined with the gravity column of " + path),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // A flag for a column the file lacks still fills it.
+  const Outcome ok = invert({"--batch", path, "--solve-for", "friction-angle", "--bulk-density",
+                             "1400"});
+  EXPECT_EQ(ok.rc, 0) << ok.err;
+  std::remove(path.c_str());
+}
+
+// Fr = 1 / sqrt(2e-4 x 1) = 70.7: beyond the tested Fr <= 10.
+const std::vector<std::string> kHighFroude{"--mass", "100", "--diameter", "1", "--gravity", "2e-4",
+                                           "--velocity", "1", "--depth", "0.5", "--depth-sigma",
+                                           "0.05", "--solve-for", "friction-angle",
+                                           "--bulk-density", "1400"};
+
+TEST(InvertCommand, BeyondTheTestedFroudeNumberIsSaidInEveryFormat) {
+  const Outcome t = invert(kHighFroude);
+  ASSERT_EQ(t.rc, 0) << t.err;
+  EXPECT_NE(t.out.find("warning: Fr = 70.71 > 10: beyond the range the model was tested on"),
+            std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("beyond_tested_froude"), std::string::npos) << t.out;
+  const Outcome md = invert(with(kHighFroude, {"--format", "markdown"}));
+  EXPECT_NE(md.out.find("warning: Fr = 70.71 > 10"), std::string::npos) << md.out;
+  const Outcome csv = invert(with(kHighFroude, {"--format", "csv"}));
+  ASSERT_EQ(csv.rc, 0);
+  const auto l = lines_of(csv.out);
+  ASSERT_EQ(l.size(), 2u) << csv.out;
+  EXPECT_NE(l[0].find(",flags,"), std::string::npos);
+  EXPECT_NE(l[0].find(",warnings"), std::string::npos);
+  EXPECT_NE(l[1].find("beyond_tested_froude"), std::string::npos);
+  EXPECT_NE(l[1].find("Fr = 70.71 > 10"), std::string::npos);
+  const auto j = nlohmann::json::parse(invert(with(kHighFroude, {"--format", "json"})).out);
+  const auto flags = j["flags"].get<std::vector<std::string>>();
+  EXPECT_NE(std::find(flags.begin(), flags.end(), "beyond_tested_froude"), flags.end());
+  ASSERT_EQ(j["warnings"].size(), 1u);
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("Fr = 70.71 > 10"), std::string::npos);
+  // 1e-12: the Froude number is v / sqrt(g D), one division and a square root.
+  EXPECT_NEAR(j["derived_inputs"][0]["froude"].get<double>(), 1.0 / std::sqrt(2e-4), 1e-12);
+  // In a batch row too.
+  const std::string path = temp_path("fr.csv");
+  write_text(path, "mass,diameter,velocity,depth,depth_sigma\n100,1,1,0.5,0.05\n");
+  const Outcome b = invert({"--batch", path, "--gravity", "2e-4", "--solve-for", "friction-angle",
+                            "--bulk-density", "1400"});
+  ASSERT_EQ(b.rc, 0) << b.err;
+  EXPECT_NE(b.out.find("beyond_tested_froude"), std::string::npos) << b.out;
+  EXPECT_NE(b.out.find("line 2: Fr = 70.71 > 10"), std::string::npos) << b.out;
+  std::remove(path.c_str());
+}
+
+TEST(InvertCommand, DerivedInputsAreShownAndSaidToBeDerived) {
+  const auto j = nlohmann::json::parse(
+      invert(with(kBase, {"--solve-for", "friction-angle", "--bulk-density", "1400", "--format",
+                          "json"})).out);
+  const auto& d = j["derived_inputs"][0];
+  // 1e-12: m / (pi D^3 / 6) is a handful of roundings.
+  EXPECT_NEAR(d["projectile_density"].get<double>(), 6.0 / (3.14159265358979323846 * 1e-3),
+              1e-12 * 1909.9);
+  EXPECT_EQ(d["projectile_density_source"], "sphere");
+  EXPECT_EQ(d["diameter_source"], "given");
+  EXPECT_TRUE(d["regime"] == "I" || d["regime"] == "II") << d;
+  EXPECT_TRUE(j["warnings"].empty());
+  const Outcome t = invert(with(kBase, {"--solve-for", "friction-angle", "--bulk-density", "1400"}));
+  EXPECT_NE(t.out.find("1909.9 kg/m^3 (derived: m / sphere volume)"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("regime (at the median)"), std::string::npos) << t.out;
+}
+
+TEST(InvertCommand, AreaAloneUsesTheEffectiveDiameterAndWarnsOfTheSphereDensity) {
+  // An Apollo-like pad: 1800 kg, 0.694 m^2 at 1.62 m/s^2. Formerly: "--diameter is required".
+  const std::vector<std::string> pad{"--mass", "1800", "--area", "0.694", "--gravity", "1.62",
+                                     "--velocity", "1", "--depth", "0.19", "--depth-sigma", "0.02",
+                                     "--solve-for", "friction-angle", "--bulk-density", "1400",
+                                     "--format", "json"};
+  const Outcome r = invert(pad);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& d = j["derived_inputs"][0];
+  // 1e-15 relative: D' = 2 sqrt(A / pi) evaluated once.
+  EXPECT_NEAR(d["diameter"].get<double>(), 2.0 * std::sqrt(0.694 / 3.14159265358979323846),
+              1e-15);
+  EXPECT_EQ(d["diameter_source"], "area");
+  ASSERT_EQ(j["warnings"].size(), 1u) << r.out;
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("a lander or a pad is not a sphere"),
+            std::string::npos);
+  // With the pad's density given there is nothing to warn of.
+  const Outcome given = invert(with(pad, {"--projectile-density", "300"}));
+  ASSERT_EQ(given.rc, 0) << given.err;
+  const auto jg = nlohmann::json::parse(given.out);
+  EXPECT_TRUE(jg["warnings"].empty()) << given.out;
+  EXPECT_EQ(jg["derived_inputs"][0]["projectile_density_source"], "given");
+  // Same D' as predict: a --diameter-sigma needs the diameter it is the sigma of.
+  const Outcome sd = invert(with(pad, {"--diameter-sigma", "0.01"}));
+  EXPECT_EQ(sd.rc, 2);
+  EXPECT_NE(sd.err.find("--diameter-sigma needs --diameter"), std::string::npos) << sd.err;
+}
+
+TEST(InvertCommand, FigureCarriesTheFlagsAndDistinctContours) {
+  // One parameter against a prior bound (a depth only the largest angles reach).
+  inversion::SiteProblem site;
+  site.solve_for = inversion::FreeSet::friction_angle;
+  site.gravity_mps2.value = 0.006;
+  site.bulk_density_kgpm3.value = 1400;
+  site.friction_angle_prior = {10.0, 30.0};
+  inversion::Impact im;
+  im.label = "the impact";
+  im.mass_kg.value = 1;
+  im.diameter_m.value = 0.1;
+  im.velocity_mps.value = 0.1;
+  im.obs.depth_m = 0.03;
+  im.obs.depth_sigma_m = 0.002;
+  site.impacts.push_back(im);
+  const auto one = make_report(site, {false}, inversion::site_grid_posterior(
+                                                  inversion::JointModel(site)));
+  ASSERT_NE(std::find(one.post.flags.begin(), one.post.flags.end(), "at_prior_bound"),
+            one.post.flags.end());
+  const FigureScript f1 = figure_script(one);
+  EXPECT_NE(f1.script.find("flags: "), std::string::npos);
+  EXPECT_NE(f1.script.find("at_prior_bound"), std::string::npos);
+  EXPECT_NE(f1.script.find("'prior bound'"), std::string::npos);   // the bound drawn
+  // Two parameters: 68 % and 95 % contours in their own styles with a key; marginals in units.
+  site.solve_for = inversion::FreeSet::both;
+  site.impacts[0].obs.depth_m = 0.0739;
+  site.impacts[0].obs.duration_s = 2.31;
+  site.impacts[0].obs.duration_sigma_s = 0.05;
+  inversion::SiteGridOptions small;
+  small.panels_2d = 4;   // a coarse figure grid keeps the test fast; the script is the same
+  const auto two = make_report(site, {false},
+                               inversion::site_grid_posterior(inversion::JointModel(site), small));
+  const FigureScript f2 = figure_script(two);
+  EXPECT_NE(f2.script.find("title '68 % HPD'"), std::string::npos) << f2.script;
+  EXPECT_NE(f2.script.find("title '95 % HPD'"), std::string::npos);
+  EXPECT_NE(f2.script.find("$c68 using 1:2 with lines lw 2.5 lc rgb 'black' dt 1"), std::string::npos);
+  EXPECT_NE(f2.script.find("$c95 using 1:2 with lines lw 2 lc rgb '#d95f02' dt 2"), std::string::npos);
+  EXPECT_NE(f2.script.find("set ylabel 'density [1/deg]'"), std::string::npos);
+  EXPECT_NE(f2.script.find("set xlabel 'density [1/(kg/m^3)]'"), std::string::npos);
+}
+
+TEST(InvertCommand, TwoOutputsOnOnePathOrAnOutputOverAnInputIsExit2) {
+  const std::string same = temp_path("same.png");
+  std::remove(same.c_str());
+  const auto args = with(kBase, {"--solve-for", "friction-angle", "--bulk-density", "1400"});
+  const Outcome r = invert(with(args, {"--posterior", same, "--plot", same}));
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--posterior and --plot name the same file"), std::string::npos) << r.err;
+  EXPECT_FALSE(exists(same));
+  // Spelt differently, the same file.
+  const std::string dir = "/tmp/";
+  const Outcome dots = invert(with(args, {"--posterior", same, "--plot",
+                                          "/tmp/./" + same.substr(dir.size())}));
+  EXPECT_EQ(dots.rc, 2) << dots.err;
+  // An output over an input.
+  const std::string constants = temp_path("in_constants.toml");
+  write_text(constants, "schema = \"regolith-constants-1\"\nmethod = \"test\"\nsource = \"t\"\n"
+                        "[scaling]\nalpha = 19.6\neta = 3.7\nz1_ratio = 0.4\n");
+  const std::string before = [&] {
+    std::ifstream f(constants);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  }();
+  const Outcome over = invert(with(args, {"--constants", constants, "--posterior", constants}));
+  EXPECT_EQ(over.rc, 2);
+  EXPECT_NE(over.err.find("--posterior = " + constants + " is the input --constants"),
+            std::string::npos) << over.err;
+  std::ifstream f(constants);
+  std::stringstream after;
+  after << f.rdbuf();
+  EXPECT_EQ(after.str(), before);
+  std::remove(constants.c_str());
+}
+
+TEST(InvertCommand, ExtremeInputsAreExit2NamingTheFieldAndRange) {
+  struct Bad {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<std::string> phi{"--solve-for", "friction-angle", "--bulk-density", "1400"};
+  auto a = [&](std::vector<std::string> x) {
+    std::vector<std::string> base{"--mass", "1", "--diameter", "0.1", "--gravity", "0.006",
+                                  "--velocity", "0.1", "--depth", "0.0739", "--depth-sigma",
+                                  "0.005"};
+    for (std::size_t i = 0; i + 1 < x.size(); i += 2) {
+      const auto it = std::find(base.begin(), base.end(), x[i]);
+      if (it != base.end()) *(it + 1) = x[i + 1];
+      else base.insert(base.end(), {x[i], x[i + 1]});
+    }
+    return with(base, phi);
+  };
+  const std::vector<Bad> cases{
+      {a({"--mass", "1e308"}), "--mass = 1e+308 is out of range: must lie in [1e-09, 1e+09] kg"},
+      {a({"--diameter", "1e-320"}), "--diameter = 9.99989e-321 is out of range: must lie in [1e-06, 10000] m"},
+      {a({"--diameter", "1e23", "--mass", "1"}),
+       "--diameter = 1e+23 is out of range: must lie in [1e-06, 10000] m"},
+      {a({"--diameter", "1000"}),
+       "the projectile density m / (pi D^3 / 6) = 1.90986e-09 kg/m^3 from --mass and --diameter "
+       "is out of range: must lie in [0.01, 1e+07] kg/m^3"},
+      {a({"--gravity", "1e308"}), "--gravity = 1e+308 is out of range: must lie in [1e-07, 1000] m/s^2"},
+      {a({"--velocity", "1e308"}), "--velocity = 1e+308 is out of range: must lie in [0, 10000] m/s"},
+      {a({"--velocity", "9000"}),
+       "--velocity = 9000 m/s is out of range: its Froude number v / sqrt(g D) = 367423 (with "
+       "--gravity and --diameter) must lie in [0, 1000]"},
+      {a({"--mass-sigma", "2"}), "--mass-sigma = 2 is out of range: must lie in (0, 1] kg (at most --mass)"},
+      {with(a({}), {"--alpha", "1e300"}), "--alpha = 1e+300 is out of range: must lie in [0.001, 1000]"},
+      {{"--mass", "1", "--diameter", "0.1", "--gravity", "0.006", "--velocity", "0.1", "--depth",
+        "0.07", "--depth-sigma", "0.005", "--solve-for", "friction-angle", "--bulk-density", "5"},
+       "--bulk-density = 5 is out of range: must lie in [10, 100000] kg/m^3"},
+      {{"--mass", "1", "--diameter", "0.1", "--gravity", "0.006", "--velocity", "0.1", "--depth",
+        "0.07", "--depth-sigma", "0.005", "--solve-for", "bulk-density", "--friction-angle", "30",
+        "--bulk-density-range", "1e-300:1e308"},
+       "--bulk-density-range = 1e-300:1e308 is out of range: must be LO:HI with 10 <= LO < HI <= 100000 (kg/m^3)"},
+  };
+  for (const auto& b : cases) {
+    const Outcome r = invert(b.args);
+    EXPECT_EQ(r.rc, 2) << b.message;
+    EXPECT_EQ(r.out, "");
+    EXPECT_NE(r.err.find(b.message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
+TEST(InvertCommand, BatchBothWithAnExtremeMassIsARowErrorNotAnInternalError) {
+  // Formerly "internal error" (exit 1): a NaN reached Boost.
+  const std::string path = temp_path("extreme.csv");
+  write_text(path, "mass,diameter,velocity,depth,depth_sigma,duration,duration_sigma\n"
+                   "1e308,0.1,0.1,0.0739,0.003,2.31,0.05\n"
+                   "1,0.1,0.1,0.0739,0.003,2.31,0.05\n");
+  const std::vector<std::string> args{"--batch", path, "--gravity", "0.006", "--solve-for", "both"};
+  const Outcome r = invert(args);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find(path + " line 2: mass = 1e+308 is out of range: must lie in [1e-09, 1e+09] kg"),
+            std::string::npos) << r.err;
+  const Outcome k = invert(with(args, {"--keep-going", "--format", "json"}));
+  ASSERT_EQ(k.rc, 0) << k.err;
+  const auto j = nlohmann::json::parse(k.out);
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_TRUE(j[0].contains("error"));
+  EXPECT_TRUE(j[1].contains("friction_angle_median"));
+  std::remove(path.c_str());
+}
+
+TEST(InvertCommand, ALowDensityRowWithSpeedAndDurationIsBoundedAndFlagged) {
+  // Formerly past 20 s: with the data far out of the model's reach, each likelihood call's
+  // adaptive mode search ran thousands of backtracking steps. Now each search has a budget and
+  // the posterior says where it was hit.
+  const Outcome r = invert({"--mass", "1", "--diameter", "0.1", "--gravity", "0.006", "--velocity",
+                            "0.1", "--velocity-sigma", "0.005", "--depth", "0.074", "--depth-sigma",
+                            "0.005", "--duration", "2.3", "--duration-sigma", "0.05",
+                            "--solve-for", "friction-angle", "--bulk-density", "10", "--format",
+                            "json"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto flags = j["flags"].get<std::vector<std::string>>();
+  EXPECT_NE(std::find(flags.begin(), flags.end(), "nuisance_search_capped"), flags.end()) << r.out;
+  EXPECT_NE(std::find(flags.begin(), flags.end(), "observation_outside_model_range"), flags.end());
+}
+
+TEST(InvertCommand, InvalidUtf8InALabelStillGivesValidJson) {
+  // Formerly "internal error: [json.exception.type_error.316]".
+  const std::string path = temp_path("utf8.csv");
+  write_text(path, "label,mass,diameter,velocity,depth,depth_sigma\n"
+                   "caf\xe9 \xff,1,0.1,0.1,0.0739,0.005\n");
+  const Outcome r = invert(with({"--batch", path, "--format", "json"}, kPhiKnownRho));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j[0]["label"], "caf\xef\xbf\xbd \xef\xbf\xbd");   // each bad byte as U+FFFD
+  // The site name of a site file, and an error message quoting a bad cell, likewise.
+  write_text(path, "site,mass,diameter,velocity,depth,depth_sigma\n"
+                   "\xc3\x28,1,0.1,0.1,0.0739,\xfe\n");
+  const Outcome s = invert(with({"--batch", path, "--format", "json", "--keep-going"}, kPhiKnownRho));
+  ASSERT_EQ(s.rc, 0) << s.err;
+  EXPECT_NO_THROW(nlohmann::json::parse(s.out)) << s.out;
+  std::remove(path.c_str());
+}
+
+TEST(InvertCommand, McmcCountsAreIntegersAndItsMessagesNameTheParameter) {
+  const Outcome r = invert(with(kBase, {"--velocity-sigma", "0.005", "--solve-for",
+                                        "friction-angle", "--bulk-density", "1400",
+                                        "--friction-angle-range", "10:21", "--method", "mcmc",
+                                        "--steps", "400", "--max-steps", "400", "--format",
+                                        "json"}));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["walkers"].is_number_integer()) << j["walkers"];
+  EXPECT_EQ(j["walkers"], 32);
+  EXPECT_TRUE(j["steps"].is_number_integer());
+  EXPECT_TRUE(j["burn_in_steps"].is_number_integer());
+  EXPECT_EQ(j["nuisance"], "sampled jointly: velocity");
+  ASSERT_FALSE(j["messages"].empty()) << r.out;
+  for (const auto& m : j["messages"])
+    EXPECT_NE(m.get<std::string>().find(": friction-angle: "), std::string::npos) << m;
+}
+
+TEST(InvertCommand, NuisanceTextHasOneWordingOnEveryPath) {
+  // The single-impact grid and the site grid (gravity makes it a site problem) word their rules
+  // alike: "gauss-hermite N points (name)", joined by " x ".
+  const auto single = nlohmann::json::parse(
+      invert(with(kBase, {"--velocity-sigma", "0.005", "--solve-for", "friction-angle",
+                          "--bulk-density", "1400", "--format", "json"})).out);
+  const auto site = nlohmann::json::parse(
+      invert(with(kBase, {"--velocity-sigma", "0.005", "--gravity-sigma", "0.0003", "--solve-for",
+                          "friction-angle", "--bulk-density", "1400", "--format", "json"})).out);
+  const std::regex one("gauss-hermite [0-9]+ points \\(velocity\\)");
+  const std::regex two("gauss-hermite [0-9]+ points \\(gravity\\) x gauss-hermite [0-9]+ "
+                       "points \\(velocity\\)");
+  EXPECT_TRUE(std::regex_match(single["nuisance"].get<std::string>(), one)) << single["nuisance"];
+  EXPECT_TRUE(std::regex_match(site["nuisance"].get<std::string>(), two)) << site["nuisance"];
+}
+
+TEST(InvertCommand, NoProgressOnAStreamThatIsNotATerminalAndQuietIsAccepted) {
+  const auto args = with(kBase, {"--solve-for", "both", "--duration", "2.31", "--duration-sigma",
+                                 "0.05"});
+  const Outcome r = invert(with(args, {"--format", "json"}));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(r.err, "");   // the test's stream is not a terminal: nothing drawn on it
+  const Outcome q = invert(with(args, {"--quiet", "--format", "json"}));
+  ASSERT_EQ(q.rc, 0) << q.err;
+  // --quiet silences progress only: the same result.
+  EXPECT_EQ(nlohmann::json::parse(q.out)["friction_angle_median"],
+            nlohmann::json::parse(r.out)["friction_angle_median"]);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // REGOLITH_SBC_FULL=1 set or as `regolith sbc`, tabulated in docs/inversion.md.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -52,6 +53,14 @@ TEST(Calibration, BulkDensityFromDepth) {
 TEST(Calibration, FrictionAngleWithUncertainSpeed) {
   // A 5 % speed uncertainty, marginalized by Gauss-Hermite quadrature; the truth's speed is drawn.
   run({Target::friction_angle, 9.81, 3.0, false, 0.05}, 41);
+}
+
+TEST(Calibration, EveryDrawIsReportedOnceWhateverTheThreads) {
+  std::atomic<int> done{0};
+  CoverageSetting s;
+  const CoverageResult r = coverage_check(s, 12, 5, 2, [&] { ++done; });
+  EXPECT_EQ(done.load(), 12);
+  EXPECT_EQ(r.draws, 12);
 }
 
 TEST(Calibration, FullCount) {

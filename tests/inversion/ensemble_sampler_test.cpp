@@ -158,7 +158,7 @@ TEST(EnsembleSampler, JointModelAdapterSummarizesTheFreeParameter) {
   ASSERT_EQ(p.parameters.size(), 1u);
   const Posterior& q = p.parameters[0];
   EXPECT_EQ(q.method, "mcmc");
-  EXPECT_EQ(q.nuisance, "sampled jointly: u_velocity[0]");
+  EXPECT_EQ(q.nuisance, "sampled jointly: velocity");
   EXPECT_EQ(q.target, Target::friction_angle);
   EXPECT_TRUE(q.flags.empty()) << q.flags.size();
   EXPECT_LT(q.ci95_lo, q.ci68_lo);

@@ -31,7 +31,7 @@ TEST(LaplaceFit, NuisanceVelocityIsFittedJointly) {
   const SiteProblem s = test::phobos_site(25.0, 0.001, 0.05);
   const LaplaceFit f = laplace_fit(JointModel(s));
   ASSERT_EQ(f.map.size(), 2u);
-  EXPECT_EQ(f.parameters[0].nuisance, "maximized jointly: u_velocity[0]");
+  EXPECT_EQ(f.parameters[0].nuisance, "maximized jointly: velocity");
   // Noise-free depth: the joint optimum is the truth with the nuisance at its prior mean.
   EXPECT_NEAR(f.map[0], 25.0, 1e-6);
   EXPECT_NEAR(f.map[1], 0.0, 1e-6);

@@ -108,6 +108,45 @@ TEST(SiteGrid, BothFromOneDepthIsDegenerate) {
   EXPECT_FALSE(post.min_chi2.has_value());   // no degree of freedom left for a check
 }
 
+TEST(SiteGrid, TwoParametersReportProgressUpToTheirTotal) {
+  SiteProblem s;
+  s.solve_for = FreeSet::both;
+  s.gravity_mps2 = {kG, 0.0};
+  s.impacts.push_back(impact(1.0, 0.1, truth(1.0, 0.1, kG, 25.0, 1500.0).depth_m, 0.002));
+  SiteGridOptions opt;
+  opt.panels_2d = 4;   // a small figure grid: the stages, not the numbers, are under test
+  std::vector<std::pair<long, long>> calls;
+  opt.progress = [&](long done, long total) { calls.emplace_back(done, total); };
+  const SitePosterior with = site_grid_posterior(JointModel(s), opt);
+  ASSERT_GT(calls.size(), 4u);
+  for (std::size_t i = 1; i < calls.size(); ++i) {
+    EXPECT_GE(calls[i].first, calls[i - 1].first);   // never backwards
+    EXPECT_EQ(calls[i].second, calls[0].second);
+  }
+  EXPECT_EQ(calls.back().first, calls.back().second);   // ends at its total
+  // The callback only observes: the same posterior without it.
+  opt.progress = nullptr;
+  const SitePosterior without = site_grid_posterior(JointModel(s), opt);
+  EXPECT_EQ(with.parameters[0].median, without.parameters[0].median);
+}
+
+TEST(SiteGrid, NuisanceRuleNamesItsNuisancesLikeTheirFlags) {
+  SiteProblem s;
+  s.bulk_density_kgpm3 = {1400.0, 100.0};
+  s.gravity_mps2 = {kG, 0.0};
+  Impact im = impact(1.0, 0.1, truth(1.0, 0.1, kG, 25.0, 1400.0).depth_m, 0.004);
+  im.velocity_mps.sigma = 0.005;
+  s.impacts.push_back(im);
+  const SitePosterior one = site_grid_posterior(JointModel(s));
+  EXPECT_NE(one.nuisance.find("gauss-hermite "), std::string::npos) << one.nuisance;
+  EXPECT_NE(one.nuisance.find("points (bulk-density)"), std::string::npos) << one.nuisance;
+  EXPECT_NE(one.nuisance.find("points (velocity)"), std::string::npos) << one.nuisance;
+  EXPECT_EQ(one.nuisance.find("[0]"), std::string::npos) << one.nuisance;   // one impact
+  s.impacts.push_back(im);
+  const SitePosterior two = site_grid_posterior(JointModel(s));
+  EXPECT_NE(two.nuisance.find("points (velocity[1])"), std::string::npos) << two.nuisance;
+}
+
 TEST(SiteGrid, BothFromDepthAndDurationRecoversThePair) {
   // Depth and duration at two Froude numbers: four observables, two unknowns. Sigmas of 0.1 %
   // make a posterior narrow enough that its median must sit on the truth.

@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "regolith/inversion/grid_posterior.h"
 #include "regolith/inversion/joint_model.h"
@@ -27,9 +28,24 @@ struct InputKey {
 };
 const std::vector<InputKey>& invert_input_keys();
 
-// One impact: projectile, speed, observations. Throws InputError naming the field.
+// The accepted range of a number `invert` reads (key as the flag, without "--"): [lo, hi] in
+// `unit`, and for a quantity that may carry a sigma, the largest sigma as a fraction of the value
+// (0: no such bound). Keys without an entry are only checked for being numbers, finite, positive.
+// Derived numbers are checked against the entry of what they stand for: the projectile density
+// m / (pi D^3 / 6) against "projectile-density", v / sqrt(g D) against "froude".
+struct AcceptedRange {
+  const char* key;
+  double lo, hi;
+  const char* unit;
+  double sigma_of_value;
+};
+const std::vector<AcceptedRange>& invert_accepted_ranges();
+
+// One impact: projectile, speed, observations. Throws InputError naming the field. With --area
+// and no --diameter, the diameter is the effective D' = 2 sqrt(A / pi) (paper Sect. 4.3), as in
+// predict; `diameter_from_area` (when given) says so.
 inversion::Impact read_impact(const FieldSource& src, const std::string& label,
-                              double gravity_mps2);
+                              double gravity_mps2, bool* diameter_from_area = nullptr);
 
 // The site-level settings: what is solved for, the known property, priors, gravity and the
 // constants with their sigmas. The impacts are left empty.

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,8 +33,10 @@ struct CoverageResult {
 };
 
 // Deterministic for a seed whatever the thread count: the draws are made in order first.
+// `on_draw`, when set, is called once per finished draw, from the worker threads (it must be
+// thread-safe).
 CoverageResult coverage_check(const CoverageSetting& s, int draws, std::uint64_t seed,
-                              int threads = 1);
+                              int threads = 1, const std::function<void()>& on_draw = {});
 
 // The settings of the documented table: friction angle at Fr 0.5, 3, 10 and g 9.81 and 0.006,
 // depth alone and with duration; bulk density from depth; and a 5 % speed nuisance.

@@ -33,6 +33,9 @@ struct EnsembleOptions {
   double burn_in_tau = 5.0;         // burn-in discarded: this many tau of the first estimate
   double window_c = 5.0;            // Sokal's automatic window: smallest M with M >= c tau(M)
   double init_ball = 0.1;           // start ball radius, in units of each coordinate's scale
+  // Called now and then with (steps done, steps planned so far) per walker; the plan grows when
+  // the chain is extended. Empty: nothing is reported.
+  std::function<void(long, long)> progress;
 };
 
 // The validity check every Options struct here has: "" when valid, else a line naming the field.

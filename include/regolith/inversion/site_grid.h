@@ -5,6 +5,7 @@
 // impacts are independent given the shared ones (docs/inversion.md, "Sites and two parameters").
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -38,8 +39,14 @@ struct SitePosterior {
   // Single-impact problems: the depths the prior range reaches at nominal inputs (hi +inf when
   // part of the prior has no arrest).
   std::optional<double> reachable_depth_lo_m, reachable_depth_hi_m;
-  // Method-specific numbers for the report (e.g. MCMC: autocorrelation time, ESS, R-hat).
-  std::vector<std::pair<std::string, double>> diagnostics;
+  // Method-specific numbers for the report (e.g. MCMC: autocorrelation time, ESS, R-hat);
+  // `count` marks an integer (walkers, steps), written as one.
+  struct Diagnostic {
+    std::string name;
+    double value = 0.0;
+    bool count = false;
+  };
+  std::vector<Diagnostic> diagnostics;
 
   // The density, for --posterior and --plot: 1-D on `curve`; 2-D on the tensor grid
   // x_nodes (first parameter) by y_nodes (second), row-major in x, normalized so that its
@@ -55,6 +62,10 @@ struct SiteGridOptions {
   long max_nodes = 4096;     // largest tensor rule (shared, and per impact) the grid accepts
   int coarse_2d = 33;        // points per axis of each 2-D coarse pass
   int panels_2d = 16;        // Gauss-Legendre panels per axis of the figure's 2-D grid (8 points each)
+  // Two free parameters only (the one case that takes seconds): called with (stages done,
+  // stages in all) as the coarse passes, the rows of the tensor grid and the two nested
+  // marginals finish. Empty: nothing is reported.
+  std::function<void(long, long)> progress;
 };
 
 // Raised when the grid cannot integrate the problem's nuisances within max_nodes: the message
@@ -62,6 +73,11 @@ struct SiteGridOptions {
 struct GridTooLarge : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// A nuisance coordinate's name in every method's `nuisance` text: as its flag spells it
+// ("velocity", "bulk-density", "z1-ratio"), with the impact's index ("velocity[1]") only when the
+// site has several impacts.
+std::string nuisance_name(const JointModel& m, int axis);
 
 // Throws NoPosterior (no parameter value gives a finite likelihood) or GridTooLarge.
 SitePosterior site_grid_posterior(const JointModel& model, const SiteGridOptions& opt = {});
