@@ -572,7 +572,10 @@ void check_distinct_paths(const std::vector<std::pair<std::string, std::string>>
   namespace fs = std::filesystem;
   auto same = [](const std::string& a, const std::string& b) {
     std::error_code ea, eb;
-    const fs::path pa = fs::weakly_canonical(fs::path(a), ea), pb = fs::weakly_canonical(fs::path(b), eb);
+    // Absolute first: a relative path none of whose parts exists stays relative (and
+    // unnormalized) under weakly_canonical.
+    const fs::path pa = fs::weakly_canonical(fs::absolute(a, ea), ea),
+                   pb = fs::weakly_canonical(fs::absolute(b, eb), eb);
     if (!ea && !eb && pa == pb) return true;
     std::error_code ee;
     return fs::exists(a, ee) && fs::exists(b, ee) && fs::equivalent(a, b, ee);

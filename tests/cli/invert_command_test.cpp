@@ -697,6 +697,11 @@ TEST(InvertCommand, TwoOutputsOnOnePathOrAnOutputOverAnInputIsExit2) {
   const Outcome dots = invert(with(args, {"--posterior", same, "--plot",
                                           "/tmp/./" + same.substr(dir.size())}));
   EXPECT_EQ(dots.rc, 2) << dots.err;
+  // Relative spellings of one file that does not exist yet.
+  const Outcome rel = invert(with(args, {"--posterior", "regolith_test_rel.csv", "--plot",
+                                         "./regolith_test_rel.csv"}));
+  EXPECT_EQ(rel.rc, 2) << rel.err;
+  EXPECT_FALSE(exists("regolith_test_rel.csv"));
   // An output over an input.
   const std::string constants = temp_path("in_constants.toml");
   write_text(constants, "schema = \"regolith-constants-1\"\nmethod = \"test\"\nsource = \"t\"\n"

@@ -27,6 +27,24 @@ TEST(SbcCommand, SmallRunIsDeterministicAndHasEverySetting) {
   }
 }
 
+TEST(SbcCommand, QuietIsAcceptedAndNoProgressReachesAStreamThatIsNotATerminal) {
+  std::ostringstream out, err;
+  EXPECT_EQ(sbc_command({"--draws", "10", "--quiet", "--format", "csv"}, out, err), 0);
+  EXPECT_EQ(err.str(), "");
+  EXPECT_EQ(out.str().rfind("setting,draws,", 0), 0u) << out.str();
+  std::ostringstream out2, err2;
+  EXPECT_EQ(sbc_command({"--draws", "10", "--format", "csv"}, out2, err2), 0);
+  EXPECT_EQ(err2.str(), "");   // not a terminal: no counter
+  // wall_s differs between runs; the coverage columns do not.
+  auto strip = [](const std::string& csv) {
+    std::string s;
+    std::istringstream is(csv);
+    for (std::string l; std::getline(is, l);) s += l.substr(0, l.rfind(',')) + "\n";
+    return s;
+  };
+  EXPECT_EQ(strip(out.str()), strip(out2.str()));
+}
+
 TEST(SbcCommand, BadInputNamesTheFlag) {
   std::ostringstream out, err;
   EXPECT_EQ(sbc_command({"--draws", "5"}, out, err), 2);
