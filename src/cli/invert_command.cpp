@@ -50,7 +50,8 @@ std::string usage() {
          "         [--alpha A [--alpha-sigma S]] [--eta E [--eta-sigma S]]\n"
          "         [--z1-ratio Z [--z1-ratio-sigma S]] [--constants FILE.toml]\n"
          "         [--projectile-density KG/M3] [--area M2]\n"
-         "         [--method grid|mcmc|lsq] [--nuisance-points N] [--seed S] [--samples FILE.csv]\n"
+         "         [--method grid|mcmc|lsq] [--nuisance-points N]\n"
+         "         [--seed S] [--walkers W] [--steps N] [--max-steps N] [--samples FILE.csv]\n"
          "         [--posterior FILE.csv] [--plot FILE.png]\n"
          "         [--batch OBS.csv [--keep-going]] [--format table|markdown|json|csv] [--quiet]\n\n"
          "Inverts a measured penetration depth (from first contact) and optionally a collision\n"
@@ -65,13 +66,14 @@ std::string usage() {
          "(e.g. Fr > 10, beyond the tested range: flag beyond_tested_froude).\n\n"
          "Batch: one impact a row, columns named like the flags with '_' (mass, diameter,\n"
          "velocity|froude, depth, depth_sigma, ..., solve_for, friction_angle|bulk_density);\n"
-         "flags given on the command line fill columns a file lacks (a flag and a column for the\n"
-         "same field is an error). Without a `site` column each\n"
-         "row is inverted alone and its output row repeats the input with median, map, ci68_lo,\n"
-         "ci68_hi, ci95_lo, ci95_hi, method, flags appended (for both: prefixed friction_angle_ and\n"
-         "bulk_density_). Rows sharing a `site` are one surface: one posterior and one output row\n"
-         "per site (site, impacts, lines, then the results); their gravity, known property, priors\n"
-         "and constants must agree.\n\n"
+         "flags given on the command line fill columns a file lacks (a flag and a column for\n"
+         "the same field is an error). Without a `site` column each row is inverted alone and\n"
+         "its output row repeats the input with median, map, ci68_lo, ci68_hi, ci95_lo,\n"
+         "ci95_hi, method, flags, the derived inputs and warnings appended (for both: prefixed\n"
+         "friction_angle_ and bulk_density_). Rows sharing a `site` are one surface: one\n"
+         "posterior and one output row per site (site, impacts, lines, then the results); their\n"
+         "gravity, known property, priors and constants must agree. Every --format applies.\n"
+         "On a terminal, long runs (both, mcmc, --batch) show a progress counter on stderr.\n\n"
          "Example (the paper's 1 kg, 10 cm sphere at 0.1 +/- 0.005 m/s on Phobos, 7.4 +/- 0.5 cm\n"
          "deep, bulk density 1400 kg/m^3 known):\n"
          "  regolith invert --mass 1 --diameter 0.1 --gravity 0.006 --velocity 0.1 \\\n"
@@ -212,6 +214,12 @@ std::string site_label(const inversion::SiteProblem& site) {
   return s + ": ";
 }
 
+std::string breakdown(const inversion::SiteProblem& site) {
+  return site_label(site) + "the model's arithmetic breaks down at these inputs (a non-finite "
+         "value inside the forward model or a quadrature): they lie far outside the tested range "
+         "(docs/inversion.md, \"Accepted ranges\")";
+}
+
 // One site's posterior by the chosen method. Throws InputError for a problem no parameter value
 // explains (message from the method).
 inversion::SitePosterior solve(const inversion::SiteProblem& site, const Settings& s) {
@@ -267,18 +275,15 @@ inversion::SitePosterior solve(const inversion::SiteProblem& site, const Setting
     throw InputError(std::string("--method grid: ") + e.what());
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
-  } catch (const std::domain_error& e) {
-    // A special function given a NaN or an overflow (Boost's evaluation and domain errors
-    // derive from these): inputs the accepted ranges let through but the arithmetic does not
-    // hold for. Named as such, exit 2, never an internal error.
-    throw InputError(site_label(site) + "the model's arithmetic breaks down at these inputs (" +
-                     e.what() + "); they lie far outside the tested range");
-  } catch (const std::overflow_error& e) {
-    throw InputError(site_label(site) + "the model's arithmetic breaks down at these inputs (" +
-                     e.what() + "); they lie far outside the tested range");
-  } catch (const boost::math::evaluation_error& e) {
-    throw InputError(site_label(site) + "the model's arithmetic breaks down at these inputs (" +
-                     e.what() + "); they lie far outside the tested range");
+  } catch (const std::domain_error&) {
+    // A special function or quadrature given a NaN or an overflow (Boost's domain, overflow
+    // and evaluation errors): inputs the accepted ranges let through but the arithmetic does
+    // not hold for. Named as such, exit 2, never an internal error.
+    throw InputError(breakdown(site));
+  } catch (const std::overflow_error&) {
+    throw InputError(breakdown(site));
+  } catch (const boost::math::evaluation_error&) {
+    throw InputError(breakdown(site));
   }
   throw InputError("--method = " + s.method + " is not accepted: use grid, mcmc or lsq");
 }

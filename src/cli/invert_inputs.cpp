@@ -140,7 +140,8 @@ const std::vector<InputKey>& invert_input_keys() {
       {"mass-sigma", "1-sigma uncertainty of --mass [kg] (marginalized)", false},
       {"diameter", "projectile diameter [m] (effective D' for a non-sphere)", false},
       {"diameter-sigma", "1-sigma uncertainty of --diameter [m] (marginalized)", false},
-      {"area", "projectile cross-section [m^2] (default: pi D^2 / 4)", false},
+      {"area", "projectile cross-section [m^2] (default: pi D^2 / 4); without --diameter, "
+               "D' = 2 sqrt(A/pi)", false},
       {"projectile-density", "projectile bulk density [kg/m^3] (default: m / sphere volume)", false},
       {"velocity", "impact speed at first contact [m/s]", false},
       {"velocity-sigma", "1-sigma uncertainty of --velocity [m/s] (marginalized)", false},
