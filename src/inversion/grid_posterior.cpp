@@ -264,10 +264,14 @@ double Likelihood::inner_log_integral(double x, double outer) const {
       un = u + step;
       hn = h(un);
     }
-    if (!(hn >= hu)) break;
+    if (!(hn >= hu)) {
+      capped = spent >= kModeSearchBudget;   // stopped by the budget, not by convergence
+      break;
+    }
     u = un;
     hu = hn;
   }
+  ++searches_;
   if (capped) ++capped_searches_;
   double grad, hess;
   if (gauss_newton(u, grad, hess)) scale = 1.0 / std::sqrt(hess);
@@ -548,14 +552,16 @@ Posterior grid_posterior(const Problem& p, const GridOptions& opt) {
   const double map = s->map;
 
   flag_1d(*s, lo, hi, "", unit, post.flags, post.messages);
-  if (like.capped_searches() > 0) {
+  // A few capped searches far in the tails are normal (measured: 0.1 % of them on a 1e-6 m
+  // depth sigma); a posterior built mostly from capped ones is not.
+  if (like.capped_searches() > 0.1 * like.searches()) {
     post.flags.push_back("nuisance_search_capped");
     post.messages.push_back(
-        "nuisance_search_capped: in " + std::to_string(like.capped_searches()) + " of " +
-        std::to_string(like.evaluations()) + " likelihood evaluations the adaptive search for the " +
-        "nuisance's mode stopped at its budget of " + std::to_string(Likelihood::kModeSearchBudget) +
+        "nuisance_search_capped: " + std::to_string(like.capped_searches()) + " of " +
+        std::to_string(like.searches()) + " adaptive searches for the nuisance's mode stopped " +
+        "at their budget of " + std::to_string(Likelihood::kModeSearchBudget) +
         " model evaluations (the observations lie far outside what the model reaches); the "
-        "posterior there is approximate");
+        "posterior is approximate");
   }
 
   if (p.obs.duration_s) {

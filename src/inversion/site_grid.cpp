@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "regolith/inversion/log_sum_exp.h"
@@ -21,6 +22,10 @@ constexpr int kMaxPointsPerAxis = 24;
 // How many rows of the 2-D tensor grid one nested marginal takes about as long as (for the
 // progress counter only).
 constexpr long kMarginalStageRows = 64;
+// Marginal-likelihood calls of the grid (measured on the Phobos sphere with a duration): about
+// 5,200 with one free parameter, 450,000 with two; rounded up, for the work estimate.
+constexpr double kCalls1d = 6000.0;
+constexpr double kCalls2d = 5e5;
 
 std::string num(double v) { return model::message_number(v); }
 
@@ -62,7 +67,23 @@ class Marginal {
       : m_(m), shared_(std::move(shared)), impacts_(std::move(per_impact)),
         theta_(m.dimension(), 0.0) {}
 
+  // A bound on the work: after `max_evaluations` model evaluations the next call throws
+  // GridTooLarge (a backstop behind the estimate checked before the grid starts). `progress`
+  // is told (evaluations done, the estimate) every 64 calls.
+  void set_budget(long max_evaluations, long estimate, std::function<void(long, long)> progress) {
+    start_ = m_.evaluations();
+    max_evaluations_ = max_evaluations;
+    estimate_ = estimate;
+    progress_ = std::move(progress);
+  }
+
   double operator()(const double* x) const {
+    const long done = m_.evaluations() - start_;
+    if (done > max_evaluations_)
+      throw GridTooLarge("the grid stopped after " + num(static_cast<double>(done)) +
+                         " model evaluations, beyond its budget: use --method mcmc, or "
+                         "--nuisance-points N for a smaller rule");
+    if (progress_ && ++calls_ % 64 == 0) progress_(std::min(done, estimate_), estimate_);
     for (int k = 0; k < m_.free_dimension(); ++k) theta_[k] = x[k];
     LogSumExp outer;
     for (std::size_t s = 0; s < shared_.nodes.size(); ++s) {
@@ -89,6 +110,11 @@ class Marginal {
   TensorRule shared_;
   std::vector<TensorRule> impacts_;
   mutable std::vector<double> theta_;
+  long start_ = 0;
+  long max_evaluations_ = std::numeric_limits<long>::max();
+  long estimate_ = 0;
+  std::function<void(long, long)> progress_;
+  mutable long calls_ = 0;
 };
 
 // Points for one nuisance whose 1-sigma shift moves the observables by `ratio` observation
@@ -308,7 +334,25 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     per_impact.push_back(tensor_rule(axes, pts));
   }
   post.nuisance = desc.empty() ? "none" : desc;
-  const Marginal marginal(m, tensor_rule(shared_axes, shared_pts), std::move(per_impact));
+  // The work before it is done: nodes per marginal-likelihood call times the calls the method
+  // makes (measured: about 5,200 for one free parameter, 450,000 for two).
+  double nodes_per_call = 0.0;
+  {
+    double inner = 0.0;
+    for (std::size_t i = 0; i < p.impacts.size(); ++i) inner += count(points(m.impact_nuisances(i)));
+    nodes_per_call = count(shared_pts) * inner;
+  }
+  const double estimate = nodes_per_call * (nf == 1 ? kCalls1d : kCalls2d);
+  if (estimate > opt.max_evaluations)
+    throw GridTooLarge("the grid would need about " + num(estimate) + " model evaluations (" +
+                       num(nodes_per_call) + " nuisance nodes per likelihood call, about " +
+                       num(nf == 1 ? kCalls1d : kCalls2d) + " calls), beyond its budget of " +
+                       num(opt.max_evaluations) + ": use --method mcmc, or --nuisance-points N "
+                       "for a smaller rule");
+  Marginal marginal(m, tensor_rule(shared_axes, shared_pts), std::move(per_impact));
+  // The backstop at 3x the estimate's budget: the estimate is a typical count, not a bound.
+  marginal.set_budget(static_cast<long>(3.0 * opt.max_evaluations), static_cast<long>(estimate),
+                      nf == 1 ? opt.progress : std::function<void(long, long)>());
   const long evals_before = m.evaluations();
 
   if (nf == 1) {

@@ -808,6 +808,20 @@ TEST(InvertCommand, ALowDensityRowWithSpeedAndDurationIsBoundedAndFlagged) {
   EXPECT_NE(std::find(flags.begin(), flags.end(), "observation_outside_model_range"), flags.end());
 }
 
+TEST(InvertCommand, AGridBeyondItsWorkBudgetIsRefusedUpFront) {
+  // Formerly minutes: three nuisances of 24 points each (13,824 nodes per likelihood call,
+  // ~6,000 calls). Now refused before any work, pointing at the sampler.
+  const Outcome r = invert({"--mass", "1", "--diameter", "0.1", "--gravity", "0.006",
+                            "--velocity", "0.1", "--depth", "0.074", "--depth-sigma", "0.005",
+                            "--duration", "2.3", "--duration-sigma", "0.05", "--solve-for",
+                            "friction-angle", "--bulk-density", "10", "--velocity-sigma", "0.005",
+                            "--gravity-sigma", "0.001", "--mass-sigma", "0.1"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--method grid: the grid would need about"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("beyond its budget of 8e+06: use --method mcmc"), std::string::npos)
+      << r.err;
+}
+
 TEST(InvertCommand, InvalidUtf8InALabelStillGivesValidJson) {
   // Formerly "internal error: [json.exception.type_error.316]".
   const std::string path = temp_path("utf8.csv");

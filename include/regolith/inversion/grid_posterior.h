@@ -112,13 +112,15 @@ class Likelihood {
   double duration_vstar_s(double x) const;
   double log_normalization() const { return log_norm_; }   // log of the Gaussian prefactors
   long evaluations() const { return evaluations_; }
-  // Likelihood calls whose adaptive mode search hit kModeSearchBudget (their integral then uses
-  // the best point found, an approximation): observations far outside what the model reaches.
+  // Adaptive mode searches (one per adaptive integral), and those that hit kModeSearchBudget
+  // (their integral then uses the best point found, an approximation).
+  long searches() const { return searches_; }
   long capped_searches() const { return capped_searches_; }
-  // Forward-model evaluations one adaptive mode search may spend (Gauss-Newton with
-  // backtracking converges in 5-15 iterations of ~3 evaluations where the integrand is near a
-  // Gaussian; hundreds only where the data lie far outside the model's reach).
-  static constexpr int kModeSearchBudget = 150;
+  // Forward-model evaluations one adaptive mode search may spend: Gauss-Newton with
+  // backtracking takes 20-36 (median, 99th percentile, measured on depth sigmas of 1e-7 to
+  // 1e-5 relative) where the integrand is near a Gaussian, and hundreds or thousands only where
+  // the data lie far outside what the model reaches.
+  static constexpr int kModeSearchBudget = 100;
 
  private:
   double inner_log_integral(double x, double outer) const;
@@ -129,6 +131,7 @@ class Likelihood {
   double log_truncation_ = 0.0;            // log P(adaptive nuisance in its physical range)
   double log_norm_ = 0.0;
   mutable long evaluations_ = 0;
+  mutable long searches_ = 0;
   mutable long capped_searches_ = 0;
 };
 

@@ -60,11 +60,15 @@ struct SiteGridOptions {
   GridOptions grid;          // 1-D quadrature settings, shared with grid_posterior
   int nuisance_points = 0;   // Gauss-Hermite points per nuisance; 0: chosen from the problem
   long max_nodes = 4096;     // largest tensor rule (shared, and per impact) the grid accepts
+  // Model evaluations the grid may spend: a problem estimated beyond it is refused up front
+  // (GridTooLarge), and the run stops at 3x it (about 2.3 us each with a duration: 8e6 is
+  // about 20 s on one core).
+  double max_evaluations = 8e6;
   int coarse_2d = 33;        // points per axis of each 2-D coarse pass
   int panels_2d = 16;        // Gauss-Legendre panels per axis of the figure's 2-D grid (8 points each)
-  // Two free parameters only (the one case that takes seconds): called with (stages done,
-  // stages in all) as the coarse passes, the rows of the tensor grid and the two nested
-  // marginals finish. Empty: nothing is reported.
+  // Called now and then with (done, total): two free parameters in stages (the coarse passes,
+  // the rows of the tensor grid, the two nested marginals), one in model evaluations against
+  // the estimate. Empty: nothing is reported.
   std::function<void(long, long)> progress;
 };
 
