@@ -39,6 +39,23 @@ TEST(EnsembleSampler, FixedSeedReproducesTheRunBitForBit) {
   EXPECT_NE(a.samples, c.samples);
 }
 
+TEST(EnsembleSampler, ProgressReachesTheStepsRunAndChangesNothing) {
+  const Gauss2 g;
+  EnsembleOptions o;
+  o.steps = 300;
+  o.extend = false;
+  std::vector<std::pair<long, long>> calls;
+  EnsembleOptions with = o;
+  with.progress = [&](long done, long total) { calls.emplace_back(done, total); };
+  std::mt19937_64 r1(42), r2(42);
+  const EnsembleResult a = run_ensemble(g, {0.0, 0.0}, {1.0, 1.0}, with, r1);
+  const EnsembleResult b = run_ensemble(g, {0.0, 0.0}, {1.0, 1.0}, o, r2);
+  ASSERT_FALSE(calls.empty());
+  EXPECT_EQ(calls.back(), std::make_pair(300L, 300L));
+  for (std::size_t i = 1; i < calls.size(); ++i) EXPECT_GT(calls[i].first, calls[i - 1].first);
+  EXPECT_EQ(a.samples, b.samples);   // the callback observes only: the same chain
+}
+
 TEST(EnsembleSampler, RecoversAGaussianWithinItsMonteCarloError) {
   const Gauss2 g;
   EnsembleOptions o;
