@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "regolith/inversion/log_sum_exp.h"
@@ -18,6 +19,13 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxPointsPerAxis = 24;
+// How many rows of the 2-D tensor grid one nested marginal takes about as long as (for the
+// progress counter only).
+constexpr long kMarginalStageRows = 64;
+// Marginal-likelihood calls of the grid (measured on the Phobos sphere with a duration): about
+// 5,200 with one free parameter, 450,000 with two; rounded up, for the work estimate.
+constexpr double kCalls1d = 6000.0;
+constexpr double kCalls2d = 5e5;
 
 std::string num(double v) { return model::message_number(v); }
 
@@ -59,7 +67,23 @@ class Marginal {
       : m_(m), shared_(std::move(shared)), impacts_(std::move(per_impact)),
         theta_(m.dimension(), 0.0) {}
 
+  // A bound on the work: after `max_evaluations` model evaluations the next call throws
+  // GridTooLarge (a backstop behind the estimate checked before the grid starts). `progress`
+  // is told (evaluations done, the estimate) every 64 calls.
+  void set_budget(long max_evaluations, long estimate, std::function<void(long, long)> progress) {
+    start_ = m_.evaluations();
+    max_evaluations_ = max_evaluations;
+    estimate_ = estimate;
+    progress_ = std::move(progress);
+  }
+
   double operator()(const double* x) const {
+    const long done = m_.evaluations() - start_;
+    if (done > max_evaluations_)
+      throw GridTooLarge("the grid stopped after " + num(static_cast<double>(done)) +
+                         " model evaluations, beyond its budget: use --method mcmc, or "
+                         "--nuisance-points N for a smaller rule");
+    if (progress_ && ++calls_ % 64 == 0) progress_(std::min(done, estimate_), estimate_);
     for (int k = 0; k < m_.free_dimension(); ++k) theta_[k] = x[k];
     LogSumExp outer;
     for (std::size_t s = 0; s < shared_.nodes.size(); ++s) {
@@ -86,6 +110,11 @@ class Marginal {
   TensorRule shared_;
   std::vector<TensorRule> impacts_;
   mutable std::vector<double> theta_;
+  long start_ = 0;
+  long max_evaluations_ = std::numeric_limits<long>::max();
+  long estimate_ = 0;
+  std::function<void(long, long)> progress_;
+  mutable long calls_ = 0;
 };
 
 // Points for one nuisance whose 1-sigma shift moves the observables by `ratio` observation
@@ -119,10 +148,6 @@ double effect_ratio(const JointModel& m, std::vector<double> theta, int axis) {
   return r;
 }
 
-std::string axis_label(const JointModel& m, int axis) {
-  std::string n = m.coordinates()[axis].name;
-  return n.rfind("u_", 0) == 0 ? n.substr(2) : n;
-}
 
 // The least chi^2 over every coordinate (nuisance prior terms included), from `start`, by
 // BOBYQA: the posterior predictive check behind observations_inconsistent.
@@ -210,6 +235,17 @@ void marginal_curve(const std::vector<double>& x, const std::vector<double>& w,
 
 }  // namespace
 
+std::string nuisance_name(const JointModel& m, int axis) {
+  std::string n = m.coordinates()[axis].name;
+  if (n.rfind("u_", 0) == 0) n = n.substr(2);
+  if (m.problem().impacts.size() == 1) {
+    const auto bracket = n.find('[');
+    if (bracket != std::string::npos) n = n.substr(0, bracket);
+  }
+  std::replace(n.begin(), n.end(), '_', '-');
+  return n;
+}
+
 SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& opt) {
   const SiteProblem& p = m.problem();
   SitePosterior post;
@@ -276,7 +312,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
   auto describe = [&](const std::vector<int>& axes, const std::vector<int>& pts) {
     for (std::size_t a = 0; a < axes.size(); ++a) {
       if (!desc.empty()) desc += " x ";
-      desc += std::to_string(pts[a]) + " (" + axis_label(m, axes[a]) + ")";
+      desc += "gauss-hermite " + std::to_string(pts[a]) + " points (" + nuisance_name(m, axes[a]) + ")";
     }
   };
   const std::vector<int> shared_axes = m.shared_nuisances();
@@ -297,8 +333,26 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     describe(axes, pts);
     per_impact.push_back(tensor_rule(axes, pts));
   }
-  post.nuisance = desc.empty() ? "none" : "gauss-hermite " + desc + " points";
-  const Marginal marginal(m, tensor_rule(shared_axes, shared_pts), std::move(per_impact));
+  post.nuisance = desc.empty() ? "none" : desc;
+  // The work before it is done: nodes per marginal-likelihood call times the calls the method
+  // makes (measured: about 5,200 for one free parameter, 450,000 for two).
+  double nodes_per_call = 0.0;
+  {
+    double inner = 0.0;
+    for (std::size_t i = 0; i < p.impacts.size(); ++i) inner += count(points(m.impact_nuisances(i)));
+    nodes_per_call = count(shared_pts) * inner;
+  }
+  const double estimate = nodes_per_call * (nf == 1 ? kCalls1d : kCalls2d);
+  if (estimate > opt.max_evaluations)
+    throw GridTooLarge("the grid would need about " + num(estimate) + " model evaluations (" +
+                       num(nodes_per_call) + " nuisance nodes per likelihood call, about " +
+                       num(nf == 1 ? kCalls1d : kCalls2d) + " calls), beyond its budget of " +
+                       num(opt.max_evaluations) + ": use --method mcmc, or --nuisance-points N "
+                       "for a smaller rule");
+  Marginal marginal(m, tensor_rule(shared_axes, shared_pts), std::move(per_impact));
+  // The backstop at 3x the estimate's budget: the estimate is a typical count, not a bound.
+  marginal.set_budget(static_cast<long>(3.0 * opt.max_evaluations), static_cast<long>(estimate),
+                      nf == 1 ? opt.progress : std::function<void(long, long)>());
   const long evals_before = m.evaluations();
 
   if (nf == 1) {
@@ -327,7 +381,18 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     double lmax = -kInf;
     std::vector<double> xmap = x0;
     const int nc = std::max(9, opt.coarse_2d);
+    // Progress in stages: 4 coarse passes, the tensor grid's rows, then the two nested
+    // marginals, each weighted as many rows as it takes about as long (measured).
+    const long rows = 8L * opt.panels_2d;
+    const long marginal_weight = kMarginalStageRows;
+    const long stages = 4 + rows + 2 * marginal_weight;
+    long stage = 0;
+    auto advance = [&](long to) {
+      stage = to;
+      if (opt.progress) opt.progress(stage, stages);
+    };
     for (int pass = 0; pass < 4; ++pass) {
+      advance(pass);
       std::vector<double> ll(nc * nc);
       double best = -kInf;
       double xy[2];
@@ -368,6 +433,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
       std::copy(&nb[0][0], &nb[0][0] + 4, &box[0][0]);
       if (shrink > 0.25) break;
     }
+    advance(4);
     Grid2d g;
     panel_nodes(box[0][0], box[0][1], opt.panels_2d, g.x, g.wx);
     panel_nodes(box[1][0], box[1][1], opt.panels_2d, g.y, g.wy);
@@ -375,6 +441,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     g.ll.resize(nx * ny);
     for (std::size_t i = 0; i < nx; ++i)
       for (std::size_t j = 0; j < ny; ++j) {
+        if (j == 0) advance(4 + static_cast<long>(i));
         const double xy[2] = {g.x[i], g.y[j]};
         g.ll[i * ny + j] = marginal(xy);
         if (g.ll[i * ny + j] > lmax) {
@@ -440,6 +507,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     GridOptions outer = opt.grid;
     outer.panels = 16;
     for (int k = 0; k < 2; ++k) {
+      advance(4 + rows + k * marginal_weight);
       const int o = 1 - k;
       auto ll_k = [&](double v) {
         auto ll_other = [&](double w) {
@@ -466,6 +534,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
       post.parameters.push_back(ps);
       flag_1d(*s, priors[k].lo, priors[k].hi, names[k], units[k], post.flags, post.messages);
     }
+    advance(stages);
     // One depth cannot separate the pair (MODEL-NOTES "Sensitivity"); nor can observables whose
     // gradients in (phi, rho_g) are parallel. The test: the observables' Jacobian at the MAP, in
     // observation sigmas, and its singular values.
