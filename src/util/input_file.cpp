@@ -15,11 +15,13 @@ namespace regolith::util {
 namespace {
 
 [[noreturn]] void fail(const std::string& field, const std::string& path, const std::string& why) {
-  throw InputError(field + " = " + path + " " + why);
+  throw InputError((field.empty() ? path : field + " = " + path) + " " + why);
 }
 
 void check_status(const std::string& path, const std::string& field) {
-  if (path.empty()) throw InputError(field + " is empty: expected a file path");
+  if (path.empty())
+    throw InputError((field.empty() ? std::string("the file name") : field) +
+                     " is empty: expected a file path");
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
     if (errno == ENOENT || errno == ENOTDIR) fail(field, path, "does not exist");

@@ -89,3 +89,23 @@ TEST(InputFile, AFifoIsReadAsAStream) {
 TEST(InputFile, ADashIsAFileNameUnlessStandardInputIsAllowed) {
   EXPECT_EQ(message_of("-", "--constants"), "--constants = - does not exist");
 }
+
+TEST(InputFile, WithoutAFieldThePathAloneIsNamed) {
+  Scratch s;
+  EXPECT_EQ(message_of(s.dir.string(), ""), s.dir.string() + " is a directory, not a file");
+  EXPECT_EQ(message_of("", ""), "the file name is empty: expected a file path");
+}
+
+TEST(InputFile, ADashIsStandardInputWhenAllowed) {
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const int saved = ::dup(STDIN_FILENO);
+  ASSERT_EQ(::dup2(fds[0], STDIN_FILENO), STDIN_FILENO);
+  ::close(fds[0]);
+  ASSERT_EQ(::write(fds[1], "a,b\n1,2\n", 8), 8);
+  ::close(fds[1]);
+  const std::string got = read_input_file("-", "--batch", true);
+  ::dup2(saved, STDIN_FILENO);
+  ::close(saved);
+  EXPECT_EQ(got, "a,b\n1,2\n");
+}

@@ -14,7 +14,9 @@ constexpr std::size_t kMaxInputBytes = std::size_t{1} << 30;
 
 // The whole content of `path`, or of standard input when `path` is "-" and `allow_stdin`.
 // Throws InputError "FIELD = PATH does not exist" / "is a directory, not a file" /
-// "cannot be read (REASON)" / "is larger than 1 GiB". A FIFO or a device is read as a stream.
+// "cannot be read (REASON)" / "is larger than 1 GiB"; with an empty `field`, "PATH does not
+// exist" and so on, for a library whose caller names the field. A FIFO or a device is read as a
+// stream.
 std::string read_input_file(const std::string& path, const std::string& field,
                             bool allow_stdin = false);
 
