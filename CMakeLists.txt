@@ -105,6 +105,7 @@ add_library(regolith_cli
   src/cli/predict_case.cpp
   src/cli/cases_command.cpp
   src/cli/calibrate_command.cpp
+  src/cli/calibration_data.cpp
   src/cli/sensitivity_command.cpp
   src/cli/csv.cpp
   src/cli/dem_command.cpp

@@ -24,6 +24,7 @@ regolith_test(cli_tests
   cli/cases_command_test.cpp
   cli/predict_constants_test.cpp
   cli/calibrate_command_test.cpp
+  cli/csv_test.cpp
   cli/sensitivity_command_test.cpp)
 target_compile_definitions(cli_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 regolith_test(inversion_tests

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "regolith/cases/constants_file.h"
+#include "regolith/cli/calibration_data.h"
 #include "regolith/cli/csv.h"
 #include "regolith/cli/errors.h"
 #include "regolith/cli/output.h"
@@ -55,42 +56,6 @@ double positive_flag(const po::variables_map& vm, const std::string& flag, const
   const double v = parse_flag_number(flag, vm[flag].as<std::string>());
   if (auto e = model::check_positive_finite("--" + flag, v, unit)) throw InputError(*e);
   return v;
-}
-
-std::vector<inversion::DepthPoint> read_points(const std::string& path, double diameter_m) {
-  const CsvTable t = read_csv_file(path);
-  // `fr` is what `regolith dem sweep` writes; `froude` what the docs' example uses.
-  const int fr = t.column("froude") >= 0 ? t.column("froude") : t.column("fr");
-  const int zd = t.column("z_stop_over_d");
-  const int v = t.column("velocity"), g = t.column("gravity"), z = t.column("z_stop");
-  const bool scaled = fr >= 0 && zd >= 0;
-  if (!scaled && !(v >= 0 && g >= 0 && z >= 0))
-    throw InputError(path + ": needs columns froude (or fr),z_stop_over_d or velocity,gravity,z_stop");
-  std::vector<inversion::DepthPoint> pts;
-  std::vector<std::string_view> cells;
-  std::vector<std::string> scratch;
-  for (std::size_t r = 0; r < t.lines.size(); ++r) {
-    t.cells(r, cells, scratch);
-    const std::string where = path + " line " + std::to_string(t.lines[r].number) + ": ";
-    inversion::DepthPoint p;
-    if (scaled) {
-      p.froude = parse_number_cell(t, r, fr, cells[fr]);
-      p.depth_over_d = parse_number_cell(t, r, zd, cells[zd]);
-      if (auto e = model::check_non_negative_finite("froude", p.froude, "")) throw InputError(where + *e);
-      if (auto e = model::check_positive_finite("z_stop_over_d", p.depth_over_d, "")) throw InputError(where + *e);
-    } else {
-      const double vel = parse_number_cell(t, r, v, cells[v]);
-      const double grav = parse_number_cell(t, r, g, cells[g]);
-      const double depth = parse_number_cell(t, r, z, cells[z]);
-      if (auto e = model::check_non_negative_finite("velocity", vel, "m/s")) throw InputError(where + *e);
-      if (auto e = model::check_positive_finite("gravity", grav, "m/s^2")) throw InputError(where + *e);
-      if (auto e = model::check_positive_finite("z_stop", depth, "m")) throw InputError(where + *e);
-      p.froude = model::froude_number(vel, grav, diameter_m);
-      p.depth_over_d = depth / diameter_m;
-    }
-    pts.push_back(p);
-  }
-  return pts;
 }
 
 Json fit_json(const inversion::LawFitResult& f, double t95) {
@@ -177,7 +142,7 @@ int calibrate_command(const std::vector<std::string>& args, std::ostream& out, s
     const double gravity = positive_flag(vm, "gravity", "m/s^2");
 
     const std::string path = vm["data"].as<std::string>();
-    const auto points = read_points(path, proj.diameter_m);
+    const auto points = calibration_points(read_csv_file(path, "DATA.csv"), proj.diameter_m);
     inversion::LawFitResult eq12;
     std::vector<inversion::LawFitResult> laws;
     try {

@@ -1,10 +1,10 @@
 #include "regolith/cli/csv.h"
 
 #include <algorithm>
-#include <fstream>
+#include <charconv>
 
 #include "regolith/cli/errors.h"
-#include "regolith/cli/output.h"
+#include "regolith/util/input_file.h"
 
 namespace regolith::cli {
 
@@ -79,9 +79,39 @@ void CsvTable::cells(std::size_t r, std::vector<std::string_view>& out,
                      std::to_string(header.size()));
 }
 
+namespace {
+// What a spreadsheet writes in front of UTF-8 text; it is no part of the first column's name.
+constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+
+void reject_utf16(std::string_view text, const std::string& source) {
+  if (text.size() >= 2 && ((text[0] == '\xFF' && text[1] == '\xFE') ||
+                           (text[0] == '\xFE' && text[1] == '\xFF')))
+    throw InputError(source + " is UTF-16 text (a spreadsheet's \"Unicode text\"); save it as "
+                     "CSV UTF-8, comma-separated");
+}
+
+// A header read as one column whose name holds a semicolon or a tab is a file of another
+// dialect (a spreadsheet set to a decimal comma writes ';'): name the separator seen, since no
+// column name of ours holds one.
+void reject_other_separator(const std::vector<std::string>& header, int line_no,
+                            const std::string& source) {
+  if (header.size() != 1) return;
+  const std::string& h = header[0];
+  const char* seen = h.find(';') != std::string::npos    ? "';' (semicolon)"
+                     : h.find('\t') != std::string::npos ? "a tab"
+                                                         : nullptr;
+  if (!seen) return;
+  throw InputError(source + " line " + std::to_string(line_no) +
+                   ": the header is read as one column; its names are separated by " + seen +
+                   ", but the file must be comma-separated (numbers with a decimal point)");
+}
+}  // namespace
+
 CsvTable parse_csv(std::string text, const std::string& source) {
   CsvTable t;
   t.source = source;
+  reject_utf16(text, source);
+  if (std::string_view(text).substr(0, kUtf8Bom.size()) == kUtf8Bom) text.erase(0, kUtf8Bom.size());
   t.text = std::move(text);
   const std::string_view all(t.text);
   bool have_header = false;
@@ -97,6 +127,7 @@ CsvTable parse_csv(std::string text, const std::string& source) {
         std::vector<std::string> scratch;
         split(all.substr(pos, end - pos), cells, scratch);
         for (auto c : cells) t.header.emplace_back(c);
+        reject_other_separator(t.header, line_no, source);
         have_header = true;
       } else {
         t.lines.push_back({pos, end, line_no});
@@ -108,22 +139,25 @@ CsvTable parse_csv(std::string text, const std::string& source) {
   return t;
 }
 
-CsvTable read_csv_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary | std::ios::ate);
-  if (!f) throw InputError("--batch = " + path + " cannot be read");
-  std::string text(static_cast<std::size_t>(f.tellg()), '\0');
-  f.seekg(0);
-  f.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (!f) throw InputError("--batch = " + path + " cannot be read");
-  return parse_csv(std::move(text), path);
+CsvTable read_csv_file(const std::string& path, const std::string& field) {
+  std::string text = util::read_input_file(path, field, /*allow_stdin=*/true);
+  return parse_csv(std::move(text), path == "-" ? std::string("standard input") : path);
 }
 
 double parse_number_cell(const CsvTable& t, std::size_t row, int col, std::string_view cell) {
-  const auto v = parse_double(cell);
-  if (!v)
+  auto fail = [&](const char* why) {
     throw InputError(t.source + " line " + std::to_string(t.lines[row].number) + ": " +
-                     t.header[col] + " = '" + std::string(cell) + "' is not a number");
-  return *v;
+                     t.header[col] + " = '" + std::string(cell) + "' " + why);
+  };
+  std::string_view s = cell;
+  if (s.size() > 1 && s[0] == '+' && s[1] != '+' && s[1] != '-') s.remove_prefix(1);
+  double v = 0.0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ptr != s.data() + s.size() || s.empty()) fail("is not a number");
+  if (r.ec == std::errc::result_out_of_range)
+    fail("is out of the range of a double (magnitude up to 1.8e308, down to 4.9e-324, or 0)");
+  if (r.ec != std::errc()) fail("is not a number");
+  return v;   // inf and nan included, for the range checks to name
 }
 
 }  // namespace regolith::cli

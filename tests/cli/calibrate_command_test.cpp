@@ -120,5 +120,42 @@ TEST(CalibrateCommand, BadInputIsExitTwoAndWritesNothing) {
   EXPECT_EQ(calibrate({}).rc, 2);
 }
 
+TEST(CalibrateCommand, AFolderOrAMissingFileIsNamedAsTheDataFile) {
+  // A folder gave "internal error: basic_string::_M_create" (exit 1); the messages named a
+  // --batch flag that calibrate does not have.
+  const std::string dir = temp_path("folder");
+  std::filesystem::create_directories(dir);
+  const Outcome folder = calibrate({dir});
+  EXPECT_EQ(folder.rc, 2);
+  EXPECT_EQ(folder.err, "regolith calibrate: DATA.csv = " + dir + " is a directory, not a file\n");
+  const Outcome missing = calibrate({dir + "/none.csv"});
+  EXPECT_EQ(missing.rc, 2);
+  EXPECT_EQ(missing.err, "regolith calibrate: DATA.csv = " + dir + "/none.csv does not exist\n");
+  const Outcome null = calibrate({"/dev/null"});
+  EXPECT_EQ(null.rc, 2);
+  EXPECT_EQ(null.err, "regolith calibrate: /dev/null is empty: expected a header line and rows\n");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CalibrateCommand, SpreadsheetDialectsAndRatiosOutOfRange) {
+  // A byte-order mark and CRLF line ends read like the plain file.
+  std::ifstream in(sweep_file());
+  std::string plain((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), excel = "\xEF\xBB\xBF";
+  for (char c : plain) excel += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  const std::string bom = temp_path("bom.csv");
+  std::ofstream(bom, std::ios::binary) << excel;
+  const Outcome a = calibrate({sweep_file(), "--format", "json", "--no-laws"});
+  const Outcome b = calibrate({bom, "--format", "json", "--no-laws"});
+  ASSERT_EQ(b.rc, 0) << b.err;
+  EXPECT_EQ(nlohmann::json::parse(a.out)["fit"], nlohmann::json::parse(b.out)["fit"]);
+  // Finite, positive values whose Froude number overflows.
+  const std::string big = temp_path("big.csv");
+  std::ofstream(big) << "velocity,gravity,z_stop\n1e308,1e-300,0.1\n";
+  const Outcome c = calibrate({big});
+  EXPECT_EQ(c.rc, 2);
+  EXPECT_NE(c.err.find(big + " line 2: velocity = 1e+308 m/s at gravity = 1e-300 m/s^2 gives Fr"), std::string::npos)
+      << c.err;
+}
+
 }  // namespace
 }  // namespace regolith::cli

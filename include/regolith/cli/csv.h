@@ -27,8 +27,11 @@ struct CsvTable {
              std::vector<std::string>& scratch) const;
 };
 
-// Reads a file (throws InputError naming the file when it cannot be read or has no header).
-CsvTable read_csv_file(const std::string& path);
+// Reads a file, or standard input for "-" (throws InputError "FIELD = PATH ..." when it is a
+// folder, missing or unreadable, and naming the file when it has no header).
+CsvTable read_csv_file(const std::string& path, const std::string& field = "--batch");
+// Lines end in LF or CRLF; a UTF-8 byte-order mark (what spreadsheets write) is skipped; UTF-16
+// text, and a header separated by semicolons or tabs, are refused naming what was seen.
 CsvTable parse_csv(std::string text, const std::string& source);
 
 // A cell as a double; throws InputError "<source> line N: <column> = '<cell>' is not a number".
