@@ -1,13 +1,13 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <sstream>
+#include <limits>
 
 #include "regolith/model/parameters.h"
 #include "regolith/telemetry/trace.h"
+#include "regolith/util/errors.h"
+#include "regolith/util/input_file.h"
 
 namespace regolith::telemetry {
 
@@ -60,6 +60,77 @@ struct LineCursor {
   }
 };
 
+// What a spreadsheet writes in front of UTF-8 text: no part of the first line.
+constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+
+void reject_utf16(std::string_view text, const std::string& source) {
+  if (text.size() >= 2 && ((text[0] == '\xFF' && text[1] == '\xFE') ||
+                           (text[0] == '\xFE' && text[1] == '\xFF')))
+    throw TraceError(source + " is UTF-16 text; save it as UTF-8 CSV, comma-separated");
+}
+
+// A header read as one column whose name holds a semicolon or a tab is a file of another CSV
+// dialect: name the separator seen rather than report a column missing.
+void reject_other_separator(const std::vector<std::string>& header, const std::string& source,
+                            int line_no) {
+  if (header.size() != 1) return;
+  const char* seen = header[0].find(';') != std::string::npos    ? "';' (semicolon)"
+                     : header[0].find('\t') != std::string::npos ? "a tab"
+                                                                 : nullptr;
+  if (!seen) return;
+  throw TraceError(source + " line " + std::to_string(line_no) +
+                   ": the header is read as one column; its names are separated by " + seen +
+                   ", but the file must be comma-separated (numbers with a decimal point)");
+}
+
+// The accepted range of each trace v1 metadata value: where the measurement's arithmetic holds
+// (t* = sqrt(D / g) sizes its windows: below g = 1e-6 m/s^2 or above D = 100 m they grow past
+// hours of samples) and beyond every body and projectile the model is meant for.
+struct MetaRange {
+  const char* key;
+  double lo, hi;
+  const char* unit;
+};
+constexpr MetaRange kMetaRanges[] = {
+    {"gravity_mps2", 1e-6, 1e3, "m/s^2"},   // a 10 m asteroid to 100 g
+    {"diameter_m", 1e-4, 100.0, "m"},       // a 0.1 mm grain to a 100 m body
+    {"mass_kg", 1e-9, 1e9, "kg"},
+    {"froude", 0.0, std::numeric_limits<double>::max(), ""},   // for the reader only
+};
+
+std::optional<double> Trace::* meta_field(const std::string& key) {
+  if (key == "gravity_mps2") return &Trace::gravity_mps2;
+  if (key == "diameter_m") return &Trace::diameter_m;
+  if (key == "mass_kg") return &Trace::mass_kg;
+  if (key == "froude") return &Trace::froude;
+  return nullptr;
+}
+
+// One "# key = value" line of a trace v1 file; keys other than the four numbers are comments.
+void read_metadata(Trace& tr, const std::string& key, std::string_view val,
+                   const std::string& source, int line_no) {
+  const auto field = meta_field(key);
+  if (!field) return;
+  const MetaRange* range = nullptr;
+  for (const auto& r : kMetaRanges)
+    if (key == r.key) range = &r;
+  const std::string at = source + " line " + std::to_string(line_no) + ": " + key + " = '" +
+                         std::string(val) + "' ";
+  double x = 0.0;
+  const auto r = std::from_chars(val.data(), val.data() + val.size(), x);
+  if (val.empty() || r.ptr != val.data() + val.size() || r.ec == std::errc::invalid_argument)
+    throw TraceError(at + "is not a number");
+  const std::string unit = *range->unit ? std::string(" ") + range->unit : std::string();
+  const std::string accepted =
+      range->hi == std::numeric_limits<double>::max()
+          ? "accepted: finite and >= " + message_number(range->lo)
+          : "accepted: " + message_number(range->lo) + unit + " to " + message_number(range->hi) + unit;
+  if (r.ec != std::errc() || !(x >= range->lo && x <= range->hi) || (range->lo > 0 && x <= 0))
+    throw TraceError(at + "is out of range; " + accepted);
+  if (tr.*field) throw TraceError(at + "repeats " + key + " (one value a file)");
+  tr.*field = x;
+}
+
 // Runs of three or more equal samples at the column's maximum or minimum: a saturated sensor.
 std::size_t clipped_runs(const std::vector<double>& x) {
   if (x.size() < 3) return 0;
@@ -90,6 +161,8 @@ std::size_t clipped_runs(const std::vector<double>& x) {
 Trace parse_trace(std::string_view text, const std::string& source, const ReadOptions& opt) {
   Trace tr;
   tr.source = source;
+  reject_utf16(text, source);
+  if (text.substr(0, kUtf8Bom.size()) == kUtf8Bom) text.remove_prefix(kUtf8Bom.size());
   LineCursor cur{text};
   std::string_view line;
 
@@ -106,22 +179,12 @@ Trace parse_trace(std::string_view text, const std::string& source, const ReadOp
       if (tr.own_format && eq != std::string_view::npos) {
         const std::string key(trim(s.substr(1, eq - 1)));
         const std::string_view val = trim(s.substr(eq + 1));
-        double x = 0.0;
-        const bool num = std::from_chars(val.data(), val.data() + val.size(), x).ec == std::errc();
-        auto set = [&](std::optional<double>& field) {
-          if (!num || !std::isfinite(x) || x <= 0)
-            throw TraceError(source + " line " + std::to_string(cur.number) + ": " + key + " = '" +
-                             std::string(val) + "' is not a positive number");
-          field = x;
-        };
-        if (key == "gravity_mps2") set(tr.gravity_mps2);
-        else if (key == "diameter_m") set(tr.diameter_m);
-        else if (key == "mass_kg") set(tr.mass_kg);
-        else if (key == "froude" && num && std::isfinite(x)) tr.froude = x;
+        read_metadata(tr, key, val, source, cur.number);
       }
       continue;
     }
     header = split_header(s);
+    reject_other_separator(header, source, cur.number);
     break;
   }
   if (header.empty()) throw TraceError(source + ": no header line (a CSV header naming the columns is required)");
@@ -299,23 +362,31 @@ Trace parse_trace(std::string_view text, const std::string& source, const ReadOp
       }
     }
   }
+  // Finite cells may overflow once converted (a value near 1.8e308 in g, or a norm).
+  auto require_finite = [&](const std::vector<double>& x, const std::string& what) {
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (!std::isfinite(x[i]))
+        throw TraceError(source + " line " + std::to_string(line_of[i]) + ": " + what +
+                         " is beyond the range of a double once converted to m/s^2");
+  };
+  const std::string vertical_name =
+      norm ? "the norm of columns '" + header[col[1]] + "', '" + header[col[2]] + "', '" + header[col[3]] + "'"
+           : "column '" + header[col[tr.own_format ? 1 : vertical]] + "'";
+  require_finite(tr.a_mps2, vertical_name);
+  if (!laterals.empty()) {
+    require_finite(tr.lateral1_mps2, "column '" + header[col[laterals[0]]] + "'");
+    require_finite(tr.lateral2_mps2, "column '" + header[col[laterals[1]]] + "'");
+  }
   return tr;
 }
 
 Trace read_trace_file(const std::string& path, const ReadOptions& opt) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw TraceError("trace file = " + path + " cannot be read (missing or not readable)");
   std::string text;
-  if (std::fseek(f, 0, SEEK_END) == 0) {
-    const long size = std::ftell(f);
-    std::rewind(f);
-    if (size > 0) text.resize(static_cast<std::size_t>(size));
-    text.resize(std::fread(text.data(), 1, text.size(), f));
+  try {
+    text = util::read_input_file(path, "trace file");
+  } catch (const util::InputError& e) {
+    throw TraceError(e.what());
   }
-  char buf[1 << 16];
-  std::size_t got = 0;
-  while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, got);   // a pipe
-  std::fclose(f);
   return parse_trace(text, path, opt);
 }
 

@@ -93,6 +93,81 @@ TEST(TraceReader, BadInputNamesTheLineAndField) {
   }
 }
 
+// A trace v1 file with one header line replaced.
+std::string own_with(const std::string& key, const std::string& value) {
+  std::string s = "# regolith trace v1\n# gravity_mps2 = 9.81\n# diameter_m = 0.1\n# mass_kg = 1\n"
+                  "# froude = 1\nt,z,v,a\n";
+  for (int i = 0; i < 20; ++i) s += std::to_string(i * 1e-3) + ",0,1,-2\n";
+  const std::size_t at = s.find("# " + key + " = ");
+  return s.replace(at, s.find('\n', at) - at, "# " + key + " = " + value);
+}
+
+TEST(TraceReader, OwnFormatHeaderValuesAreNumbersInTheirRange) {
+  // These gave "max_size()" or "bad_alloc" (exit 1) in the measurement, or were read as the
+  // number before the garbage (exit 0).
+  struct Case {
+    std::string key, value, expected;
+  };
+  const std::vector<Case> cases{
+      {"gravity_mps2", "1e-30", "own.csv line 2: gravity_mps2 = '1e-30' is out of range; accepted: 1e-06 m/s^2 to 1000 m/s^2"},
+      {"diameter_m", "1e30", "own.csv line 3: diameter_m = '1e30' is out of range; accepted: 0.0001 m to 100 m"},
+      {"mass_kg", "0", "own.csv line 4: mass_kg = '0' is out of range; accepted: 1e-09 kg to 1e+09 kg"},
+      {"gravity_mps2", "9.81abc", "own.csv line 2: gravity_mps2 = '9.81abc' is not a number"},
+      {"diameter_m", "0.1 mm", "own.csv line 3: diameter_m = '0.1 mm' is not a number"},
+      {"mass_kg", "1_0", "own.csv line 4: mass_kg = '1_0' is not a number"},
+      {"gravity_mps2", "1e999", "own.csv line 2: gravity_mps2 = '1e999' is out of range; accepted: 1e-06 m/s^2 to 1000 m/s^2"},
+      {"gravity_mps2", "nan", "own.csv line 2: gravity_mps2 = 'nan' is out of range; accepted: 1e-06 m/s^2 to 1000 m/s^2"},
+      {"froude", "-1", "own.csv line 5: froude = '-1' is out of range; accepted: finite and >= 0"},
+      {"froude", "1x", "own.csv line 5: froude = '1x' is not a number"},
+  };
+  for (const auto& c : cases) {
+    std::string e;
+    try {
+      parse_trace(own_with(c.key, c.value), "own.csv", ReadOptions{});
+    } catch (const TraceError& x) {
+      e = x.what();
+    }
+    EXPECT_EQ(e, c.expected) << c.key << " = " << c.value;
+  }
+  // The ends of each range are accepted.
+  EXPECT_EQ(*parse_trace(own_with("gravity_mps2", "1e-6"), "own.csv", {}).gravity_mps2, 1e-6);
+  EXPECT_EQ(*parse_trace(own_with("diameter_m", "100"), "own.csv", {}).diameter_m, 100.0);
+  EXPECT_EQ(*parse_trace(own_with("froude", "0"), "own.csv", {}).froude, 0.0);
+}
+
+TEST(TraceReader, SpreadsheetDialects) {
+  // A byte-order mark before the header (or before "# regolith trace v1") and CRLF line ends.
+  std::string crlf = "\xEF\xBB\xBF";
+  for (char c : rows(20)) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  EXPECT_EQ(parse_trace(crlf, "f.csv", foreign()).t_s.size(), 20u);
+  EXPECT_TRUE(parse_trace("\xEF\xBB\xBF" + own_with("mass_kg", "1"), "own.csv", {}).own_format);
+  // Semicolons or tabs: the separator is named, not a column reported missing.
+  EXPECT_EQ(error_of("time;acc\n0;1\n", foreign()),
+            "f.csv line 1: the header is read as one column; its names are separated by ';' "
+            "(semicolon), but the file must be comma-separated (numbers with a decimal point)");
+  EXPECT_NE(error_of("time\tacc\n0\t1\n", foreign()).find("separated by a tab"), std::string::npos);
+}
+
+TEST(TraceReader, CellsThatOverflowOnceConvertedAreNamed) {
+  ReadOptions o = foreign();
+  o.accel_scale_mps2 = kStandardGravity;
+  std::string s = rows(20);
+  s.replace(s.find("\n0.003000,1.000000"), 18, "\n0.003000,1e308");
+  EXPECT_EQ(error_of(s, o), "f.csv line 5: column 'acc' is beyond the range of a double once converted to m/s^2");
+}
+
+TEST(TraceReader, AFolderOrAMissingFileIsNamed) {
+  const std::string dir = ::testing::TempDir();
+  try {
+    read_trace_file(dir, foreign());
+    ADD_FAILURE() << "a folder was read";
+  } catch (const TraceError& e) {
+    EXPECT_EQ(std::string(e.what()), "trace file = " + dir + " is a directory, not a file");
+  }
+  EXPECT_THROW(read_trace_file(dir + "/none-such.csv", foreign()), TraceError);
+  EXPECT_NE(error_of("", foreign()).find("no header line"), std::string::npos);   // /dev/null, empty
+}
+
 TEST(TraceReader, ForeignFileNeedsSignalAndPositive) {
   ReadOptions o = foreign();
   o.signal.reset();
