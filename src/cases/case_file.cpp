@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "regolith/model/parameters.h"
+
 #include "toml_fields.h"
 
 namespace regolith::cases {
@@ -42,6 +44,16 @@ ProjectileCase read_projectile(TableReader& t) {
   if (p.density_kgpm3 && p.volume_m3) t.fail("volume", "give density or volume, not both");
   if (!p.density_kgpm3 && !p.volume_m3 && p.shape != "sphere")
     t.fail("volume", "is required (m^3), or density (kg/m^3), for shape = '" + p.shape + "'");
+  // Each value finite, what follows from them may still overflow or underflow.
+  auto derived = [&](const char* key, const char* what, double v, const char* unit) {
+    if (!(std::isfinite(v) && v > 0.0))
+      t.fail(key, std::string(what) + " = " + model::message_number(v) + " " + unit +
+                      " follows from the values given: must be > 0 and finite");
+  };
+  derived(p.area_m2 ? "area" : "effective_diameter", "D' (effective diameter)", p.effective_diameter(), "m");
+  derived(p.area_m2 ? "area" : "effective_diameter", "the area", p.area(), "m^2");
+  derived(p.volume_m3 ? "volume" : p.density_kgpm3 ? "density" : "mass", "the projectile density",
+          p.density(), "kg/m^3");
   return p;
 }
 
@@ -65,8 +77,9 @@ double ProjectileCase::density() const {
   return mass_kg.value / (kPi * d * d * d / 6.0);
 }
 
-MaterialCase read_material_file(const std::string& path) {
-  const detail::Value root = detail::parse_file(path);
+namespace {
+
+MaterialCase material_from(const detail::Value& root, const std::string& path) {
   TableReader t(root, path, "");
   detail::check_schema(t, kMaterialSchema);
   t.reject_unknown({"schema", "name", "bulk_density", "friction_angle", "note"});
@@ -75,8 +88,7 @@ MaterialCase read_material_file(const std::string& path) {
   return m;
 }
 
-MissionCase read_case_file(const std::string& path) {
-  const detail::Value root = detail::parse_file(path);
+MissionCase case_from(const detail::Value& root, const std::string& path) {
   TableReader t(root, path, "");
   detail::check_schema(t, kCaseSchema);
   t.reject_unknown({"schema", "mission", "event", "target", "note", "projectile", "impact", "material"});
@@ -100,13 +112,34 @@ MissionCase read_case_file(const std::string& path) {
     const std::string rel = mat.required_string("file");
     mat.reject_unknown({"file"});
     const fs::path p = fs::path(path).parent_path() / rel;
-    if (!fs::exists(p)) mat.fail("file", "file = '" + rel + "' does not exist (looked for " + p.string() + ")");
+    std::error_code ec;   // a name too long for the system is an error code, not an exception
+    const fs::file_status st = fs::status(p, ec);
+    if (!fs::exists(st)) mat.fail("file", "file = '" + rel + "' does not exist (looked for " + p.string() + ")");
+    if (fs::is_directory(st)) mat.fail("file", "file = '" + rel + "' is a directory (" + p.string() + "), not a material file");
     c.material = read_material_file(p.string());
   } else {
     mat.reject_unknown({"name", "bulk_density", "friction_angle"});
     c.material = read_material_fields(mat, path);
   }
   return c;
+}
+
+}  // namespace
+
+MaterialCase read_material_file(const std::string& path) {
+  return material_from(detail::parse_file(path), path);
+}
+
+MaterialCase parse_material_text(const std::string& text, const std::string& source) {
+  return material_from(detail::parse_text(text, source), source);
+}
+
+MissionCase read_case_file(const std::string& path) {
+  return case_from(detail::parse_file(path), path);
+}
+
+MissionCase parse_case_text(const std::string& text, const std::string& source) {
+  return case_from(detail::parse_text(text, source), source);
 }
 
 std::vector<std::string> case_files(const std::vector<std::string>& paths) {

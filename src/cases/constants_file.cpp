@@ -17,6 +17,8 @@ using detail::Value;
 
 namespace {
 
+ConstantsFile parse_constants(const Value& root, const std::string& path);
+
 std::string num(double v) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);   // shortest round-trip form
@@ -44,10 +46,9 @@ void read_covariance(TableReader& t, const std::string& key, double (&c)[3][3]) 
     if (!row.is_array() || row.as_array().size() != 3) bad("must be an array of 3 rows of 3 numbers");
     for (int j = 0; j < 3; ++j) {
       const Value& x = row.as_array()[j];
-      if (x.is_integer()) c[i][j] = static_cast<double>(x.as_integer());
-      else if (x.is_floating()) c[i][j] = x.as_floating();
-      else bad("row " + std::to_string(i + 1) + " holds a value that is not a number");
-      if (!std::isfinite(c[i][j])) bad("row " + std::to_string(i + 1) + " holds a non-finite number");
+      if (!x.is_integer() && !x.is_floating())
+        bad("row " + std::to_string(i + 1) + " holds a value that is not a number");
+      c[i][j] = t.number_value(x, t.field(key) + "[" + std::to_string(i) + "][" + std::to_string(j) + "]");
     }
   }
   for (int i = 0; i < 3; ++i) {
@@ -85,7 +86,15 @@ std::string quoted(const std::string& s) {
 }  // namespace
 
 ConstantsFile read_constants_file(const std::string& path) {
-  const Value root = detail::parse_file(path);
+  return parse_constants(detail::parse_file(path), path);
+}
+
+ConstantsFile parse_constants_text(const std::string& text, const std::string& source) {
+  return parse_constants(detail::parse_text(text, source), source);
+}
+
+namespace {
+ConstantsFile parse_constants(const Value& root, const std::string& path) {
   TableReader t(root, path, "");
   detail::check_schema(t, kConstantsSchema);
   t.reject_unknown({"schema", "method", "source", "scaling", "fit", "derived_at", "summary"});
@@ -129,7 +138,11 @@ ConstantsFile read_constants_file(const std::string& path) {
     TableReader m = t.sub_table("summary");
     m.reject_unknown({"points", "fr_min", "fr_max", "residual_sigma"});
     FitSummary s;
-    s.points = static_cast<int>(m.required_number("points"));
+    const double points = m.required_number("points");
+    if (!(points >= 0.0 && points <= 1e9 && points == std::floor(points)))
+      m.fail("points", "points = " + model::message_number(points) +
+                           " is out of range: a whole number in [0, 1e9]");
+    s.points = static_cast<int>(points);
     s.fr_min = m.required_number("fr_min");
     s.fr_max = m.required_number("fr_max");
     s.residual_sigma = m.required_number("residual_sigma");
@@ -137,6 +150,7 @@ ConstantsFile read_constants_file(const std::string& path) {
   }
   return c;
 }
+}  // namespace
 
 std::string format_constants_file(const ConstantsFile& c) {
   std::string s;

@@ -1,10 +1,15 @@
 #include "toml_fields.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
-#include <fstream>
+#include <cstdlib>
+#include <limits>
 #include <sstream>
 
 #include "regolith/model/parameters.h"
+#include "regolith/util/errors.h"
+#include "regolith/util/input_file.h"
 
 namespace regolith::cases::detail {
 
@@ -21,6 +26,16 @@ std::string type_name(const Value& v) {
     case toml::value_t::empty: return "empty";
     default: return "a date or time";
   }
+}
+
+// The literal of a number as the file spells it, without TOML's digit separators.
+std::string literal_text(const Value& v) {
+  const auto& loc = v.location();
+  const std::string& line = loc.line_str();
+  const std::size_t at = loc.column() > 0 ? loc.column() - 1 : 0;
+  std::string s = at < line.size() ? line.substr(at, loc.region()) : std::string();
+  s.erase(std::remove(s.begin(), s.end(), '_'), s.end());
+  return s;
 }
 
 std::string where(const std::string& file, int line) {
@@ -97,15 +112,40 @@ std::optional<bool> TableReader::optional_bool(const std::string& key) {
   return v->as_boolean();
 }
 
+double TableReader::number_value(const Value& v, const std::string& f) const {
+  if (!v.is_integer() && !v.is_floating())
+    fail_at(v, f, "is " + type_name(v) + "; expected a number");
+  // toml11 reads with a stream, which clamps an out-of-range literal to the largest value (or
+  // rounds it to 0) without a word: read the literal itself again.
+  const std::string literal = literal_text(v);
+  errno = 0;
+  char* end = nullptr;
+  const double x = std::strtod(literal.c_str(), &end);
+  const bool whole = !literal.empty() && end == literal.c_str() + literal.size();
+  if (v.is_floating()) {
+    if (whole && errno == ERANGE && (std::isinf(x) || x == 0.0))
+      fail_at(v, f, literal + " is out of the range of a double (magnitude up to 1.8e308, "
+                    "down to 4.9e-324, or 0)");
+    const double got = v.as_floating();
+    if (!std::isfinite(got)) fail_at(v, f, "= " + model::message_number(got) + " is not finite");
+    return got;
+  }
+  const auto got = v.as_integer();
+  if (got == std::numeric_limits<toml::integer>::max() ||
+      got == std::numeric_limits<toml::integer>::min()) {
+    errno = 0;
+    std::strtoll(literal.c_str(), &end, 0);
+    if (errno == ERANGE)
+      fail_at(v, f, literal + " is out of the range of a 64-bit integer (write it as a "
+                    "float, e.g. 1e19)");
+  }
+  return static_cast<double>(got);
+}
+
 std::optional<double> TableReader::optional_number(const std::string& key) {
   const Value* v = find(key);
   if (!v) return std::nullopt;
-  double x = 0.0;
-  if (v->is_integer()) x = static_cast<double>(v->as_integer());
-  else if (v->is_floating()) x = v->as_floating();
-  else fail_at(*v, field(key), "is " + type_name(*v) + "; expected a number");
-  if (!std::isfinite(x)) fail_at(*v, field(key), "= " + model::message_number(x) + " is not finite");
-  return x;
+  return number_value(*v, field(key));
 }
 
 double TableReader::required_number(const std::string& key) {
@@ -216,9 +256,99 @@ void TableReader::reject_unknown(const std::vector<std::string>& accepted) const
   fail_at(*first_value, field(*first_key), "is not a known key; accepted: " + list);
 }
 
-Value parse_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CaseFileError(path + ": cannot be read");
+namespace {
+
+// Bounds that the schemas allow many times over, checked before toml11 sees the text: its parse
+// time grows with the values on a line times the line's length (each value keeps a copy of its
+// line), so that a 1 MB array on one line takes minutes; and its parser recurses once per level
+// of nesting.
+constexpr std::size_t kMaxTomlBytes = 64 * 1024;   // forty times the largest shipped file
+constexpr std::size_t kMaxLineBytes = 4096;        // ten times the longest shipped line (a note)
+constexpr int kMaxNesting = 4;                      // the covariance: an array of arrays
+constexpr int kMaxArrayValues = 16;                 // the covariance: 3 rows of 3
+
+[[noreturn]] void too_big(const std::string& path, int line, const std::string& what) {
+  throw CaseFileError(where(path, line) + ": " + what);
+}
+
+// Walks the text once with just enough of TOML's grammar (strings, comments, table headers) to
+// see its nesting and array lengths.
+void check_shape(std::string_view text, const std::string& path) {
+  if (text.size() > kMaxTomlBytes)
+    throw CaseFileError(path + " is " + std::to_string(text.size()) + " bytes; a file of this "
+                        "schema is a few kilobytes (at most " + std::to_string(kMaxTomlBytes) +
+                        " accepted)");
+  struct Level {
+    char close;
+    int values;
+  };
+  std::vector<Level> open;
+  int line = 1;
+  std::size_t line_start = 0;
+  char last = '\n';   // the last character that is neither white space nor in a comment
+  auto end_line = [&](std::size_t at) {
+    if (at - line_start > kMaxLineBytes)
+      too_big(path, line, "the line is " + std::to_string(at - line_start) + " bytes long (at most " +
+                              std::to_string(kMaxLineBytes) + " accepted)");
+    ++line;
+    line_start = at + 1;
+  };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      end_line(i);
+      if (open.empty()) last = '\n';
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') continue;
+    if (c == '#' || (c == '[' && open.empty() && last == '\n')) {
+      // A comment or a table header: to the end of the line.
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+      continue;
+    }
+    const bool in_array = !open.empty() && open.back().close == ']';
+    if (in_array && c != ',' && c != ']' && (last == '[' || last == ',') &&
+        ++open.back().values > kMaxArrayValues)
+      too_big(path, line, "an array holds more than " + std::to_string(kMaxArrayValues) +
+                              " values (no field of this schema takes more than 3)");
+    last = c;
+    if (c == '"' || c == '\'') {
+      const std::size_t quotes = text.substr(i, 3) == std::string(3, c) ? 3 : 1;
+      std::size_t j = i + quotes;
+      for (; j < text.size(); ++j) {
+        if (c == '"' && text[j] == '\\') {
+          ++j;
+          if (j < text.size() && text[j] == '\n') end_line(j);
+          continue;
+        }
+        if (text[j] == '\n') {
+          if (quotes == 1) break;   // toml11 names the unterminated string
+          end_line(j);
+        }
+        if (text.compare(j, quotes, text.substr(i, quotes)) == 0) break;
+      }
+      i = std::min(j + quotes - 1, text.size() - 1);
+      continue;
+    }
+    if (c == '[' || c == '{') {
+      open.push_back({c == '[' ? ']' : '}', 0});
+      if (static_cast<int>(open.size()) > kMaxNesting)
+        too_big(path, line, "values are nested more than " + std::to_string(kMaxNesting) +
+                                " deep (no field of this schema is)");
+    } else if ((c == ']' || c == '}') && !open.empty() && open.back().close == c) {
+      open.pop_back();
+    }
+  }
+  if (text.size() - line_start > kMaxLineBytes)
+    too_big(path, line, "the line is " + std::to_string(text.size() - line_start) +
+                            " bytes long (at most " + std::to_string(kMaxLineBytes) + " accepted)");
+}
+
+}  // namespace
+
+Value parse_text(const std::string& text, const std::string& path) {
+  check_shape(text, path);
+  std::istringstream in(text);
   try {
     return toml::parse(in, path);
   } catch (const toml::syntax_error& e) {
@@ -227,6 +357,16 @@ Value parse_file(const std::string& path) {
   } catch (const std::exception& e) {
     throw CaseFileError(path + ": TOML: " + first_line(e.what()));
   }
+}
+
+Value parse_file(const std::string& path) {
+  std::string text;
+  try {
+    text = util::read_input_file(path, "");
+  } catch (const util::InputError& e) {
+    throw CaseFileError(e.what());
+  }
+  return parse_text(text, path);
 }
 
 void check_schema(TableReader& root, const std::string& expected) {

@@ -34,6 +34,9 @@ class TableReader {
   std::optional<std::string> optional_string(const std::string& key);
   std::optional<bool> optional_bool(const std::string& key);
   double required_number(const std::string& key);   // integer or float, finite
+  // A value that must be a number: finite, its literal within the range of a double (or of a
+  // 64-bit integer). Throws at the value, naming `field`.
+  double number_value(const Value& v, const std::string& field) const;
   std::optional<double> optional_number(const std::string& key);
   TableReader sub_table(const std::string& key);
 
@@ -61,8 +64,11 @@ class TableReader {
   std::set<std::string> read_;
 };
 
-// Parses a whole file; a syntax error becomes a CaseFileError with its line.
+// Parses a whole file; a file that is a folder, missing or unreadable, larger or more deeply
+// nested than any file of the schemas, and a syntax error become a CaseFileError naming the file
+// (and the line).
 Value parse_file(const std::string& path);
+Value parse_text(const std::string& text, const std::string& path);
 
 // Checks the root's `schema` key against `expected`.
 void check_schema(TableReader& root, const std::string& expected);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <unistd.h>
@@ -130,6 +131,16 @@ std::string replaced(std::string s, const std::string& from, const std::string& 
   return s.replace(at, from.size(), to);
 }
 
+// The message of reading `text`, which must fail, whatever it starts with.
+std::string rejection_any(const std::string& name, const std::string& text) {
+  try {
+    read_case_file(write_temp(name, text));
+  } catch (const CaseFileError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
 // The message of reading `text`, which must fail.
 std::string rejection(const std::string& name, const std::string& text) {
   const std::string path = write_temp(name, text);
@@ -210,6 +221,65 @@ TEST(CaseFileErrors, MaterialFileAndFolder) {
   EXPECT_EQ(rejection("mixed.toml", mixed),
             "line 18: material.bulk_density: is not a known key; accepted: file");
   EXPECT_THROW(case_files({"/no/such/folder"}), CaseFileError);
+}
+
+TEST(CaseFileErrors, NumbersBeyondADoubleAreNamedNotClamped) {
+  // 1e309 was read as 1.8e308 without a word.
+  EXPECT_EQ(rejection("huge.toml", replaced(kGood, "value = 1190", "value = 1e309")),
+            "line 18: material.bulk_density.value: 1e309 is out of the range of a double "
+            "(magnitude up to 1.8e308, down to 4.9e-324, or 0)");
+  EXPECT_EQ(rejection("tiny.toml", replaced(kGood, "value = 0.12", "value = 1e-400")),
+            "line 13: impact.speed.value: 1e-400 is out of the range of a double "
+            "(magnitude up to 1.8e308, down to 4.9e-324, or 0)");
+  EXPECT_EQ(rejection("int.toml", replaced(kGood, "value = 1190", "value = 99_999_999_999_999_999_999")),
+            "line 18: material.bulk_density.value: 99999999999999999999 is out of the range of a "
+            "64-bit integer (write it as a float, e.g. 1e19)");
+  // The largest double itself is a number.
+  const std::string path = write_temp("max.toml", replaced(kGood, "value = 1190", "value = 1.7976931348623157e308"));
+  EXPECT_EQ(read_case_file(path).material.bulk_density_kgpm3.value, 1.7976931348623157e308);
+}
+
+TEST(CaseFileErrors, DerivedSizesThatOverflowAreNamed) {
+  EXPECT_EQ(rejection("dense.toml", replaced(kGood, "value = 0.016", "value = 1e-320")),
+            "line 10: projectile.volume: the projectile density = inf kg/m^3 follows from the "
+            "values given: must be > 0 and finite");
+}
+
+TEST(CaseFileErrors, AFolderAnEmptyFileAndDevNullAreNamed) {
+  // A folder gave "TOML: std::bad_alloc".
+  const std::string dir = ::testing::TempDir() + "regolith-case-dir-" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  auto message = [](const std::string& p) {
+    try {
+      read_material_file(p);
+    } catch (const CaseFileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message(dir), dir + " is a directory, not a file");
+  EXPECT_EQ(message(dir + "/none.toml"), dir + "/none.toml does not exist");
+  EXPECT_EQ(message("/dev/null"), "/dev/null line 1: schema: is required");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CaseFileErrors, SizesBeyondTheSchemaAreRejectedBeforeParsing) {
+  // A 1 MB array took over 20 s to reject (toml11 copies a value's whole line for each value).
+  const std::string big = std::string(kGood) + "# " + std::string(70000, 'x') + "\n";
+  EXPECT_NE(rejection_any("big.toml", big).find("bytes; a file of this schema is a few kilobytes (at most 65536 accepted)"),
+            std::string::npos);
+  std::string row = "a = [";
+  for (int i = 0; i < 17; ++i) row += "1, ";
+  EXPECT_EQ(rejection("array.toml", std::string(kGood) + row + "]\n"),
+            "line 20: an array holds more than 16 values (no field of this schema takes more than 3)");
+  EXPECT_EQ(rejection("deep.toml", std::string(kGood) + "a = [[[[[1]]]]]\n"),
+            "line 20: values are nested more than 4 deep (no field of this schema is)");
+  EXPECT_EQ(rejection("line.toml", std::string(kGood) + "note = \"" + std::string(5000, 'n') + "\"\n"),
+            "line 20: the line is 5009 bytes long (at most 4096 accepted)");
+  // Brackets and commas inside strings and comments are not values.
+  const std::string path = write_temp("strings.toml", replaced(kGood, "source = \"s\" }\n\n[impact]",
+                                                            "source = \"[[[[[,,,,]]\" } # [[[[[\n\n[impact]"));
+  EXPECT_NO_THROW(read_case_file(path));
 }
 
 }  // namespace

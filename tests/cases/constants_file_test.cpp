@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <fstream>
 #include <unistd.h>
 
@@ -100,6 +101,48 @@ TEST(ConstantsFile, BadFilesRejected) {
 
 TEST(ConstantsFile, UnwritableFolderIsAnError) {
   EXPECT_THROW(write_constants_file("/no/such/folder/c.toml", example()), CaseFileError);
+}
+
+TEST(ConstantsFile, HugeArraysAndNumbersAreRejectedAtOnce) {
+  // A covariance of 250,000 values (1 MB on one line) took over 20 s to reject.
+  std::string cov = "covariance = [";
+  for (int i = 0; i < 250000; ++i) cov += "1.0,";
+  const std::string path = temp_path("huge.toml");
+  std::ofstream(path) << kHead << cov << "]\n";
+  std::string m;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    read_constants_file(path);
+  } catch (const CaseFileError& e) {
+    m = e.what();
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(m, path + " is 1000096 bytes; a file of this schema is a few kilobytes (at most 65536 accepted)");
+  EXPECT_LT(s, 1.0);   // a read of 1 MB and a scan; 1 s leaves room for a loaded machine
+  EXPECT_EQ(rejection("cov.toml", kHead + "covariance = [[1,0,0],[0,1,0],[0,0,1],[0,0,0],[0,0,0],[0,0,0]]\n"),
+            "line 6: scaling.covariance: must be an array of 3 rows of 3 numbers");
+  EXPECT_EQ(rejection("e309.toml", kHead + "covariance = [[1e309, 0, 0], [0, 1, 0], [0, 0, 1]]\n"),
+            "line 6: scaling.covariance[0][0]: 1e309 is out of the range of a double (magnitude up to "
+            "1.8e308, down to 4.9e-324, or 0)");
+  EXPECT_EQ(rejection("alpha.toml", "schema = \"regolith-constants-1\"\n[scaling]\nalpha = 1e309\n"),
+            "line 3: scaling.alpha: 1e309 is out of the range of a double (magnitude up to "
+            "1.8e308, down to 4.9e-324, or 0)");
+}
+
+TEST(ConstantsFile, AFolderIsNamed) {
+  // A folder gave "TOML: std::bad_alloc".
+  try {
+    read_constants_file(::testing::TempDir());
+    ADD_FAILURE() << "a folder was read";
+  } catch (const CaseFileError& e) {
+    EXPECT_EQ(std::string(e.what()), ::testing::TempDir() + " is a directory, not a file");
+  }
+}
+
+TEST(ConstantsFile, SummaryPointsAreAWholeNumber) {
+  const std::string text = kHead + "[summary]\npoints = 1e300\nfr_min = 3\nfr_max = 10\nresidual_sigma = 0.1\n";
+  EXPECT_EQ(rejection("points.toml", text),
+            "line 7: summary.points: points = 1e+300 is out of range: a whole number in [0, 1e9]");
 }
 
 }  // namespace

@@ -69,8 +69,14 @@ struct MissionCase {
 };
 
 // Reads one case file; a `[material] file = "..."` is resolved relative to the case file's folder.
+// A folder, a missing or unreadable file, a file larger or more deeply nested than the schema
+// allows many times over (64 KiB, 4 KiB a line), and a number beyond the range of a double are
+// CaseFileErrors like any other.
 MissionCase read_case_file(const std::string& path);
 MaterialCase read_material_file(const std::string& path);
+// The same from a file's text; `source` names it in messages (and locates a material file).
+MissionCase parse_case_text(const std::string& text, const std::string& source);
+MaterialCase parse_material_text(const std::string& text, const std::string& source);
 
 // The case files named on the command line: a file is taken as it is, a folder contributes its
 // *.toml files (not its subfolders, where material files live), sorted by name. Throws

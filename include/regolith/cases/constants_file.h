@@ -50,7 +50,12 @@ struct ConstantsFile {
 // Reads and validates a constants file: values positive and finite, covariances symmetric with
 // non-negative diagonals and correlations in [-1, 1]. scaling.source is set to the file path
 // (or the file's `source` when it has one). Throws CaseFileError with file, line and field.
+// A folder, a missing or unreadable file, and a file larger or more deeply nested than the schema
+// allows many times over (64 KiB, 4 KiB a line, arrays of at most 16 values) are CaseFileErrors
+// too; a number whose literal lies beyond the range of a double is named, not clamped.
 ConstantsFile read_constants_file(const std::string& path);
+// The same from a file's text; `source` names it in messages.
+ConstantsFile parse_constants_text(const std::string& text, const std::string& source);
 
 // The file's text (numbers in their shortest round-trip form).
 std::string format_constants_file(const ConstantsFile& c);
