@@ -20,6 +20,7 @@
 #include "regolith/dem/liggghts_run.h"
 #include "regolith/model/parameters.h"
 #include "regolith/model/prediction.h"
+#include "regolith/util/input_file.h"
 
 namespace regolith::cli {
 
@@ -103,17 +104,9 @@ Format format_flag(const po::variables_map& vm) {
   return f;
 }
 
-std::string read_file(const std::string& path, const std::string& flag) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(flag + " = " + path + " cannot be read");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
 dem::Bed load_bed(const std::string& path, const std::string& flag = "--bed") {
   try {
-    return dem::parse_bed(read_file(path, flag));
+    return dem::parse_bed(util::read_input_file(path, flag));
   } catch (const std::runtime_error& e) {
     if (dynamic_cast<const InputError*>(&e)) throw;
     throw InputError(flag + " = " + path + ": " + e.what());

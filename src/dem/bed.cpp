@@ -9,6 +9,8 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <unordered_map>
 
 namespace regolith::dem {
 
@@ -205,25 +207,46 @@ std::string shortest_number(double v) {
   return std::string(buf, r.ptr);
 }
 
-std::uint64_t fnv1a64(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
+namespace {
+std::uint64_t fnv1a64_from(std::uint64_t h, std::string_view s) {
   for (unsigned char c : s) {
     h ^= c;
-    h *= 1099511628211ull;
+    h *= 1099511628211ull;   // the 64-bit FNV prime
   }
   return h;
+}
+}  // namespace
+
+std::uint64_t fnv1a64(std::string_view s) { return fnv1a64_from(14695981039346656037ull, s); }
+
+std::uint64_t bed_checksum(std::string_view body, int version) {
+  // Versions 1 and 2 were written with a mistyped offset basis (a digit short); they keep it so
+  // that their files still read.
+  return fnv1a64_from(version <= 2 ? 1469598103934665603ull : 14695981039346656037ull, body);
 }
 
 namespace {
 
 const char* kMagic = "# regolith dem bed v";
 
+// Every number of a bed file is finite: the writer never writes inf or nan, and a bead at
+// infinity or with a NaN coordinate would only fail much later, inside the engine.
 double parse_num(const std::string& key, const std::string& text) {
   double v = 0.0;
   const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (r.ec != std::errc() || r.ptr != text.data() + text.size())
+  if (r.ec != std::errc() || r.ptr != text.data() + text.size() || text.empty())
     throw std::runtime_error("bed file: " + key + " = '" + text + "' is not a number");
+  if (!std::isfinite(v)) throw std::runtime_error("bed file: " + key + " = " + text + " is not finite");
   return v;
+}
+
+// A count or a step number: a whole number in [lo, hi].
+std::int64_t parse_whole(const std::string& key, const std::string& text, double lo, double hi) {
+  const double v = parse_num(key, text);
+  if (!(v >= lo && v <= hi && v == std::floor(v)))
+    throw std::runtime_error("bed file: " + key + " = " + text + " is out of range: a whole number in [" +
+                             shortest_number(lo) + ", " + shortest_number(hi) + "]");
+  return static_cast<std::int64_t>(v);
 }
 
 std::uint64_t parse_u64(const std::string& key, const std::string& text) {
@@ -302,6 +325,139 @@ void read_springs(std::istream& in, const std::string& name, std::size_t beads, 
   read_section(in, name, "i,xi_x,xi_y,xi_z", 4, [&](const std::vector<double>& x, const std::string& what) {
     v.push_back({bead_index(what, x[0], beads), {x[1], x[2], x[3]}});
   });
+}
+
+// Geometry bounds that keep the engine's arithmetic in range (its cell grid is sized from the
+// bed's extent in bead diameters); far beyond any scene the DEM is meant for.
+constexpr double kMaxBeads = 1e7;                // 15 GB of engine state
+constexpr double kMinBeadDiameterM = 1e-5, kMaxBeadDiameterM = 10.0;
+constexpr double kMaxContainerBeads = 1e4;       // container diameter in bead diameters
+constexpr double kMaxHeightBeads = 1e5;          // bead height above the floor, in bead diameters
+// A soft-sphere contact stays within a few per cent of a radius (docs/dem.md: mean overlaps
+// below 1e-2 of a diameter); a bead that overlaps a neighbour, the floor or the wall by a fifth of
+// its radius was never simulated there (a duplicated row overlaps by all of it).
+constexpr double kMaxOverlapRatio = 0.2;
+// Far above any speed of a slow impact (the engine is sized for v_c of a few m/s): beyond it a
+// bead crosses its own radius in a few steps and the contact forces lose their meaning.
+constexpr double kMaxSpeedMps = 1e3;
+
+std::string without_cr(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i)
+    if (!(text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n')) out += text[i];
+  return out;
+}
+
+// A line quoted in a message: control bytes shown as \xNN, and cut after 80 characters.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size() && i < 80; ++i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (c < 0x20 || c == 0x7f) {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    } else {
+      out += s[i];
+    }
+  }
+  if (s.size() > 80) out += "...";
+  return out;
+}
+
+void check_scene_scale(const Scene& s) {
+  const double d = s.bead_diameter_m;
+  if (!(d >= kMinBeadDiameterM && d <= kMaxBeadDiameterM))
+    throw std::runtime_error("bed file: bead_diameter_m = " + shortest_number(d) + " is out of range; accepted: " +
+                             shortest_number(kMinBeadDiameterM) + " to " + shortest_number(kMaxBeadDiameterM) + " m");
+  if (!(s.container_diameter_m <= kMaxContainerBeads * d))
+    throw std::runtime_error("bed file: container_diameter_m = " + shortest_number(s.container_diameter_m) +
+                             " is out of range; accepted: up to " + shortest_number(kMaxContainerBeads) +
+                             " bead diameters (" + shortest_number(kMaxContainerBeads * d) + " m)");
+  if (!(s.bed_depth_m <= kMaxHeightBeads * d))
+    throw std::runtime_error("bed file: bed_depth_m = " + shortest_number(s.bed_depth_m) +
+                             " is out of range; accepted: up to " + shortest_number(kMaxHeightBeads) + " bead diameters");
+  if (!(s.projectile_diameter_m >= d && s.projectile_diameter_m <= s.container_diameter_m))
+    throw std::runtime_error("bed file: projectile_diameter_m = " + shortest_number(s.projectile_diameter_m) +
+                             " is out of range; accepted: one bead diameter to the container's diameter");
+}
+
+// Inside the container, up to a soft contact's overlap with its wall or floor.
+void check_inside(const Scene& s, double x, double y, double z, double r, const std::string& what) {
+  const double rc = 0.5 * s.container_diameter_m, tol = kMaxOverlapRatio * r;
+  if (!(std::hypot(x, y) + r <= rc + tol))
+    throw std::runtime_error("bed file: " + what + " at x = " + shortest_number(x) + ", y = " + shortest_number(y) +
+                             " m lies outside the container (radius " + shortest_number(rc) + " m)");
+  if (!(z - r >= -tol && z <= kMaxHeightBeads * s.bead_diameter_m))
+    throw std::runtime_error("bed file: " + what + " at z = " + shortest_number(z) +
+                             " m is out of range; accepted: on the floor (z >= r) up to " +
+                             shortest_number(kMaxHeightBeads) + " bead diameters above it");
+}
+
+void check_speed(double vx, double vy, double vz, double wx, double wy, double wz, double r,
+                 const std::string& what) {
+  if (!(std::sqrt(vx * vx + vy * vy + vz * vz) <= kMaxSpeedMps) ||
+      !(std::sqrt(wx * wx + wy * wy + wz * wz) * r <= kMaxSpeedMps))
+    throw std::runtime_error("bed file: " + what + " moves or spins faster than " + shortest_number(kMaxSpeedMps) +
+                             " m/s (at its surface)");
+}
+
+void check_bead(const Scene& s, const Beads& b, std::size_t i) {
+  const std::string what = "bead row " + std::to_string(i + 1);
+  const double lo = 0.5 * s.bead_diameter_m * (1.0 - s.bead_size_spread);
+  const double hi = 0.5 * s.bead_diameter_m * (1.0 + s.bead_size_spread);
+  // 1e-12: the rounding of r = d/2 (1 + spread (2u - 1)) at its ends.
+  if (!(b.r[i] >= lo * (1.0 - 1e-12) && b.r[i] <= hi * (1.0 + 1e-12)))
+    throw std::runtime_error("bed file: " + what + ": r = " + shortest_number(b.r[i]) +
+                             " m is out of range; accepted: " + shortest_number(lo) + " to " + shortest_number(hi) +
+                             " m (bead_diameter_m / 2 (1 +/- bead_size_spread))");
+  check_inside(s, b.x[i], b.y[i], b.z[i], b.r[i], what);
+  check_speed(b.vx[i], b.vy[i], b.vz[i], b.wx[i], b.wy[i], b.wz[i], b.r[i], what);
+}
+
+void check_projectile(const Scene& s, const Body& p) {
+  // The projectile is the scene's (to the rounding of a printed number).
+  const auto same = [](double a, double b) { return std::fabs(a - b) <= 1e-12 * std::fabs(b); };
+  if (!same(2.0 * p.radius_m, s.projectile_diameter_m) || !same(p.mass_kg, s.projectile_mass_kg))
+    throw std::runtime_error("bed file: projectile radius " + shortest_number(p.radius_m) + " m and mass " +
+                             shortest_number(p.mass_kg) + " kg are not the scene's (projectile_diameter_m / 2 = " +
+                             shortest_number(0.5 * s.projectile_diameter_m) + ", projectile_mass_kg = " +
+                             shortest_number(s.projectile_mass_kg) + ")");
+  check_inside(s, p.pos.x, p.pos.y, p.pos.z, p.radius_m, "projectile");
+  check_speed(p.vel.x, p.vel.y, p.vel.z, p.omega.x, p.omega.y, p.omega.z, p.radius_m, "projectile");
+}
+
+// No two beads overlap by more than kMaxOverlapRatio of the smaller radius: a hash grid of cells
+// one largest diameter wide, each bead checked against the 27 cells around it.
+void check_no_overlaps(const Scene& s, const Beads& b) {
+  const double cell = s.bead_diameter_m * (1.0 + s.bead_size_spread);
+  const double rc = 0.5 * s.container_diameter_m;
+  auto key = [&](double x, double y, double z) {
+    // Coordinates are bounded (check_inside): each index fits in 21 bits.
+    const auto ix = static_cast<std::uint64_t>(std::floor((x + rc) / cell) + 1.0);
+    const auto iy = static_cast<std::uint64_t>(std::floor((y + rc) / cell) + 1.0);
+    const auto iz = static_cast<std::uint64_t>(std::floor(z / cell) + 2.0);
+    return (ix << 42) | (iy << 21) | iz;
+  };
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
+  for (std::size_t i = 0; i < b.size(); ++i) grid[key(b.x[i], b.y[i], b.z[i])].push_back(static_cast<std::uint32_t>(i));
+  for (std::size_t i = 0; i < b.size(); ++i)
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = grid.find(key(b.x[i] + dx * cell, b.y[i] + dy * cell, b.z[i] + dz * cell));
+          if (it == grid.end()) continue;
+          for (std::uint32_t j : it->second) {
+            if (j <= i) continue;
+            const double ex = b.x[i] - b.x[j], ey = b.y[i] - b.y[j], ez = b.z[i] - b.z[j];
+            const double limit = b.r[i] + b.r[j] - kMaxOverlapRatio * std::min(b.r[i], b.r[j]);
+            if (ex * ex + ey * ey + ez * ez < limit * limit)
+              throw std::runtime_error("bed file: bead rows " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
+                                       " overlap by more than " + shortest_number(kMaxOverlapRatio) +
+                                       " of a radius (a duplicated row, or beads never simulated there)");
+          }
+        }
 }
 
 }  // namespace
@@ -396,29 +552,37 @@ std::string serialize_bed(const Bed& b) {
       out += joined({tr[k].t, tr[k].z, tr[k].v, tr[k].a});
     });
   }
-  const int version = resumable ? 2 : 1;
+  const int version = resumable ? Bed::kCheckpointVersion : Bed::kBedVersion;
   char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a64(body)));
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(bed_checksum(body, version)));
   return std::string(kMagic) + std::to_string(version) + "\n# checksum = fnv1a64:" + hex + "\n" + body;
 }
 
-Bed parse_bed(const std::string& text) {
+Bed parse_bed(const std::string& file_text) {
+  // A file that went through a tool writing CRLF line ends reads as the LF file it was written
+  // as (the checksum is of that).
+  const std::string text = file_text.find("\r\n") == std::string::npos ? file_text : without_cr(file_text);
   std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line) || line.rfind(kMagic, 0) != 0)
-    throw std::runtime_error("not a regolith dem bed file (first line must be '" + std::string(kMagic) + "1')");
-  const std::string version = line.substr(std::string(kMagic).size());
-  if (version != "1" && version != "2")
-    throw std::runtime_error("bed file version " + version + " is not supported; this build reads versions 1 and " +
-                             std::to_string(Bed::kVersion));
+    throw std::runtime_error("not a regolith dem bed file (first line must be '" + std::string(kMagic) + "N')");
+  const std::string version_text = line.substr(std::string(kMagic).size());
+  int version = 0;
+  for (int v = 1; v <= Bed::kCheckpointVersion; ++v)
+    if (version_text == std::to_string(v)) version = v;
+  if (version == 0)
+    throw std::runtime_error("bed file version " + printable(version_text) +
+                             " is not supported; this build reads versions 1 to " +
+                             std::to_string(Bed::kCheckpointVersion));
   if (!std::getline(in, line) || line.rfind("# checksum = fnv1a64:", 0) != 0)
     throw std::runtime_error("bed file: checksum line missing");
   const std::string want = line.substr(std::string("# checksum = fnv1a64:").size());
-  const std::size_t body_at = static_cast<std::size_t>(in.tellg());
+  const std::size_t body_at = in.eof() ? text.size() : static_cast<std::size_t>(in.tellg());
   char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a64(text.substr(body_at))));
+  std::snprintf(hex, sizeof hex, "%016llx",
+                static_cast<unsigned long long>(bed_checksum(std::string_view(text).substr(body_at), version)));
   if (want != hex)
-    throw std::runtime_error("bed file: checksum mismatch (file says " + want + ", content gives " + hex +
+    throw std::runtime_error("bed file: checksum mismatch (file says " + printable(want) + ", content gives " + hex +
                              "): the file is damaged or was edited");
   Bed b;
   std::map<std::string, std::string> kv;
@@ -429,7 +593,7 @@ Bed parse_bed(const std::string& text) {
     if (eq == std::string::npos) throw std::runtime_error("bed file: line '" + line + "' is not 'key = value'");
     const std::string k = line.substr(0, eq), v = line.substr(eq + 3);
     if (k == "beads") {
-      count = static_cast<std::size_t>(parse_num(k, v));
+      count = static_cast<std::size_t>(parse_whole(k, v, 1.0, kMaxBeads));
       have_count = true;
       break;
     }
@@ -447,12 +611,16 @@ Bed parse_bed(const std::string& text) {
   b.seed = parse_u64("seed", get("seed"));
   b.settled = get("settled") == "true";
   b.settle_time_s = parse_num("settle_time_s", get("settle_time_s"));
-  b.steps = static_cast<std::int64_t>(parse_num("steps", get("steps")));
+  b.steps = parse_whole("steps", get("steps"), 0.0, 9e18);
   b.measures.surface_top_m = parse_num("surface_top_m", get("surface_top_m"));
   b.measures.surface_mean_m = parse_num("surface_mean_m", get("surface_mean_m"));
   b.measures.packing_fraction = parse_num("packing_fraction", get("packing_fraction"));
   b.measures.mean_overlap_ratio = parse_num("mean_overlap_ratio", get("mean_overlap_ratio"));
   for (auto& [k, p] : scene_fields(b.scene)) *p = parse_num(k, get(k));
+  // The scene first: the rows are checked against it.
+  if (auto e = b.scene.check(); !e.empty()) throw std::runtime_error("bed file: " + e);
+  check_scene_scale(b.scene);
+  if (!(b.gravity_mps2 > 0.0)) throw std::runtime_error("bed file: gravity_mps2 = " + get("gravity_mps2") + " must be > 0");
   if (kv.count("projectile")) {
     std::vector<double> v;
     std::istringstream ps(kv["projectile"]);
@@ -462,18 +630,16 @@ Bed parse_bed(const std::string& text) {
     Body p;
     p.pos = {v[0], v[1], v[2]}, p.vel = {v[3], v[4], v[5]}, p.omega = {v[6], v[7], v[8]};
     p.radius_m = v[9], p.mass_kg = v[10];
+    check_projectile(b.scene, p);
     b.projectile = p;
     b.time_s = parse_num("time_s", get("time_s"));
   }
-  const bool resumable = version == "2";
+  const bool resumable = version == Bed::kCheckpointVersion || version == 2;
   if (resumable) {
-    if (!b.projectile) throw std::runtime_error("bed file: a version 2 checkpoint needs the key projectile");
+    if (!b.projectile) throw std::runtime_error("bed file: a version " + std::to_string(version) + " checkpoint needs the key projectile");
     ContactState c;
     ImpactProgress m;
-    const double steps = parse_num("simulated_steps", get("simulated_steps"));
-    if (!(steps >= 0.0 && steps == std::floor(steps) && steps < 9.2e18))
-      throw std::runtime_error("bed file: simulated_steps = " + get("simulated_steps") + " is not a step count");
-    c.steps = static_cast<std::int64_t>(steps);
+    c.steps = parse_whole("simulated_steps", get("simulated_steps"), 0.0, 9e18);
     const std::vector<double> pf = numbers("projectile_force", get("projectile_force"), 6);
     c.projectile_force = {pf[0], pf[1], pf[2]}, c.projectile_torque = {pf[3], pf[4], pf[5]};
     const std::vector<double> fl = numbers("projectile_floor_spring", get("projectile_floor_spring"), 3);
@@ -507,11 +673,14 @@ Bed parse_bed(const std::string& text) {
     for (int c = 0; c < 10; ++c) {
       const std::size_t end = c < 9 ? line.find(',', at) : line.size();
       if (end == std::string::npos) throw std::runtime_error("bed file: bead row " + std::to_string(i + 1) + " has fewer than 10 numbers");
-      v[c] = parse_num("bead row " + std::to_string(i + 1), line.substr(at, end - at));
+      static const char* const names[10] = {"x", "y", "z", "r", "vx", "vy", "vz", "wx", "wy", "wz"};
+      v[c] = parse_num("bead row " + std::to_string(i + 1) + ": " + names[c], line.substr(at, end - at));
       at = end + 1;
     }
     b.beads.add({v[0], v[1], v[2]}, v[3], {v[4], v[5], v[6]}, {v[7], v[8], v[9]});
+    check_bead(b.scene, b.beads, i);
   }
+  check_no_overlaps(b.scene, b.beads);
   if (resumable) {
     ContactState& c = *b.contacts;
     read_section(in, "bead_forces", "fx,fy,fz,tx,ty,tz", 6, [&](const std::vector<double>& x, const std::string&) {
@@ -533,9 +702,12 @@ Bed parse_bed(const std::string& text) {
       b.impact->trace.push_back({x[0], x[1], x[2], x[3]});
     });
     if (b.impact->trace.empty()) throw std::runtime_error("bed file: a version 2 checkpoint's trace has no rows");
-    if (std::getline(in, line)) throw std::runtime_error("bed file: unexpected line after the trace: '" + line + "'");
+    if (std::getline(in, line)) throw std::runtime_error("bed file: unexpected line after the trace: '" + printable(line) + "'");
+  } else if (std::getline(in, line)) {
+    throw std::runtime_error("bed file: unexpected line after the " + std::to_string(count) +
+                             " bead rows announced by 'beads = " + std::to_string(count) + "': '" +
+                             printable(line) + "'");
   }
-  if (auto e = b.scene.check(); !e.empty()) throw std::runtime_error("bed file: " + e);
   return b;
 }
 

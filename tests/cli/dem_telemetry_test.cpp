@@ -190,6 +190,7 @@ TEST(DemTelemetry, LiggghtsReadBackGoesThroughTheTelemetryLayer) {
   const fs::path dir = scratch("readback");
   dem::Bed bed;
   bed.scene = dem::small_scene();
+  bed.scene.container_diameter_m = 0.16;   // the 11 x 11 grid's corners inside the wall
   bed.gravity_mps2 = 9.81;
   const double d = bed.scene.bead_diameter_m;
   for (int i = -5; i <= 5; ++i)

@@ -53,46 +53,177 @@ TEST(PrepareBed, SameSeedSameBedAndTheFileRoundTrips) {
   EXPECT_EQ(serialize_bed(back), text);
 }
 
-TEST(BedFile, DamageAndWrongVersionAreRejected) {
-  Bed quick;   // a valid bed without a preparation
+// A valid bed without a preparation: five beads in a row on the floor.
+Bed quick_bed() {
+  Bed quick;
   quick.scene = tiny_scene();
   for (int i = 0; i < 5; ++i) quick.beads.add({0.011 * i - 0.022, 0.0, 0.005}, 0.005);
+  return quick;
+}
+
+// The body of a bed file (everything after the checksum line).
+std::string body_of(const std::string& text) {
+  return text.substr(text.find('\n', text.find("# checksum")) + 1);
+}
+
+// A file of the given version around `body`, its checksum made to match (as a deliberate edit
+// would leave it).
+std::string with_checksum(int version, const std::string& body) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(bed_checksum(body, version)));
+  return "# regolith dem bed v" + std::to_string(version) + "\n# checksum = fnv1a64:" + hex + "\n" + body;
+}
+
+std::string reason(const std::string& text) {
+  try {
+    parse_bed(text);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+// The quick bed's body with its bead row k (0-based) replaced.
+std::string with_row(int k, const std::string& row) {
+  std::string body = body_of(serialize_bed(quick_bed()));
+  std::size_t at = body.find("x,y,z,r,vx,vy,vz,wx,wy,wz\n") + 26;
+  for (int i = 0; i < k; ++i) at = body.find('\n', at) + 1;
+  body.replace(at, body.find('\n', at) - at, row);
+  return body;
+}
+
+TEST(BedFile, DamageAndWrongVersionAreRejected) {
+  const Bed quick = quick_bed();
   std::string text = serialize_bed(quick);
   EXPECT_EQ(parse_bed(text).beads.x, quick.beads.x);
   std::string damaged = text;
   damaged[damaged.size() - 3] = damaged[damaged.size() - 3] == '1' ? '2' : '1';
-  EXPECT_THROW(
-      {
-        try {
-          parse_bed(damaged);
-        } catch (const std::runtime_error& e) {
-          EXPECT_NE(std::string(e.what()).find("checksum mismatch"), std::string::npos);
-          throw;
-        }
-      },
-      std::runtime_error);
-  std::string v3 = text;
-  v3.replace(v3.find("bed v1"), 6, "bed v3");
-  EXPECT_THROW(parse_bed(v3), std::runtime_error);
-  // A prepared bed relabelled version 2 (a resumable checkpoint) lacks what version 2 carries.
-  std::string v2 = text;
-  v2.replace(v2.find("bed v1"), 6, "bed v2");
-  EXPECT_THROW(parse_bed(v2), std::runtime_error);
+  EXPECT_NE(reason(damaged).find("checksum mismatch"), std::string::npos) << reason(damaged);
+  std::string v5 = text;
+  v5.replace(v5.find("bed v3"), 6, "bed v5");
+  EXPECT_NE(reason(v5).find("version 5 is not supported; this build reads versions 1 to 4"), std::string::npos)
+      << reason(v5);
+  // A prepared bed relabelled a resumable checkpoint lacks what a checkpoint carries.
+  EXPECT_NE(reason(with_checksum(4, body_of(text))).find("needs the key projectile"), std::string::npos);
+  EXPECT_NE(reason(with_checksum(2, body_of(text))).find("needs the key projectile"), std::string::npos);
   EXPECT_THROW(parse_bed("hello"), std::runtime_error);
   // A consistent file (checksum recomputed) with a seed that is not a number: named, not a crash.
-  const std::size_t body_at = text.find('\n', text.find("# checksum")) + 1;
-  std::string body = text.substr(body_at);
+  std::string body = body_of(text);
   const std::size_t seed_at = body.find("\nseed = ") + 1;
   body.replace(seed_at, body.find('\n', seed_at) - seed_at, "seed = x1");
+  EXPECT_NE(reason(with_checksum(3, body)).find("seed = 'x1'"), std::string::npos) << reason(with_checksum(3, body));
+}
+
+TEST(BedFile, ChecksumIsFnv1a64WithItsOffsetBasisFromVersion3On) {
+  // The reference values of FNV-1a 64 (the empty string gives the offset basis itself).
+  EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ull);
+  EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cull);
+  EXPECT_EQ(fnv1a64("foobar"), 0x85944171f73967e8ull);
+  EXPECT_EQ(bed_checksum("a", 3), fnv1a64("a"));
+  EXPECT_EQ(bed_checksum("a", 4), fnv1a64("a"));
+  // Versions 1 and 2 keep the basis they were written with, a digit short.
+  EXPECT_EQ(bed_checksum("", 1), 1469598103934665603ull);
+  EXPECT_EQ(bed_checksum("", 2), 1469598103934665603ull);
+  // A new file is version 3 with the corrected checksum.
+  const std::string text = serialize_bed(quick_bed());
   char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a64(body)));
-  const std::string bad_seed = "# regolith dem bed v1\n# checksum = fnv1a64:" + std::string(hex) + "\n" + body;
-  try {
-    parse_bed(bad_seed);
-    ADD_FAILURE() << "a non-numeric seed was accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("seed = 'x1'"), std::string::npos) << e.what();
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a64(body_of(text))));
+  EXPECT_EQ(text.substr(0, text.find(body_of(text))),
+            "# regolith dem bed v3\n# checksum = fnv1a64:" + std::string(hex) + "\n");
+}
+
+TEST(BedFile, OlderVersionsStillReadWithTheirOwnChecksum) {
+  const Bed quick = quick_bed();
+  const std::string body = body_of(serialize_bed(quick));
+  // A version 1 file as an older build wrote it: the same body, the old basis.
+  const Bed v1 = parse_bed(with_checksum(1, body));
+  EXPECT_EQ(v1.beads.x, quick.beads.x);
+  EXPECT_EQ(serialize_bed(v1).rfind("# regolith dem bed v3\n", 0), 0u);   // written back as 3
+  // Version 1 with the new checksum (or 3 with the old) is a damaged file.
+  std::string mixed = with_checksum(3, body);
+  mixed.replace(mixed.find("bed v3"), 6, "bed v1");
+  EXPECT_NE(reason(mixed).find("checksum mismatch"), std::string::npos) << reason(mixed);
+
+  // A resumable checkpoint, written as version 4, read as an older build's version 2.
+  Bed cp = quick;
+  Body p;
+  p.pos = {0.0, 0.0, 0.05}, p.vel = {0.0, 0.0, -0.5}, p.radius_m = 0.02, p.mass_kg = cp.scene.projectile_mass_kg;
+  cp.scene.projectile_diameter_m = 0.04;
+  cp.projectile = p;
+  cp.time_s = 1e-3;
+  ContactState c;
+  c.steps = 120;
+  c.force.assign(cp.beads.size(), Vec3{0.0, 0.0, -1e-3});
+  c.torque.assign(cp.beads.size(), Vec3{});
+  c.bead_floor.push_back({2, {1e-7, 0.0, 0.0}});
+  cp.contacts = c;
+  ImpactProgress m;
+  m.velocity_mps = 0.5, m.time_cap_s = 1.0, m.time_step_s = 1e-5, m.status = "interrupted";
+  m.trace = {{0.0, 0.0, 0.5, 9.81}, {1e-4, 5e-5, 0.5, 9.0}};
+  cp.impact = m;
+  const std::string v4 = serialize_bed(cp);
+  EXPECT_EQ(v4.rfind("# regolith dem bed v4\n", 0), 0u);
+  const Bed v2 = parse_bed(with_checksum(2, body_of(v4)));
+  ASSERT_TRUE(v2.contacts && v2.impact && v2.projectile);
+  EXPECT_EQ(v2.contacts->bead_floor.size(), 1u);
+  EXPECT_EQ(v2.impact->trace.size(), 2u);
+  EXPECT_EQ(serialize_bed(v2), v4);
+}
+
+TEST(BedFile, CrlfLineEndsReadAsTheFileWritten) {
+  const std::string text = serialize_bed(quick_bed());
+  std::string crlf;
+  for (char ch : text) crlf += ch == '\n' ? std::string("\r\n") : std::string(1, ch);
+  EXPECT_EQ(parse_bed(crlf).beads.z, quick_bed().beads.z);   // was "version 1\r is not supported"
+}
+
+TEST(BedFile, EveryBeadRowIsValidatedLikeAnyOtherInput) {
+  // Each of these passed the checksum and reached the engine: a segfault in the neighbour lists,
+  // "cannot create std::vector larger than max_size()", a run to the time cap writing NaN cells.
+  auto check = [](const std::string& row, const std::string& want) {
+    const std::string r = reason(with_checksum(3, with_row(2, row)));
+    EXPECT_NE(r.find(want), std::string::npos) << row << ": " << r;
+  };
+  check("0,0,0.005,1e-320,0,0,0,0,0,0", "bead row 3: r = 1e-320 m is out of range; accepted: 0.00475 to 0.00525 m");
+  check("-inf,0,0.005,0.005,0,0,0,0,0,0", "bead row 3: x = -inf is not finite");
+  check("0,0,0.005,0.005,0,0,inf,0,0,0", "bead row 3: vz = inf is not finite");
+  check("0,0,nan,0.005,0,0,0,0,0,0", "bead row 3: z = nan is not finite");
+  check("0,0,0.005,0.005,0,0,-2e3,0,0,0", "bead row 3 moves or spins faster than 1000 m/s");
+  check("0,0,0.005,0.005,0,0,0,1e9,0,0", "bead row 3 moves or spins faster than 1000 m/s");
+  check("0.039,0,0.005,0.005,0,0,0,0,0,0", "bead row 3 at x = 0.039, y = 0 m lies outside the container (radius 0.04 m)");
+  check("0,0,-0.01,0.005,0,0,0,0,0,0", "bead row 3 at z = -0.01 m is out of range");
+  check("0,0,1e9,0.005,0,0,0,0,0,0", "bead row 3 at z = 1e+09 m is out of range");
+  // A row repeated (bead 4 = bead 3), and a bead half inside its neighbour.
+  check("0.011,0,0.005,0.005,0,0,0,0,0,0", "bead rows 3 and 4 overlap by more than 0.2 of a radius");
+  check("0.004,0,0.005,0.005,0,0,0,0,0,0", "bead rows 3 and 4 overlap");
+  // A soft contact's overlap is fine: a micron into the floor and into its neighbour.
+  EXPECT_EQ(reason(with_checksum(3, with_row(2, "0.000001,0,0.004999,0.005,0,0,0,0,0,0"))), "accepted");
+}
+
+TEST(BedFile, TheRowCountIsTheAnnouncedOne) {
+  const std::string body = body_of(serialize_bed(quick_bed()));
+  // A row past `beads = 5` was ignored.
+  const std::string extra = with_checksum(3, body + "0.03,0,0.005,0.005,0,0,0,0,0,0\n");
+  EXPECT_NE(reason(extra).find("unexpected line after the 5 bead rows announced by 'beads = 5'"), std::string::npos)
+      << reason(extra);
+  std::string fewer = body;
+  fewer.replace(fewer.find("beads = 5"), 9, "beads = 6");
+  EXPECT_NE(reason(with_checksum(3, fewer)).find("6 beads announced, 5 found"), std::string::npos);
+  for (const char* n : {"beads = 1e300", "beads = -1", "beads = 2.5", "beads = 0"}) {
+    std::string bad = body;
+    bad.replace(bad.find("beads = 5"), 9, n);
+    EXPECT_NE(reason(with_checksum(3, bad)).find("is out of range: a whole number in [1, 1e+07]"), std::string::npos)
+        << n << ": " << reason(with_checksum(3, bad));
   }
+}
+
+TEST(BedFile, TheSceneIsCheckedBeforeTheRows) {
+  std::string body = body_of(serialize_bed(quick_bed()));
+  const std::size_t at = body.find("bead_diameter_m = ");
+  body.replace(at, body.find('\n', at) - at, "bead_diameter_m = 1e-320");
+  EXPECT_NE(reason(with_checksum(3, body)).find("bead_diameter_m = 1e-320 is out of range; accepted: 1e-05 to 10 m"),
+            std::string::npos)
+      << reason(with_checksum(3, body));
 }
 
 TEST(PrepareBed, PackingFractionOfGlassBeads) {

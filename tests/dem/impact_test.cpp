@@ -242,7 +242,7 @@ TEST(Checkpoint, CarriesVelocitiesSpringsForcesAndTraceAndRoundTripsBitwise) {
   o.velocity_mps = 0.6;
   const ImpactResult r = interrupted_after(30, o, [](const ImpactOptions& q) { return run_impact(tiny_bed(), q); });
   const std::string text = serialize_bed(r.checkpoint);
-  EXPECT_EQ(text.rfind("# regolith dem bed v2\n", 0), 0u);
+  EXPECT_EQ(text.rfind("# regolith dem bed v4\n", 0), 0u);
   const Bed back = parse_bed(text);
   // Every number is written in shortest round-trip form: writing the parsed file again gives the
   // same text, so every bit came back.
@@ -269,9 +269,9 @@ TEST(Checkpoint, CarriesVelocitiesSpringsForcesAndTraceAndRoundTripsBitwise) {
   for (std::size_t i = 0; i < back.beads.size(); ++i) v2 = std::max(v2, back.beads.vz[i] * back.beads.vz[i]);
   EXPECT_GT(v2, 0.0);
   EXPECT_EQ(back.beads.vz, r.checkpoint.beads.vz);
-  // A prepared bed is written as before: version 1, no resume sections.
+  // A prepared bed is written as before (version 3: 1 with the corrected checksum), no resume sections.
   const std::string bed_text = serialize_bed(tiny_bed());
-  EXPECT_EQ(bed_text.rfind("# regolith dem bed v1\n", 0), 0u);
+  EXPECT_EQ(bed_text.rfind("# regolith dem bed v3\n", 0), 0u);
   EXPECT_EQ(bed_text.find("springs_"), std::string::npos);
   EXPECT_FALSE(parse_bed(bed_text).contacts.has_value());
 }
@@ -299,11 +299,11 @@ TEST(Checkpoint, DamagedIncompleteOrNewerIsRejectedWithTheReason) {
   EXPECT_NE(reason(cut).find("springs_bead_wall = N' missing"), std::string::npos) << reason(cut);
   // A row too many in the trace.
   EXPECT_NE(reason(rechecksummed(text + "1,2,3,4\n")).find("unexpected line after the trace"), std::string::npos);
-  std::string v3 = text;
-  v3.replace(v3.find("bed v2"), 6, "bed v3");
-  EXPECT_NE(reason(v3).find("version 3 is not supported"), std::string::npos) << reason(v3);
-  // What a build that reads version 1 only says: the version line stops it.
-  EXPECT_EQ(text.substr(0, text.find('\n')), "# regolith dem bed v2");
+  std::string v5 = text;
+  v5.replace(v5.find("bed v4"), 6, "bed v5");
+  EXPECT_NE(reason(v5).find("version 5 is not supported"), std::string::npos) << reason(v5);
+  // What a build that reads older versions only says: the version line stops it.
+  EXPECT_EQ(text.substr(0, text.find('\n')), "# regolith dem bed v4");
 }
 
 TEST(Impact, FroudeCollapseBetweenEarthAndLowGravity) {

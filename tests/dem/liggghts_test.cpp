@@ -320,7 +320,9 @@ TEST(DemCommandLiggghts, WriteOnlyWritesTheDeckAndTheCommand) {
 
   // An impact deck from a bed file (a grid bed written as a regolith bed).
   const std::string bed_path = (dir / "grid.bed").string();
-  std::ofstream(bed_path) << serialize_bed(grid_bed());
+  Bed grid = grid_bed();
+  grid.scene.container_diameter_m = 0.16;   // the 11 x 11 grid's corners inside the wall
+  std::ofstream(bed_path) << serialize_bed(grid);
   const CliOutcome i = dem_cli({"impact", "--bed", bed_path, "--velocity", "0.5", "--engine", "liggghts",
                                 "--write-only", (dir / "imp").string(), "--quiet"});
   ASSERT_EQ(i.rc, 0) << i.err;

@@ -7,6 +7,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "regolith/dem/scene.h"
@@ -79,8 +80,11 @@ struct ImpactProgress {
 struct Bed {
   // Version 1: a prepared bed (and, before version 2, an impact checkpoint with the projectile
   // only). Version 2: an impact checkpoint that can be resumed (contact springs, forces and the
-  // impact's progress added). serialize_bed writes version 1 whenever there is nothing to resume.
-  static constexpr int kVersion = 2;
+  // impact's progress added). Versions 3 and 4 are 1 and 2 with the checksum's FNV-1a offset
+  // basis corrected (bed_checksum). serialize_bed writes version 3 whenever there is nothing to
+  // resume, else 4; parse_bed reads all four.
+  static constexpr int kBedVersion = 3;
+  static constexpr int kCheckpointVersion = 4;
   Scene scene;
   double gravity_mps2 = 9.81;
   std::uint64_t seed = 1;
@@ -104,16 +108,22 @@ SimulationState checkpoint_state(const Bed& checkpoint);
 
 Bed prepare_bed(const Scene& s, const PrepareOptions& opt);
 
-// Text file: "# regolith dem bed v1", a checksum line (FNV-1a 64 of everything after it), key =
-// value lines, then one bead a row. Version 2 (a resumable checkpoint) adds the impact's keys and,
+// Text file: "# regolith dem bed v3", a checksum line (FNV-1a 64 of everything after it), key =
+// value lines, then one bead a row. Version 4 (a resumable checkpoint) adds the impact's keys and,
 // after the bead rows, sections of spring, force and trace rows (docs/dem.md "Impact"); a build
-// that reads version 1 only rejects it by its version line. parse_bed reads both, throws
-// std::runtime_error naming what is wrong (version, checksum, a key, a section) and never returns
-// a partial bed.
+// that reads older versions only rejects it by its version line. parse_bed reads versions 1 to 4
+// (LF or CRLF line ends), validates every row as any other input (numbers finite; the scene's
+// sizes within the engine's range; bead radii within the scene's spread; beads and projectile
+// inside the container and slower than 1e3 m/s; no two beads overlapping by more than a fifth of
+// a radius; exactly `beads = N` rows), throws std::runtime_error naming what is wrong (version,
+// checksum, a key, a row, a section) and never returns a partial bed.
 std::string serialize_bed(const Bed& b);
 Bed parse_bed(const std::string& text);
 
-std::uint64_t fnv1a64(const std::string& s);
+std::uint64_t fnv1a64(std::string_view s);   // FNV-1a 64, offset basis 14695981039346656037
+// The checksum of a bed file's body for its version: FNV-1a 64 from version 3 on; versions 1 and
+// 2 used the offset basis 1469598103934665603 (a digit short), kept so that they still read.
+std::uint64_t bed_checksum(std::string_view body, int version);
 std::string shortest_number(double v);   // shortest round-trip decimal form
 
 }  // namespace regolith::dem
