@@ -11,6 +11,7 @@ endif()
 option(REGOLITH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(REGOLITH_BUILD_TESTS "Build the test suite" ON)
 option(REGOLITH_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(REGOLITH_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; see tools/fuzz.sh)" OFF)
 
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(Eigen3 REQUIRED NO_MODULE)
@@ -23,6 +24,13 @@ find_package(toml11 REQUIRED)
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(REGOLITH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(REGOLITH_FUZZ)
+  # Every library the targets link is instrumented for coverage and checked by the sanitizers;
+  # only the fuzz executables link libFuzzer's main (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -124,6 +132,10 @@ if(REGOLITH_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(REGOLITH_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(REGOLITH_BUILD_BENCHMARKS)

@@ -66,3 +66,12 @@ add_executable(util_tests
   util/input_file_test.cpp)
 target_link_libraries(util_tests PRIVATE regolith_util GTest::gtest_main)
 gtest_discover_tests(util_tests DISCOVERY_TIMEOUT 60)
+
+# The fuzz targets' corpora (fuzz/corpus/TARGET), replayed by a plain driver: the same target
+# sources as the libFuzzer build of tools/fuzz.sh, no clang needed (docs/cli.md "Fuzzing").
+foreach(t predict_batch invert_batch calibrate_data trace_v1 trace_foreign case_file material_file
+    constants_file bed_file)
+  add_executable(fuzz_replay_${t} ${PROJECT_SOURCE_DIR}/fuzz/${t}.cpp fuzz/replay_main.cpp)
+  target_link_libraries(fuzz_replay_${t} PRIVATE regolith_cli)
+  add_test(NAME fuzz_replay.${t} COMMAND fuzz_replay_${t} ${PROJECT_SOURCE_DIR}/fuzz/corpus/${t})
+endforeach()

@@ -36,7 +36,8 @@ std::string usage() {
          "`predict --constants`.\n\n"
          "DATA.csv: a header and one impact a row, with columns froude,z_stop_over_d, or\n"
          "velocity [m/s],gravity [m/s^2],z_stop [m] (then D is --diameter). Other columns are\n"
-         "ignored.\n\n"
+         "ignored. Comma-separated, LF or CRLF line ends, a UTF-8 byte-order mark allowed; '-'\n"
+         "reads standard input.\n\n"
          "Example:\n"
          "  regolith calibrate sweep.csv --friction-angle 22 --bulk-density 1400 --out lab.toml\n\n";
 }
