@@ -133,8 +133,15 @@ double TableReader::number_value(const Value& v, const std::string& f) const {
   const auto got = v.as_integer();
   if (got == std::numeric_limits<toml::integer>::max() ||
       got == std::numeric_limits<toml::integer>::min()) {
+    // TOML's prefixes 0x, 0o and 0b are the bases 16, 8 and 2.
+    int base = 10;
+    std::string digits = literal;
+    if (digits.size() > 2 && digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'o' || digits[1] == 'b')) {
+      base = digits[1] == 'x' ? 16 : digits[1] == 'o' ? 8 : 2;
+      digits.erase(0, 2);
+    }
     errno = 0;
-    std::strtoll(literal.c_str(), &end, 0);
+    std::strtoll(digits.c_str(), &end, base);
     if (errno == ERANGE)
       fail_at(v, f, literal + " is out of the range of a 64-bit integer (write it as a "
                     "float, e.g. 1e19)");

@@ -129,6 +129,20 @@ TEST(ConstantsFile, HugeArraysAndNumbersAreRejectedAtOnce) {
             "1.8e308, down to 4.9e-324, or 0)");
 }
 
+TEST(ConstantsFile, IntegersBeyondSixtyFourBitsInAnyBaseAreNamed) {
+  // toml11 clamps them to the largest integer without a word.
+  EXPECT_EQ(rejection("oct.toml", "schema = \"regolith-constants-1\"\n[scaling]\nalpha = 0o7777777777777777777777\n"),
+            "line 3: scaling.alpha: 0o7777777777777777777777 is out of the range of a 64-bit integer (write it "
+            "as a float, e.g. 1e19)");
+  EXPECT_EQ(rejection("hex.toml", "schema = \"regolith-constants-1\"\n[scaling]\nalpha = 0x1_0000_0000_0000_0000\n"),
+            "line 3: scaling.alpha: 0x10000000000000000 is out of the range of a 64-bit integer (write it "
+            "as a float, e.g. 1e19)");
+  // The largest one is a number.
+  const std::string path = temp_path("max.toml");
+  std::ofstream(path) << "schema = \"regolith-constants-1\"\n[scaling]\nalpha = 0x7fff_ffff_ffff_ffff\neta = 3.7\nz1_ratio = 0.4\n";
+  EXPECT_EQ(read_constants_file(path).scaling.value.alpha, 9223372036854775807.0);
+}
+
 TEST(ConstantsFile, AFolderIsNamed) {
   // A folder gave "TOML: std::bad_alloc".
   try {
