@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <sstream>
@@ -274,8 +275,34 @@ constexpr std::size_t kMaxLineBytes = 4096;        // ten times the longest ship
 constexpr int kMaxNesting = 4;                      // the covariance: an array of arrays
 constexpr int kMaxArrayValues = 16;                 // the covariance: 3 rows of 3
 
-[[noreturn]] void too_big(const std::string& path, int line, const std::string& what) {
+[[noreturn]] void reject(const std::string& path, int line, const std::string& what) {
   throw CaseFileError(where(path, line) + ": " + what);
+}
+
+// The offset of the first byte that does not begin or continue a valid UTF-8 sequence, or npos.
+// TOML files are UTF-8; toml11 3.7 reads past its buffer while reporting an invalid sequence in a
+// literal string, so none may reach it.
+std::size_t invalid_utf8_at(std::string_view t) {
+  std::size_t i = 0;
+  const auto cont = [&](std::size_t k, unsigned char lo = 0x80, unsigned char hi = 0xBF) {
+    return i + k < t.size() && static_cast<unsigned char>(t[i + k]) >= lo &&
+           static_cast<unsigned char>(t[i + k]) <= hi;
+  };
+  while (i < t.size()) {
+    const unsigned char c = static_cast<unsigned char>(t[i]);
+    std::size_t n = 0;
+    if (c < 0x80) n = 1;
+    else if (c >= 0xC2 && c <= 0xDF && cont(1)) n = 2;
+    else if (c == 0xE0 && cont(1, 0xA0) && cont(2)) n = 3;
+    else if (((c >= 0xE1 && c <= 0xEC) || c == 0xEE || c == 0xEF) && cont(1) && cont(2)) n = 3;
+    else if (c == 0xED && cont(1, 0x80, 0x9F) && cont(2)) n = 3;
+    else if (c == 0xF0 && cont(1, 0x90) && cont(2) && cont(3)) n = 4;
+    else if (c >= 0xF1 && c <= 0xF3 && cont(1) && cont(2) && cont(3)) n = 4;
+    else if (c == 0xF4 && cont(1, 0x80, 0x8F) && cont(2) && cont(3)) n = 4;
+    else return i;
+    i += n;
+  }
+  return std::string_view::npos;
 }
 
 // Walks the text once with just enough of TOML's grammar (strings, comments, table headers) to
@@ -285,6 +312,12 @@ void check_shape(std::string_view text, const std::string& path) {
     throw CaseFileError(path + " is " + std::to_string(text.size()) + " bytes; a file of this "
                         "schema is a few kilobytes (at most " + std::to_string(kMaxTomlBytes) +
                         " accepted)");
+  if (const std::size_t bad = invalid_utf8_at(text); bad != std::string_view::npos) {
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(text[bad]));
+    reject(path, 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(bad), '\n')),
+            std::string("is not UTF-8 text (byte ") + hex + "); save the file as UTF-8");
+  }
   struct Level {
     char close;
     int values;
@@ -295,7 +328,7 @@ void check_shape(std::string_view text, const std::string& path) {
   char last = '\n';   // the last character that is neither white space nor in a comment
   auto end_line = [&](std::size_t at) {
     if (at - line_start > kMaxLineBytes)
-      too_big(path, line, "the line is " + std::to_string(at - line_start) + " bytes long (at most " +
+      reject(path, line, "the line is " + std::to_string(at - line_start) + " bytes long (at most " +
                               std::to_string(kMaxLineBytes) + " accepted)");
     ++line;
     line_start = at + 1;
@@ -316,7 +349,7 @@ void check_shape(std::string_view text, const std::string& path) {
     const bool in_array = !open.empty() && open.back().close == ']';
     if (in_array && c != ',' && c != ']' && (last == '[' || last == ',') &&
         ++open.back().values > kMaxArrayValues)
-      too_big(path, line, "an array holds more than " + std::to_string(kMaxArrayValues) +
+      reject(path, line, "an array holds more than " + std::to_string(kMaxArrayValues) +
                               " values (no field of this schema takes more than 3)");
     last = c;
     if (c == '"' || c == '\'') {
@@ -340,14 +373,14 @@ void check_shape(std::string_view text, const std::string& path) {
     if (c == '[' || c == '{') {
       open.push_back({c == '[' ? ']' : '}', 0});
       if (static_cast<int>(open.size()) > kMaxNesting)
-        too_big(path, line, "values are nested more than " + std::to_string(kMaxNesting) +
+        reject(path, line, "values are nested more than " + std::to_string(kMaxNesting) +
                                 " deep (no field of this schema is)");
     } else if ((c == ']' || c == '}') && !open.empty() && open.back().close == c) {
       open.pop_back();
     }
   }
   if (text.size() - line_start > kMaxLineBytes)
-    too_big(path, line, "the line is " + std::to_string(text.size() - line_start) +
+    reject(path, line, "the line is " + std::to_string(text.size() - line_start) +
                             " bytes long (at most " + std::to_string(kMaxLineBytes) + " accepted)");
 }
 

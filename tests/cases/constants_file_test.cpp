@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <iterator>
 #include <unistd.h>
 
 namespace regolith::cases {
@@ -141,6 +142,23 @@ TEST(ConstantsFile, IntegersBeyondSixtyFourBitsInAnyBaseAreNamed) {
   const std::string path = temp_path("max.toml");
   std::ofstream(path) << "schema = \"regolith-constants-1\"\n[scaling]\nalpha = 0x7fff_ffff_ffff_ffff\neta = 3.7\nz1_ratio = 0.4\n";
   EXPECT_EQ(read_constants_file(path).scaling.value.alpha, 9223372036854775807.0);
+}
+
+TEST(ConstantsFile, TextThatIsNotUtf8IsRejectedBeforeTheParser) {
+  // Found by fuzzing: toml11 read past its buffer reporting an invalid sequence in a literal
+  // string (fuzz/corpus/constants_file/crash-invalid-utf8-literal-string.toml).
+  const std::string text = kHead + "note = 'h\xF7\xFF'\n";
+  EXPECT_EQ(rejection("utf8.toml", text), "line 6: is not UTF-8 text (byte 0xF7); save the file as UTF-8");
+  std::ifstream crash(std::string(REGOLITH_SOURCE_DIR) + "/fuzz/corpus/constants_file/crash-invalid-utf8-literal-string.toml",
+                      std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(crash)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(bytes.empty());
+  EXPECT_THROW(parse_constants_text(bytes, "crash.toml"), CaseFileError);
+  // Multi-byte characters are text.
+  const std::string path = temp_path("utf8ok.toml");
+  std::ofstream(path) << "schema = \"regolith-constants-1\"\nmethod = \"\u00e9t\u00e9 \U0001F30D\"\n[scaling]\n"
+                         "alpha = 19.6\neta = 3.7\nz1_ratio = 0.4\n";
+  EXPECT_EQ(read_constants_file(path).method, "\u00e9t\u00e9 \U0001F30D");
 }
 
 TEST(ConstantsFile, AFolderIsNamed) {
