@@ -26,6 +26,7 @@ regolith_test(cli_tests
   cli/cases_command_test.cpp
   cli/predict_constants_test.cpp
   cli/calibrate_command_test.cpp
+  cli/csv_test.cpp
   cli/sensitivity_command_test.cpp)
 target_compile_definitions(cli_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 regolith_test(inversion_tests
@@ -80,4 +81,13 @@ foreach(shard RANGE 3)
   add_test(NAME contract_shard_${shard} COMMAND contract_tests)
   set_tests_properties(contract_shard_${shard} PROPERTIES
     ENVIRONMENT "GTEST_TOTAL_SHARDS=4;GTEST_SHARD_INDEX=${shard}" TIMEOUT 1500)
+endforeach()
+
+# The fuzz targets' corpora (fuzz/corpus/TARGET), replayed by a plain driver: the same target
+# sources as the libFuzzer build of tools/fuzz.sh, no clang needed (docs/cli.md "Fuzzing").
+foreach(t predict_batch invert_batch calibrate_data trace_v1 trace_foreign case_file material_file
+    constants_file bed_file)
+  add_executable(fuzz_replay_${t} ${PROJECT_SOURCE_DIR}/fuzz/${t}.cpp fuzz/replay_main.cpp)
+  target_link_libraries(fuzz_replay_${t} PRIVATE regolith_cli)
+  add_test(NAME fuzz_replay.${t} COMMAND fuzz_replay_${t} ${PROJECT_SOURCE_DIR}/fuzz/corpus/${t})
 endforeach()

@@ -24,6 +24,7 @@
 #include "regolith/dem/liggghts_run.h"
 #include "regolith/model/parameters.h"
 #include "regolith/model/prediction.h"
+#include "regolith/util/input_file.h"
 
 namespace regolith::cli {
 
@@ -155,17 +156,9 @@ void print_report(const Json& j, Format fmt, const std::vector<std::string>& ski
   out << render_table({"quantity", "value"}, rows, fmt == Format::markdown);
 }
 
-std::string read_file(const std::string& path, const std::string& flag) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(flag + " = " + path + " cannot be read");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
 dem::Bed load_bed(const std::string& path, const std::string& flag = "--bed") {
   try {
-    return dem::parse_bed(read_file(path, flag));
+    return dem::parse_bed(util::read_input_file(path, flag));
   } catch (const std::runtime_error& e) {
     if (dynamic_cast<const InputError*>(&e)) throw;
     throw InputError(flag + " = " + path + ": " + e.what());

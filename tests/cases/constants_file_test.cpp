@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <fstream>
+#include <iterator>
 #include <unistd.h>
 
 namespace regolith::cases {
@@ -100,6 +102,79 @@ TEST(ConstantsFile, BadFilesRejected) {
 
 TEST(ConstantsFile, UnwritableFolderIsAnError) {
   EXPECT_THROW(write_constants_file("/no/such/folder/c.toml", example()), CaseFileError);
+}
+
+TEST(ConstantsFile, HugeArraysAndNumbersAreRejectedAtOnce) {
+  // A covariance of 250,000 values (1 MB on one line) took over 20 s to reject.
+  std::string cov = "covariance = [";
+  for (int i = 0; i < 250000; ++i) cov += "1.0,";
+  const std::string path = temp_path("huge.toml");
+  std::ofstream(path) << kHead << cov << "]\n";
+  std::string m;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    read_constants_file(path);
+  } catch (const CaseFileError& e) {
+    m = e.what();
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(m, path + " is 1000096 bytes; a file of this schema is a few kilobytes (at most 65536 accepted)");
+  EXPECT_LT(s, 1.0);   // a read of 1 MB and a scan; 1 s leaves room for a loaded machine
+  EXPECT_EQ(rejection("cov.toml", kHead + "covariance = [[1,0,0],[0,1,0],[0,0,1],[0,0,0],[0,0,0],[0,0,0]]\n"),
+            "line 6: scaling.covariance: must be an array of 3 rows of 3 numbers");
+  EXPECT_EQ(rejection("e309.toml", kHead + "covariance = [[1e309, 0, 0], [0, 1, 0], [0, 0, 1]]\n"),
+            "line 6: scaling.covariance[0][0]: 1e309 is out of the range of a double (magnitude up to "
+            "1.8e308, down to 4.9e-324, or 0)");
+  EXPECT_EQ(rejection("alpha.toml", "schema = \"regolith-constants-1\"\n[scaling]\nalpha = 1e309\n"),
+            "line 3: scaling.alpha: 1e309 is out of the range of a double (magnitude up to "
+            "1.8e308, down to 4.9e-324, or 0)");
+}
+
+TEST(ConstantsFile, IntegersBeyondSixtyFourBitsInAnyBaseAreNamed) {
+  // toml11 clamps them to the largest integer without a word.
+  EXPECT_EQ(rejection("oct.toml", "schema = \"regolith-constants-1\"\n[scaling]\nalpha = 0o7777777777777777777777\n"),
+            "line 3: scaling.alpha: 0o7777777777777777777777 is out of the range of a 64-bit integer (write it "
+            "as a float, e.g. 1e19)");
+  EXPECT_EQ(rejection("hex.toml", "schema = \"regolith-constants-1\"\n[scaling]\nalpha = 0x1_0000_0000_0000_0000\n"),
+            "line 3: scaling.alpha: 0x10000000000000000 is out of the range of a 64-bit integer (write it "
+            "as a float, e.g. 1e19)");
+  // The largest one is a number.
+  const std::string path = temp_path("max.toml");
+  std::ofstream(path) << "schema = \"regolith-constants-1\"\n[scaling]\nalpha = 0x7fff_ffff_ffff_ffff\neta = 3.7\nz1_ratio = 0.4\n";
+  EXPECT_EQ(read_constants_file(path).scaling.value.alpha, 9223372036854775807.0);
+}
+
+TEST(ConstantsFile, TextThatIsNotUtf8IsRejectedBeforeTheParser) {
+  // Found by fuzzing: toml11 read past its buffer reporting an invalid sequence in a literal
+  // string (fuzz/corpus/constants_file/crash-invalid-utf8-literal-string.toml).
+  const std::string text = kHead + "note = 'h\xF7\xFF'\n";
+  EXPECT_EQ(rejection("utf8.toml", text), "line 6: is not UTF-8 text (byte 0xF7); save the file as UTF-8");
+  std::ifstream crash(std::string(REGOLITH_SOURCE_DIR) + "/fuzz/corpus/constants_file/crash-invalid-utf8-literal-string.toml",
+                      std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(crash)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(bytes.empty());
+  EXPECT_THROW(parse_constants_text(bytes, "crash.toml"), CaseFileError);
+  // Multi-byte characters are text.
+  const std::string path = temp_path("utf8ok.toml");
+  std::ofstream(path) << "schema = \"regolith-constants-1\"\nmethod = \"\u00e9t\u00e9 \U0001F30D\"\n[scaling]\n"
+                         "alpha = 19.6\neta = 3.7\nz1_ratio = 0.4\n";
+  EXPECT_EQ(read_constants_file(path).method, "\u00e9t\u00e9 \U0001F30D");
+}
+
+TEST(ConstantsFile, AFolderIsNamed) {
+  // A folder gave "TOML: std::bad_alloc".
+  try {
+    read_constants_file(::testing::TempDir());
+    ADD_FAILURE() << "a folder was read";
+  } catch (const CaseFileError& e) {
+    EXPECT_EQ(std::string(e.what()), ::testing::TempDir() + " is a directory, not a file");
+  }
+}
+
+TEST(ConstantsFile, SummaryPointsAreAWholeNumber) {
+  const std::string text = kHead + "[summary]\npoints = 1e300\nfr_min = 3\nfr_max = 10\nresidual_sigma = 0.1\n";
+  EXPECT_EQ(rejection("points.toml", text),
+            "line 7: summary.points: points = 1e+300 is out of range: a whole number in [0, 1e9]");
 }
 
 }  // namespace
