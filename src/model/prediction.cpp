@@ -237,6 +237,16 @@ Trajectory sampled_run(const Accel& accel, double v0, const std::vector<double>&
                                               tr.samples.push_back(u.to_si(s));
                                             });
   tr.status = second.status;
+  // A history cut short by the integrator's limits is not the collision: no partial trace.
+  using integrate::Termination;
+  if (tr.status == Termination::step_cap || tr.status == Termination::step_failure ||
+      tr.status == Termination::non_finite)
+    throw NumericalLimit(std::string("the ODE could not finish this trajectory (") +
+                         integrate::termination_name(tr.status) + " at " + num(second.z_end) +
+                         " D)");
+  for (const auto& x : tr.samples)
+    if (!(std::isfinite(x.t) && std::isfinite(x.z) && std::isfinite(x.v) && std::isfinite(x.a)))
+      throw NumericalLimit("the ODE could not finish this trajectory (a non-finite sample)");
   return tr;
 }
 }  // namespace

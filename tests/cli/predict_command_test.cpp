@@ -379,6 +379,16 @@ TEST(PredictEdges, AnOdeThatCannotFinishIsNamedAndStaysInItsRow) {
   EXPECT_EQ(r.out, "");
   const Outcome closed = predict(std::vector<std::string>(extreme.begin(), extreme.end() - 2));
   EXPECT_EQ(closed.rc, 0) << closed.err;   // the closed forms hold there
+  // A trajectory the integrator cannot finish is not written cut short: exit 1, no file.
+  const std::string trace = temp_path("cut.csv");
+  const Outcome cut = predict({"--mass", "1e-9", "--diameter", "1e4", "--gravity", "1e-9",
+                               "--velocity", "0", "--friction-angle", "1", "--bulk-density", "1",
+                               "--trajectory", trace, "--samples", "10"});
+  EXPECT_EQ(cut.rc, 1);
+  EXPECT_NE(cut.err.find("the ODE could not finish this trajectory (step_cap"), std::string::npos)
+      << cut.err;
+  EXPECT_EQ(cut.out, "");
+  EXPECT_FALSE(std::ifstream(trace).good());
   const std::string path = write_temp("ode.csv", "mass,diameter,gravity,velocity,friction_angle,bulk_density\n"
                                                   "1e-9,1e4,1e-9,0,1,1\n1,0.1,9.81,1,22,1400\n");
   const Outcome k = predict({"--batch", path, "--method", "ode", "--keep-going", "--format", "csv"});

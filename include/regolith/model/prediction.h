@@ -70,7 +70,9 @@ Prediction predict_law(const DragLaw& law, const LawContext& ctx, double froude,
 
 // A time history in SI units (t, z, v, a with z, v, a positive downward, a kinematic) with
 // `samples` points spaced over the collision as PredictOptions::spacing says, from the ODE. For no
-// arrest it runs to PredictOptions::no_arrest_depth_limit diameters.
+// arrest it runs to PredictOptions::no_arrest_depth_limit diameters. Throws NumericalLimit when the
+// integrator cannot finish (step cap, step failure, non-finite state) rather than return a
+// history cut short.
 struct Trajectory {
   std::vector<integrate::Sample> samples;   // SI
   integrate::Termination status = integrate::Termination::stopped;
