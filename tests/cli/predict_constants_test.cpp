@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
@@ -50,6 +51,20 @@ TEST(PredictConstants, ConflictsAndBadFilesAreExitTwo) {
   const Outcome missing = predict(with(kCase, {"--constants", "/no/such.toml"}));
   EXPECT_EQ(missing.rc, 2);
   EXPECT_EQ(missing.err, "regolith predict: --constants: /no/such.toml: cannot be read\n");
+}
+
+TEST(PredictConstants, ConstantsOutsideTheModelRangesAreExit2NamingTheFile) {
+  // A constants file passes its own reader's checks (positive, finite) with alpha = 1e6; the
+  // model's range for alpha is [1e-3, 1e4], as for the flag.
+  const std::string path = ::testing::TempDir() + "regolith_predict_constants_big_" +
+                           std::to_string(::getpid()) + ".toml";
+  std::ofstream(path) << "schema = \"regolith-constants-1\"\n[scaling]\nalpha = 1e6\neta = 3.7\nz1_ratio = 0.4\n";
+  const Outcome r = predict(with(kCase, {"--constants", path}));
+  std::remove(path.c_str());
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, "regolith predict: --constants " + path +
+                       ": alpha = 1e6 is out of range: must lie in [1e-3, 1e4]\n");
 }
 
 }  // namespace
