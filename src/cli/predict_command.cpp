@@ -386,7 +386,7 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
           o.json.push_back(std::move(j));
         } else {
           auto row = labels();
-          row.insert(row.end(), {"", "error", "", "", "", "", ""});
+          row.insert(row.end(), {"", "", "error", "", "", "", "", ""});
           o.table.push_back(std::move(row));
           o.table_notes.push_back("error: " + md_cell(message, fmt == Format::markdown));
         }
@@ -422,7 +422,9 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
           auto row = labels();
           const bool bounded = p.regime != "no_arrest";
           row.insert(row.end(),
-                     {shown("froude", p.froude), p.regime,
+                     {shown("d_eff", prepared.derived.diameter_m) +
+                          (prepared.derived.diameter_derived ? " (derived)" : ""),
+                      shown("froude", p.froude), p.regime,
                       bounded ? shown("z_stop", p.z_stop_m) : "unbounded",
                       bounded ? shown("t_stop", p.t_stop_s) : "unbounded",
                       shown("a_peak", p.a_peak_mps2),
@@ -481,8 +483,8 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
     const bool markdown = fmt == Format::markdown;
     std::vector<std::string> header{"line"};
     for (int c : label_columns) header.push_back(md_cell(t.header[c], markdown));
-    header.insert(header.end(), {"Fr", "regime", "z_stop [m]", "t_stop [s]", "a_peak [m/s^2]",
-                                 "rho_p [kg/m^3]", "method"});
+    header.insert(header.end(), {"D [m]", "Fr", "regime", "z_stop [m]", "t_stop [s]",
+                                 "a_peak [m/s^2]", "rho_p [kg/m^3]", "method"});
     std::vector<std::vector<std::string>> rows;
     for (auto& part : parts)
       for (auto& r : part.table) rows.push_back(std::move(r));

@@ -452,7 +452,7 @@ TEST(PredictBatch, TableAndMarkdownKeepLabelsAndWarnings) {
   for (const char* fmt : {"table", "markdown"}) {
     const Outcome r = predict({"--batch", path, "--format", fmt});
     ASSERT_EQ(r.rc, 0) << r.err;
-    for (const char* s : {"id", "label", "A1", "slow", "A2", "fast", "rho_p [kg/m^3]", "(derived)"})
+    for (const char* s : {"id", "label", "A1", "slow", "A2", "fast", "D [m]", "rho_p [kg/m^3]", "(derived)"})
       EXPECT_NE(r.out.find(s), std::string::npos) << fmt << " " << s << "\n" << r.out;
     EXPECT_NE(r.out.find("line 3: warning: Fr = 3000 > 10"), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("line 2: warning"), std::string::npos) << r.out;
