@@ -83,9 +83,12 @@ std::vector<MaterialTransition> transitions(const SensitivitySetup& s,
   std::vector<MaterialTransition> out;
   for (const auto& m : materials) {
     const double rho = m.bulk_density_kgpm3.value;
-    const double a = model::fr_transition(drag(s, m.friction_angle_deg.min, rho));
-    const double b = model::fr_transition(drag(s, m.friction_angle_deg.max, rho));
-    out.push_back({m.name, std::min(a, b), std::max(a, b)});
+    const model::ScaledDrag d_min = drag(s, m.friction_angle_deg.min, rho);
+    const model::ScaledDrag d_max = drag(s, m.friction_angle_deg.max, rho);
+    const double a = model::fr_transition(d_min), b = model::fr_transition(d_max);
+    const bool none_min = model::regime_of(d_min, 0.0) == model::Regime::no_arrest;
+    const bool none_max = model::regime_of(d_max, 0.0) == model::Regime::no_arrest;
+    out.push_back({m.name, std::min(a, b), std::max(a, b), none_min, none_min && none_max});
   }
   return out;
 }

@@ -219,11 +219,13 @@ int sensitivity_command(const std::vector<std::string>& args, std::ostream& out,
     for (const auto& p : cases::depth_vs_froude(s, materials, fr_max, s.samples))
       fig12 += csv_field(p.material) + "," + cell(p.froude) + "," + cell(p.z_over_d_lo) + "," + cell(p.z_over_d_hi) + "," + validity(p.froude) + "\n";
     const auto trans = cases::transitions(s, materials);
+    // An end of the angle range without arrest has no transition: its cell is empty, not 0.
     std::string tr = "material,friction_angle_lo_deg,friction_angle_hi_deg,bulk_density_kgpm3,fr_transition_lo,fr_transition_hi\n";
     for (std::size_t i = 0; i < trans.size(); ++i)
       tr += csv_field(trans[i].material) + "," + cell(materials[i].friction_angle_deg.min) + "," +
             cell(materials[i].friction_angle_deg.max) + "," + cell(materials[i].bulk_density_kgpm3.value) + "," +
-            cell(trans[i].fr_transition_lo) + "," + cell(trans[i].fr_transition_hi) + "\n";
+            (trans[i].no_arrest_lo ? std::string() : cell(trans[i].fr_transition_lo)) + "," +
+            (trans[i].no_arrest_hi ? std::string() : cell(trans[i].fr_transition_hi)) + "\n";
 
     // Readings (computed before anything is written, so that a failure leaves no file).
     std::vector<std::vector<std::string>> readings;
@@ -345,7 +347,11 @@ int sensitivity_command(const std::vector<std::string>& args, std::ostream& out,
         << (vm.count("plot") ? ", " + prefix + "-fig11.png, " + prefix + "-fig12.png" : "") << "\n";
     std::vector<std::vector<std::string>> trows;
     for (std::size_t i = 0; i < trans.size(); ++i)
-      trows.push_back({trans[i].material, rounded_number(trans[i].fr_transition_lo), rounded_number(trans[i].fr_transition_hi)});
+      trows.push_back({trans[i].material,
+                       trans[i].no_arrest_lo ? "none (no arrest at " + rounded_number(materials[i].friction_angle_deg.min) + " deg)"
+                                             : rounded_number(trans[i].fr_transition_lo),
+                       trans[i].no_arrest_hi ? "none (no arrest at " + rounded_number(materials[i].friction_angle_deg.max) + " deg)"
+                                             : rounded_number(trans[i].fr_transition_hi)});
     out << render_table({"material", "Fr_t lo", "Fr_t hi (over the angle range)"}, trows, false);
     if (observed) {
       out << "Observed depth " << rounded_number(*observed) << " m read off the curves:\n"

@@ -78,5 +78,25 @@ TEST(Sensitivity, FroudeBandsOrderedAndTransitionsOfTheBands) {
   EXPECT_NEAR(model::depth_scaled(lo == model::fr_transition(d50) ? d50 : d30, lo), 0.4, 1e-9);
 }
 
+TEST(Sensitivity, AMaterialWithoutArrestHasNoTransitionNotZero) {
+  // A fluffy bed (50 kg/m^3) under a 1 kg, 10 cm sphere: f_o < m g at 2 deg, not at 60 deg.
+  SensitivitySetup s;
+  MaterialCase fluffy;
+  fluffy.name = "fluffy";
+  fluffy.bulk_density_kgpm3.value = 50.0;
+  fluffy.friction_angle_deg.min = 2.0;
+  fluffy.friction_angle_deg.max = 60.0;
+  const auto t = transitions(s, {fluffy});
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_TRUE(t[0].no_arrest_lo);
+  EXPECT_FALSE(t[0].no_arrest_hi);
+  EXPECT_EQ(t[0].fr_transition_lo, 0.0);   // the placeholder the flag marks
+  fluffy.friction_angle_deg.max = 3.0;
+  EXPECT_TRUE(transitions(s, {fluffy})[0].no_arrest_hi);
+  const MaterialCase beads{"beads", "", {1400.0, "", false, ""}, {22.0, 22.0, "", false, ""}};
+  const auto b = transitions(s, {beads});
+  EXPECT_FALSE(b[0].no_arrest_lo || b[0].no_arrest_hi);
+}
+
 }  // namespace
 }  // namespace regolith::cases

@@ -45,6 +45,10 @@ struct FroudePoint {
 struct MaterialTransition {
   std::string material;
   double fr_transition_lo = 0.0, fr_transition_hi = 0.0;   // Fr_t over the angle range
+  // The smallest (largest) angle gives no arrest at any Fr (f_o <= m g): there is no transition
+  // there, and fr_transition_lo (both) above is a placeholder 0, not a value. Friction grows with
+  // the angle, so the largest angle loses its arrest only after the smallest.
+  bool no_arrest_lo = false, no_arrest_hi = false;
 };
 std::vector<FroudePoint> depth_vs_froude(const SensitivitySetup& s,
                                          const std::vector<MaterialCase>& materials,
