@@ -90,6 +90,7 @@ std::vector<CommandSpec> build_table() {
                                             {"rtol", K::number, "-"},
                                             {"trajectory", K::output_file, ""},
                                             {"samples", K::integer, "-"},
+                                            {"trajectory-spacing", K::choice, ""},
                                             {"batch", K::input_file, ""},
                                             {"keep-going", K::flag, ""},
                                             {"format", K::format, ""}})});
@@ -131,6 +132,7 @@ std::vector<CommandSpec> build_table() {
                                             {"plot", K::output_file, ""},
                                             {"batch", K::input_file, ""},
                                             {"keep-going", K::flag, ""},
+                                            {"quiet", K::flag, ""},
                                             {"format", K::format, ""}})});
   t.push_back({"telemetry",
                "impact speed, depth, duration and peak from an accelerometer trace (--invert)",
@@ -169,6 +171,7 @@ std::vector<CommandSpec> build_table() {
                 {"draws", K::integer, "-"},
                 {"seed", K::integer, "-"},
                 {"threads", K::integer, "-"},
+                {"quiet", K::flag, ""},
                 {"format", K::format, ""}}});
   t.push_back({"cases", "mission-case table (paper Table 2) from case files: Fr, regime, depth band",
                cases_command, kAllFormats,
@@ -215,7 +218,7 @@ std::vector<CommandSpec> build_table() {
                 {"plot", K::flag, ""}}});
   t.push_back({"demo", "the paper's 1 kg, 10 cm sphere on glass beads at Earth and Phobos gravity",
                demo_command, {},
-               {{"help", K::help, ""}, {"plot", K::output_file, ""}}});
+               {{"help", K::help, ""}, {"plot", K::output_file, ""}, {"quiet", K::flag, ""}}});
   t.push_back({"dem prepare", "embedded DEM: settle a bed of glass beads, relax it to a gravity",
                dem_prepare, kAllFormats,
                join(std::vector<OptionSpec>{{"help", K::help, ""},
@@ -253,6 +256,7 @@ std::vector<CommandSpec> build_table() {
                                             {"bed-dir", K::output_folder, ""},
                                             {"seed", K::integer, "-"},
                                             {"threads", K::integer, "-"},
+                                            {"max-stage-time", K::number, "s"},
                                             {"quiet", K::flag, ""}},
                     dem_scene_options(), dem_material_options())});
   return t;

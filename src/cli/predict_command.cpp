@@ -13,6 +13,7 @@
 #include "regolith/cases/constants_file.h"
 #include "regolith/cli/csv.h"
 #include "regolith/cli/errors.h"
+#include "regolith/util/output_transaction.h"
 #include "regolith/cli/output.h"
 #include "regolith/model/input_ranges.h"
 
@@ -577,6 +578,12 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
 
   try {
     const Format fmt = parse_format(vm["format"].as<std::string>());
+    // --trajectory checked before any work; neither input may be written over.
+    util::OutputTransaction outputs;
+    for (const char* f : {"constants", "batch"})
+      if (vm.count(f)) outputs.add_input(std::string("--") + f, vm[f].as<std::string>());
+    if (vm.count("trajectory") && !vm.count("batch"))
+      outputs.declare("--trajectory", vm["trajectory"].as<std::string>());
     PredictSetup setup;
     setup.law = vm["law"].as<std::string>();
     if (setup.law != "sunday2022" && !model::find_law(setup.law)) {
@@ -661,7 +668,7 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
       const model::Trajectory tr =
           trajectory_prepared(prepared, setup, static_cast<int>(samples));
       const std::string trace = trace_file(tr, prepared, p);
-      write_file_atomically(vm["trajectory"].as<std::string>(), trace, "--trajectory");
+      outputs.stage(vm["trajectory"].as<std::string>(), trace);
     }
 
     // Formatted in full before anything is written, so that a failure prints nothing.
@@ -689,6 +696,7 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
         if (setup.constants) text += "constants: " + setup.constants_file + "\n";
         break;
     }
+    outputs.commit();
     for (const auto& w : p.warnings) err << "regolith predict: warning: " << w << '\n';
     out << text;
     return kExitOk;

@@ -135,6 +135,19 @@ int sensitivity_command(const std::vector<std::string>& args, std::ostream& out,
     return kExitOk;
   }
   try {
+    // Every file through one output transaction, checked before any work: all of them are
+    // written, or none when one fails.
+    const std::string prefix = vm["out"].as<std::string>();
+    util::OutputTransaction outputs;
+    if (vm.count("constants")) outputs.add_input("--constants", vm["constants"].as<std::string>());
+    if (vm.count("material"))
+      for (const auto& m : vm["material"].as<std::vector<std::string>>()) outputs.add_input("--material", m);
+    const std::string csv11 = prefix + "-fig11.csv", csv12 = prefix + "-fig12.csv";
+    const std::string png11 = prefix + "-fig11.png", png12 = prefix + "-fig12.png";
+    for (const std::string& p : {csv11, csv12, prefix + "-transitions.csv"}) outputs.declare("--out", p);
+    if (vm.count("plot"))
+      for (const std::string& p : {png11, png12}) outputs.declare("--out", p);
+
     cases::SensitivitySetup s;
     s.projectile.mass_kg = ranged_flag(vm, "mass", "mass");
     s.projectile.diameter_m = ranged_flag(vm, "diameter", "diameter");
@@ -207,8 +220,6 @@ int sensitivity_command(const std::vector<std::string>& args, std::ostream& out,
           << " beyond Fr = 10, the range the model was tested on (paper Sect. 4.2-4.3): "
              "extrapolated (validity column 'extrapolated')\n";
     }
-    const std::string prefix = vm["out"].as<std::string>();
-
     // Fig. 11.
     std::string fig11 = "curve,froude,friction_angle_deg,bulk_density_kgpm3,z_stop_m,regime,validity\n";
     for (const auto& p : cases::depth_vs_friction_angle(s))
@@ -242,16 +253,6 @@ int sensitivity_command(const std::vector<std::string>& args, std::ostream& out,
       }
     }
 
-    // Every file through one output transaction: all of them, or none when one fails.
-    util::OutputTransaction outputs;
-    if (vm.count("constants")) outputs.add_input("--constants", vm["constants"].as<std::string>());
-    if (vm.count("material"))
-      for (const auto& m : vm["material"].as<std::vector<std::string>>()) outputs.add_input("--material", m);
-    const std::string csv11 = prefix + "-fig11.csv", csv12 = prefix + "-fig12.csv";
-    const std::string png11 = prefix + "-fig11.png", png12 = prefix + "-fig12.png";
-    for (const std::string& p : {csv11, csv12, prefix + "-transitions.csv"}) outputs.declare("--out", p);
-    if (vm.count("plot"))
-      for (const std::string& p : {png11, png12}) outputs.declare("--out", p);
     outputs.stage(csv11, fig11);
     outputs.stage(csv12, fig12);
     outputs.stage(prefix + "-transitions.csv", tr);

@@ -22,7 +22,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <iterator>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -590,7 +592,15 @@ TEST(ContractTable, HelpMatchesTable) {
     for (const auto& o : c.options)
       if (o.kind != OptionKind::help) in_table.insert(o.name);
     in_help.erase("help");   // every command has it, in one spelling or another
-    EXPECT_EQ(in_help, in_table);
+    std::vector<std::string> only_help, only_table;
+    std::set_difference(in_help.begin(), in_help.end(), in_table.begin(), in_table.end(),
+                        std::back_inserter(only_help));
+    std::set_difference(in_table.begin(), in_table.end(), in_help.begin(), in_help.end(),
+                        std::back_inserter(only_table));
+    EXPECT_TRUE(only_help.empty()) << "in --help, not in the command table: "
+                                   << ::testing::PrintToString(only_help);
+    EXPECT_TRUE(only_table.empty()) << "in the command table, not in --help: "
+                                    << ::testing::PrintToString(only_table);
     const bool has_format = in_table.count("format") > 0;
     EXPECT_EQ(has_format, !c.formats.empty()) << "--format and the table's formats disagree";
   }
