@@ -1,5 +1,8 @@
 #include "regolith/cases/constants_file.h"
 
+#include "regolith/util/errors.h"
+#include "regolith/util/output_transaction.h"
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -191,27 +194,13 @@ std::string format_constants_file(const ConstantsFile& c) {
 }
 
 void write_constants_file(const std::string& path, const ConstantsFile& c) {
-  const std::string text = format_constants_file(c);
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path tmp = target.parent_path() /
-                       ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw CaseFileError(path + ": cannot be written (folder missing or read-only)");
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw CaseFileError(path + ": writing failed");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw CaseFileError(path + ": cannot be written: " + ec.message());
+  util::OutputTransaction tx;
+  try {
+    tx.declare("constants file", path);
+    tx.stage(path, format_constants_file(c));
+    tx.commit();
+  } catch (const util::InputError& e) {
+    throw CaseFileError(e.what());
   }
 }
 

@@ -12,6 +12,7 @@
 #include "regolith/cli/calibration_data.h"
 #include "regolith/cli/csv.h"
 #include "regolith/cli/errors.h"
+#include "regolith/util/output_transaction.h"
 #include "regolith/cli/output.h"
 #include "regolith/inversion/calibration_fit.h"
 
@@ -124,6 +125,10 @@ int calibrate_command(const std::vector<std::string>& args, std::ostream& out, s
     if (fmt != Format::table && fmt != Format::json)
       throw InputError("--format = " + vm["format"].as<std::string>() + " is not accepted here: use table or json");
     if (!vm.count("data")) throw InputError("DATA.csv is required");
+    // --out checked before the fits run, and never over the data.
+    util::OutputTransaction outputs;
+    outputs.add_input("DATA.csv", vm["data"].as<std::string>());
+    if (vm.count("out")) outputs.declare("--out", vm["out"].as<std::string>());
     inversion::CalibrationOptions opt;
     std::tie(opt.fr_min, opt.fr_max) = parse_range("fr-range", vm["fr-range"].as<std::string>());
     opt.regime2_bound = !vm.count("any-regime");
@@ -177,11 +182,8 @@ int calibrate_command(const std::vector<std::string>& args, std::ostream& out, s
       c.fit = fit;
       c.derived_at = cases::DerivedAt{phi, mat.bulk_density_kgpm3, proj.mass_kg, proj.diameter_m, proj.density()};
       c.summary = cases::FitSummary{eq12.points, opt.fr_min, opt.fr_max, eq12.residual_sigma};
-      try {
-        cases::write_constants_file(vm["out"].as<std::string>(), c);
-      } catch (const cases::CaseFileError& e) {
-        throw InputError(std::string("--out: ") + e.what());
-      }
+      outputs.stage(vm["out"].as<std::string>(), cases::format_constants_file(c));
+      outputs.commit();
     }
 
     if (fmt == Format::json) {

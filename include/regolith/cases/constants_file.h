@@ -60,8 +60,8 @@ ConstantsFile parse_constants_text(const std::string& text, const std::string& s
 // The file's text (numbers in their shortest round-trip form).
 std::string format_constants_file(const ConstantsFile& c);
 
-// Writes through a temporary file in the same folder and a rename, so that no reader sees a half-
-// written file. Throws CaseFileError when the folder cannot be written.
+// Writes the file through the output transaction (util/output_transaction.h): whole or not at
+// all. Throws CaseFileError when it cannot be written.
 void write_constants_file(const std::string& path, const ConstantsFile& c);
 
 }  // namespace regolith::cases
