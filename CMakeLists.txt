@@ -39,13 +39,15 @@ add_library(regolith_model
   src/model/eq12_duration.cpp
   src/model/drag_law.cpp
   src/model/table1_laws.cpp
-  src/model/prediction.cpp)
+  src/model/prediction.cpp
+  src/model/synthetic_trace.cpp)
 target_include_directories(regolith_model PUBLIC include)
 target_link_libraries(regolith_model PUBLIC regolith_integrate Boost::headers)
 
 add_library(regolith_inversion
   src/inversion/grid_posterior.cpp
   src/inversion/joint_model.cpp
+  src/inversion/adaptive_grid.cpp
   src/inversion/posterior_1d.cpp
   src/inversion/site_grid.cpp
   src/inversion/coverage.cpp
@@ -105,7 +107,8 @@ add_library(regolith_cli
   src/cli/dem_command.cpp
   src/cli/dem_telemetry.cpp
   src/cli/telemetry_command.cpp
-  src/cli/telemetry_invert.cpp)
+  src/cli/telemetry_invert.cpp
+  src/cli/sbc_trace.cpp)
 target_include_directories(regolith_cli PUBLIC include)
 target_link_libraries(regolith_cli PUBLIC regolith_model regolith_inversion regolith_cases
   regolith_dem regolith_telemetry Boost::program_options Threads::Threads

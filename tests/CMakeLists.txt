@@ -54,6 +54,7 @@ regolith_test(telemetry_cli_tests
   cli/telemetry_command_test.cpp)
 regolith_test(telemetry_tests
   telemetry/measure_test.cpp
+  telemetry/honest_errors_test.cpp
   telemetry/trace_reader_test.cpp)
 # One synthetic trace as a CSV, for the worked example of docs/telemetry.md.
 add_executable(synthetic_trace telemetry/synthetic_trace_main.cpp)

@@ -4,6 +4,7 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ostream>
@@ -11,6 +12,7 @@
 
 #include "regolith/cli/errors.h"
 #include "regolith/cli/output.h"
+#include "regolith/cli/sbc_trace.h"
 #include "regolith/inversion/coverage.h"
 
 namespace regolith::cli {
@@ -34,6 +36,13 @@ const char* kUsage =
 }  // namespace
 
 int sbc_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  // End to end from synthesized traces: its own command (src/cli/sbc_trace.cpp).
+  if (std::find(args.begin(), args.end(), "--from-trace") != args.end()) {
+    std::vector<std::string> rest;
+    for (const auto& a : args)
+      if (a != "--from-trace") rest.push_back(a);
+    return sbc_trace_command(rest, out, err);
+  }
   po::options_description desc("Options");
   desc.add_options()("help", "show this help")
       ("draws", po::value<std::string>()->default_value("2000"), "draws per setting (>= 10)")

@@ -321,16 +321,8 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
       throw InputError(e.what());
     }
 
-    std::optional<inversion::Problem> problem;
-    inversion::Posterior post;
-    if (invert) {
-      problem = telemetry_problem(m, inv);
-      try {
-        post = inversion::grid_posterior(*problem);
-      } catch (const inversion::NoPosterior& e) {
-        throw InputError(e.what());
-      }
-    }
+    inversion::SitePosterior post;
+    if (invert) post = telemetry_posterior(m, inv);
 
     // Files: everything computed first, each written whole or not at all.
     if (vm.count("output"))
@@ -357,7 +349,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         if (invert) {
           // The inversion's own JSON report (as regolith invert prints it), as one object.
           std::ostringstream inv_out;
-          print_posterior(from_single_impact(*problem, post), Format::json, inv_out);
+          print_posterior(post, Format::json, inv_out);
           j["inversion"] = Json::parse(inv_out.str());
         }
         out << j.dump(2) << '\n';
@@ -381,7 +373,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         if (invert) {
           // The inversion's CSV columns (as regolith invert prints them), prefixed.
           std::ostringstream inv_out;
-          print_posterior(from_single_impact(*problem, post), Format::csv, inv_out);
+          print_posterior(post, Format::csv, inv_out);
           const std::string text = inv_out.str();
           const std::string inv_head = text.substr(0, text.find('\n'));
           std::string inv_row = text.substr(text.find('\n') + 1);
@@ -413,7 +405,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         out << os.str();
         if (invert) {
           out << "\n";
-          print_posterior(from_single_impact(*problem, post), fmt, out);
+          print_posterior(post, fmt, out);
         }
         break;
       }

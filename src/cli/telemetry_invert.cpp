@@ -4,35 +4,92 @@
 #include <cmath>
 
 #include "regolith/cli/errors.h"
+#include "regolith/inversion/adaptive_grid.h"
 
 namespace regolith::cli {
 
-inversion::Problem telemetry_problem(const telemetry::Measurement& m, const TelemetryInversionInput& in) {
+namespace {
+
+// Correlation of two errors from their covariance and (floored) sigmas, kept inside (-1, 1): a
+// floor on a sigma adds an independent error, which only lowers the correlation.
+double correlation(double cov, double sa, double sb) {
+  if (!(sa > 0.0 && sb > 0.0)) return 0.0;
+  return std::clamp(cov / (sa * sb), -0.999, 0.999);
+}
+
+}  // namespace
+
+inversion::SiteProblem telemetry_site(const telemetry::Measurement& m, const TelemetryInversionInput& in) {
   if (!m.z_stop_m || !m.t_stop_s)
     throw InputError("--invert needs a depth, and the trace has none (flags: truncated): nothing to invert");
   if (std::find(m.flags.begin(), m.flags.end(), "rebound") != m.flags.end())
     throw InputError("--invert: the trace shows a rebound (flag rebound), and the model describes an "
                      "arrest in the bed: nothing to invert");
-  inversion::Problem p;
-  p.target = in.target;
-  p.known.projectile = in.projectile;
-  p.known.gravity_mps2 = in.gravity_mps2;
-  const double speed_scale = std::sqrt(in.gravity_mps2 * in.projectile.diameter_m);
-  p.known.froude = m.v_c_mps / speed_scale;
-  p.known.froude_sigma = m.v_c_sigma_mps / speed_scale;
-  p.known.property = in.property;
-  p.known.property_sigma = in.property_sigma;
-  p.obs.depth_m = *m.z_stop_m;
-  // The inversion needs a positive sigma; a noise-free trace (a simulation's) gets its sampling
-  // resolution: a tenth of a sample's travel at the impact speed.
+  const bool phi = in.target == inversion::Target::friction_angle;
+  inversion::SiteProblem s;
+  s.solve_for = phi ? inversion::FreeSet::friction_angle : inversion::FreeSet::bulk_density;
+  const inversion::Prior prior = in.prior ? *in.prior : inversion::default_prior(in.target);
+  (phi ? s.friction_angle_prior : s.bulk_density_prior) = prior;
+  (phi ? s.bulk_density_kgpm3 : s.friction_angle_deg) = {in.property, in.property_sigma};
+  s.gravity_mps2 = {in.gravity_mps2, 0.0};
+
+  inversion::Impact im;
+  im.label = "the trace";
+  im.mass_kg = {in.projectile.mass_kg, 0.0};
+  im.diameter_m = {in.projectile.diameter_m, 0.0};
+  im.area_m2 = in.projectile.area_m2;
+  im.projectile_density_kgpm3 = in.projectile.density_kgpm3;
+  im.velocity_mps = {m.v_c_mps, m.v_c_sigma_mps};
+  // The inversion needs positive sigmas; a noise-free trace (a simulation's) gets its sampling
+  // resolution: a tenth of a sample's travel at the impact speed, a tenth of a sample in time.
+  // The model's own error, when given, adds in quadrature (independent of the trace's).
+  const double rel = in.model_sigma_rel;
   const double floor_z = 0.1 * m.v_c_mps / m.sample_rate_hz;
-  p.obs.depth_sigma_m = std::max(*m.z_stop_sigma_m, floor_z);
+  const double sz = std::hypot(std::max(*m.z_stop_sigma_m, floor_z), rel * *m.z_stop_m);
+  im.obs.depth_m = *m.z_stop_m;
+  im.obs.depth_sigma_m = sz;
+  using telemetry::kDepth;
+  using telemetry::kDuration;
+  using telemetry::kSpeed;
+  const auto& c = m.covariance;
+  const double sv = m.v_c_sigma_mps;
+  im.correlation.depth_velocity = correlation(c[kDepth][kSpeed], sz, sv);
   if (in.use_duration) {
-    p.obs.duration_s = *m.t_stop_s;
-    p.obs.duration_sigma_s = std::max(*m.t_stop_sigma_s, 0.1 / m.sample_rate_hz);
+    const double st = std::hypot(std::max(*m.t_stop_sigma_s, 0.1 / m.sample_rate_hz), rel * *m.t_stop_s);
+    im.obs.duration_s = *m.t_stop_s;
+    im.obs.duration_sigma_s = st;
+    im.correlation.depth_duration = correlation(c[kDepth][kDuration], sz, st);
+    im.correlation.duration_velocity = correlation(c[kDuration][kSpeed], st, sv);
+    // Clamped correlations may no longer form a positive definite matrix: shrink them towards
+    // independence until they do (each shrink adds independent error, never removes it).
+    auto det = [&] {
+      const auto& r = im.correlation;
+      return 1.0 - r.depth_velocity * r.depth_velocity - r.duration_velocity * r.duration_velocity -
+             r.depth_duration * r.depth_duration +
+             2.0 * r.depth_velocity * r.duration_velocity * r.depth_duration;
+    };
+    for (int it = 0; it < 200 && !(det() > 1e-6); ++it) {
+      im.correlation.depth_velocity *= 0.98;
+      im.correlation.duration_velocity *= 0.98;
+      im.correlation.depth_duration *= 0.98;
+    }
   }
-  p.prior = in.prior ? *in.prior : inversion::default_prior(in.target);
-  return p;
+  s.impacts.push_back(im);
+  return s;
+}
+
+inversion::SitePosterior telemetry_posterior(const telemetry::Measurement& m,
+                                             const TelemetryInversionInput& in) {
+  const inversion::SiteProblem site = telemetry_site(m, in);
+  try {
+    return inversion::adaptive_grid_posterior(inversion::JointModel(site));
+  } catch (const inversion::NoPosterior& e) {
+    throw InputError(e.what());
+  } catch (const inversion::GridTooLarge& e) {
+    throw InputError(e.what());
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
 }
 
 }  // namespace regolith::cli

@@ -78,6 +78,53 @@ JointModel::JointModel(SiteProblem p) : p_(std::move(p)) {
     n_residuals_ += (s.velocity.index >= 0) + (s.mass.index >= 0) + (s.diameter.index >= 0);
     n_residuals_ += 1 + (im.obs.duration_s ? 1 : 0);
     slots_.push_back(s);
+    whitening_.push_back(whitening_of(im, s.velocity.index >= 0));
+  }
+}
+
+JointModel::Whitening JointModel::whitening_of(const Impact& im, bool speed_nuisance) {
+  const ErrorCorrelation& c = im.correlation;
+  const bool with_t = im.obs.duration_s.has_value();
+  // Correlations with the speed only where the speed is uncertain; with the duration only where
+  // it is observed.
+  const double rzv = speed_nuisance ? c.depth_velocity : 0.0;
+  const double rtv = speed_nuisance && with_t ? c.duration_velocity : 0.0;
+  const double rzt = with_t ? c.depth_duration : 0.0;
+  for (double r : {rzv, rtv, rzt})
+    if (!(std::abs(r) < 1.0))
+      throw std::invalid_argument(im.label + ": an observation error correlation of " +
+                                  model::message_number(r) + " is not inside (-1, 1)");
+  // The 3 x 3 correlation matrix must be positive definite.
+  const double det = 1.0 - rzv * rzv - rtv * rtv - rzt * rzt + 2.0 * rzv * rtv * rzt;
+  if (!(det > 0.0))
+    throw std::invalid_argument(im.label + ": the observation error correlations (depth-duration " +
+                                model::message_number(rzt) + ", depth-speed " + model::message_number(rzv) +
+                                ", duration-speed " + model::message_number(rtv) +
+                                ") are not positive definite");
+  Whitening w;
+  w.z_shift = rzv * im.obs.depth_sigma_m;
+  w.z_sd = im.obs.depth_sigma_m * std::sqrt(1.0 - rzv * rzv);
+  if (with_t) {
+    w.t_shift = rtv * *im.obs.duration_sigma_s;
+    w.t_sd = *im.obs.duration_sigma_s * std::sqrt(1.0 - rtv * rtv);
+    w.rho = (rzt - rzv * rtv) / std::sqrt((1.0 - rzv * rzv) * (1.0 - rtv * rtv));
+    w.rho_c = std::sqrt(1.0 - w.rho * w.rho);
+  }
+  return w;
+}
+
+void JointModel::observation_residuals(const double* theta, std::size_t i, double z, double t,
+                                       double* r) const {
+  const Impact& im = p_.impacts[i];
+  const Whitening& w = whitening_[i];
+  const int vi = slots_[i].velocity.index;
+  const double u = vi >= 0 ? theta[vi] : 0.0;
+  // E[obs | speed error] = model - rho sigma u: the residual of the conditional Gaussian.
+  const double a = (z - w.z_shift * u - im.obs.depth_m) / w.z_sd;
+  r[0] = a;
+  if (im.obs.duration_s) {
+    const double b = (t - w.t_shift * u - *im.obs.duration_s) / w.t_sd;
+    r[1] = (b - w.rho * a) / w.rho_c;
   }
 }
 
@@ -153,14 +200,14 @@ bool JointModel::impact_chi2(const double* theta, std::size_t i, double& chi2) c
   const double D = at(theta, slots_[i].diameter.index, im.diameter_m.value, im.diameter_m.sigma);
   const double z = model::depth_scaled(d, fr) * D;
   if (!std::isfinite(z)) return false;
-  const double rz = (z - im.obs.depth_m) / im.obs.depth_sigma_m;
-  chi2 = rz * rz;
+  double t = 0.0;
   if (im.obs.duration_s) {
-    const double t = model::duration_vstar_scaled(d, fr) * ts;
+    t = model::duration_vstar_scaled(d, fr) * ts;
     if (!std::isfinite(t)) return false;
-    const double rt = (t - *im.obs.duration_s) / *im.obs.duration_sigma_s;
-    chi2 += rt * rt;
   }
+  double r[2] = {0.0, 0.0};
+  observation_residuals(theta, i, z, t, r);
+  chi2 = r[0] * r[0] + r[1] * r[1];
   return true;
 }
 
@@ -193,12 +240,13 @@ bool JointModel::residuals(const double* theta, double* r) const {
     const double D = at(theta, slots_[i].diameter.index, im.diameter_m.value, im.diameter_m.sigma);
     const double z = model::depth_scaled(d, fr) * D;
     if (!std::isfinite(z)) return false;   // no arrest: zero likelihood for a finite depth
-    r[out++] = (z - im.obs.depth_m) / im.obs.depth_sigma_m;
+    double t = 0.0;
     if (im.obs.duration_s) {
-      const double t = model::duration_vstar_scaled(d, fr) * ts;
+      t = model::duration_vstar_scaled(d, fr) * ts;
       if (!std::isfinite(t)) return false;
-      r[out++] = (t - *im.obs.duration_s) / *im.obs.duration_sigma_s;
     }
+    observation_residuals(theta, i, z, t, r + out);
+    out += im.obs.duration_s ? 2 : 1;
   }
   return true;
 }

@@ -83,6 +83,143 @@ std::pair<double, double> sampling_error(const std::vector<double>& t, const std
   return {std::abs(v1 - v2) / 3.0, std::abs(z1 - z2) / 3.0};
 }
 
+// The onset fitted to raw samples a[b, e): deceleration d = pre - a is c before the contact at
+// t_c and c + J + K (t - t_c) after it; for every t_c on a grid of 16 per sample interval in
+// [t[cb], t[ce]] the level, step and ramp are least squares (closed form from running sums), and
+// exp(-SSE / 2 sigma^2) weighs t_c (uniform prior over the candidates). The onset is the weighted
+// mean, its sigma the weighted spread: a sharp step gives the uniform spread within its sample
+// interval, dt / sqrt(12); a soft contact the spread its slope allows against the noise.
+struct OnsetFit {
+  double t0_s = 0.0, sigma_s = 0.0;
+  double step_mps2 = 0.0;   // J at the most likely onset
+};
+
+OnsetFit fit_onset(const std::vector<double>& t, const std::vector<double>& a, double pre,
+                   std::size_t b, std::size_t e, std::size_t cb, std::size_t ce, double sigma) {
+  // Suffix sums over [i, e) of 1, t, t^2, d, d t; and totals over [b, e) of d, d^2.
+  const std::size_t m = e - b;
+  std::vector<double> s1(m + 1, 0.0), st(m + 1, 0.0), stt(m + 1, 0.0), sd(m + 1, 0.0), sdt(m + 1, 0.0);
+  const double tr = t[cb];   // reference time, for conditioning
+  double D = 0.0, DD = 0.0;
+  for (std::size_t k = m; k-- > 0;) {
+    const std::size_t i = b + k;
+    const double x = t[i] - tr, d = pre - a[i];
+    s1[k] = s1[k + 1] + 1.0;
+    st[k] = st[k + 1] + x;
+    stt[k] = stt[k + 1] + x * x;
+    sd[k] = sd[k + 1] + d;
+    sdt[k] = sdt[k + 1] + d * x;
+    D += d;
+    DD += d * d;
+  }
+  const double N = static_cast<double>(m);
+  const int M = 16;
+  std::vector<double> tc_all, sse_all, step_all;
+  for (std::size_t j = cb; j < ce; ++j) {
+    const std::size_t k = j + 1 - b;   // samples from j + 1 on are after a t_c in (t_j, t_j+1)
+    const double na = s1[k], Sa = sd[k];
+    for (int q = 0; q < M; ++q) {
+      const double tc = (t[j] - tr) + (q + 0.5) / M * (t[j + 1] - t[j]);
+      const double S1 = st[k] - na * tc;
+      const double S2 = stt[k] - 2.0 * tc * st[k] + na * tc * tc;
+      const double Ds = sdt[k] - tc * sd[k];
+      // Normal equations for (c, J, K) on columns 1, H, H s.
+      const double A[3][3] = {{N, na, S1}, {na, na, S1}, {S1, S1, S2}};
+      const double y[3] = {D, Sa, Ds};
+      const double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
+                         A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+                         A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+      if (!(std::abs(det) > 0.0)) continue;
+      double beta[3];
+      for (int c = 0; c < 3; ++c) {   // Cramer's rule
+        double B[3][3];
+        for (int r = 0; r < 3; ++r)
+          for (int cc = 0; cc < 3; ++cc) B[r][cc] = cc == c ? y[r] : A[r][cc];
+        beta[c] = (B[0][0] * (B[1][1] * B[2][2] - B[1][2] * B[2][1]) -
+                   B[0][1] * (B[1][0] * B[2][2] - B[1][2] * B[2][0]) +
+                   B[0][2] * (B[1][0] * B[2][1] - B[1][1] * B[2][0])) / det;
+      }
+      const double sse = DD - (beta[0] * y[0] + beta[1] * y[1] + beta[2] * y[2]);
+      tc_all.push_back(tc);
+      sse_all.push_back(sse);
+      step_all.push_back(beta[1]);
+    }
+  }
+  OnsetFit f;
+  if (tc_all.empty()) {
+    f.t0_s = t[ce];
+    f.sigma_s = t[ce] - t[cb];
+    return f;
+  }
+  const std::size_t best =
+      static_cast<std::size_t>(std::min_element(sse_all.begin(), sse_all.end()) - sse_all.begin());
+  const double s2 = std::max(sigma * sigma, 1e-300);
+  double W = 0.0, W1 = 0.0, W2 = 0.0;
+  for (std::size_t i = 0; i < tc_all.size(); ++i) {
+    const double w = std::exp(-(sse_all[i] - sse_all[best]) / (2.0 * s2));
+    W += w;
+    W1 += w * tc_all[i];
+    W2 += w * tc_all[i] * tc_all[i];
+  }
+  const double mean = W1 / W;
+  const double h = (t[cb + 1] - t[cb]) / M;   // the grid's own resolution
+  f.t0_s = tr + mean;
+  f.sigma_s = std::sqrt(std::max(0.0, W2 / W - mean * mean) + h * h / 12.0);
+  f.step_mps2 = step_all[best];
+  return f;
+}
+
+// One estimate's error (estimate less truth) as a linear combination of the independent error
+// sources of the arrest-pinned integration (docs/telemetry.md, step 9): the speed prior's error,
+// the onset's and the arrest's timing, the bias estimate's error, the sampling errors of the
+// velocity and depth integrals, and the noise's walk W through three functionals of it: W(T),
+// its integral over [0, T] and W(s) at the duration's end s.
+struct ErrorTerms {
+  double prior = 0, onset = 0, arrest = 0, bias = 0, sampling_v = 0, sampling_z = 0;
+  double walk_end = 0, walk_integral = 0, walk_at_s = 0;
+};
+
+ErrorTerms operator-(ErrorTerms a, const ErrorTerms& b) {
+  a.prior -= b.prior;
+  a.onset -= b.onset;
+  a.arrest -= b.arrest;
+  a.bias -= b.bias;
+  a.sampling_v -= b.sampling_v;
+  a.sampling_z -= b.sampling_z;
+  a.walk_end -= b.walk_end;
+  a.walk_integral -= b.walk_integral;
+  a.walk_at_s -= b.walk_at_s;
+  return a;
+}
+
+ErrorTerms operator*(double k, ErrorTerms a) {
+  for (double* x : {&a.prior, &a.onset, &a.arrest, &a.bias, &a.sampling_v, &a.sampling_z,
+                    &a.walk_end, &a.walk_integral, &a.walk_at_s})
+    *x *= k;
+  return a;
+}
+
+// Variances of the sources; the walk has variance rate q, over [0, T], read at s <= T.
+struct ErrorSources {
+  double prior = 0, onset = 0, arrest = 0, bias = 0, sampling_v = 0, sampling_z = 0;
+  double q = 0, T = 0, s = 0;
+};
+
+double covariance(const ErrorTerms& a, const ErrorTerms& b, const ErrorSources& v) {
+  const double T = v.T, s = v.s;
+  // Cov(W(x), W(y)) = q min(x, y), so Cov(W(T), int W) = q T^2/2, Cov(int W, W(s)) = q (s T -
+  // s^2/2), Var(int W) = q T^3/3.
+  const double walk =
+      a.walk_end * b.walk_end * T + a.walk_integral * b.walk_integral * T * T * T / 3.0 +
+      a.walk_at_s * b.walk_at_s * s +
+      (a.walk_end * b.walk_integral + a.walk_integral * b.walk_end) * T * T / 2.0 +
+      (a.walk_end * b.walk_at_s + a.walk_at_s * b.walk_end) * s +
+      (a.walk_integral * b.walk_at_s + a.walk_at_s * b.walk_integral) * (s * T - s * s / 2.0);
+  return a.prior * b.prior * v.prior + a.onset * b.onset * v.onset + a.arrest * b.arrest * v.arrest +
+         a.bias * b.bias * v.bias + a.sampling_v * b.sampling_v * v.sampling_v +
+         a.sampling_z * b.sampling_z * v.sampling_z + v.q * walk;
+}
+
 }  // namespace
 
 std::string MeasureOptions::check() const {
@@ -177,40 +314,38 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
     pre_free_fall = true;
     const double thr = std::max(opt.onset_noise_factor * sf, 1e-3 * g);
     std::size_t i1 = n;
-    for (std::size_t i = 0; i < n; ++i)
-      if (pre - af[i] > thr) {
+    // The first rise that lasts a filter width: a noise excursion of the filtered free fall is
+    // about one width long, a contact's deceleration persists.
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!(pre - af[i] > thr)) continue;
+      std::size_t k = i;
+      while (k < n && k < i + w && pre - af[k] > thr) ++k;
+      if (k == n || k == i + w) {
         i1 = i;
         break;
       }
+      i = k;
+    }
     if (i1 == n)
       throw TraceError("no impact in " + tr.source + ": the deceleration never rises " +
                        message_number(opt.onset_noise_factor, 2) + " noise sigma (" +
                        message_number(thr, 3) + " m/s^2) above free fall; give --impact-time");
-    // Half the level reached two smearing widths after the threshold crossing (past the smear): a
-    // zero-phase filter smears a step symmetrically, so its half-height marks the step.
-    const std::size_t ie = std::min(n - 1, i1 + 2 * w);
-    jump = pre - af[ie];
-    const double half = std::max(0.5 * jump, 0.5 * thr);
-    std::size_t j = ie;
-    while (j > 0 && pre - af[j - 1] >= half) --j;
-    if (j == 0) throw TraceError(tr.source + ": the impact lies at the first sample; give --impact-time");
-    const std::vector<double> d{pre - af[j - 1], pre - af[j]}, tt{t[j - 1], t[j]};
-    t0 = crossing(tt, d, 0, half);
-    const double slope = std::max(std::abs(d[1] - d[0]) / dt, jump / (2.0 * w * dt));
-    sigma_t0 = std::hypot(sf / slope, dt / std::sqrt(12.0));
-    // A step well above the raw noise is sharp in the raw samples: the first sample past half the
-    // step reads the contact, so the onset lies in the interval before it (uniform: dt / sqrt(12)).
-    // The filtered half-height is biased wherever the deceleration changes right after contact.
-    if (0.5 * jump > 6.0 * m.noise_mps2) {
-      const std::size_t lo = j > 2 * w + 1 ? j - 2 * w - 1 : 1;
-      for (std::size_t i = lo; i <= ie; ++i)
-        if (pre - a[i] > 0.5 * jump) {
-          t0 = t[i] - 0.5 * (t[i] - t[i - 1]);
-          sigma_t0 = (t[i] - t[i - 1]) / std::sqrt(12.0);
-          break;
-        }
-    }
-    m.onset_method = "half-height of the deceleration step above free fall (first rise above " +
+    // The contact is fitted, not thresholded: the raw deceleration is a level before it and a
+    // step plus a ramp after it (the drag's step h v_c^2 and the friction's rise f_o v_c t / z_1),
+    // and the fit weighs every onset time in the window by its likelihood. A threshold or a
+    // half-height is late wherever the deceleration rises from near zero (a soft contact).
+    const std::size_t fb = i1 > 8 * w + 1 ? i1 - 8 * w : 1;     // fit window: well into free fall
+    const std::size_t fe = std::min(n, i1 + 3 * w + 1);         // to past the crossing
+    const std::size_t cb = i1 > 6 * w + 1 ? i1 - 6 * w : 1;     // candidate intervals
+    const std::size_t ce = std::min(n - 1, i1 + w);
+    if (cb + 1 >= ce || fe <= cb + 2)
+      throw TraceError(tr.source + ": the impact lies at the first samples; give --impact-time");
+    const OnsetFit fit = fit_onset(t, a, pre, fb, fe, cb, ce, m.noise_mps2);
+    t0 = fit.t0_s;
+    sigma_t0 = fit.sigma_s;
+    jump = std::max(0.0, fit.step_mps2);
+    m.onset_method = "fit of a step and ramp of the raw deceleration to the free fall, every onset "
+                     "time weighed by its likelihood (near the first rise above " +
                      message_number(opt.onset_noise_factor, 2) + " filtered-noise sigma)";
   }
   m.t_impact_s = t0;
@@ -299,6 +434,8 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
 
   // Impact speed before the trace's own evidence.
   double v0 = 0.0, u = kInf;   // prior value and variance; u infinite: from the trace alone
+  double prior_bias_s = 0.0;   // B: the prior's error holds the bias error times this [s]
+  bool onset_in_prior = true;  // the prior is the speed at contact, not at the estimated onset
   if (opt.velocity_mps) {
     v0 = *opt.velocity_mps;
     u = opt.velocity_sigma_mps * opt.velocity_sigma_mps;
@@ -309,14 +446,16 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
     m.v_c_method = "v column of the trace v1 file at the impact";
   } else if (opt.released_at_start) {
     // Free fall from rest at the first sample: the speed at the onset is the integral of the free
-    // fall (bias removed); its error is the same walk and bias slope over the fall, and g times the
-    // onset's timing error.
+    // fall (bias removed), up to the estimated onset, so it is the speed there whatever the onset's
+    // error; its error is the walk over the fall (u below) and the bias estimate's error times the
+    // fall's duration, the same bias error that slopes the collision's integral (B below).
     if (i0 < 2) throw TraceError("--released-at-start: the trace has no free fall before the impact");
     for (std::size_t i = 1; i < i0; ++i) v0 += 0.5 * (a[i] + a[i - 1] - 2 * b) * (t[i] - t[i - 1]);
     v0 += (a[i0 - 1] - b) * (t0 - t[i0 - 1]);
     const double tf = t0 - t.front();
-    u = m.noise_mps2 * m.noise_mps2 * dt * tf + m.bias_sigma_mps2 * m.bias_sigma_mps2 * tf * tf +
-        std::pow(g * sigma_t0, 2);
+    u = m.noise_mps2 * m.noise_mps2 * dt * tf;
+    prior_bias_s = tf;
+    onset_in_prior = false;
     m.v_c_method = "free fall integrated from rest at the first sample (--released-at-start)";
   } else if (end != End::rest) {
     throw TraceError(std::string("the trace ") +
@@ -332,7 +471,9 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
   // The velocity profile's constant offset: the prior's error and the onset timing's (which moves
   // the integral by the deceleration jump over the timing error).
   const double u_prior = u;
-  if (u != kInf) u += (jump * sigma_t0) * (jump * sigma_t0);
+  const double jump_e0 = onset_in_prior ? jump : 0.0;   // the onset's part of the offset
+  const double B = prior_bias_s;
+  if (u != kInf) u += (jump_e0 * sigma_t0) * (jump_e0 * sigma_t0);
 
   // Integration of the raw samples (trapezoid), bias removed, from the impact.
   m.t_s = t;
@@ -388,15 +529,14 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
     const double z_end = z[ja] + v[ja] * h_a + 0.5 * (a[ja] - b) * h_a * h_a;
     // Timing errors: a misplaced onset moves the integral by the deceleration jump there, a
     // misplaced arrest by the step to rest (both over the interval of the error).
-    const double e_on = jump * sigma_t0, e_arrest = step * sigma_ta;
-    const double C = q * T + sb2 * T * T + (u == kInf ? 0.0 : e_arrest * e_arrest);
-    const double A = q * T * T * T / 3.0 + sb2 * T * T * T * T / 4.0;
-    const double B = q * T * T / 2.0 + sb2 * T * T * T / 2.0;
-    double var_z = 0.0, var_vc = 0.0;
+    const double e_arrest = step * sigma_ta;
+    const double C = q * T + sb2 * (B + T) * (B + T) + (u == kInf ? 0.0 : e_arrest * e_arrest);
     // The velocity error e(s) = e(0) + walk + bias slope is Gaussian and e(T) = r is known: the
-    // conditional mean E[e(s) | e(T) = r] is removed and the conditional variance reported.
+    // conditional mean E[e(s) | e(T) = r] is removed, with the gains k_v (the prior's error),
+    // k_z (the depth integral's) and, below, k_s (the velocity's at the duration's end).
     std::vector<double> corr_v(n, 0.0), corr_z(n, 0.0);
     double corr_z_T = 0.0;   // the correction of the depth at the arrest
+    double k = 0.0, k_v = 1.0, k_z = T;   // with no prior (u infinite): r itself
     if (u == kInf) {
       for (std::size_t i = i0; i < n; ++i) {
         const double s = std::min(t[i], t_a) - t0;
@@ -404,22 +544,20 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
         corr_z[i] = r * s;
       }
       corr_z_T = r * T;
-      var_z = T * T * C + A - 2.0 * T * B + std::pow(e_arrest * T, 2);
-      var_vc = C + e_arrest * e_arrest + e_on * e_on;
       m.v_c_mps = v0 - r;
     } else {
       const double den = u + C;
-      const double k = den > 0 ? 1.0 / den : 0.0;
+      k = den > 0 ? 1.0 / den : 0.0;
       for (std::size_t i = i0; i < n; ++i) {
         const double s = std::min(t[i], t_a) - t0;
-        corr_v[i] = (u + q * s + sb2 * T * s) * k * r;
-        corr_z[i] = (u * s + 0.5 * (q + sb2 * T) * s * s) * k * r;
+        // Cov(e(s), r) and its integral over [0, s], the bias error shared through B.
+        corr_v[i] = (u + q * s + sb2 * (B + s) * (B + T)) * k * r;
+        corr_z[i] = (u * s + 0.5 * q * s * s + sb2 * (B + T) * (B * s + 0.5 * s * s)) * k * r;
       }
-      corr_z_T = (u * T + 0.5 * (q + sb2 * T) * T * T) * k * r;
-      const double var_Z = u * T * T + A, cov = u * T + B;
-      var_z = den > 0 ? var_Z - cov * cov / den : 0.0;
-      var_vc = den > 0 ? u_prior - u_prior * u_prior / den : 0.0;
-      m.v_c_mps = v0 - u_prior * k * r;
+      k_z = (u * T + 0.5 * q * T * T + sb2 * (B + T) * (B * T + 0.5 * T * T)) * k;
+      k_v = (u_prior + sb2 * B * (B + T)) * k;
+      corr_z_T = k_z * r;
+      m.v_c_mps = v0 - k_v * r;
       if (u > 0) m.v_c_method += " combined with the deceleration integral to the arrest";
     }
     for (std::size_t i = i0; i < n; ++i) {
@@ -428,15 +566,11 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
       if (t[i] >= t_a) v[i] = 0.0;
     }
     const auto [e_sv, e_sz] = sampling_error(t, af, i0, ja);
-    var_vc += e_sv * e_sv;
-    var_z += e_sz * e_sz;
-    m.v_c_sigma_mps = std::sqrt(std::max(0.0, var_vc));
     fill_before(m.v_c_mps);
     const double z_a = z_end - corr_z_T;
     for (std::size_t i = i0; i < n; ++i)
       if (t[i] >= t_a) z[i] = z_a;
     m.z_stop_m = z_a;
-    m.z_stop_sigma_m = std::sqrt(std::max(0.0, var_z) + std::pow(m.v_c_mps * sigma_t0, 2));
     m.t_arrest_s = t_a;
 
     // Duration: first v* < threshold after the speed peak.
@@ -444,6 +578,7 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
     for (std::size_t i = i0; i <= ja && i < n; ++i)
       if (v[i] > v[ip]) ip = i;
     double ts = t_a;
+    const bool to_arrest = !(v[ip] > thr_v);
     if (v[ip] > thr_v) {
       for (std::size_t i = ip + 1; i < n && t[i] <= t_a; ++i)
         if (v[i] < thr_v) {
@@ -455,16 +590,64 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
       m.end_method += "; duration to the arrest (v* never exceeds " + message_number(opt.vstar_threshold, 3) + ")";
     }
     const double s = ts - t0;
-    double var_v = 0.0;   // conditional variance of the velocity at ts
-    if (u == kInf) var_v = q * (T - s) + sb2 * (T - s) * (T - s);
-    else if (u + C > 0) {
-      const double ve = u + q * s + sb2 * s * s, ce = u + q * s + sb2 * s * T;
-      var_v = ve - ce * ce / (u + C);
-    }
+    const double k_s = u == kInf ? 1.0 : (u + q * s + sb2 * (B + s) * (B + T)) * k;
     const double decel = std::max(step, 1e-300);
     m.t_stop_s = s;
-    m.t_stop_sigma_s = std::sqrt(sigma_ta * sigma_ta + (std::max(0.0, var_v) + e_sv * e_sv) / (decel * decel) +
-                                 sigma_t0 * sigma_t0);
+
+    // The three estimates' errors, each a combination of the same sources, and so their
+    // covariance. A late onset (by d0) lowers v_c by the jump there times d0 and the depth by
+    // v_c d0, and shortens the duration by d0; the pin r = e(T) - step d_arrest.
+    ErrorTerms pin;   // r
+    pin.prior = 1.0;
+    pin.onset = jump_e0;
+    pin.bias = B + T;
+    pin.walk_end = 1.0;
+    pin.arrest = -step;
+    ErrorTerms err_v;   // v_c: the prior's error less what the pin says of it
+    err_v.prior = 1.0;
+    err_v.bias = B;
+    // A free fall integrated to the estimated onset gives the speed there, a jump times the
+    // onset's error off the speed at contact.
+    err_v.onset = onset_in_prior ? 0.0 : -jump;
+    err_v.sampling_v = 1.0;
+    err_v = err_v - k_v * pin;
+    ErrorTerms err_z;   // depth: the integral of e less the pin's part, and the onset's travel
+    err_z.prior = T;
+    err_z.onset = jump_e0 * T - m.v_c_mps;
+    err_z.bias = B * T + 0.5 * T * T;
+    err_z.walk_integral = 1.0;
+    err_z.sampling_z = 1.0;
+    err_z = err_z - k_z * pin;
+    ErrorTerms err_t;   // duration
+    if (to_arrest) {
+      err_t.onset = -1.0;
+      err_t.arrest = 1.0;
+    } else {   // the velocity's error at s over the deceleration there, and the onset's shift
+      ErrorTerms e_s;
+      e_s.prior = 1.0;
+      e_s.onset = jump_e0;
+      e_s.bias = B + s;
+      e_s.walk_at_s = 1.0;
+      e_s.sampling_v = 1.0;
+      err_t = (1.0 / decel) * (e_s - k_s * pin);
+      err_t.onset -= 1.0;
+    }
+    ErrorSources src;
+    src.prior = u_prior == kInf ? 0.0 : u_prior;   // with no prior its coefficients cancel
+    src.onset = sigma_t0 * sigma_t0;
+    src.arrest = sigma_ta * sigma_ta;
+    src.bias = sb2;
+    src.sampling_v = e_sv * e_sv;
+    src.sampling_z = e_sz * e_sz;
+    src.q = q;
+    src.T = T;
+    src.s = std::clamp(s, 0.0, T);
+    const ErrorTerms* e3[3] = {&err_z, &err_t, &err_v};
+    for (int a = 0; a < 3; ++a)
+      for (int c = 0; c < 3; ++c) m.covariance[a][c] = covariance(*e3[a], *e3[c], src);
+    m.z_stop_sigma_m = std::sqrt(std::max(0.0, m.covariance[kDepth][kDepth]));
+    m.t_stop_sigma_s = std::sqrt(std::max(0.0, m.covariance[kDuration][kDuration]));
+    m.v_c_sigma_mps = std::sqrt(std::max(0.0, m.covariance[kSpeed][kSpeed]));
 
     // Peak deceleration, filtered, between impact and arrest.
     double peak = -kInf;
@@ -473,7 +656,7 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
   } else {
     // No arrest: integrate forward from the given speed, unpinned.
     m.v_c_mps = v0;
-    m.v_c_sigma_mps = std::sqrt(u);
+    m.v_c_sigma_mps = std::sqrt(u + sb2 * B * B);
     fill_before(v0);
     double peak = -kInf;
     for (std::size_t i = i0; i < n; ++i) peak = std::max(peak, -(af[i] - b));
@@ -499,8 +682,8 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
           break;
         }
       const double T = tz - t0;
-      const double var_Z = u * T * T + q * T * T * T / 3.0 + sb2 * T * T * T * T / 4.0;
-      const double var_v = u + q * T + sb2 * T * T;
+      const double var_Z = u * T * T + q * T * T * T / 3.0 + sb2 * std::pow(B * T + 0.5 * T * T, 2);
+      const double var_v = u + q * T + sb2 * (B + T) * (B + T);
       double vmin = 0.0;
       for (std::size_t i = k; i < n; ++i) vmin = std::min(vmin, v[i]);
       m.z_stop_m = interp(t, z, tz);
@@ -592,6 +775,14 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
     }
   }
   for (const auto& s : tr.warnings) m.messages.push_back(s);
+  // Where the joint error model of the pinned integration does not make the numbers (a trace v1
+  // file's own columns, a rebound, a truncated trace), the errors are taken as independent.
+  if (tr.own_format || !m.t_arrest_s) {
+    m.covariance = {};
+    m.covariance[kDepth][kDepth] = std::pow(m.z_stop_sigma_m.value_or(0.0), 2);
+    m.covariance[kDuration][kDuration] = std::pow(m.t_stop_sigma_s.value_or(0.0), 2);
+    m.covariance[kSpeed][kSpeed] = m.v_c_sigma_mps * m.v_c_sigma_mps;
+  }
   return m;
 }
 

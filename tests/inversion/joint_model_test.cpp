@@ -2,11 +2,19 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
+#include "regolith/inversion/adaptive_grid.h"
+#include "regolith/inversion/site_grid.h"
 #include "regolith/model/eq12_closed_form.h"
+#include "regolith/model/eq12_duration.h"
 
 namespace regolith::inversion {
 namespace {
@@ -135,6 +143,91 @@ TEST(JointModel, RejectsANonPositiveDefiniteCovariance) {
   EXPECT_THROW(JointModel{s}, std::invalid_argument);
   s.impacts.clear();
   EXPECT_THROW(JointModel{s}, std::invalid_argument);
+}
+
+
+// Correlated observation errors (a trace's depth, duration and speed): the joint model's
+// -|r|^2 / 2 is the log of the trivariate Gaussian of (depth, duration, speed) errors, e^T S^-1 e,
+// with S built from the sigmas and correlations; the speed nuisance is the third axis, so the
+// speed's variance is counted once. Checked at several points against a direct solve.
+TEST(JointModel, CorrelatedObservationsAreOneTrivariateGaussian) {
+  SiteProblem s = phobos_site(0.07, 0.002);
+  Impact& im = s.impacts[0];
+  im.velocity_mps = {0.1, 0.002};
+  im.obs.duration_s = 2.3;
+  im.obs.duration_sigma_s = 0.02;
+  im.correlation = {0.5, 0.9, 0.6};
+  const JointModel m(s);
+  ASSERT_EQ(m.dimension(), 2);
+  const double sd[3] = {0.002, 0.02, 0.002};
+  const double rho[3][3] = {{1.0, 0.5, 0.9}, {0.5, 1.0, 0.6}, {0.9, 0.6, 1.0}};
+  Eigen::Matrix3d S;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) S(a, b) = rho[a][b] * sd[a] * sd[b];
+  for (double phi : {20.0, 25.0, 31.0})
+    for (double u : {-1.5, 0.0, 0.7}) {
+      const double th[2] = {phi, u};
+      const auto f = m.forward(th, 0);
+      // The observation errors: observed less the model at the true speed (v = 0.1 + 0.002 u).
+      const Eigen::Vector3d e(0.07 - f.depth_m, 2.3 - f.duration_s, 0.1 - (0.1 + 0.002 * u));
+      const double expected = -0.5 * e.dot(S.ldlt().solve(e));
+      // 1e-9 relative: two exact algebraic routes to the same quadratic form.
+      EXPECT_NEAR(m.log_density(th), expected, 1e-9 * std::abs(expected) + 1e-12) << phi << " " << u;
+    }
+}
+
+TEST(JointModel, CorrelationsMustFormACorrelationMatrix) {
+  SiteProblem s = phobos_site(0.07, 0.002);
+  s.impacts[0].velocity_mps = {0.1, 0.002};
+  s.impacts[0].obs.duration_s = 2.3;
+  s.impacts[0].obs.duration_sigma_s = 0.02;
+  s.impacts[0].correlation = {0.9, 0.9, -0.9};   // each inside (-1, 1), together impossible
+  EXPECT_THROW(JointModel{s}, std::invalid_argument);
+  s.impacts[0].correlation = {0.0, 1.0, 0.0};
+  EXPECT_THROW(JointModel{s}, std::invalid_argument);
+}
+
+// The adaptive grid against the site grid where both apply (a speed nuisance that moves the depth
+// by about one sigma, where the site grid's plain rule is accurate): quantiles to 2e-3 deg.
+TEST(AdaptiveGrid, AgreesWithTheSiteGridWhereBothAreAccurate) {
+  SiteProblem s = phobos_site(0.0649, 0.003);
+  s.impacts[0].velocity_mps = {0.1, 0.002};
+  s.impacts[0].correlation.depth_velocity = 0.5;
+  const JointModel m(s);
+  const SitePosterior a = adaptive_grid_posterior(m);
+  SiteGridOptions o;
+  o.nuisance_points = 40;   // plain Gauss-Hermite, well resolved
+  const SitePosterior g = site_grid_posterior(m, o);
+  const auto& pa = a.parameters[0];
+  const auto& pg = g.parameters[0];
+  // 2e-3 deg: two quadratures of one smooth integrand (both converge far below this).
+  for (auto [x, y] : {std::pair{pa.median, pg.median}, {pa.ci68_lo, pg.ci68_lo}, {pa.ci68_hi, pg.ci68_hi},
+                      {pa.ci95_lo, pg.ci95_lo}, {pa.ci95_hi, pg.ci95_hi}})
+    EXPECT_NEAR(x, y, 2e-3);
+}
+
+// A precise depth and duration with a speed nuisance far wider in the likelihood than they allow
+// (the trace's case): the plain rule sees a comb, the adaptive one recovers the noise-free truth
+// inside its 68 % interval.
+TEST(AdaptiveGrid, PreciseCorrelatedObservationsRecoverTheTruth) {
+  const double phi = 27.0;
+  SiteProblem s = phobos_site(0.07, 1e-5);
+  Impact& im = s.impacts[0];
+  im.velocity_mps = {0.1, 0.0003};
+  const JointModel exact(s);
+  const double th[2] = {phi, 0.0};
+  const auto f = exact.forward(th, 0);
+  im.obs.depth_m = f.depth_m;
+  im.obs.depth_sigma_m = 2e-4 * f.depth_m;
+  im.obs.duration_s = f.duration_s;
+  im.obs.duration_sigma_s = 5e-4 * f.duration_s;
+  im.correlation = {0.6, 0.9, 0.55};
+  const SitePosterior p = adaptive_grid_posterior(JointModel(s));
+  EXPECT_LT(p.parameters[0].ci68_lo, phi);
+  EXPECT_GT(p.parameters[0].ci68_hi, phi);
+  EXPECT_NEAR(p.parameters[0].median, phi, 0.5 * (p.parameters[0].ci68_hi - p.parameters[0].ci68_lo));
+  ASSERT_TRUE(p.min_chi2.has_value());
+  EXPECT_LT(*p.min_chi2, 1e-3);   // noise-free observations fit exactly
 }
 
 }  // namespace

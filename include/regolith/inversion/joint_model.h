@@ -28,6 +28,19 @@ struct Measured {
   double sigma = 0.0;
 };
 
+// Correlation coefficients of one impact's observation errors: depth, duration and speed, as a
+// trace measures them (they share the onset's timing, the bias estimate and the noise's walk).
+// The sigmas are the impact's obs.depth_sigma_m, obs.duration_sigma_s and velocity_mps.sigma.
+// With a speed sigma, the speed's prior N(velocity, sigma) is the measurement's own and the
+// depth and duration are compared with the model through their Gaussian conditional on the
+// speed's error, so that no error is counted twice (docs/inversion.md, "Correlated
+// observations"). All zero: independent, as `regolith invert` takes them.
+struct ErrorCorrelation {
+  double depth_duration = 0.0;
+  double depth_velocity = 0.0;
+  double duration_velocity = 0.0;
+};
+
 // One impact: its projectile, speed and what was observed.
 struct Impact {
   std::string label;                          // for messages ("row 3", "impact 1")
@@ -37,6 +50,7 @@ struct Impact {
   std::optional<double> projectile_density_kgpm3;   // explicit rho_p (else m / sphere volume)
   Measured velocity_mps;
   Observation obs;
+  ErrorCorrelation correlation;               // of the errors of obs and velocity_mps
 };
 
 struct SiteProblem {
@@ -112,6 +126,19 @@ class JointModel {
   struct ImpactSlots {
     Slot mass, diameter, velocity;
   };
+  // Whitening of one impact's observation residuals given its speed nuisance u: depth and
+  // duration residuals less rho sigma u, over their conditional sigmas, then decorrelated.
+  struct Whitening {
+    double z_shift = 0.0, t_shift = 0.0;   // rho_zv sigma_z, rho_tv sigma_t (per unit u)
+    double z_sd = 1.0, t_sd = 1.0;         // conditional sigmas given u
+    double rho = 0.0, rho_c = 1.0;         // conditional depth-duration correlation, sqrt(1 - rho^2)
+  };
+  // The observation residuals of impact i (one, or two with a duration) from the model's depth
+  // and duration at theta.
+  void observation_residuals(const double* theta, std::size_t i, double z, double t,
+                             double* r) const;
+  // Throws std::invalid_argument for correlations that are not a valid correlation matrix.
+  static Whitening whitening_of(const Impact& im, bool speed_nuisance);
   bool physical(const double* theta, std::size_t i, model::ScaledDrag& d, double& fr,
                 double& time_scale_s) const;
 
@@ -125,6 +152,7 @@ class JointModel {
   std::vector<int> constants_axes_;          // which of alpha, eta, z1' each u drives
   double chol_[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};   // Cholesky factor of the covariance
   std::vector<ImpactSlots> slots_;
+  std::vector<Whitening> whitening_;
   mutable long evaluations_ = 0;
 };
 

@@ -3,6 +3,7 @@
 // uncertainty and the method that made it, and the filtered and integrated trace.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -55,7 +56,15 @@ struct Measurement {
   // down, bias removed), and velocity and depth integrated from the raw samples (z from first
   // contact; negative before it).
   std::vector<double> t_s, a_mps2, v_mps, z_m;
+
+  // Covariance of the errors of (z_stop, t_stop, v_c) [m^2, m s, m^2/s ...], indexed by
+  // kDepth, kDuration, kSpeed: the onset's timing, the bias estimate, the noise's walk and the
+  // arrest pin enter all three, so they are correlated (docs/telemetry.md, "Uncertainties").
+  // Its diagonal is the square of the *_sigma fields. Off-diagonal zero where no joint error
+  // model applies (a trace v1 file's own columns, a rebound, a truncated trace).
+  std::array<std::array<double, 3>, 3> covariance{};
 };
+constexpr int kDepth = 0, kDuration = 1, kSpeed = 2;   // rows of Measurement::covariance
 
 // Throws TraceError for input that cannot be measured: no detectable impact, a trace that does
 // not begin in free fall when the onset must be detected, a sample rate too low for the filter or

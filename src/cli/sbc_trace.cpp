@@ -1,0 +1,272 @@
+#include "regolith/cli/sbc_trace.h"
+
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <ostream>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "regolith/cli/errors.h"
+#include "regolith/cli/output.h"
+#include "regolith/cli/telemetry_invert.h"
+#include "regolith/model/synthetic_trace.h"
+#include "regolith/telemetry/measure.h"
+
+namespace regolith::cli {
+
+namespace po = boost::program_options;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kMass = 1.0, kDiameter = 0.1;         // the paper's sphere [kg, m]
+constexpr double kKnownDensity = 1400.0, kKnownAngle = 30.0;
+constexpr double kFroudeLo = 0.5, kFroudeHi = 6.0;
+// 10 kHz at 1 g for the 10 cm sphere, and the same samples per unit t* at any gravity.
+constexpr double kSamplesPerTstar = 1e4 * 0.10096375546923044;   // 1e4 Hz x sqrt(0.1 / 9.81) s
+
+
+struct DrawResult {
+  bool ok = false, in68 = false, in95 = false, inconsistent = false;
+  std::string internal_error;   // a failure that is not a refusal of bad input
+};
+
+// One draw: truth, trace, measurement, posterior; as `regolith telemetry --invert` does it.
+DrawResult one_draw(const TraceCoverageSetting& s, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const bool phi = s.target == inversion::Target::friction_angle;
+  const inversion::Prior prior = inversion::default_prior(s.target);
+  const double truth = prior.lo + (prior.hi - prior.lo) * uniform(rng);
+  const double froude = kFroudeLo + (kFroudeHi - kFroudeLo) * uniform(rng);
+  const double g = s.gravity_mps2;
+
+  model::Projectile proj;
+  proj.mass_kg = kMass;
+  proj.diameter_m = kDiameter;
+  model::Material mat;
+  mat.friction_angle_rad = (phi ? truth : kKnownAngle) * kPi / 180.0;
+  mat.bulk_density_kgpm3 = phi ? kKnownDensity : truth;
+
+  model::SyntheticTraceSpec sp;
+  sp.gravity_mps2 = g;
+  sp.diameter_m = kDiameter;
+  sp.froude = froude;
+  sp.drag = model::scaled(model::physical_drag(proj, mat, g));
+  sp.sample_rate_hz = kSamplesPerTstar / std::sqrt(kDiameter / g);
+  sp.noise_rel = 0.01;
+  sp.bias_rel = 0.005;
+  sp.grain_rel = s.grain_rel;
+  sp.from_rest = s.released_at_start;
+  sp.seed = static_cast<unsigned>(rng());
+  const model::SyntheticTrace syn = model::synthesize_trace(sp);
+
+  telemetry::Trace tr;
+  tr.source = "synthetic trace";
+  tr.t_s = syn.t_s;
+  tr.a_mps2 = syn.column;   // kinematic, positive down: what the reader makes of any sensor
+  tr.signal_text = "kinematic, positive down";
+
+  telemetry::MeasureOptions mo;
+  mo.gravity_mps2 = g;
+  mo.diameter_m = kDiameter;
+  if (s.released_at_start) {
+    mo.released_at_start = true;
+  } else {
+    const double sd = s.velocity_rel_sigma * syn.v_c_mps;
+    mo.velocity_mps = std::max(0.0, syn.v_c_mps + sd * normal(rng));
+    mo.velocity_sigma_mps = s.velocity_rel_sigma * *mo.velocity_mps;
+  }
+
+  TelemetryInversionInput in;
+  in.target = s.target;
+  in.projectile = proj;
+  in.gravity_mps2 = g;
+  in.property = phi ? kKnownDensity : kKnownAngle;
+  in.use_duration = s.with_duration;
+  in.model_sigma_rel = s.model_sigma_rel;
+
+  DrawResult r;
+  try {
+    const telemetry::Measurement m = telemetry::measure(tr, mo);
+    const inversion::SitePosterior post = telemetry_posterior(m, in);
+    const inversion::ParameterSummary& p = post.parameters.at(0);
+    r.ok = true;
+    r.in68 = truth >= p.ci68_lo && truth <= p.ci68_hi;
+    r.in95 = truth >= p.ci95_lo && truth <= p.ci95_hi;
+    for (const auto& f : post.flags) r.inconsistent = r.inconsistent || f == "observations_inconsistent";
+  } catch (const telemetry::TraceError&) {
+  } catch (const InputError&) {
+  } catch (const std::exception& e) {
+    r.internal_error = std::string("draw seed ") + std::to_string(seed) + ": " + e.what();
+  }
+  return r;
+}
+
+}  // namespace
+
+TraceCoverageResult trace_coverage(const TraceCoverageSetting& s, int draws, std::uint64_t seed,
+                                   int threads) {
+  std::vector<DrawResult> res(static_cast<std::size_t>(std::max(0, draws)));
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int k; (k = next++) < draws;)
+      res[k] = one_draw(s, seed * 1000003ULL + static_cast<std::uint64_t>(k));
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  TraceCoverageResult out;
+  out.setting = s;
+  for (const DrawResult& d : res) {
+    if (!d.internal_error.empty()) throw std::runtime_error(d.internal_error);
+    if (!d.ok) {
+      ++out.failed;
+      continue;
+    }
+    ++out.draws;
+    out.in68 += d.in68;
+    out.in95 += d.in95;
+    out.inconsistent += d.inconsistent;
+  }
+  return out;
+}
+
+std::vector<TraceCoverageSetting> standard_trace_settings(double grain_model_sigma_rel) {
+  std::vector<TraceCoverageSetting> v;
+  for (const auto target : {inversion::Target::friction_angle, inversion::Target::bulk_density})
+    for (const double g : {9.81, 0.1, 0.001})
+      for (const bool free_fall : {false, true})
+        for (const bool dur : {false, true}) {
+          TraceCoverageSetting s;
+          s.target = target;
+          s.gravity_mps2 = g;
+          s.released_at_start = free_fall;
+          s.with_duration = dur;
+          v.push_back(s);
+        }
+  for (const double ms : {0.0, grain_model_sigma_rel})
+    for (const bool dur : {false, true}) {
+      TraceCoverageSetting s;
+      s.grain_rel = 0.1;
+      s.model_sigma_rel = ms;
+      s.with_duration = dur;
+      v.push_back(s);
+    }
+  return v;
+}
+
+std::string describe(const TraceCoverageSetting& s) {
+  std::string d = std::string(inversion::target_name(s.target)) + ", g " +
+                  rounded_number(s.gravity_mps2, 3) + " m/s^2, " +
+                  (s.with_duration ? "depth + duration" : "depth") + ", speed " +
+                  (s.released_at_start ? "from the free fall"
+                                       : "given +/- " + rounded_number(100 * s.velocity_rel_sigma, 3) + " %");
+  if (s.grain_rel > 0) d += ", grain force " + rounded_number(100 * s.grain_rel, 3) + " %";
+  if (s.model_sigma_rel > 0) d += ", --model-sigma " + rounded_number(s.model_sigma_rel, 3);
+  return d;
+}
+
+int sbc_trace_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  po::options_description desc("Options");
+  desc.add_options()("help", "show this help")
+      ("draws", po::value<std::string>()->default_value("2000"), "draws per setting (>= 10)")
+      ("seed", po::value<std::string>()->default_value("100"), "seed of the first setting")
+      ("threads", po::value<std::string>()->default_value("2"), "worker threads (1-64)")
+      ("only", po::value<std::string>(), "run only the settings whose description contains this text")
+      ("model-sigma", po::value<std::string>()->default_value("0.03"),
+       "relative model sigma of the grain-force rows that carry one")
+      ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv");
+  po::variables_map vm;
+  if (!parse_command_line("sbc", args, desc, vm, err)) return kExitBadInput;
+  if (vm.count("help")) {
+    out << "Usage: regolith sbc --from-trace [--draws N] [--seed S] [--threads T] [--only TEXT]\n"
+           "         [--model-sigma REL] [--format table|markdown|json|csv]\n\n"
+           "End-to-end simulation-based calibration of `regolith telemetry --invert`: each draw takes\n"
+           "the truth from the prior (friction angle 10-60 deg with 1400 kg/m^3 known, or bulk density\n"
+           "300-3500 kg/m^3 with 30 deg known) and Fr from 0.5-6, synthesizes the accelerometer trace\n"
+           "of the paper's 1 kg, 10 cm sphere (Eq. 12 ODE, 1 % white noise, 0.5 % bias, 10 kHz at 1 g\n"
+           "and the same samples per t* elsewhere), measures it and inverts it as the command does,\n"
+           "and counts how often the 68 % and 95 % intervals hold the truth. `pass`: 68 +/- 3 % and\n"
+           "95 +/- 2 % at 2,000 draws or more, else within 3.5 binomial standard errors.\n"
+           "Deterministic for a seed, whatever the thread count.\n\n"
+        << desc << "\n";
+    return kExitOk;
+  }
+  try {
+    const Format fmt = parse_format(vm["format"].as<std::string>());
+    auto integer = [&](const char* flag, double lo, double hi) {
+      const double v = parse_flag_number(flag, vm[flag].as<std::string>());
+      if (!(v >= lo && v <= hi && v == std::floor(v)))
+        throw InputError(std::string("--") + flag + " = " + vm[flag].as<std::string>() +
+                         " is out of range: must be an integer in [" + exact_number(lo) + ", " +
+                         exact_number(hi) + "]");
+      return static_cast<long long>(v);
+    };
+    const int draws = static_cast<int>(integer("draws", 10, 1e6));
+    const auto seed = static_cast<std::uint64_t>(integer("seed", 0, 9e15));
+    const int threads = static_cast<int>(integer("threads", 1, 64));
+    const double model_sigma = parse_flag_number("model-sigma", vm["model-sigma"].as<std::string>());
+    if (!(model_sigma >= 0.0 && model_sigma < 1.0))
+      throw InputError("--model-sigma = " + vm["model-sigma"].as<std::string>() +
+                       " is out of range: must be in [0, 1) (relative)");
+    const std::string only = vm.count("only") ? vm["only"].as<std::string>() : "";
+
+    nlohmann::ordered_json arr = nlohmann::ordered_json::array();
+    std::vector<std::vector<std::string>> rows;
+    std::string csv = "setting,draws,failed,coverage68,coverage95,band68,band95,inconsistent,pass,wall_s\n";
+    std::uint64_t s = seed;
+    for (const auto& setting : standard_trace_settings(model_sigma)) {
+      ++s;   // each setting its own seed, whether it runs or not, so --only reproduces a row
+      const std::string name = describe(setting);
+      if (!only.empty() && name.find(only) == std::string::npos) continue;
+      const auto t0 = std::chrono::steady_clock::now();
+      const TraceCoverageResult r = trace_coverage(setting, draws, s, threads);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const bool full = r.draws >= 2000;
+      const double n = std::max(1, r.draws);
+      const double b68 = full ? 0.03 : 3.5 * std::sqrt(0.6827 * 0.3173 / n);
+      const double b95 = full ? 0.02 : 3.5 * std::sqrt(0.95 * 0.05 / n);
+      const bool pass = r.draws > 0 && std::abs(r.coverage68() - 0.6827) <= b68 &&
+                        std::abs(r.coverage95() - 0.95) <= b95;
+      rows.push_back({name, std::to_string(r.draws), std::to_string(r.failed),
+                      rounded_number(100 * r.coverage68(), 3) + " %",
+                      rounded_number(100 * r.coverage95(), 3) + " %", std::to_string(r.inconsistent),
+                      pass ? "pass" : "FAIL", rounded_number(wall, 3)});
+      arr.push_back({{"setting", name}, {"draws", r.draws}, {"failed", r.failed},
+                     {"coverage68", r.coverage68()}, {"coverage95", r.coverage95()},
+                     {"band68", b68}, {"band95", b95}, {"inconsistent", r.inconsistent},
+                     {"pass", pass}, {"wall_s", wall}});
+      csv += csv_field(name) + "," + std::to_string(r.draws) + "," + std::to_string(r.failed) + "," +
+             exact_number(r.coverage68()) + "," + exact_number(r.coverage95()) + "," +
+             exact_number(b68) + "," + exact_number(b95) + "," + std::to_string(r.inconsistent) + "," +
+             (pass ? "pass" : "fail") + "," + exact_number(wall) + "\n";
+    }
+    switch (fmt) {
+      case Format::json: out << arr.dump(2) << '\n'; break;
+      case Format::csv: out << csv; break;
+      default:
+        out << "End-to-end calibration from synthesized traces, seed " << seed << "\n"
+            << render_table({"setting", "draws", "failed", "68 % covers", "95 % covers",
+                             "inconsistent", "check", "wall [s]"},
+                            rows, fmt == Format::markdown);
+    }
+    // A failed calibration is a result the table shows, not an input error.
+    return kExitOk;
+  } catch (const InputError& e) {
+    err << "regolith sbc: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::runtime_error& e) {
+    err << "regolith sbc: internal failure: " << e.what() << '\n';
+    return kExitInternal;
+  }
+}
+
+}  // namespace regolith::cli

@@ -1,0 +1,179 @@
+// The telemetry layer's stated errors against the truth of synthesized traces, over fixed sets of
+// seeds held to binomial (or sampling) bands: the onset on soft and stiff contacts, and the joint
+// covariance of depth, duration and speed (docs/telemetry.md, "Uncertainties").
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include "regolith/model/parameters.h"
+#include "regolith/telemetry/measure.h"
+#include "synthetic_trace.h"
+
+namespace regolith::telemetry {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Trace kinematic_trace(const model::SyntheticTrace& s) {
+  Trace tr;
+  tr.source = "synthetic";
+  tr.t_s = s.t_s;
+  tr.a_mps2 = s.column;   // kinematic, positive down
+  return tr;
+}
+
+// A sphere of diameter D and density rho_p into sand (35 deg, 1600 kg/m^3) at Froude number fr.
+model::SyntheticTraceSpec sand_impact(double D, double rho_p, double fr, double g) {
+  model::SyntheticTraceSpec sp;
+  sp.gravity_mps2 = g;
+  sp.diameter_m = D;
+  sp.froude = fr;
+  model::Projectile pr;
+  pr.diameter_m = D;
+  pr.mass_kg = rho_p * kPi * D * D * D / 6.0;
+  const model::Material sand{35.0 * kPi / 180.0, 1600.0};
+  sp.drag = model::scaled(model::physical_drag(pr, sand, g));
+  sp.grain_rel = 0.0;   // an exact Eq. 12 trace
+  return sp;
+}
+
+struct OnsetTally {
+  int n = 0, in1 = 0, in2 = 0;
+  double sum_z = 0.0, sum_z2 = 0.0;
+  void add(double err, double sigma) {
+    const double z = err / sigma;
+    ++n;
+    in1 += std::abs(z) <= 1.0;
+    in2 += std::abs(z) <= 2.0;
+    sum_z += z;
+    sum_z2 += z * z;
+  }
+  // The stated sigma is the error's rms: the mean of z^2 within 3.5 standard errors of 1
+  // (sqrt(2 / n): a Gaussian's; a sharp step's error is uniform in its sample interval, whose
+  // z^2 varies less, and only 57.7 % of it lies inside 1 sigma, so the 68 % count is not the
+  // test); the mean of z (a bias) within 3.5 standard errors of 0; at least 95.45 % inside
+  // 2 sigma less 3.5 binomial standard errors.
+  void expect_honest(const char* what) const {
+    const double p2 = 0.9545;
+    std::printf("%s: %d traces, onset inside 1 sigma %d, 2 sigma %d, mean error %.3f sigma, rms %.3f sigma\n",
+                what, n, in1, in2, sum_z / n, std::sqrt(sum_z2 / n));
+    EXPECT_NEAR(sum_z2 / n, 1.0, 3.5 * std::sqrt(2.0 / n)) << what;
+    EXPECT_NEAR(sum_z / n, 0.0, 3.5 / std::sqrt(double(n))) << what;
+    EXPECT_GE(in2, p2 * n - 3.5 * std::sqrt(n * p2 * (1 - p2))) << what;
+  }
+};
+
+// The soft contact of the reported case: a 5 cm steel ball (0.514 kg) at 0.3 m/s into sand at
+// 1 g, 10 kHz, 1.5 % noise. The deceleration rises from near zero, where a threshold or a
+// half-height is late (it was 0.17 ms late against a stated 0.029 ms).
+TEST(HonestOnset, SoftContactOfASteelBallInSand) {
+  OnsetTally tally;
+  for (unsigned seed = 0; seed < 120; ++seed) {
+    const double D = 0.05, rho = 0.514 / (kPi * D * D * D / 6.0);
+    auto sp = sand_impact(D, rho, 0.3 / std::sqrt(9.81 * D), 9.81);
+    sp.noise_rel = 0.015;
+    sp.seed = 7000 + seed;
+    const auto s = model::synthesize_trace(sp);
+    MeasureOptions o;
+    o.gravity_mps2 = 9.81;
+    o.diameter_m = D;
+    const Measurement m = measure(kinematic_trace(s), o);
+    tally.add(m.t_impact_s - s.t_impact_s, m.t_impact_sigma_s);
+  }
+  tally.expect_honest("steel ball at 0.3 m/s");
+}
+
+// Contact stiffness from soft to sharp (Fr 0.3-6, projectile density 1000-8000 kg/m^3), noise
+// 0.5-3 %, sample rates 2-20 kHz: two seeds per combination, 216 traces (at 2 kHz with the cut-off lowered to fs / 5).
+TEST(HonestOnset, OverStiffnessNoiseAndSampleRate) {
+  OnsetTally tally;
+  unsigned seed = 100;
+  for (double fr : {0.3, 1.0, 3.0, 6.0})
+    for (double rho : {1000.0, 3000.0, 8000.0})
+      for (double noise : {0.005, 0.015, 0.03})
+        for (double fs : {2e3, 6e3, 2e4})
+          for (int rep = 0; rep < 2; ++rep) {
+            auto sp = sand_impact(0.1, rho, fr, 9.81);
+            sp.noise_rel = noise;
+            sp.sample_rate_hz = fs;
+            sp.seed = ++seed;
+            const auto s = model::synthesize_trace(sp);
+            MeasureOptions o;
+            o.gravity_mps2 = 9.81;
+            o.diameter_m = 0.1;
+            // 2 kHz is below the default cut-off's 4 samples per period (500 Hz here): lower the
+            // cut-off to fs / 5, as the error message says.
+            const double tau = std::sqrt(0.1 / 9.81);
+            if (fs < 4.0 * o.cutoff_tstar / tau) o.cutoff_tstar = fs / 5.0 * tau;
+            // The shortest collisions at 2 kHz have fewer than 50 samples: refused, naming the
+            // rate needed (tested elsewhere); they are not counted.
+            try {
+              const Measurement m = measure(kinematic_trace(s), o);
+              tally.add(m.t_impact_s - s.t_impact_s, m.t_impact_sigma_s);
+            } catch (const TraceError& e) {
+              EXPECT_NE(std::string(e.what()).find("too low for this collision"), std::string::npos) << e.what();
+            }
+          }
+  EXPECT_GT(tally.n, 190);   // of 216
+  tally.expect_honest("Fr 0.3-6, 1000-8000 kg/m^3, 0.5-3 %, 2-20 kHz");
+}
+
+// The stated covariance of (z_stop, t_stop, v_c) against the errors' empirical one, over 200
+// traces (Fr 0.5-6, 15-51 deg, speed from the trace or given to 1 %): each standardized product's
+// mean must match the stated correlation within 4 of its standard errors (about 0.07 for a
+// variance, 0.03-0.06 for a correlation), and before the joint model the depth-speed correlation
+// (0.9) was dropped altogether.
+void expect_covariance(bool give_velocity) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  double emp[3][3] = {}, stated[3][3] = {};
+  int n = 0;
+  for (int k = 0; k < 200; ++k) {
+    model::SyntheticTraceSpec sp;
+    sp.grain_rel = 0.0;
+    sp.froude = 0.5 + 5.5 * (k % 11) / 10.0;
+    sp.seed = 3000 + k;
+    const model::Projectile pr{1.0, 0.1, {}, {}};
+    const model::Material mat{(15.0 + (k % 7) * 6.0) * kPi / 180.0, 1400.0};
+    sp.drag = model::scaled(model::physical_drag(pr, mat, 9.81));
+    const auto s = model::synthesize_trace(sp);
+    MeasureOptions o;
+    o.gravity_mps2 = 9.81;
+    o.diameter_m = 0.1;
+    if (give_velocity) {
+      o.velocity_mps = s.v_c_mps * (1.0 + 0.01 * normal(rng));
+      o.velocity_sigma_mps = 0.01 * *o.velocity_mps;
+    }
+    const Measurement m = measure(kinematic_trace(s), o);
+    const double e[3] = {*m.z_stop_m - s.z_stop_m, *m.t_stop_s - s.t_stop_vstar_s, m.v_c_mps - s.v_c_mps};
+    double sd[3];
+    for (int a = 0; a < 3; ++a) sd[a] = std::sqrt(m.covariance[a][a]);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        emp[a][b] += e[a] * e[b] / (sd[a] * sd[b]);
+        stated[a][b] += m.covariance[a][b] / (sd[a] * sd[b]);
+      }
+    ++n;
+  }
+  const char* name[3] = {"z_stop", "t_stop", "v_c"};
+  for (int a = 0; a < 3; ++a)
+    for (int b = a; b < 3; ++b) {
+      const double e = emp[a][b] / n, st = stated[a][b] / n;
+      // Standard error of the mean of a product of two unit normals of correlation rho:
+      // sqrt((1 + rho^2) / n).
+      const double se = std::sqrt((1.0 + st * st) / n);
+      std::printf("%s %s-%s: empirical %.3f, stated %.3f (se %.3f)\n",
+                  give_velocity ? "--velocity" : "trace alone", name[a], name[b], e, st, se);
+      EXPECT_NEAR(e, st, 4.0 * se) << name[a] << "-" << name[b];
+    }
+  EXPECT_GT(stated[kDepth][kSpeed] / n, 0.5);   // the correlation is there and large
+}
+
+TEST(HonestCovariance, StatedCovarianceMatchesTheErrorsSpeedFromTheTrace) { expect_covariance(false); }
+TEST(HonestCovariance, StatedCovarianceMatchesTheErrorsSpeedGiven) { expect_covariance(true); }
+
+}  // namespace
+}  // namespace regolith::telemetry
