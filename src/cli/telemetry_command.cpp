@@ -3,6 +3,7 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -135,6 +136,47 @@ void write_plot(const telemetry::Measurement& m, double g, double D, const std::
   render_png(path, "--plot", 900, 1000, {{"trace", d}}, s.str());
 }
 
+double median_of(std::vector<double> x) {
+  std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
+  return x[x.size() / 2];
+}
+
+// Unit slips caught before any measurement, each naming the likely unit (exit 2): a time column
+// in ms read as s leaves about a thousandth of the samples per scaled time sqrt(D/g) a trace
+// can have; an acceleration column in g read as m/s^2 puts the free fall or the rest a factor
+// 9.81 off the levels --gravity sets, which the g reading would meet.
+void check_unit_slips(const telemetry::Trace& tr, const telemetry::ReadOptions& ro, double g, double D) {
+  if (tr.own_format || tr.t_s.size() < 16) return;
+  const double tau = std::sqrt(D / g);
+  const double fs = static_cast<double>(tr.t_s.size() - 1) / (tr.t_s.back() - tr.t_s.front());
+  // 20 samples per unit t*: the coarsest a collision of a few t* can be measured at.
+  if (ro.time_scale_s && *ro.time_scale_s == 1.0 && fs * tau < 20.0 && fs * 1e3 * tau >= 20.0)
+    throw InputError("--time-unit = s gives " + rounded_number(fs, 4) + " samples/s, only " +
+                     rounded_number(fs * tau, 3) + " per scaled time sqrt(D/g) = " + rounded_number(tau, 4) +
+                     " s (a collision lasts a few of them): the time column looks like ms; give --time-unit ms");
+  if (!ro.accel_scale_mps2 || *ro.accel_scale_mps2 != 1.0 || !ro.signal) return;
+  // Levels of the first and last tenth of the record, in the kinematic reading, with the given
+  // scale and with 9.80665 times it.
+  const std::size_t n = tr.a_mps2.size(), k = std::max<std::size_t>(8, n / 10);
+  const double offset = *ro.signal == telemetry::Signal::specific_force ? g : 0.0;
+  auto level = [&](std::size_t b, std::size_t e, double scale) {
+    std::vector<double> x(tr.a_mps2.begin() + b, tr.a_mps2.begin() + e);
+    for (double& v : x) v = (v - offset) * scale + offset;
+    return median_of(std::move(x));
+  };
+  auto plausible = [&](double scale) {
+    const double first = level(0, k, scale), last = level(n - k, n, scale);
+    const double tol = 0.1 * g;
+    const bool start_ok = std::abs(first - g) <= tol;                                // free fall
+    const bool end_ok = std::abs(last) <= tol || std::abs(last - g) <= tol;         // rest, flight
+    return start_ok + end_ok;
+  };
+  if (plausible(1.0) < 2 && plausible(telemetry::kStandardGravity) == 2 && std::abs(g - 1.0) > 0.2)
+    throw InputError("--accel-unit = m/s2 puts the trace's free fall and rest levels a factor 9.81 off what "
+                     "--gravity = " + rounded_number(g, 4) + " m/s^2 gives, and a reading in g meets both: "
+                     "the acceleration column looks like g; give --accel-unit g");
+}
+
 }  // namespace
 
 int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out, std::ostream& err) {
@@ -157,7 +199,9 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
       {"bulk-density", "known bulk density [kg/m^3] (--invert --solve-for friction-angle)"},
       {"bulk-density-sigma", "1-sigma uncertainty of --bulk-density [kg/m^3]"},
       {"friction-angle", "known friction angle [deg] (--invert --solve-for bulk-density)"},
-      {"friction-angle-sigma", "1-sigma uncertainty of --friction-angle [deg]"}};
+      {"friction-angle-sigma", "1-sigma uncertainty of --friction-angle [deg]"},
+      {"model-sigma", "with --invert: the model's own relative 1-sigma error on depth and duration "
+                      "(default 0; docs/telemetry.md)"}};
   desc.add_options()("help", "show this help")("input", po::value<std::string>(), "the trace file (or as the first argument)");
   for (const auto& [flag, text] : numeric) desc.add_options()(flag.c_str(), po::value<std::string>(), text.c_str());
   desc.add_options()
@@ -259,6 +303,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
     };
     const double g = *pick("gravity", tr.gravity_mps2, "m/s^2", true);
     const double D = *pick("diameter", tr.diameter_m, "m", true);
+    check_unit_slips(tr, ro, g, D);
     const bool invert = vm.count("invert") > 0;
     const std::optional<double> mass = pick("mass", tr.mass_kg, "kg", invert);
 
@@ -307,10 +352,18 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
       inv.projectile.diameter_m = D;
       inv.gravity_mps2 = g;
       inv.use_duration = vm.count("no-duration") == 0;
+      if (has("model-sigma")) {
+        const double ms = v["model-sigma"];
+        if (!(ms >= 0.0 && ms < 1.0))
+          throw InputError("--model-sigma = " + vm["model-sigma"].as<std::string>() +
+                           " is out of range: must be in [0, 1) (relative)");
+        inv.model_sigma_rel = ms;
+      }
     } else {
       for (const char* f : {"solve-for", "no-duration"})
         if (vm.count(f)) throw InputError(std::string("--") + f + " needs --invert");
-      for (const char* f : {"bulk-density", "bulk-density-sigma", "friction-angle", "friction-angle-sigma"})
+      for (const char* f : {"bulk-density", "bulk-density-sigma", "friction-angle", "friction-angle-sigma",
+                            "model-sigma"})
         if (has(f)) throw InputError(std::string("--") + f + " needs --invert");
     }
 
@@ -322,7 +375,17 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
     }
 
     inversion::SitePosterior post;
-    if (invert) post = telemetry_posterior(m, inv);
+    if (invert) {
+      post = telemetry_posterior(m, inv);
+      // The model was tested to Fr 10 (paper Sect. 4.2): beyond, every format says so.
+      const double fr = m.v_c_mps / std::sqrt(g * D);
+      if (fr > 10.0) {
+        post.flags.push_back("beyond_tested_froude");
+        post.messages.push_back("beyond_tested_froude: Fr = " + rounded_number(fr, 4) +
+                                " is beyond the tested Fr <= 10 of the collision model (paper Sect. 4.2): "
+                                "the interval is an extrapolation");
+      }
+    }
 
     // Files: everything computed first, each written whole or not at all.
     if (vm.count("output"))

@@ -558,6 +558,17 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
       k_v = (u_prior + sb2 * B * (B + T)) * k;
       corr_z_T = k_z * r;
       m.v_c_mps = v0 - k_v * r;
+      // The given (or free-fall) speed against the trace's own: the pin's residual r has variance
+      // u + C under the error model; beyond 5 sigma the two speeds disagree (a wrong --velocity, a
+      // unit slip, a trace that does not begin at release).
+      if (den > 0.0 && std::abs(r) > 5.0 * std::sqrt(den)) {
+        m.flags.push_back("speed_inconsistent");
+        m.messages.push_back("speed_inconsistent: the " +
+                             std::string(opt.released_at_start ? "free-fall speed " : "given speed ") +
+                             message_number(v0, 4) + " m/s and the deceleration integrated to the arrest (" +
+                             message_number(v0 - r, 4) + " m/s) differ by " + message_number(std::abs(r) / std::sqrt(den), 3) +
+                             " sigma; check " + (opt.released_at_start ? "--released-at-start" : "--velocity (m/s)"));
+      }
       if (u > 0) m.v_c_method += " combined with the deceleration integral to the arrest";
     }
     for (std::size_t i = i0; i < n; ++i) {
@@ -773,6 +784,20 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
                            message_number(std::atan(ratio) * 180.0 / 3.14159265358979323846, 3) +
                            " deg off the axis; the vertical model applies to normal impacts)");
     }
+  }
+  // Depths no continuum model of this kind was tested at, or implausible for the stated diameter
+  // (a diameter in cm or mm given as m): named flags, the numbers stand.
+  if (m.z_stop_m && *m.z_stop_m > 10.0 * D) {
+    m.flags.push_back("beyond_10_diameters");
+    m.messages.push_back("beyond_10_diameters: z_stop = " + message_number(*m.z_stop_m, 4) + " m is " +
+                         message_number(*m.z_stop_m / D, 3) + " diameters deep (--diameter " + message_number(D) +
+                         " m): beyond 10 D the collision model is untested; check --diameter (m) and the units");
+  } else if (m.z_stop_m && *m.z_stop_m < 0.02 * D && !tr.own_format) {
+    m.flags.push_back("shallow_for_diameter");
+    m.messages.push_back("shallow_for_diameter: z_stop / D = " + message_number(*m.z_stop_m / D, 3) + " and Fr = " +
+                         message_number(m.v_c_mps / speed_scale, 3) + " for --diameter " + message_number(D) +
+                         " m: implausibly shallow and slow; is the diameter in cm or mm? (--diameter is in m, and "
+                         "it sets the filter's cut-off)");
   }
   for (const auto& s : tr.warnings) m.messages.push_back(s);
   // Where the joint error model of the pinned integration does not make the numbers (a trace v1

@@ -174,5 +174,82 @@ TEST(TelemetryCommand, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
   for (const auto& p : {good, nan_file, cut_file}) std::remove(p.c_str());
 }
 
+
+// Unit slips, each an exit 2 naming the likely unit: a time column in ms read as s (with or
+// without the filter: --no-filter used to give exit 0, v_c = 300 m/s, z_stop = 12,976 m), and
+// an acceleration column in g read as m/s^2 (it used to report a rebound and ask for --velocity).
+TEST(TelemetryCommand, UnitSlipsExitTwoNamingTheLikelyUnit) {
+  const auto s = telemetry::test::synthesize(ryugu_like(0.0));
+  const std::string ms = temp_path("ms.csv"), in_g = temp_path("g.csv");
+  write(ms, s.csv(true, false));
+  write(in_g, s.csv(false, true));
+  const std::vector<std::string> sf{"--signal", "specific-force", "--positive", "up"};
+  for (const auto& extra : {std::vector<std::string>{}, std::vector<std::string>{"--no-filter"}}) {
+    auto args = with(ms, kForeign, sf);
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Outcome r = telemetry(args);
+    EXPECT_EQ(r.rc, 2) << r.out;
+    EXPECT_NE(r.err.find("--time-unit ms"), std::string::npos) << r.err;
+  }
+  const Outcome g = telemetry(with(in_g, kForeign, sf));
+  EXPECT_EQ(g.rc, 2) << g.out;
+  EXPECT_NE(g.err.find("--accel-unit g"), std::string::npos) << g.err;
+  // The right units pass.
+  EXPECT_EQ(telemetry(with(ms, {"--columns", "time,acc", "--time-unit", "ms", "--accel-unit", "m/s2",
+                                "--gravity", "9.81", "--diameter", "0.1"}, sf)).rc, 0);
+  EXPECT_EQ(telemetry(with(in_g, {"--columns", "time,acc", "--time-unit", "s", "--accel-unit", "g",
+                                  "--gravity", "9.81", "--diameter", "0.1"}, sf)).rc, 0);
+  std::remove(ms.c_str());
+  std::remove(in_g.c_str());
+}
+
+std::vector<std::string> flags_of(const Outcome& r) {
+  return nlohmann::json::parse(r.out)["flags"].get<std::vector<std::string>>();
+}
+
+bool has(const std::vector<std::string>& v, const std::string& x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
+
+// Implausible numbers for the stated units are named flags: a diameter in cm given as m (10 for
+// 0.1: z_stop / D = 0.005), one in mm (0.001: z_stop = 47 D), and a given speed far from the one
+// the trace integrates to.
+TEST(TelemetryCommand, ImplausibleDiameterDepthAndSpeedAreFlagged) {
+  const std::string path = temp_path("flags.csv");
+  write(path, telemetry::test::synthesize(ryugu_like(0.0)).csv());
+  const std::vector<std::string> base{"--columns", "time,acc", "--time-unit", "s", "--accel-unit", "m/s2",
+                                      "--gravity", "9.81", "--signal", "specific-force", "--positive", "up",
+                                      "--format", "json"};
+  auto run = [&](std::vector<std::string> extra) {
+    auto args = with(path, base, extra);
+    const Outcome r = telemetry(args);
+    EXPECT_EQ(r.rc, 0) << r.err;
+    return r.rc == 0 ? flags_of(r) : std::vector<std::string>{};
+  };
+  EXPECT_TRUE(has(run({"--diameter", "10"}), "shallow_for_diameter"));
+  EXPECT_TRUE(has(run({"--diameter", "0.001", "--no-filter"}), "beyond_10_diameters"));
+  EXPECT_TRUE(has(run({"--diameter", "0.1", "--velocity", "2.0", "--velocity-sigma", "0.02"}), "speed_inconsistent"));
+  const auto fine = run({"--diameter", "0.1", "--velocity", "2.97", "--velocity-sigma", "0.03"});
+  for (const char* f : {"shallow_for_diameter", "beyond_10_diameters", "speed_inconsistent"})
+    EXPECT_FALSE(has(fine, f)) << f;
+  std::remove(path.c_str());
+}
+
+// Beyond the tested Fr <= 10 the inversion says so in every format.
+TEST(TelemetryCommand, BeyondTestedFroudeReachesEveryFormat) {
+  auto sp = ryugu_like(0.0);
+  sp.froude = 12.0;
+  const std::string path = temp_path("fast.csv");
+  write(path, telemetry::test::synthesize(sp).csv());
+  for (const char* fmt : {"table", "markdown", "json", "csv"}) {
+    const Outcome r = telemetry(with(path, kForeign, {"--signal", "specific-force", "--positive", "up", "--invert",
+                                                      "--solve-for", "friction-angle", "--mass", "1",
+                                                      "--bulk-density", "1190", "--no-duration", "--format", fmt}));
+    ASSERT_EQ(r.rc, 0) << r.err;
+    EXPECT_NE(r.out.find("beyond_tested_froude"), std::string::npos) << fmt;
+  }
+  std::remove(path.c_str());
+}
+
 }  // namespace
 }  // namespace regolith::cli
