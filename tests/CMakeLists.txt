@@ -51,7 +51,8 @@ target_link_libraries(dem_tests PRIVATE regolith_dem)
 # dem impact and sweep measured through the telemetry layer (src/cli/dem_telemetry.cpp).
 target_sources(dem_tests PRIVATE cli/dem_telemetry_test.cpp)
 regolith_test(telemetry_cli_tests
-  cli/telemetry_command_test.cpp)
+  cli/telemetry_command_test.cpp
+  cli/sbc_trace_test.cpp)
 regolith_test(telemetry_tests
   telemetry/measure_test.cpp
   telemetry/honest_errors_test.cpp
