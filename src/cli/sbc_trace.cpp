@@ -3,6 +3,7 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -28,11 +29,11 @@ constexpr double kMass = 1.0, kDiameter = 0.1;         // the paper's sphere [kg
 constexpr double kKnownDensity = 1400.0, kKnownAngle = 30.0;
 constexpr double kFroudeLo = 0.5, kFroudeHi = 6.0;
 // 10 kHz at 1 g for the 10 cm sphere, and the same samples per unit t* at any gravity.
-constexpr double kSamplesPerTstar = 1e4 * 0.10096375546923044;   // 1e4 Hz x sqrt(0.1 / 9.81) s
 
 
 struct DrawResult {
   bool ok = false, in68 = false, in95 = false, inconsistent = false;
+  double width68 = 0.0;
   std::string internal_error;   // a failure that is not a refusal of bad input
 };
 
@@ -59,8 +60,8 @@ DrawResult one_draw(const TraceCoverageSetting& s, std::uint64_t seed) {
   sp.diameter_m = kDiameter;
   sp.froude = froude;
   sp.drag = model::scaled(model::physical_drag(proj, mat, g));
-  sp.sample_rate_hz = kSamplesPerTstar / std::sqrt(kDiameter / g);
-  sp.noise_rel = 0.01;
+  sp.sample_rate_hz = s.samples_per_tstar / std::sqrt(kDiameter / g);
+  sp.noise_rel = s.noise_rel;
   sp.bias_rel = 0.005;
   sp.grain_rel = s.grain_rel;
   sp.from_rest = s.released_at_start;
@@ -100,6 +101,7 @@ DrawResult one_draw(const TraceCoverageSetting& s, std::uint64_t seed) {
     r.ok = true;
     r.in68 = truth >= p.ci68_lo && truth <= p.ci68_hi;
     r.in95 = truth >= p.ci95_lo && truth <= p.ci95_hi;
+    r.width68 = p.ci68_hi - p.ci68_lo;
     for (const auto& f : post.flags) r.inconsistent = r.inconsistent || f == "observations_inconsistent";
   } catch (const telemetry::TraceError&) {
   } catch (const InputError&) {
@@ -125,6 +127,7 @@ TraceCoverageResult trace_coverage(const TraceCoverageSetting& s, int draws, std
   for (auto& t : pool) t.join();
   TraceCoverageResult out;
   out.setting = s;
+  std::vector<double> widths;
   for (const DrawResult& d : res) {
     if (!d.internal_error.empty()) throw std::runtime_error(d.internal_error);
     if (!d.ok) {
@@ -132,10 +135,31 @@ TraceCoverageResult trace_coverage(const TraceCoverageSetting& s, int draws, std
       continue;
     }
     ++out.draws;
+    widths.push_back(d.width68);
     out.in68 += d.in68;
     out.in95 += d.in95;
     out.inconsistent += d.inconsistent;
   }
+  if (!widths.empty()) {
+    std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
+    out.median_width68 = widths[widths.size() / 2];
+  }
+  return out;
+}
+
+std::vector<WidthCell> width_table(const std::vector<double>& noise_rel,
+                                   const std::vector<double>& sample_rate_hz, int draws,
+                                   std::uint64_t seed, int threads) {
+  std::vector<WidthCell> out;
+  for (const double noise : noise_rel)
+    for (const double fs : sample_rate_hz) {
+      TraceCoverageSetting s;
+      s.noise_rel = noise;
+      s.samples_per_tstar = fs * std::sqrt(kDiameter / s.gravity_mps2);
+      // The same truths and traces in every cell (one seed), so the cells differ by the sensor.
+      const TraceCoverageResult r = trace_coverage(s, draws, seed, threads);
+      out.push_back({noise, fs, r.median_width68});
+    }
   return out;
 }
 
@@ -181,6 +205,7 @@ int sbc_trace_command(const std::vector<std::string>& args, std::ostream& out, s
       ("seed", po::value<std::string>()->default_value("100"), "seed of the first setting")
       ("threads", po::value<std::string>()->default_value("2"), "worker threads (1-64)")
       ("only", po::value<std::string>(), "run only the settings whose description contains this text")
+      ("width-table", "instead: the median 68 % width of the friction angle against noise and sample rate")
       ("model-sigma", po::value<std::string>()->default_value("0.03"),
        "relative model sigma of the grain-force rows that carry one")
       ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv");
@@ -218,6 +243,22 @@ int sbc_trace_command(const std::vector<std::string>& args, std::ostream& out, s
       throw InputError("--model-sigma = " + vm["model-sigma"].as<std::string>() +
                        " is out of range: must be in [0, 1) (relative)");
     const std::string only = vm.count("only") ? vm["only"].as<std::string>() : "";
+    if (vm.count("width-table")) {
+      const std::vector<double> noise{0.005, 0.01, 0.02, 0.03}, rates{2.5e3, 5e3, 1e4, 2e4};
+      const auto cells = width_table(noise, rates, draws, seed, threads);
+      std::vector<std::string> head{"noise \\ sample rate"};
+      for (double f : rates) head.push_back(rounded_number(f / 1e3, 3) + " kHz");
+      std::vector<std::vector<std::string>> rows;
+      for (std::size_t i = 0; i < noise.size(); ++i) {
+        rows.push_back({rounded_number(100 * noise[i], 3) + " %"});
+        for (std::size_t j = 0; j < rates.size(); ++j)
+          rows.back().push_back(rounded_number(cells[i * rates.size() + j].median_width68_deg, 3) + " deg");
+      }
+      out << "Median 68 % width of the friction angle (depth, speed given +/- 1 %, 1 g, Fr 0.5-6, "
+          << draws << " draws a cell, seed " << seed << ")\n"
+          << render_table(head, rows, fmt == Format::markdown);
+      return kExitOk;
+    }
 
     nlohmann::ordered_json arr = nlohmann::ordered_json::array();
     std::vector<std::vector<std::string>> rows;

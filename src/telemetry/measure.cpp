@@ -496,8 +496,9 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
 
   const double q = m.noise_mps2 * m.noise_mps2 * dt;   // variance rate of the velocity's walk
   m.sigma_method = "white noise (rms from second differences) integrated, bias-estimate error, "
-                   "onset and arrest timing (sample quantization), sampling of the integrals "
-                   "(Richardson) and v_c uncertainty propagated; arrest-pinned (Gaussian conditioning)";
+                   "onset timing (the fit's spread), arrest timing (sample quantization), sampling "
+                   "of the integrals (Richardson) and v_c uncertainty propagated; arrest-pinned "
+                   "(Gaussian conditioning); one error model for z_stop, t_stop and v_c (covariance)";
 
   auto fill_before = [&](double vc) {
     // Before the impact: integrated backward from it, for the output file.

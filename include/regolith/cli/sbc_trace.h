@@ -26,6 +26,8 @@ struct TraceCoverageSetting {
   double velocity_rel_sigma = 0.01;  // the given speed's 1-sigma, relative (drawn with it)
   double grain_rel = 0.0;            // grain-scale force (a model error the likelihood lacks)
   double model_sigma_rel = 0.0;      // --model-sigma of the inversion
+  double noise_rel = 0.01;           // white noise, of the true peak deceleration
+  double samples_per_tstar = 1009.6375546923044;   // 10 kHz at 1 g for the 10 cm sphere
 };
 
 struct TraceCoverageResult {
@@ -34,6 +36,7 @@ struct TraceCoverageResult {
   int in68 = 0, in95 = 0;
   int failed = 0;         // draws the telemetry or the inversion refused (not counted above)
   int inconsistent = 0;   // observations_inconsistent flags
+  double median_width68 = 0.0;   // median width of the 68 % interval (deg or kg/m^3)
   double coverage68() const { return draws ? double(in68) / draws : 0.0; }
   double coverage95() const { return draws ? double(in95) / draws : 0.0; }
 };
@@ -49,6 +52,15 @@ TraceCoverageResult trace_coverage(const TraceCoverageSetting& s, int draws, std
 std::vector<TraceCoverageSetting> standard_trace_settings(double grain_model_sigma_rel);
 
 std::string describe(const TraceCoverageSetting& s);
+
+// What a better accelerometer buys: the median 68 % width of the friction angle (depth alone,
+// speed given to 1 %, 1 g) over `draws` draws at each noise level and sample rate.
+struct WidthCell {
+  double noise_rel = 0.0, sample_rate_hz = 0.0, median_width68_deg = 0.0;
+};
+std::vector<WidthCell> width_table(const std::vector<double>& noise_rel,
+                                   const std::vector<double>& sample_rate_hz, int draws,
+                                   std::uint64_t seed, int threads);
 
 // `regolith sbc --from-trace ...` (the flag already removed from args).
 int sbc_trace_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);

@@ -4,7 +4,7 @@
 // scale and orientation, and a tensor Gauss-Hermite rule is laid there. This is the rule for
 // observations far more precise than the nuisances' priors, or correlated with them, as a trace
 // makes them (depth to 0.2 %, speed to 0.1 %, depth-speed correlation 0.9): a plain rule on the
-// prior then sees a comb of narrow bumps (docs/inversion.md, "Correlated observations").
+// prior then sees a comb of narrow bumps (docs/telemetry.md, "--invert").
 #pragma once
 
 #include "regolith/inversion/joint_model.h"

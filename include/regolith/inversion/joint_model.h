@@ -33,8 +33,8 @@ struct Measured {
 // The sigmas are the impact's obs.depth_sigma_m, obs.duration_sigma_s and velocity_mps.sigma.
 // With a speed sigma, the speed's prior N(velocity, sigma) is the measurement's own and the
 // depth and duration are compared with the model through their Gaussian conditional on the
-// speed's error, so that no error is counted twice (docs/inversion.md, "Correlated
-// observations"). All zero: independent, as `regolith invert` takes them.
+// speed's error, so that no error is counted twice (docs/telemetry.md,
+// "--invert"). All zero: independent, as `regolith invert` takes them.
 struct ErrorCorrelation {
   double depth_duration = 0.0;
   double depth_velocity = 0.0;
