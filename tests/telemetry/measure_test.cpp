@@ -65,8 +65,8 @@ Measurement run(const SyntheticSpec& sp, bool give_velocity, unsigned vel_seed =
 // The acceptance case: every gravity, both signal forms, both signs, 1 % noise, 0.5 %
 // bias, grain-scale fluctuation; units read in ms and g for half of them.
 TEST(Measure, DepthWithinOnePercentAndDurationWithinThreePercentEverywhere) {
-  int k = 0;
-  double worst_z = 0.0, worst_t = 0.0;
+  int k = 0, runs = 0;
+  double worst_z = 0.0, worst_t = 0.0, sum_z = 0.0, sum_t = 0.0;
   for (double g : {9.81, 0.1, 0.001})
     for (Signal sig : {Signal::kinematic, Signal::specific_force})
       for (Positive pos : {Positive::down, Positive::up}) {
@@ -93,6 +93,12 @@ TEST(Measure, DepthWithinOnePercentAndDurationWithinThreePercentEverywhere) {
           EXPECT_TRUE(m.flags.empty());
           worst_z = std::max(worst_z, std::abs(*m.z_stop_m / s.z_stop_m - 1.0));
           worst_t = std::max(worst_t, std::abs(*m.t_stop_s / s.t_stop_vstar_s - 1.0));
+          sum_z += std::abs(*m.z_stop_m / s.z_stop_m - 1.0);
+          sum_t += std::abs(*m.t_stop_s / s.t_stop_vstar_s - 1.0);
+          ++runs;
+          // Each error inside three of its stated sigmas.
+          EXPECT_LT(std::abs(*m.z_stop_m - s.z_stop_m), 3.0 * *m.z_stop_sigma_m);
+          EXPECT_LT(std::abs(*m.t_stop_s - s.t_stop_vstar_s), 3.0 * *m.t_stop_sigma_s);
           EXPECT_NEAR(*m.z_stop_m / s.z_stop_m, 1.0, 0.01);        // the 1 %
           EXPECT_NEAR(*m.t_stop_s / s.t_stop_vstar_s, 1.0, 0.03);  // the 3 %
           // 2 %: the onset is located to a sample and the speed to the trace's noise.
@@ -103,7 +109,11 @@ TEST(Measure, DepthWithinOnePercentAndDurationWithinThreePercentEverywhere) {
         }
         ++k;
       }
-  std::printf("worst relative error over the 24 runs: z_stop %.2e, t_stop %.2e\n", worst_z, worst_t);
+  std::printf("worst relative error over the 48 runs: z_stop %.2e, t_stop %.2e; mean %.2e, %.2e\n", worst_z,
+              worst_t, sum_z / runs, sum_t / runs);
+  // The accuracy goal over the set: mean absolute depth error at most 0.2 %, duration 1 %.
+  EXPECT_LE(sum_z / runs, 0.002);
+  EXPECT_LE(sum_t / runs, 0.01);
 }
 
 // Coverage of the 1-sigma bands over fixed seeds: the count inside must lie within three binomial
