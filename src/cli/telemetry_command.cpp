@@ -3,6 +3,7 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -34,7 +35,8 @@ std::string usage() {
          "         [--output FILE.csv] [--plot FILE.png] [--format table|markdown|json|csv]\n"
          "         [--invert --solve-for friction-angle|bulk-density --mass KG\n"
          "          (--bulk-density KG/M3 [--bulk-density-sigma KG/M3] |\n"
-         "           --friction-angle DEG [--friction-angle-sigma DEG]) [--no-duration]]\n\n"
+         "           --friction-angle DEG [--friction-angle-sigma DEG]) [--no-duration]\n"
+         "          [--model-sigma REL]]\n\n"
          "Reads an accelerometer trace and measures the impact (Sunday et al. 2022, Appendix B):\n"
          "onset, impact speed v_c, peak deceleration a_peak (filtered: second-order Butterworth,\n"
          "zero phase, cut-off fixed in normalized time t* = t sqrt(g/D); default 50.49/t*, the\n"
@@ -42,8 +44,12 @@ std::string usage() {
          "to the first v/sqrt(gD) < 1e-2 after the speed peak, each with a 1-sigma uncertainty\n"
          "(docs/telemetry.md). A regolith trace v1 file (predict --trajectory, dem impact --trace)\n"
          "is read with no flags; any other CSV needs its columns, units, signal and sign.\n"
-         "Flags in the result: truncated, clipped, rebound, oblique. With --invert the measured\n"
-         "depth, duration and speed go into the grid inversion (as regolith invert).\n\n"
+         "Flags in the result: truncated, clipped, rebound, oblique, speed_inconsistent,\n"
+         "beyond_10_diameters, shallow_for_diameter. A time column in ms read as s, or an\n"
+         "acceleration in g read as m/s2, is refused naming the likely unit. With --invert the\n"
+         "measured depth, duration and speed, with the covariance of their errors, go into the\n"
+         "joint inversion (the speed's error counted once; --model-sigma adds the model's own;\n"
+         "beyond the tested Fr <= 10 the flag beyond_tested_froude).\n\n"
          "Example (a 10 kHz accelerometer on an up-pointing axis, in g, of the paper's sphere at\n"
          "1 g, then the friction angle with Ryugu's bulk density):\n"
          "  regolith telemetry drop.csv --columns time,acc --time-unit s --accel-unit g \\\n"
@@ -135,6 +141,47 @@ void write_plot(const telemetry::Measurement& m, double g, double D, const std::
   render_png(path, "--plot", 900, 1000, {{"trace", d}}, s.str());
 }
 
+double median_of(std::vector<double> x) {
+  std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
+  return x[x.size() / 2];
+}
+
+// Unit slips caught before any measurement, each naming the likely unit (exit 2): a time column
+// in ms read as s leaves about a thousandth of the samples per scaled time sqrt(D/g) a trace
+// can have; an acceleration column in g read as m/s^2 puts the free fall or the rest a factor
+// 9.81 off the levels --gravity sets, which the g reading would meet.
+void check_unit_slips(const telemetry::Trace& tr, const telemetry::ReadOptions& ro, double g, double D) {
+  if (tr.own_format || tr.t_s.size() < 16) return;
+  const double tau = std::sqrt(D / g);
+  const double fs = static_cast<double>(tr.t_s.size() - 1) / (tr.t_s.back() - tr.t_s.front());
+  // 20 samples per unit t*: the coarsest a collision of a few t* can be measured at.
+  if (ro.time_scale_s && *ro.time_scale_s == 1.0 && fs * tau < 20.0 && fs * 1e3 * tau >= 20.0)
+    throw InputError("--time-unit = s gives " + rounded_number(fs, 4) + " samples/s, only " +
+                     rounded_number(fs * tau, 3) + " per scaled time sqrt(D/g) = " + rounded_number(tau, 4) +
+                     " s (a collision lasts a few of them): the time column looks like ms; give --time-unit ms");
+  if (!ro.accel_scale_mps2 || *ro.accel_scale_mps2 != 1.0 || !ro.signal) return;
+  // Levels of the first and last tenth of the record, in the kinematic reading, with the given
+  // scale and with 9.80665 times it.
+  const std::size_t n = tr.a_mps2.size(), k = std::max<std::size_t>(8, n / 10);
+  const double offset = *ro.signal == telemetry::Signal::specific_force ? g : 0.0;
+  auto level = [&](std::size_t b, std::size_t e, double scale) {
+    std::vector<double> x(tr.a_mps2.begin() + b, tr.a_mps2.begin() + e);
+    for (double& v : x) v = (v - offset) * scale + offset;
+    return median_of(std::move(x));
+  };
+  auto plausible = [&](double scale) {
+    const double first = level(0, k, scale), last = level(n - k, n, scale);
+    const double tol = 0.1 * g;
+    const bool start_ok = std::abs(first - g) <= tol;                                // free fall
+    const bool end_ok = std::abs(last) <= tol || std::abs(last - g) <= tol;         // rest, flight
+    return start_ok + end_ok;
+  };
+  if (plausible(1.0) < 2 && plausible(telemetry::kStandardGravity) == 2 && std::abs(g - 1.0) > 0.2)
+    throw InputError("--accel-unit = m/s2 puts the trace's free fall and rest levels a factor 9.81 off what "
+                     "--gravity = " + rounded_number(g, 4) + " m/s^2 gives, and a reading in g meets both: "
+                     "the acceleration column looks like g; give --accel-unit g");
+}
+
 }  // namespace
 
 int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out, std::ostream& err) {
@@ -157,7 +204,9 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
       {"bulk-density", "known bulk density [kg/m^3] (--invert --solve-for friction-angle)"},
       {"bulk-density-sigma", "1-sigma uncertainty of --bulk-density [kg/m^3]"},
       {"friction-angle", "known friction angle [deg] (--invert --solve-for bulk-density)"},
-      {"friction-angle-sigma", "1-sigma uncertainty of --friction-angle [deg]"}};
+      {"friction-angle-sigma", "1-sigma uncertainty of --friction-angle [deg]"},
+      {"model-sigma", "with --invert: the model's own relative 1-sigma error on depth and duration "
+                      "(default 0; docs/telemetry.md)"}};
   desc.add_options()("help", "show this help")("input", po::value<std::string>(), "the trace file (or as the first argument)");
   for (const auto& [flag, text] : numeric) desc.add_options()(flag.c_str(), po::value<std::string>(), text.c_str());
   desc.add_options()
@@ -259,6 +308,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
     };
     const double g = *pick("gravity", tr.gravity_mps2, "m/s^2", true);
     const double D = *pick("diameter", tr.diameter_m, "m", true);
+    check_unit_slips(tr, ro, g, D);
     const bool invert = vm.count("invert") > 0;
     const std::optional<double> mass = pick("mass", tr.mass_kg, "kg", invert);
 
@@ -307,10 +357,18 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
       inv.projectile.diameter_m = D;
       inv.gravity_mps2 = g;
       inv.use_duration = vm.count("no-duration") == 0;
+      if (has("model-sigma")) {
+        const double ms = v["model-sigma"];
+        if (!(ms >= 0.0 && ms < 1.0))
+          throw InputError("--model-sigma = " + vm["model-sigma"].as<std::string>() +
+                           " is out of range: must be in [0, 1) (relative)");
+        inv.model_sigma_rel = ms;
+      }
     } else {
       for (const char* f : {"solve-for", "no-duration"})
         if (vm.count(f)) throw InputError(std::string("--") + f + " needs --invert");
-      for (const char* f : {"bulk-density", "bulk-density-sigma", "friction-angle", "friction-angle-sigma"})
+      for (const char* f : {"bulk-density", "bulk-density-sigma", "friction-angle", "friction-angle-sigma",
+                            "model-sigma"})
         if (has(f)) throw InputError(std::string("--") + f + " needs --invert");
     }
 
@@ -321,14 +379,16 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
       throw InputError(e.what());
     }
 
-    std::optional<inversion::Problem> problem;
-    inversion::Posterior post;
+    inversion::SitePosterior post;
     if (invert) {
-      problem = telemetry_problem(m, inv);
-      try {
-        post = inversion::grid_posterior(*problem);
-      } catch (const inversion::NoPosterior& e) {
-        throw InputError(e.what());
+      post = telemetry_posterior(m, inv);
+      // The model was tested to Fr 10 (paper Sect. 4.2): beyond, every format says so.
+      const double fr = m.v_c_mps / std::sqrt(g * D);
+      if (fr > 10.0) {
+        post.flags.push_back("beyond_tested_froude");
+        post.messages.push_back("beyond_tested_froude: Fr = " + rounded_number(fr, 4) +
+                                " is beyond the tested Fr <= 10 of the collision model (paper Sect. 4.2): "
+                                "the interval is an extrapolation");
       }
     }
 
@@ -357,7 +417,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         if (invert) {
           // The inversion's own JSON report (as regolith invert prints it), as one object.
           std::ostringstream inv_out;
-          print_posterior(from_single_impact(*problem, post), Format::json, inv_out);
+          print_posterior(post, Format::json, inv_out);
           j["inversion"] = Json::parse(inv_out.str());
         }
         out << j.dump(2) << '\n';
@@ -381,7 +441,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         if (invert) {
           // The inversion's CSV columns (as regolith invert prints them), prefixed.
           std::ostringstream inv_out;
-          print_posterior(from_single_impact(*problem, post), Format::csv, inv_out);
+          print_posterior(post, Format::csv, inv_out);
           const std::string text = inv_out.str();
           const std::string inv_head = text.substr(0, text.find('\n'));
           std::string inv_row = text.substr(text.find('\n') + 1);
@@ -413,7 +473,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         out << os.str();
         if (invert) {
           out << "\n";
-          print_posterior(from_single_impact(*problem, post), fmt, out);
+          print_posterior(post, fmt, out);
         }
         break;
       }
