@@ -24,8 +24,11 @@ void require(const std::optional<std::string>& problem) {
 // after the basic ones (a number, positive, finite) so that an extreme value is named with its
 // range instead of reaching the forward model's special functions as an overflow or a NaN. The
 // bounds are generous (the model is tested on m 0.1-100 kg, D 2 cm-1 m, g 1e-5-10 m/s^2,
-// Fr 0-15) and sit where the Eq. 12 closed forms, their durations and the quadratures still
-// return finite numbers in bounded work (docs/inversion.md, "Accepted ranges"). `sigma_of_value`:
+// Fr 0-15), chosen inside where the Eq. 12 closed forms, their durations and the quadratures
+// return finite numbers in bounded work, and tried at their edges (tests/cli); an input inside
+// them that still breaks the arithmetic is caught and named as such (exit 2). Model-level
+// ranges, when the model defines them, replace this table (docs/inversion.md, "Accepted
+// ranges"). `sigma_of_value`:
 // the largest 1-sigma as a fraction of the value (a Gaussian wider than its mean is mostly
 // truncated away and no longer describes a measurement).
 const std::vector<AcceptedRange>& invert_accepted_ranges() {

@@ -772,6 +772,40 @@ TEST(InvertCommand, ExtremeInputsAreExit2NamingTheFieldAndRange) {
   }
 }
 
+TEST(InvertCommand, TheEdgesOfTheAcceptedRangesGiveAnswersWithoutNaN) {
+  const std::vector<std::vector<std::string>> edges{
+      {"--gravity", "1e-7"}, {"--gravity", "1000"}, {"--velocity", "0"},
+      {"--froude", "1000"},
+      {"--alpha", "0.001"}, {"--alpha", "1000"}, {"--z1-ratio", "10"},
+      {"--projectile-density", "0.01"}, {"--projectile-density", "1e7"}};
+  for (const auto& e : edges) {
+    for (const char* solve : {"friction-angle", "both"}) {
+      std::vector<std::string> args{"--mass", "1", "--diameter", "0.1", "--gravity", "0.006",
+                                    "--velocity", "0.1", "--depth", "0.0739", "--depth-sigma",
+                                    "0.005", "--solve-for", solve, "--format", "json"};
+      if (std::string(solve) == "friction-angle")
+        args.insert(args.end(), {"--bulk-density", "1400"});
+      const auto it = std::find(args.begin(), args.end(),
+                                e[0] == "--froude" ? std::string("--velocity") : e[0]);
+      if (it != args.end()) {
+        *it = e[0];
+        *(it + 1) = e[1];
+      } else {
+        args.insert(args.end(), e.begin(), e.end());
+      }
+      const Outcome r = invert(args);
+      // An edge may have no posterior (exit 2, named), never an internal error or a NaN.
+      EXPECT_TRUE(r.rc == 0 || r.rc == 2) << e[0] << " " << e[1] << ": " << r.err;
+      if (r.rc == 0) {
+        EXPECT_NO_THROW(nlohmann::json::parse(r.out)) << e[0] << " " << e[1];
+        EXPECT_EQ(r.out.find("nan"), std::string::npos) << e[0] << " " << e[1];
+      } else {
+        EXPECT_EQ(r.err.find("internal"), std::string::npos) << r.err;
+      }
+    }
+  }
+}
+
 TEST(InvertCommand, BatchBothWithAnExtremeMassIsARowErrorNotAnInternalError) {
   // Formerly "internal error" (exit 1): a NaN reached Boost.
   const std::string path = temp_path("extreme.csv");
