@@ -229,6 +229,7 @@ inversion::SitePosterior solve(const inversion::SiteProblem& site, const Setting
         const inversion::Problem p = single_impact_problem(site);
         inversion::GridOptions opt = s.grid.grid;
         opt.nuisance_points = s.grid.nuisance_points;
+        opt.progress = s.progress;
         return from_single_impact(p, inversion::grid_posterior(p, opt));
       }
       inversion::SiteGridOptions grid = s.grid;
@@ -705,11 +706,11 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
     std::string samples;
     if (!settings.samples_path.empty()) settings.samples_text = &samples;
     // Progress for the runs that take seconds: the 2-D grid and the sampler.
-    const bool long_run = settings.method == "mcmc" ||
-                          (settings.method == "grid" && site.solve_for == inversion::FreeSet::both);
+    // The grid and the sampler report; the counter shows only once a run passes half a
+    // second, so a quick one stays silent. lsq has no count to show.
     Progress progress(err, settings.method == "mcmc" ? "regolith invert: mcmc steps"
-                                                     : "regolith invert: grid stages",
-                      0, long_run && progress_wanted(err, quiet));
+                                                     : "regolith invert: grid", 0,
+                      settings.method != "lsq" && progress_wanted(err, quiet));
     settings.progress = progress.callback();
     const InvertReport report = make_report(site, {area_only}, solve_checked(site, settings));
     progress.finish();

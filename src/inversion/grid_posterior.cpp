@@ -536,7 +536,11 @@ Posterior grid_posterior(const Problem& p, const GridOptions& opt) {
   }
 
   // The quadrature of the posterior itself (posterior_1d.cpp).
-  auto ll = [&](double x) { return like.log_likelihood(x); };
+  long calls = 0;
+  auto ll = [&](double x) {
+    if (opt.progress && ++calls % 16 == 0) opt.progress(calls, std::max(1200L, calls + 16));
+    return like.log_likelihood(x);
+  };
   const std::optional<Summary1d> s = summarize_1d(ll, lo, hi, x_root, opt);
   if (!s)
     throw NoPosterior("no " + name + " in the prior range " + num(lo) + ":" + num(hi) + " " +

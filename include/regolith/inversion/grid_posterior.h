@@ -4,6 +4,7 @@
 // deterministic adaptive quadrature of the posterior (docs/inversion.md).
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -68,6 +69,9 @@ struct GridOptions {
   int nuisance_points = 0;     // Gauss-Hermite points per nuisance; 0: chosen from the problem
   double tail_log_drop = 40;   // support ends where log posterior is this far below its maximum
   bool quantiles = true;       // false: only the MAP, support and integral (nested marginals)
+  // Called every 16 likelihood evaluations of the quadrature with (done, expected), expected
+  // about 1,200 and raised when passed. Empty: nothing is reported.
+  std::function<void(long, long)> progress;
 };
 
 struct PosteriorSample {
