@@ -1,6 +1,7 @@
 // Telemetry throughput (docs/telemetry.md): a 1e6-sample trace filtered, integrated and measured,
 // and a 1e6-row CSV file read and validated. The trace is the tests' synthetic Eq. 12 impact
 // (1 % noise, 0.5 % bias, grain-scale force) at g = 0.001 m/s^2 sampled at 50 kHz.
+#include <random>
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
