@@ -21,6 +21,8 @@
 #include "regolith/cases/constants_file.h"
 #include "regolith/cli/csv.h"
 #include "regolith/cli/errors.h"
+#include "regolith/cli/gnuplot.h"
+#include "regolith/util/output_transaction.h"
 #include "regolith/cli/invert_inputs.h"
 #include "regolith/cli/invert_report.h"
 #include "regolith/cli/output.h"
@@ -570,34 +572,6 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
   return kExitOk;
 }
 
-// Two outputs to one path, or an output over an input: refused before any work, naming both
-// flags. Paths are compared as the files they name (a relative and an absolute spelling of one
-// file are the same), also when the file does not exist yet.
-void check_distinct_paths(const std::vector<std::pair<std::string, std::string>>& outputs,
-                          const std::vector<std::pair<std::string, std::string>>& inputs) {
-  namespace fs = std::filesystem;
-  auto same = [](const std::string& a, const std::string& b) {
-    std::error_code ea, eb;
-    // Absolute first: a relative path none of whose parts exists stays relative (and
-    // unnormalized) under weakly_canonical.
-    const fs::path pa = fs::weakly_canonical(fs::absolute(a, ea), ea),
-                   pb = fs::weakly_canonical(fs::absolute(b, eb), eb);
-    if (!ea && !eb && pa == pb) return true;
-    std::error_code ee;
-    return fs::exists(a, ee) && fs::exists(b, ee) && fs::equivalent(a, b, ee);
-  };
-  for (std::size_t i = 0; i < outputs.size(); ++i) {
-    for (std::size_t k = i + 1; k < outputs.size(); ++k)
-      if (same(outputs[i].second, outputs[k].second))
-        throw InputError(outputs[i].first + " and " + outputs[k].first + " name the same file " +
-                         outputs[i].second + ": give each output its own path");
-    for (const auto& [flag, path] : inputs)
-      if (same(outputs[i].second, path))
-        throw InputError(outputs[i].first + " = " + outputs[i].second + " is the input " + flag +
-                         ": an output never overwrites an input");
-  }
-}
-
 }  // namespace
 
 int invert_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -669,13 +643,14 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
     }
 
     const bool quiet = vm.count("quiet") > 0;
-    // Every file the command reads or writes, for the same-path check before any work.
-    std::vector<std::pair<std::string, std::string>> outputs, inputs;
-    for (const char* f : {"posterior", "plot", "samples"})
-      if (vm.count(f)) outputs.emplace_back(std::string("--") + f, vm[f].as<std::string>());
+    // Every file the command reads or writes, checked before any work (two outputs on one
+    // file, an output over an input, a missing folder: exit 2 naming the flags).
+    util::OutputTransaction files;
     for (const char* f : {"batch", "constants"})
-      if (vm.count(f)) inputs.emplace_back(std::string("--") + f, vm[f].as<std::string>());
-    check_distinct_paths(outputs, inputs);
+      if (vm.count(f)) files.add_input(std::string("--") + f, vm[f].as<std::string>());
+    if (!vm.count("batch"))
+      for (const char* f : {"posterior", "plot", "samples"})
+        if (vm.count(f)) files.declare(std::string("--") + f, vm[f].as<std::string>());
 
     if (vm.count("batch")) {
       for (const char* f : {"posterior", "plot", "samples"})
@@ -718,26 +693,19 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
 
     std::ostringstream os;
     print_report(report, fmt, os);
-    // The figure first: if a file after it cannot be written, what was written goes too, so
-    // that a failed command leaves no output behind.
-    if (vm.count("plot")) plot_report(report, vm["plot"].as<std::string>(), "--plot");
-    try {
-      if (vm.count("posterior"))
-        write_file_atomically(vm["posterior"].as<std::string>(), posterior_csv(post),
-                              "--posterior");
-      if (!settings.samples_path.empty())
-        write_file_atomically(settings.samples_path, samples, "--samples");
-    } catch (const InputError&) {
-      if (vm.count("plot")) std::remove(vm["plot"].as<std::string>().c_str());
-      if (vm.count("posterior") && !settings.samples_path.empty())
-        std::remove(vm["posterior"].as<std::string>().c_str());
-      throw;
-    }
+    // Staged while the command runs and put in place together, or none of them.
+    if (vm.count("plot")) plot_report(files, report, vm["plot"].as<std::string>(), "--plot");
+    if (vm.count("posterior")) files.stage(vm["posterior"].as<std::string>(), posterior_csv(post));
+    if (!settings.samples_path.empty()) files.stage(settings.samples_path, samples);
+    files.commit();
     out << os.str();
     return kExitOk;
   } catch (const InputError& e) {
     err << "regolith invert: " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const ToolError& e) {
+    err << "regolith invert: " << e.what() << '\n';
+    return kExitInternal;
   }
 }
 

@@ -491,15 +491,10 @@ FigureScript figure_script(const InvertReport& r) {
   return fig;
 }
 
-void plot_report(const InvertReport& r, const std::string& path, const std::string& field) {
+void plot_report(util::OutputTransaction& outputs, const InvertReport& r, const std::string& path,
+                 const std::string& field) {
   const FigureScript fig = figure_script(r);
-  render_png(path, field, fig.width_px, fig.height_px, fig.blocks, fig.script);
-}
-
-void plot_posterior(const SitePosterior& post, const std::string& path, const std::string& field) {
-  InvertReport r;
-  r.post = post;
-  plot_report(r, path, field);
+  render_png(outputs, path, field, fig.width_px, fig.height_px, fig.blocks, fig.script);
 }
 
 std::vector<std::string> batch_result_columns(FreeSet f) {

@@ -112,25 +112,6 @@ std::string csv_field(const std::string& s) {
   return q;
 }
 
-void write_file_atomically(const std::string& path, const std::string& content,
-                           const std::string& field) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw InputError(field + " = " + path + " cannot be written (folder missing or read-only)");
-    f << content;
-    f.flush();
-    if (!f) {
-      std::remove(tmp.c_str());
-      throw InputError(field + " = " + path + " could not be written completely");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError(field + " = " + path + " cannot be written");
-  }
-}
-
 std::string render_table(const std::vector<std::string>& header,
                          const std::vector<std::vector<std::string>>& rows, bool markdown) {
   std::vector<std::size_t> width(header.size());

@@ -17,6 +17,7 @@
 #include "regolith/cli/telemetry_invert.h"
 #include "regolith/telemetry/measure.h"
 #include "regolith/telemetry/trace.h"
+#include "regolith/util/output_transaction.h"
 
 namespace regolith::cli {
 
@@ -115,7 +116,8 @@ std::string trace_output(const telemetry::Measurement& m, double g, double D, co
 }
 
 // Paper Fig. 9 style: a/g, v/sqrt(gD) and z/D against t*, one panel each, from first contact.
-void write_plot(const telemetry::Measurement& m, double g, double D, const std::string& path) {
+void write_plot(util::OutputTransaction& files, const telemetry::Measurement& m, double g, double D,
+                const std::string& path) {
   std::string d;
   const double inv_tau = std::sqrt(g / D), U = std::sqrt(g * D);
   const double t_end = m.t_arrest_s ? *m.t_arrest_s : m.t_s.back();
@@ -138,7 +140,7 @@ void write_plot(const telemetry::Measurement& m, double g, double D, const std::
     << "set ylabel 'v / (gD)^{1/2}'\nplot $trace using 1:3 with lines lw 1.5 lc rgb '#d62728'\n"
     << "set ylabel 'z / D'\nplot $trace using 1:4 with lines lw 1.5 lc rgb '#2ca02c'\n"
     << "unset multiplot";
-  render_png(path, "--plot", 900, 1000, {{"trace", d}}, s.str());
+  render_png(files, path, "--plot", 900, 1000, {{"trace", d}}, s.str());
 }
 
 double median_of(std::vector<double> x) {
@@ -238,6 +240,11 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
       input = vm["input"].as<std::string>();
     }
     if (!input) throw InputError("a trace file is required: regolith telemetry TRACE.csv (see --help)");
+    // --output and --plot checked before any work: never over the trace, never one file twice.
+    util::OutputTransaction files;
+    files.add_input("TRACE", *input);
+    for (const char* f : {"output", "plot"})
+      if (vm.count(f)) files.declare(std::string("--") + f, vm[f].as<std::string>());
     std::map<std::string, double> v;
     for (const auto& [flag, text] : numeric)
       if (vm.count(flag)) v[flag] = parse_flag_number(flag, vm[flag].as<std::string>());
@@ -392,10 +399,10 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
       }
     }
 
-    // Files: everything computed first, each written whole or not at all.
-    if (vm.count("output"))
-      write_file_atomically(vm["output"].as<std::string>(), trace_output(m, g, D, *input), "--output");
-    if (vm.count("plot")) write_plot(m, g, D, vm["plot"].as<std::string>());
+    // Files: everything computed first, then all put in place together, or none.
+    if (vm.count("output")) files.stage(vm["output"].as<std::string>(), trace_output(m, g, D, *input));
+    if (vm.count("plot")) write_plot(files, m, g, D, vm["plot"].as<std::string>());
+    files.commit();
 
     const double froude = m.v_c_mps / std::sqrt(g * D);
     switch (fmt) {
@@ -482,6 +489,9 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
   } catch (const InputError& e) {
     err << "regolith telemetry: " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const ToolError& e) {
+    err << "regolith telemetry: " << e.what() << '\n';
+    return kExitInternal;
   }
 }
 

@@ -16,6 +16,10 @@
 #include "regolith/inversion/grid_posterior.h"
 #include "regolith/inversion/site_grid.h"
 
+namespace regolith::util {
+class OutputTransaction;
+}
+
 namespace regolith::cli {
 
 // One parameter's quantiles from a method's Posterior summary.
@@ -67,7 +71,9 @@ std::string posterior_csv(const inversion::SitePosterior& post);
 // Density with its 68 % and 95 % bands (1-D), or density map with its 68 % and 95 % credible
 // contours and both marginals (2-D), as PNG; flags and warnings printed on the figure, prior
 // bounds drawn when the posterior is at one.
-void plot_report(const InvertReport& r, const std::string& path, const std::string& field);
+// The figure is drawn into `outputs`' staging file for `path` (declared there as `field`).
+void plot_report(util::OutputTransaction& outputs, const InvertReport& r, const std::string& path,
+                 const std::string& field);
 // The gnuplot script plot_report renders, with its data blocks (name without '$', rows).
 struct FigureScript {
   int width_px = 800, height_px = 500;
@@ -75,8 +81,6 @@ struct FigureScript {
   std::string script;
 };
 FigureScript figure_script(const InvertReport& r);
-void plot_posterior(const inversion::SitePosterior& post, const std::string& path,
-                    const std::string& field);
 
 // The columns a --batch output row gains, and their values for one report: the results, then
 // the derived inputs (`;`-joined over a site's impacts) and the warnings.

@@ -46,11 +46,6 @@ std::string rounded_number(double v, int digits = 4);
 std::string csv_field(const std::string& s);
 void append_csv_field(std::string& out, std::string_view s);
 
-// Writes `content` to `path` through a temporary file in the same folder and a rename, so that
-// no reader ever sees a half-written file. Throws InputError when the folder cannot be written.
-void write_file_atomically(const std::string& path, const std::string& content,
-                           const std::string& field);
-
 // Plain text table with aligned columns; markdown when `markdown` is set.
 std::string render_table(const std::vector<std::string>& header,
                          const std::vector<std::vector<std::string>>& rows, bool markdown);
