@@ -164,7 +164,8 @@ std::vector<CommandSpec> build_table() {
                 {"format", K::format, ""},
                 {"invert", K::flag, ""},
                 {"solve-for", K::choice, ""},
-                {"no-duration", K::flag, ""}}});
+                {"no-duration", K::flag, ""},
+                {"model-sigma", K::number, "-"}}});
   t.push_back({"sbc", "simulation-based calibration table of the inversion's intervals",
                sbc_command, kAllFormats,
                {{"help", K::help, ""},
@@ -172,6 +173,19 @@ std::vector<CommandSpec> build_table() {
                 {"seed", K::integer, "-"},
                 {"threads", K::integer, "-"},
                 {"quiet", K::flag, ""},
+                {"format", K::format, ""}}});
+  // The end-to-end mode of sbc, with options of its own: a row of its own, so that its --help is
+  // checked against them (main reaches it through sbc's entry).
+  t.push_back({"sbc --from-trace",
+               "end-to-end calibration: synthetic traces through telemetry and the inversion",
+               sbc_command, kAllFormats,
+               {{"help", K::help, ""},
+                {"draws", K::integer, "-"},
+                {"seed", K::integer, "-"},
+                {"threads", K::integer, "-"},
+                {"only", K::text, ""},
+                {"width-table", K::flag, ""},
+                {"model-sigma", K::number, "-"},
                 {"format", K::format, ""}}});
   t.push_back({"cases", "mission-case table (paper Table 2) from case files: Fr, regime, depth band",
                cases_command, kAllFormats,

@@ -25,7 +25,11 @@ int demo_command(const std::vector<std::string>& all_args, std::ostream& out, st
            "   Earth (9.81 m/s^2) and Phobos (0.006 m/s^2, paper Table 2) gravity for Fr 0, 1, 3, 10.\n"
            "2. Inverts a depth measured on Phobos (7.4 +/- 0.5 cm at 0.1 +/- 0.005 m/s, bulk\n"
            "   density 1400 +/- 100 kg/m^3) for the friction angle, with 68 % and 95 % bands, and\n"
-           "   draws the posterior to FILE.png (default regolith-demo-posterior.png).\n";
+           "   draws the posterior to FILE.png (default regolith-demo-posterior.png).\n\n"
+           "Options:\n"
+           "  --help            show this help\n"
+           "  --plot FILE.png   where the posterior figure goes\n"
+           "  --quiet           accepted as by every command (the demo shows no progress)\n";
     return kExitOk;
   }
   if (args.size() == 2 && args[0] == "--plot") {

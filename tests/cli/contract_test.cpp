@@ -215,6 +215,8 @@ const std::map<std::string, Example>& examples() {
         {"--batch", "{obs}", "--solve-for", "friction-angle"}}},
       {"telemetry", {{"{trace}"}, {}}},
       {"sbc", {{"--draws", "10", "--threads", "1"}, {}}},
+      // One setting of the end-to-end table, at the smallest draw count.
+      {"sbc --from-trace", {{"--draws", "10", "--only", "g 0.1 m/s^2, depth, speed given", "--threads", "1"}, {}}},
       {"cases", {{"{case_dir}"}, {}}},
       {"calibrate", {{"{data}", "--no-laws", "--starts", "1"}, {}}},
       {"sensitivity", {{"--out", "{out}/s", "--samples", "5"}, {}}},
