@@ -11,6 +11,7 @@
 
 #include "regolith/inversion/log_sum_exp.h"
 #include "regolith/inversion/posterior_1d.h"
+#include "regolith/inversion/posterior_flags.h"
 #include "regolith/model/parameters.h"
 
 namespace regolith::inversion {
@@ -233,54 +234,14 @@ SitePosterior adaptive_grid_posterior(const JointModel& m, const AdaptiveGridOpt
   post.curve = curve_1d(ll, *s, 401);
 
   // Reach at the nominal inputs: the prior's ends bound the depth (it falls as x rises).
-  bool no_arrest = false;
-  for (std::size_t i = 0; i < p.impacts.size(); ++i) {
-    std::vector<double> t(m.dimension(), 0.0);
-    t[0] = prior.lo;
-    const double z_max = m.forward(t.data(), i).depth_m;
-    t[0] = prior.hi;
-    const double z_min = m.forward(t.data(), i).depth_m;
-    no_arrest = no_arrest || !std::isfinite(z_max);
-    if (p.impacts.size() == 1) {
-      post.reachable_depth_lo_m = z_min;
-      post.reachable_depth_hi_m = z_max;
-    }
-    const auto& obs = p.impacts[i].obs;
-    if (obs.depth_m + 3.0 * obs.depth_sigma_m < z_min || obs.depth_m - 3.0 * obs.depth_sigma_m > z_max) {
-      if (std::find(post.flags.begin(), post.flags.end(), "observation_outside_model_range") == post.flags.end())
-        post.flags.push_back("observation_outside_model_range");
-      post.messages.push_back("observation_outside_model_range: " + p.impacts[i].label + ": depth " +
-                              model::message_number(obs.depth_m) +
-                              " m is more than 3 sigma outside the depths the prior range reaches, [" +
-                              model::message_number(z_min) + ", " +
-                              (std::isfinite(z_max) ? model::message_number(z_max) : "inf") +
-                              "] m (nominal inputs)");
-    }
-  }
-  if (no_arrest) {
-    post.flags.push_back("no_arrest_region");
-    post.messages.push_back("no_arrest_region: part of the prior range predicts no arrest "
-                            "(f_o <= m g) at the nominal inputs");
-  }
-
+  std::vector<double> lo_corner(m.dimension(), 0.0), hi_corner(m.dimension(), 0.0);
+  lo_corner[0] = prior.lo;
+  hi_corner[0] = prior.hi;
+  flag_model_reach(m, p, lo_corner, hi_corner, /*record_reach=*/true, post);
   // Posterior predictive check: the least |r|^2 met over the quadrature (it visits the mode's
-  // neighbourhood densely), against the 0.999 quantile of chi^2 with observables - 1 dof.
-  int n_obs = 0;
-  for (const auto& im : p.impacts) n_obs += im.obs.duration_s ? 2 : 1;
-  post.chi2_dof = n_obs - 1;
-  if (post.chi2_dof >= 1) {
-    const double chi2 = marginal.least_chi2();
-    post.min_chi2 = chi2;
-    const boost::math::chi_squared dist(post.chi2_dof);
-    const double crit = boost::math::quantile(boost::math::complement(dist, 0.001));
-    if (chi2 > crit) {
-      post.flags.push_back("observations_inconsistent");
-      post.messages.push_back("observations_inconsistent: the observations cannot be fitted together "
-                              "(min chi^2 = " + model::message_number(chi2) + " > " +
-                              model::message_number(crit) + ", " + std::to_string(post.chi2_dof) +
-                              " degrees of freedom, p < 0.001)");
-    }
-  }
+  // neighbourhood densely), with observables - 1 degrees of freedom.
+  const int dof = observable_count(p) - 1;
+  flag_inconsistency(dof >= 1 ? marginal.least_chi2() : 0.0, dof, post);
   post.evaluations = m.evaluations() - evals_before;
   return post;
 }

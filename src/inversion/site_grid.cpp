@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "regolith/inversion/log_sum_exp.h"
+#include "regolith/inversion/posterior_flags.h"
 #include "regolith/model/parameters.h"
 
 namespace regolith::inversion {
@@ -590,49 +591,18 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
       lo_corner[k] = priors[k].lo;
       hi_corner[k] = priors[k].hi;
     }
-    bool no_arrest = false;
-    for (std::size_t i = 0; i < p.impacts.size(); ++i) {
-      const double z_max = m.forward(lo_corner.data(), i).depth_m;
-      const double z_min = m.forward(hi_corner.data(), i).depth_m;
-      no_arrest = no_arrest || !std::isfinite(z_max);
-      const auto& obs = p.impacts[i].obs;
-      if (obs.depth_m + 3.0 * obs.depth_sigma_m < z_min ||
-          obs.depth_m - 3.0 * obs.depth_sigma_m > z_max) {
-        if (std::find(post.flags.begin(), post.flags.end(), "observation_outside_model_range") ==
-            post.flags.end())
-          post.flags.push_back("observation_outside_model_range");
-        post.messages.push_back("observation_outside_model_range: " + p.impacts[i].label +
-                                ": depth " + num(obs.depth_m) +
-                                " m is more than 3 sigma outside the depths the prior range "
-                                "reaches, [" + num(z_min) + ", " +
-                                (std::isfinite(z_max) ? num(z_max) : "inf") + "] m (nominal inputs)");
-      }
-    }
-    if (no_arrest) {
-      post.flags.push_back("no_arrest_region");
-      post.messages.push_back("no_arrest_region: part of the prior range predicts no arrest "
-                              "(f_o <= m g) for at least one impact at the nominal inputs");
-    }
+    flag_model_reach(m, p, lo_corner, hi_corner, /*record_reach=*/false, post);
   }
 
   // Posterior predictive check over all coordinates.
-  int n_obs = 0;
-  for (const auto& im : p.impacts) n_obs += im.obs.duration_s ? 2 : 1;
-  post.chi2_dof = n_obs - nf;
-  if (post.chi2_dof >= 1) {
+  const int dof = observable_count(p) - nf;
+  double chi2 = 0.0;
+  if (dof >= 1) {
     std::vector<double> start(m.dimension(), 0.0);
     for (int k = 0; k < nf; ++k) start[k] = post.parameters[k].map;
-    const double chi2 = least_chi2(m, start);
-    post.min_chi2 = chi2;
-    const boost::math::chi_squared dist(post.chi2_dof);
-    const double crit = boost::math::quantile(boost::math::complement(dist, 0.001));
-    if (chi2 > crit) {
-      post.flags.push_back("observations_inconsistent");
-      post.messages.push_back("observations_inconsistent: the observations cannot be fitted "
-                              "together (min chi^2 = " + num(chi2) + " > " + num(crit) + ", " +
-                              std::to_string(post.chi2_dof) + " degrees of freedom, p < 0.001)");
-    }
+    chi2 = least_chi2(m, start);
   }
+  flag_inconsistency(chi2, dof, post);
   // One flag per kind (each marginal may raise the same one; its messages say which).
   std::vector<std::string> unique;
   for (const auto& f : post.flags)

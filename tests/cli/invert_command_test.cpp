@@ -690,7 +690,8 @@ TEST(InvertCommand, TwoOutputsOnOnePathOrAnOutputOverAnInputIsExit2) {
   const auto args = with(kBase, {"--solve-for", "friction-angle", "--bulk-density", "1400"});
   const Outcome r = invert(with(args, {"--posterior", same, "--plot", same}));
   EXPECT_EQ(r.rc, 2);
-  EXPECT_NE(r.err.find("--posterior and --plot name the same file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--plot = " + same + " is also the output --posterior"), std::string::npos)
+      << r.err;
   EXPECT_FALSE(exists(same));
   // Spelt differently, the same file.
   const std::string dir = "/tmp/";
@@ -714,7 +715,7 @@ TEST(InvertCommand, TwoOutputsOnOnePathOrAnOutputOverAnInputIsExit2) {
   }();
   const Outcome over = invert(with(args, {"--constants", constants, "--posterior", constants}));
   EXPECT_EQ(over.rc, 2);
-  EXPECT_NE(over.err.find("--posterior = " + constants + " is the input --constants"),
+  EXPECT_NE(over.err.find("--posterior = " + constants + " is also the input --constants"),
             std::string::npos) << over.err;
   std::ifstream f(constants);
   std::stringstream after;
