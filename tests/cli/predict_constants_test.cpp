@@ -49,7 +49,7 @@ TEST(PredictConstants, ConflictsAndBadFilesAreExitTwo) {
   EXPECT_EQ(law.rc, 2);
   const Outcome missing = predict(with(kCase, {"--constants", "/no/such.toml"}));
   EXPECT_EQ(missing.rc, 2);
-  EXPECT_EQ(missing.err, "regolith predict: --constants: /no/such.toml: cannot be read\n");
+  EXPECT_EQ(missing.err, "regolith predict: --constants: /no/such.toml does not exist\n");
 }
 
 }  // namespace

@@ -147,7 +147,7 @@ TEST(TelemetryCommand, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
   std::vector<Case> cases{
       {with(good, kForeign, {"--positive", "up", "--output", out}), "--signal is required"},
       {with(good, kForeign, {"--signal", "specific-force", "--output", out}), "--positive is required"},
-      {with(temp_path("missing.csv"), kForeign, sf), "cannot be read"},
+      {with(temp_path("missing.csv"), kForeign, sf), "does not exist"},
       {with(nan_file, kForeign, sf), "column 'acc' = nan"},
       {with(good, {"--columns", "time,accel", "--time-unit", "s", "--accel-unit", "m/s2", "--gravity", "9.81",
                    "--diameter", "0.1"}, sf), "column 'accel' is not in the header"},
