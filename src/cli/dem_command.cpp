@@ -479,7 +479,7 @@ std::string impact_usage() {
          "deepest point), clipped, unmeasured (a trace it cannot measure, e.g. under 16 rows: all\n"
          "three null). a_peak_unfiltered is the largest raw deceleration sample.\n"
          "The same seed and thread count give a bitwise identical trace. SIGINT stops at a sample:\n"
-         "the trace so far and a checkpoint are written (bed file v2: beads with their velocities,\n"
+         "the trace so far and a checkpoint are written (bed file v4: beads with their velocities,\n"
          "projectile, contact springs, forces, the impact's settings and trace so far; --checkpoint\n"
          "FILE, else BED.checkpoint, or the --resume file itself), exit 130.\n"
          "--resume CHECKPOINT continues it: the trace (every row from t = 0) and the numbers are\n"
@@ -550,7 +550,7 @@ int resume(const po::variables_map& vm, std::ostream& out, std::ostream& err) {
   if (!cp.impact || !cp.contacts)
     throw InputError("--resume = " + path + " is not a resumable checkpoint: " +
                      (cp.projectile ? "a version 1 checkpoint (no contact springs)" : "a prepared bed (no impact)") +
-                     "; resumable checkpoints are bed file v2, written by dem impact on SIGINT or --checkpoint");
+                     "; resumable checkpoints are bed file v2 or v4, written by dem impact on SIGINT or --checkpoint");
   dem::ImpactOptions o;
   o.threads = threads_flag(vm);
   const dem::ImpactProgress& p = *cp.impact;
@@ -584,7 +584,7 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
       ("seed", po::value<std::string>()->default_value("1"), "impact-point seed (within 2 bead diameters)")
       ("threads", po::value<std::string>()->default_value("0"), "OpenMP threads (0: all cores)")
       ("time-cap", po::value<std::string>(), "simulated time cap [s] (default max(10 sqrt(D/g), 3x predicted))")
-      ("checkpoint", po::value<std::string>(), "write the final state (a resumable bed file v2) here")
+      ("checkpoint", po::value<std::string>(), "write the final state (a resumable bed file v4) here")
       ("resume", po::value<std::string>(), "continue the impact of this checkpoint (instead of --bed ...)")
       ("quiet", "no progress bar")
       ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv");

@@ -108,6 +108,10 @@ TEST(PredictCommand, BadInputIsOneLineNamingTheFieldAndExit2) {
       {{"--mass", "abc", "--diameter", "0.1", "--gravity", "9.81", "--velocity", "1",
         "--friction-angle", "22", "--bulk-density", "1400"},
        "--mass = 'abc' is not a number"},
+      // One leading '+' is a sign; "+-1" is not a number (it was once read as -1).
+      {{"--mass", "+-1", "--diameter", "0.1", "--gravity", "9.81", "--velocity", "1",
+        "--friction-angle", "22", "--bulk-density", "1400"},
+       "--mass = '+-1' is not a number"},
       {{"--mass", "1", "--diameter", "0.1", "--gravity", "9.81", "--velocity", "1", "--froude",
         "1", "--friction-angle", "22", "--bulk-density", "1400"},
        "give --velocity or --froude, not both"},
