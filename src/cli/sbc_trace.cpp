@@ -1,5 +1,7 @@
 #include "regolith/cli/sbc_trace.h"
 
+#include "regolith/cli/progress.h"
+
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
@@ -114,12 +116,14 @@ DrawResult one_draw(const TraceCoverageSetting& s, std::uint64_t seed) {
 }  // namespace
 
 TraceCoverageResult trace_coverage(const TraceCoverageSetting& s, int draws, std::uint64_t seed,
-                                   int threads) {
+                                   int threads, const std::function<void()>& on_draw) {
   std::vector<DrawResult> res(static_cast<std::size_t>(std::max(0, draws)));
   std::atomic<int> next{0};
   auto work = [&] {
-    for (int k; (k = next++) < draws;)
+    for (int k; (k = next++) < draws;) {
       res[k] = one_draw(s, seed * 1000003ULL + static_cast<std::uint64_t>(k));
+      if (on_draw) on_draw();
+    }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(work);
@@ -149,7 +153,8 @@ TraceCoverageResult trace_coverage(const TraceCoverageSetting& s, int draws, std
 
 std::vector<WidthCell> width_table(const std::vector<double>& noise_rel,
                                    const std::vector<double>& sample_rate_hz, int draws,
-                                   std::uint64_t seed, int threads) {
+                                   std::uint64_t seed, int threads,
+                                   const std::function<void()>& on_draw) {
   std::vector<WidthCell> out;
   for (const double noise : noise_rel)
     for (const double fs : sample_rate_hz) {
@@ -157,7 +162,7 @@ std::vector<WidthCell> width_table(const std::vector<double>& noise_rel,
       s.noise_rel = noise;
       s.samples_per_tstar = fs * std::sqrt(kDiameter / s.gravity_mps2);
       // The same truths and traces in every cell (one seed), so the cells differ by the sensor.
-      const TraceCoverageResult r = trace_coverage(s, draws, seed, threads);
+      const TraceCoverageResult r = trace_coverage(s, draws, seed, threads, on_draw);
       out.push_back({noise, fs, r.median_width68});
     }
   return out;
@@ -208,7 +213,8 @@ int sbc_trace_command(const std::vector<std::string>& args, std::ostream& out, s
       ("width-table", "instead: the median 68 % width of the friction angle against noise and sample rate")
       ("model-sigma", po::value<std::string>()->default_value("0.03"),
        "relative model sigma of the grain-force rows that carry one")
-      ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv");
+      ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv")
+      ("quiet", "no progress counter on the terminal (nothing else changes)");
   po::variables_map vm;
   if (!parse_command_line("sbc", args, desc, vm, err)) return kExitBadInput;
   if (vm.count("help")) {
@@ -243,9 +249,13 @@ int sbc_trace_command(const std::vector<std::string>& args, std::ostream& out, s
       throw InputError("--model-sigma = " + vm["model-sigma"].as<std::string>() +
                        " is out of range: must be in [0, 1) (relative)");
     const std::string only = vm.count("only") ? vm["only"].as<std::string>() : "";
+    const bool show = progress_wanted(err, vm.count("quiet") > 0);
     if (vm.count("width-table")) {
       const std::vector<double> noise{0.005, 0.01, 0.02, 0.03}, rates{2.5e3, 5e3, 1e4, 2e4};
-      const auto cells = width_table(noise, rates, draws, seed, threads);
+      Progress progress(err, "regolith sbc --from-trace: draws",
+                        static_cast<long>(noise.size() * rates.size()) * draws, show);
+      const auto cells = width_table(noise, rates, draws, seed, threads, [&] { progress.step(); });
+      progress.finish();
       std::vector<std::string> head{"noise \\ sample rate"};
       for (double f : rates) head.push_back(rounded_number(f / 1e3, 3) + " kHz");
       std::vector<std::vector<std::string>> rows;
@@ -271,13 +281,17 @@ int sbc_trace_command(const std::vector<std::string>& args, std::ostream& out, s
         throw InputError("--only = " + only + " matches no setting (the settings are the rows of "
                          "regolith sbc --from-trace --draws 10, e.g. 'g 0.1 m/s^2, depth')");
     }
+    long selected = 0;
+    for (const auto& setting : standard_trace_settings(model_sigma))
+      selected += only.empty() || describe(setting).find(only) != std::string::npos;
+    Progress progress(err, "regolith sbc --from-trace: draws", selected * draws, show);
     std::uint64_t s = seed;
     for (const auto& setting : standard_trace_settings(model_sigma)) {
       ++s;   // each setting its own seed, whether it runs or not, so --only reproduces a row
       const std::string name = describe(setting);
       if (!only.empty() && name.find(only) == std::string::npos) continue;
       const auto t0 = std::chrono::steady_clock::now();
-      const TraceCoverageResult r = trace_coverage(setting, draws, s, threads);
+      const TraceCoverageResult r = trace_coverage(setting, draws, s, threads, [&] { progress.step(); });
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const bool full = r.draws >= 2000;
       const double n = std::max(1, r.draws);
@@ -298,6 +312,7 @@ int sbc_trace_command(const std::vector<std::string>& args, std::ostream& out, s
              exact_number(b68) + "," + exact_number(b95) + "," + std::to_string(r.inconsistent) + "," +
              (pass ? "pass" : "fail") + "," + exact_number(wall) + "\n";
     }
+    progress.finish();
     switch (fmt) {
       case Format::json: out << arr.dump(2) << '\n'; break;
       case Format::csv: out << csv; break;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -43,8 +44,9 @@ struct TraceCoverageResult {
 
 // Deterministic for a seed whatever the thread count: draw k uses its own generator, seeded from
 // (seed, k).
+// `on_draw` (thread-safe) is called once per finished draw, for a progress counter.
 TraceCoverageResult trace_coverage(const TraceCoverageSetting& s, int draws, std::uint64_t seed,
-                                   int threads = 1);
+                                   int threads = 1, const std::function<void()>& on_draw = {});
 
 // The documented table: friction angle and bulk density; g 9.81, 0.1, 0.001 m/s^2; depth alone
 // and with duration; speed given to 1 % and from a free fall; then the grain-scale force at 1 g
@@ -60,7 +62,8 @@ struct WidthCell {
 };
 std::vector<WidthCell> width_table(const std::vector<double>& noise_rel,
                                    const std::vector<double>& sample_rate_hz, int draws,
-                                   std::uint64_t seed, int threads);
+                                   std::uint64_t seed, int threads,
+                                   const std::function<void()>& on_draw = {});
 
 // `regolith sbc --from-trace ...` (the flag already removed from args).
 int sbc_trace_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
