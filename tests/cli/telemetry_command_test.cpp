@@ -126,6 +126,32 @@ TEST(TelemetryCommand, WritesOutputTraceAndPlot) {
   for (const auto& p : {path, csv, png}) std::remove(p.c_str());
 }
 
+// Whole or nothing: an unwritable --plot leaves no --output beside it, and --output over the
+// raw trace is refused; the trace is unchanged.
+TEST(TelemetryCommand, OutputsAreWholeOrNothingAndNeverOverTheTrace) {
+  const std::string path = temp_path("raw.csv"), csv = temp_path("kept.csv");
+  const std::string text = telemetry::test::synthesize(ryugu_like(0.1)).csv();
+  write(path, text);
+  std::remove(csv.c_str());
+  const auto flags = std::vector<std::string>{"--signal", "specific-force", "--positive", "up"};
+  auto args = with(path, kForeign, flags);
+  args.insert(args.end(), {"--output", csv, "--plot", "/nonexistent/x.png"});
+  const Outcome r = telemetry(args);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--plot = /nonexistent/x.png cannot be written"), std::string::npos) << r.err;
+  EXPECT_FALSE(exists(csv));
+  auto over = with(path, kForeign, flags);
+  over.insert(over.end(), {"--output", path});
+  const Outcome o = telemetry(over);
+  EXPECT_EQ(o.rc, 2);
+  EXPECT_NE(o.err.find("is also the input TRACE"), std::string::npos) << o.err;
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream after;
+  after << in.rdbuf();
+  EXPECT_EQ(after.str(), text);
+  std::remove(path.c_str());
+}
+
 // Bad input: exit 2, one line naming the field, and no output file.
 TEST(TelemetryCommand, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
   const std::string good = temp_path("good.csv"), out = temp_path("never.csv");
