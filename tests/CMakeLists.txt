@@ -91,3 +91,10 @@ foreach(t predict_batch invert_batch calibrate_data trace_v1 trace_foreign case_
   target_link_libraries(fuzz_replay_${t} PRIVATE regolith_cli)
   add_test(NAME fuzz_replay.${t} COMMAND fuzz_replay_${t} ${PROJECT_SOURCE_DIR}/fuzz/corpus/${t})
 endforeach()
+
+# The installed package as a user's C++ project sees it (tests/install/consumer): install, find,
+# build, run. Seconds: one small program against the installed headers and libraries.
+add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}
+  -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
+  -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DSANITIZE=${REGOLITH_SANITIZE}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
