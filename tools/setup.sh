@@ -12,7 +12,8 @@ packages=(
   libgtest-dev libbenchmark-dev
   gnuplot-nox                                 # figures (docs/, tools/work-precision.sh)
   python3-emcee python3-scipy                 # bench/emcee_crosscheck.py (peer sampler)
-  pybind11-dev python3-numpy python3-pytest   # the Python module (python/) and its tests
+  pybind11-dev python3-dev python3-numpy       # the Python module (python/)
+  python3-pytest                              # its tests
   python3-matplotlib                          # docs/python.md, run as a test
   liggghts openmpi-bin                        # DEM engine bridge (docs/dem.md, LIGGGHTS bridge): ~1.4 GB
 )
