@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
-#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -82,7 +81,7 @@ struct Chunk {
   std::optional<std::size_t> error_at;
   std::string error;
   bool value_error = true;             // bad input (ValueError) or numerical limit (RuntimeError)
-  std::set<std::string> warnings;      // distinct, a few
+  std::vector<std::string> warnings;   // the first distinct ones, in element order
   std::size_t warned = 0;              // elements with a warning
 };
 
@@ -92,13 +91,16 @@ struct Columns {
   std::vector<std::vector<std::uint8_t>> defined;
 };
 
-constexpr std::size_t kMaxWarnings = 5;
+constexpr std::size_t kMaxWarnings = 3;
+
+void add_distinct(std::vector<std::string>& to, const std::string& s) {
+  if (to.size() < kMaxWarnings && std::find(to.begin(), to.end(), s) == to.end()) to.push_back(s);
+}
 
 void note_warnings(Chunk& c, const std::vector<std::string>& w) {
   if (w.empty()) return;
   ++c.warned;
-  for (const auto& s : w)
-    if (c.warnings.size() < kMaxWarnings) c.warnings.insert(s);
+  for (const auto& s : w) add_distinct(c.warnings, s);
 }
 
 void run_chunk(Chunk& c, const std::vector<const double*>& inputs,
@@ -202,8 +204,8 @@ py::dict predict(const py::kwargs& kw) {
     shape = py::tuple();
   } else {
     py::list b = np.attr("broadcast_arrays")(*given);
+    shape = b[0].attr("shape");   // before ascontiguousarray, which makes a 0-d array 1-d
     for (auto a : b) arrays.push_back(np.attr("ascontiguousarray")(a, "dtype"_a = "float64"));
-    shape = arrays.front().attr("shape");
   }
   std::size_t n = 1;
   for (auto s : shape) n *= s.cast<std::size_t>();
@@ -276,12 +278,12 @@ py::dict predict(const py::kwargs& kw) {
     result[kStringKeys[k]] = table.attr("__getitem__")(codes).attr("reshape")(shape);
   }
 
-  std::set<std::string> warnings;
+  // The first distinct warnings in element order, whatever the chunks.
+  std::vector<std::string> warnings;
   std::size_t warned = 0;
   for (const auto& c : chunks) {
     warned += c.warned;
-    for (const auto& w : c.warnings)
-      if (warnings.size() < kMaxWarnings) warnings.insert(w);
+    for (const auto& w : c.warnings) add_distinct(warnings, w);
   }
   py::object warn = py::module_::import("warnings").attr("warn");
   for (const auto& w : warnings)
@@ -318,7 +320,7 @@ Returns a dict of arrays of the broadcast shape, keyed as the CLI's JSON:
 Unbounded quantities (no arrest) are inf. A bad input raises ValueError naming the
 keyword, its value and the accepted range (and the element, for arrays); a case the
 ODE cannot finish raises RuntimeError. Warnings (inputs unused by the law, outside
-the calibrated range) are issued as UserWarning, a few distinct ones per call.
+the calibrated range) are issued as UserWarning: the first three distinct ones.
 The loop releases the GIL and runs on every core; results do not depend on the
 number of threads.)";
 
