@@ -18,7 +18,7 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS_PRIVATE_DIRS ${CMAKE_INSTALL_FULL_LIBDIR})
 set(regolith_deb_depends "")
 if(TARGET regolith_python)
-  string(REGEX MATCH "^[0-9]+\\.[0-9]+" regolith_py_version "${Python_VERSION}")
+  string(REGEX MATCH "^[0-9]+\\.[0-9]+" regolith_py_version "${REGOLITH_PYTHON_VERSION}")
   string(REGEX REPLACE "^([0-9]+)\\.([0-9]+)$" "\\2" regolith_py_minor "${regolith_py_version}")
   math(EXPR regolith_py_next "${regolith_py_minor} + 1")
   set(regolith_deb_depends

@@ -12,6 +12,7 @@ if(NOT pybind11_FOUND)
 endif()
 message(STATUS "Python module for ${Python_EXECUTABLE}")
 set(REGOLITH_PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE INTERNAL "the interpreter the module is built for")
+set(REGOLITH_PYTHON_VERSION ${Python_VERSION} CACHE INTERNAL "its version, for the .deb's dependency")
 
 # The target is not named `regolith`: that is the executable. The module file is regolith.*.so.
 pybind11_add_module(regolith_python MODULE NO_EXTRAS

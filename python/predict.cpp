@@ -85,10 +85,13 @@ struct Chunk {
   std::size_t warned = 0;              // elements with a warning
 };
 
+// Where the results go: the NumPy arrays' buffers, allocated before the loop for the keys
+// asked for only (nullptr: not asked for).
 struct Columns {
-  std::vector<std::vector<double>> numbers;     // kNumberKeys
-  std::vector<std::vector<double>> optionals;   // kOptionalKeys (value where defined)
-  std::vector<std::vector<std::uint8_t>> defined;
+  std::vector<double*> numbers;     // kNumberKeys
+  std::vector<double*> optionals;   // kOptionalKeys (value where defined, else 0)
+  std::vector<bool*> masked;        // kOptionalKeys: true where the law does not define it
+  std::vector<bool> strings;        // kStringKeys asked for
 };
 
 constexpr std::size_t kMaxWarnings = 3;
@@ -109,7 +112,8 @@ void run_chunk(Chunk& c, const std::vector<const double*>& inputs,
   const model::FieldNamer name{nullptr, 0, false};   // friction_angle, as the keyword
   const std::size_t n = c.end - c.begin;
   c.strings.assign(std::size(kStringKeys), StringColumn{});
-  for (auto& s : c.strings) s.codes.resize(n);
+  for (std::size_t k = 0; k < c.strings.size(); ++k)
+    if (out.strings[k]) c.strings[k].codes.resize(n);
   for (std::size_t i = c.begin; i < c.end; ++i) {
     PredictInput in;
     for (std::size_t k = 0; k < inputs.size(); ++k) in.*fields[k] = inputs[k][i];
@@ -129,16 +133,19 @@ void run_chunk(Chunk& c, const std::vector<const double*>& inputs,
       const double nums[] = {p.froude, p.z_stop_m, p.t_stop_s, p.t_stop_vstar_s, p.z_stop_over_d,
                              p.t_stop_scaled, p.a_peak_mps2, p.z_h_m, pc.derived.diameter_m,
                              pc.derived.projectile_density_kgpm3};
-      for (std::size_t k = 0; k < std::size(nums); ++k) out.numbers[k][i] = nums[k];
+      for (std::size_t k = 0; k < std::size(nums); ++k)
+        if (out.numbers[k]) out.numbers[k][i] = nums[k];
       const std::optional<double>* opts[] = {&p.fr_transition, &p.f_o_N, &p.h_kgpm, &p.z_1_m};
-      for (std::size_t k = 0; k < std::size(opts); ++k) {
-        out.defined[k][i] = opts[k]->has_value();
-        out.optionals[k][i] = opts[k]->value_or(0.0);
-      }
-      const std::string* strs[] = {&p.regime, &p.method, &p.law, &p.path, nullptr, nullptr};
-      for (std::size_t k = 0; k < 4; ++k) c.strings[k].put(i - c.begin, *strs[k]);
-      c.strings[4].put(i - c.begin, pc.derived.diameter_derived ? "derived" : "given");
-      c.strings[5].put(i - c.begin, pc.derived.density_derived ? "derived" : "given");
+      for (std::size_t k = 0; k < std::size(opts); ++k)
+        if (out.optionals[k]) {
+          out.masked[k][i] = !opts[k]->has_value();
+          out.optionals[k][i] = opts[k]->value_or(0.0);
+        }
+      const std::string* strs[] = {&p.regime, &p.method, &p.law, &p.path};
+      for (std::size_t k = 0; k < 4; ++k)
+        if (out.strings[k]) c.strings[k].put(i - c.begin, *strs[k]);
+      if (out.strings[4]) c.strings[4].put(i - c.begin, pc.derived.diameter_derived ? "derived" : "given");
+      if (out.strings[5]) c.strings[5].put(i - c.begin, pc.derived.density_derived ? "derived" : "given");
     } catch (const util::InputError& e) {
       c.error_at = i;
       c.error = e.what();
@@ -212,10 +219,23 @@ py::dict predict(const py::kwargs& kw) {
   std::vector<const double*> inputs;
   for (const auto& a : arrays) inputs.push_back(a.data());
 
+  py::dict result;
   Columns out;
-  out.numbers.assign(std::size(kNumberKeys), std::vector<double>(n));
-  out.optionals.assign(std::size(kOptionalKeys), std::vector<double>(n));
-  out.defined.assign(std::size(kOptionalKeys), std::vector<std::uint8_t>(n));
+  std::vector<py::array_t<double>> number_arrays, optional_arrays;
+  std::vector<py::array_t<bool>> mask_arrays;
+  for (const char* k : kNumberKeys) {
+    number_arrays.emplace_back(wanted(k) ? n : 0);
+    out.numbers.push_back(wanted(k) ? number_arrays.back().mutable_data() : nullptr);
+  }
+  for (const char* k : kOptionalKeys) {
+    const bool w = wanted(k) && !depth_only;
+    optional_arrays.emplace_back(w ? n : 0);
+    mask_arrays.emplace_back(w ? n : 0);
+    out.optionals.push_back(w ? optional_arrays.back().mutable_data() : nullptr);
+    out.masked.push_back(w ? mask_arrays.back().mutable_data() : nullptr);
+  }
+  for (std::size_t k = 0; k < std::size(kStringKeys); ++k)
+    out.strings.push_back(wanted(kStringKeys[k]) && !(depth_only && k < 2));
   // Contiguous chunks, one a thread: each element is computed alone, so the results do not
   // depend on the number of threads.
   const std::size_t min_chunk = 4096;
@@ -242,24 +262,14 @@ py::dict predict(const py::kwargs& kw) {
       throw std::runtime_error(c.error + where);
     }
 
-  auto to_array = [&](std::vector<double>& v) {
-    py::array_t<double> a(n);
-    std::copy(v.begin(), v.end(), a.mutable_data());
-    return a.attr("reshape")(shape);
-  };
-  py::dict result;
   for (std::size_t k = 0; k < std::size(kNumberKeys); ++k)
-    if (wanted(kNumberKeys[k])) result[kNumberKeys[k]] = to_array(out.numbers[k]);
-  if (!depth_only)
-    for (std::size_t k = 0; k < std::size(kOptionalKeys); ++k) {
-      if (!wanted(kOptionalKeys[k])) continue;
-      py::array_t<bool> mask(n);
-      for (std::size_t i = 0; i < n; ++i) mask.mutable_data()[i] = !out.defined[k][i];
+    if (out.numbers[k]) result[kNumberKeys[k]] = number_arrays[k].attr("reshape")(shape);
+  for (std::size_t k = 0; k < std::size(kOptionalKeys); ++k)
+    if (out.optionals[k])
       result[kOptionalKeys[k]] = np.attr("ma").attr("masked_array")(
-          to_array(out.optionals[k]), "mask"_a = mask.attr("reshape")(shape));
-    }
+          optional_arrays[k].attr("reshape")(shape), "mask"_a = mask_arrays[k].attr("reshape")(shape));
   for (std::size_t k = 0; k < std::size(kStringKeys); ++k) {
-    if (!wanted(kStringKeys[k]) || (depth_only && k < 2)) continue;
+    if (!out.strings[k]) continue;
     // One table of names for all chunks; each element's code into it.
     std::vector<std::string> names;
     py::array_t<std::uint16_t> codes(n);

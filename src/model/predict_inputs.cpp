@@ -16,14 +16,17 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // The value of a field in its accepted range (model/input_ranges.h names the ranges like the
-// flags), or an InputError naming field, value and range.
-double in_range(double v, const std::string& dashed, const FieldNamer& name) {
+// flags), or an InputError naming field, value and range. The label and the message are built
+// only for a value out of range: a batch or an array checks millions of good values.
+double in_range(double v, const char* dashed, const FieldNamer& name) {
+  const InputRange& r = input_range(dashed);
+  if (v >= r.lo && v <= r.hi) return v;   // false for NaN
   if (auto problem = range_problem(dashed, v, name(dashed)))
     throw InputError(name.prefix() + *problem);
   return v;
 }
 
-double required(const std::optional<double>& v, const std::string& dashed, const std::string& unit,
+double required(const std::optional<double>& v, const char* dashed, const char* unit,
                 const FieldNamer& name) {
   if (!v) throw InputError(name.prefix() + name(dashed) + " is required (" + unit + ")");
   return in_range(*v, dashed, name);
@@ -50,8 +53,8 @@ void warn_unused(const PredictInput& in, const PredictSetup& setup, bool fit_pat
   const bool uses_material = eq12 ? !fit_path : law && law->needs_material;
   const bool uses_area = eq12 ? !fit_path : law && law->uses_area;
   const bool uses_density = eq12 ? !fit_path : law && law->uses_projectile_density;
-  const std::string by = eq12 ? "the fit path of law sunday2022" : "law " + setup.law;
-  auto warn = [&](const std::string& names, bool plural) {
+  auto warn = [&](const std::string& names, bool plural) {   // builds text only for a warning
+    const std::string by = eq12 ? "the fit path of law sunday2022" : "law " + setup.law;
     warnings.push_back(names + (plural ? " are" : " is") + " not used by " + by +
                        " and had no effect");
   };
