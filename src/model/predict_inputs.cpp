@@ -15,21 +15,43 @@ using util::InputError;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
+// The ranges prepare_case checks, looked up by name once (input_range searches the table by
+// name, which cost more than the prediction itself in a batch of closed forms).
+struct Ranges {
+  const InputRange& mass = input_range("mass");
+  const InputRange& diameter = input_range("diameter");
+  const InputRange& area = input_range("area");
+  const InputRange& gravity = input_range("gravity");
+  const InputRange& velocity = input_range("velocity");
+  const InputRange& froude = input_range("froude");
+  const InputRange& friction_angle = input_range("friction-angle");
+  const InputRange& bulk_density = input_range("bulk-density");
+  const InputRange& projectile_density = input_range("projectile-density");
+  const InputRange& alpha = input_range("alpha");
+  const InputRange& eta = input_range("eta");
+  const InputRange& z1_ratio = input_range("z1-ratio");
+  const InputRange& f0_prime = input_range("f0-prime");
+  const InputRange& h_prime = input_range("h-prime");
+};
+const Ranges& ranges() {
+  static const Ranges r;
+  return r;
+}
+
 // The value of a field in its accepted range (model/input_ranges.h names the ranges like the
 // flags), or an InputError naming field, value and range. The label and the message are built
 // only for a value out of range: a batch or an array checks millions of good values.
-double in_range(double v, const char* dashed, const FieldNamer& name) {
-  const InputRange& r = input_range(dashed);
+double in_range(double v, const InputRange& r, const FieldNamer& name) {
   if (v >= r.lo && v <= r.hi) return v;   // false for NaN
-  if (auto problem = range_problem(dashed, v, name(dashed)))
+  if (auto problem = range_problem(r.name, v, name(r.name)))
     throw InputError(name.prefix() + *problem);
   return v;
 }
 
-double required(const std::optional<double>& v, const char* dashed, const char* unit,
+double required(const std::optional<double>& v, const InputRange& r, const char* unit,
                 const FieldNamer& name) {
-  if (!v) throw InputError(name.prefix() + name(dashed) + " is required (" + unit + ")");
-  return in_range(*v, dashed, name);
+  if (!v) throw InputError(name.prefix() + name(r.name) + " is required (" + unit + ")");
+  return in_range(*v, r, name);
 }
 
 // "--friction-angle and --bulk-density": the given inputs among `dashed`, joined.
@@ -48,8 +70,8 @@ std::string given_names(const std::vector<std::pair<std::string, bool>>& dashed,
 // ignored silently.
 void warn_unused(const PredictInput& in, const PredictSetup& setup, bool fit_path,
                  const FieldNamer& name, std::vector<std::string>& warnings) {
-  const LawInfo* law = find_law(setup.law);
   const bool eq12 = setup.law == "sunday2022";
+  const LawInfo* law = eq12 ? nullptr : find_law(setup.law);   // eq12's flags are its paths
   const bool uses_material = eq12 ? !fit_path : law && law->needs_material;
   const bool uses_area = eq12 ? !fit_path : law && law->uses_area;
   const bool uses_density = eq12 ? !fit_path : law && law->uses_projectile_density;
@@ -83,13 +105,14 @@ std::string FieldNamer::operator()(const std::string& dashed) const {
 PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
                           const FieldNamer& name) {
   auto fail = [&](const std::string& msg) { throw InputError(name.prefix() + msg); };
+  const Ranges& R = ranges();
 
   PreparedCase c;
   Projectile proj;
-  proj.mass_kg = required(in.mass, "mass", "kg", name);
-  if (in.area) proj.area_m2 = in_range(*in.area, "area", name);
+  proj.mass_kg = required(in.mass, R.mass, "kg", name);
+  if (in.area) proj.area_m2 = in_range(*in.area, R.area, name);
   if (in.diameter) {
-    proj.diameter_m = in_range(*in.diameter, "diameter", name);
+    proj.diameter_m = in_range(*in.diameter, R.diameter, name);
   } else if (in.area) {
     proj.diameter_m = 2.0 * std::sqrt(*in.area / kPi);   // effective diameter D' (paper Sect. 4.3)
     c.derived.diameter_derived = true;
@@ -98,29 +121,29 @@ PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
          " (m^2) to use the effective diameter 2 sqrt(A/pi)");
   }
   if (in.projectile_density)
-    proj.density_kgpm3 = in_range(*in.projectile_density, "projectile-density", name);
+    proj.density_kgpm3 = in_range(*in.projectile_density, R.projectile_density, name);
   c.derived.diameter_m = proj.diameter_m;
   c.derived.projectile_density_kgpm3 = proj.density();
   c.derived.density_derived = !in.projectile_density;
-  const double g = required(in.gravity, "gravity", "m/s^2", name);
+  const double g = required(in.gravity, R.gravity, "m/s^2", name);
 
   if (in.velocity && in.froude)
     fail("give " + name("velocity") + " or " + name("froude") + ", not both");
   if (!in.velocity && !in.froude)
     fail(name("velocity") + " (m/s) or " + name("froude") + " is required");
   const double froude = in.velocity
-                            ? froude_number(in_range(*in.velocity, "velocity", name), g,
+                            ? froude_number(in_range(*in.velocity, R.velocity, name), g,
                                                    proj.diameter_m)
-                            : in_range(*in.froude, "froude", name);
+                            : in_range(*in.froude, R.froude, name);
   c.froude = froude;
 
-  const LawInfo* law = find_law(setup.law);
   const bool eq12 = setup.law == "sunday2022";
+  const LawInfo* law = eq12 ? nullptr : find_law(setup.law);   // eq12's flags are its paths
   const bool fit = eq12 && (in.f0_prime || in.h_prime);
   const bool law_needs_material = eq12 ? !fit : law && law->needs_material;
   std::optional<Material> material;
-  if (in.friction_angle) in_range(*in.friction_angle, "friction-angle", name);
-  if (in.bulk_density) in_range(*in.bulk_density, "bulk-density", name);
+  if (in.friction_angle) in_range(*in.friction_angle, R.friction_angle, name);
+  if (in.bulk_density) in_range(*in.bulk_density, R.bulk_density, name);
   if (in.friction_angle && in.bulk_density)
     material = Material{*in.friction_angle * kPi / 180.0, *in.bulk_density};
   else if (law_needs_material && in.bulk_density)
@@ -153,9 +176,9 @@ PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
     Eq12Drag drag;
     if (fit) {
       FitConstants k;
-      k.f0_prime_kg = required(in.f0_prime, "f0-prime", "kg", name);
-      k.h_prime_kg = required(in.h_prime, "h-prime", "kg", name);
-      k.z1_ratio = required(in.z1_ratio, "z1-ratio", "dimensionless", name);
+      k.f0_prime_kg = required(in.f0_prime, R.f0_prime, "kg", name);
+      k.h_prime_kg = required(in.h_prime, R.h_prime, "kg", name);
+      k.z1_ratio = required(in.z1_ratio, R.z1_ratio, "dimensionless", name);
       drag = fit_drag(proj, g, k);
     } else if (setup.constants) {
       if (in.alpha || in.eta || in.z1_ratio)
@@ -164,9 +187,9 @@ PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
       drag = physical_drag(proj, *material, g, *setup.constants);
     } else {
       ScalingConstants k;
-      if (in.alpha) k.alpha = in_range(*in.alpha, "alpha", name);
-      if (in.eta) k.eta = in_range(*in.eta, "eta", name);
-      if (in.z1_ratio) k.z1_ratio = in_range(*in.z1_ratio, "z1-ratio", name);
+      if (in.alpha) k.alpha = in_range(*in.alpha, R.alpha, name);
+      if (in.eta) k.eta = in_range(*in.eta, R.eta, name);
+      if (in.z1_ratio) k.z1_ratio = in_range(*in.z1_ratio, R.z1_ratio, name);
       drag = physical_drag(proj, *material, g, k);
     }
     c.eq12 = drag;
