@@ -140,7 +140,7 @@ int sensitivity_command(const std::vector<std::string>& args, std::ostream& out,
       ("samples", po::value<std::string>()->default_value("161"), "points per curve (2-100000)")
       ("material", po::value<std::vector<std::string>>()->composing(),
        "material file of a Fig. 12 curve (repeatable; default: glass beads, Bennu, Phobos, Didymos "
-       "from mission_cases/materials/)")
+       "from mission_cases/materials/, or the installed share/regolith/mission_cases/materials/)")
       ("fr-max", po::value<std::string>()->default_value("15"), "Froude axis of Fig. 12, 0 to FR")
       ("constants", po::value<std::string>(), "constants file: alpha, eta, z1' (default: paper Eq. 12)")
       ("observed-depth", po::value<std::string>(), "a measured depth [m] to read off the curves")

@@ -27,3 +27,10 @@ endif()
 run(${CMAKE_COMMAND} -S ${SOURCE}/tests/install/consumer -B ${consumer} ${args})
 run(${CMAKE_COMMAND} --build ${consumer})
 run(${consumer}/consumer)
+# The installed executable finds its default materials under <prefix>/share/regolith from a
+# folder without mission_cases/.
+execute_process(COMMAND ${prefix}/bin/regolith sensitivity --mass 1 --diameter 0.1 --froude 1
+  --out ${consumer}/sensitivity WORKING_DIRECTORY ${consumer} RESULT_VARIABLE rc OUTPUT_QUIET)
+if(NOT rc EQUAL 0 OR NOT EXISTS ${consumer}/sensitivity-transitions.csv)
+  message(FATAL_ERROR "installed regolith sensitivity did not find its materials (${rc})")
+endif()
