@@ -95,14 +95,11 @@ foreach(t predict_batch invert_batch calibrate_data trace_v1 trace_foreign case_
 endforeach()
 
 # The installed package as a user's C++ project sees it (tests/install/consumer): install, find,
-# build, run. Seconds: one small program against the installed headers and libraries. Checked in
-# the Release build; the sanitizer build installs no package a user would get.
-if(NOT REGOLITH_SANITIZE)
-  add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}
-    -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
-    -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DSANITIZE=${REGOLITH_SANITIZE}
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
-endif()
+# build, run. Seconds: one small program against the installed headers and libraries.
+add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}
+  -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
+  -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DSANITIZE=${REGOLITH_SANITIZE}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
 
 # The Python module (docs/python.md): pytest on tests/python, against the built executable. Not in
 # the sanitizer build: the interpreter is not instrumented (docs/python.md "Tests").
