@@ -237,8 +237,6 @@ const std::map<std::string, Example>& examples() {
 const std::map<std::string, std::vector<std::string>>& option_context() {
   static const std::map<std::string, std::vector<std::string>> c{
       {"invert --samples", {"--method", "mcmc", "--steps", "200", "--max-steps", "400"}},
-      {"sensitivity --material", {}},
-      {"dem impact --resume", {}},
   };
   return c;
 }
