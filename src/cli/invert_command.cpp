@@ -1,6 +1,5 @@
 #include "regolith/cli/invert_command.h"
 
-#include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/policies/error_handling.hpp>
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
@@ -22,6 +21,7 @@
 #include "regolith/cli/csv.h"
 #include "regolith/cli/errors.h"
 #include "regolith/cli/gnuplot.h"
+#include "regolith/inversion/posterior_flags.h"
 #include "regolith/util/output_transaction.h"
 #include "regolith/cli/invert_inputs.h"
 #include "regolith/cli/invert_report.h"
@@ -93,29 +93,6 @@ struct Settings {
   std::string* samples_text = nullptr;   // where mcmc leaves that file's text, written last
   std::function<void(long, long)> progress;   // long single inversions (both, mcmc); may be empty
 };
-
-// The chi^2 check every method reports the same way: more observables than free parameters, and
-// the least chi^2 beyond the 0.999 quantile of its distribution.
-void consistency_flag(inversion::SitePosterior& post, double min_chi2, int dof) {
-  post.chi2_dof = dof;
-  if (dof < 1) return;
-  post.min_chi2 = min_chi2;
-  const boost::math::chi_squared dist(dof);
-  const double crit = boost::math::quantile(boost::math::complement(dist, 0.001));
-  if (min_chi2 > crit) {
-    post.flags.push_back("observations_inconsistent");
-    post.messages.push_back("observations_inconsistent: the observations cannot be fitted together "
-                            "(min chi^2 = " + model::message_number(min_chi2) + " > " +
-                            model::message_number(crit) + ", " + std::to_string(dof) +
-                            " degrees of freedom, p < 0.001)");
-  }
-}
-
-int observables(const inversion::SiteProblem& site) {
-  int n = 0;
-  for (const auto& im : site.impacts) n += im.obs.duration_s ? 2 : 1;
-  return n;
-}
 
 // A sampler's or fit's per-parameter summaries in the common form; flags and messages merged.
 inversion::SitePosterior from_parameters(const inversion::SiteProblem& site,
@@ -268,7 +245,7 @@ inversion::SitePosterior solve(const inversion::SiteProblem& site, const Setting
       inversion::SitePosterior post = from_parameters(site, f.parameters);
       post.diagnostics = {{"condition_number", f.condition_number, false}};
       post.evaluations = f.evaluations;
-      consistency_flag(post, f.min_chi2, observables(site) - model.free_dimension());
+      inversion::flag_inconsistency(f.min_chi2, inversion::observable_count(site) - model.free_dimension(), post);
       if (model.free_dimension() == 1) post.curve = laplace_curve(post.parameters[0], f.sd[0]);
       return post;
     }
@@ -294,7 +271,7 @@ inversion::SitePosterior solve(const inversion::SiteProblem& site, const Setting
 // Every method: with both free, fewer than two observables cannot separate them.
 inversion::SitePosterior solve_checked(const inversion::SiteProblem& site, const Settings& s) {
   inversion::SitePosterior post = solve(site, s);
-  if (site.solve_for == inversion::FreeSet::both && observables(site) < 2 &&
+  if (site.solve_for == inversion::FreeSet::both && inversion::observable_count(site) < 2 &&
       std::find(post.flags.begin(), post.flags.end(), "degenerate") == post.flags.end()) {
     post.flags.push_back("degenerate");
     post.messages.push_back("degenerate: one depth cannot separate friction angle from bulk density "

@@ -61,6 +61,14 @@ double parse_flag_number(const std::string& flag, const std::string& text) {
   throw InputError("--" + flag + " = '" + text + "' is not a number");
 }
 
+long long parse_flag_integer(const std::string& flag, const std::string& text, double lo, double hi) {
+  const double v = parse_flag_number(flag, text);
+  if (!(v >= lo && v <= hi && v == std::floor(v)))
+    throw InputError("--" + flag + " = " + text + " is out of range: must be an integer in [" +
+                     exact_number(lo) + ", " + exact_number(hi) + "]");
+  return static_cast<long long>(v);
+}
+
 void append_exact_number(std::string& out, double v) {
   assert(!std::isnan(v));
   if (std::isinf(v)) {

@@ -234,12 +234,7 @@ int sbc_trace_command(const std::vector<std::string>& args, std::ostream& out, s
   try {
     const Format fmt = parse_format(vm["format"].as<std::string>());
     auto integer = [&](const char* flag, double lo, double hi) {
-      const double v = parse_flag_number(flag, vm[flag].as<std::string>());
-      if (!(v >= lo && v <= hi && v == std::floor(v)))
-        throw InputError(std::string("--") + flag + " = " + vm[flag].as<std::string>() +
-                         " is out of range: must be an integer in [" + exact_number(lo) + ", " +
-                         exact_number(hi) + "]");
-      return static_cast<long long>(v);
+      return parse_flag_integer(flag, vm[flag].as<std::string>(), lo, hi);
     };
     const int draws = static_cast<int>(integer("draws", 10, 1e6));
     const auto seed = static_cast<std::uint64_t>(integer("seed", 0, 9e15));

@@ -22,6 +22,9 @@ std::optional<double> parse_double(std::string_view text);
 // A flag's value; throws InputError "--FLAG = 'TEXT' is not a number".
 double parse_flag_number(const std::string& flag, const std::string& text);
 
+// A flag's whole-number value in [lo, hi]; throws InputError naming the flag and the range.
+long long parse_flag_integer(const std::string& flag, const std::string& text, double lo, double hi);
+
 // Parses a command's flags into vm. On a parser error (unknown flag, missing value) writes one
 // line "regolith COMMAND: ..." to err and returns false (the caller exits 2). `positional` names
 // the bare arguments (e.g. a data file), when the command takes any.
