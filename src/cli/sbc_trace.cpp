@@ -251,6 +251,22 @@ int sbc_trace_command(const std::vector<std::string>& args, std::ostream& out, s
                         static_cast<long>(noise.size() * rates.size()) * draws, show);
       const auto cells = width_table(noise, rates, draws, seed, threads, [&] { progress.step(); });
       progress.finish();
+      if (fmt == Format::csv || fmt == Format::json) {
+        // One row a cell, for a chart (tools/telemetry-width-chart.sh draws it).
+        nlohmann::ordered_json arr = nlohmann::ordered_json::array();
+        std::string csv = "noise_rel,sample_rate_hz,draws,median_width68_deg\n";
+        for (std::size_t i = 0; i < noise.size(); ++i)
+          for (std::size_t j = 0; j < rates.size(); ++j) {
+            const double w = cells[i * rates.size() + j].median_width68_deg;
+            csv += exact_number(noise[i]) + "," + exact_number(rates[j]) + "," + std::to_string(draws) +
+                   "," + exact_number(w) + "\n";
+            arr.push_back({{"noise_rel", noise[i]}, {"sample_rate_hz", rates[j]}, {"draws", draws},
+                           {"median_width68_deg", w}});
+          }
+        if (fmt == Format::csv) out << csv;
+        else out << arr.dump(2) << "\n";
+        return kExitOk;
+      }
       std::vector<std::string> head{"noise \\ sample rate"};
       for (double f : rates) head.push_back(rounded_number(f / 1e3, 3) + " kHz");
       std::vector<std::vector<std::string>> rows;

@@ -416,6 +416,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         j["method"] = method_json(m);
         j["froude"] = froude;
         j["t_arrest"] = number_or_null(m.t_arrest_s);
+        j["t_arrest_sigma"] = number_or_null(m.t_arrest_sigma_s);
         j["sample_rate_hz"] = m.sample_rate_hz;
         j["cutoff_hz"] = m.cutoff_hz;
         j["noise_mps2"] = m.noise_mps2;

@@ -382,27 +382,42 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
     std::size_t j = n - 1;
     while (j > i0 && tail - af[j] < level) --j;
     if (j + 1 < n) {
-      std::vector<double> d{tail - af[j], tail - af[j + 1]};
-      std::vector<double> tt{t[j], t[j + 1]};
-      t_a = crossing(tt, d, 0, level);
-      const double slope = std::max(std::abs(d[0] - d[1]) / dt, step / (2.0 * w * dt));
-      sigma_ta = std::hypot(sf / slope, dt / std::sqrt(12.0));
-      // As at the onset: a step well above the raw noise is located by the raw samples.
-      if (0.5 * step > 6.0 * m.noise_mps2) {
-        const std::size_t hi = std::min(n - 1, j + 2 * w + 1);
-        for (std::size_t i = hi; i > i0 && i >= (j > 2 * w ? j - 2 * w : 1); --i)
-          if (tail - a[i] > 0.5 * step) {
-            if (i + 1 < n) {
-              t_a = t[i] + 0.5 * (t[i + 1] - t[i]);
-              sigma_ta = (t[i + 1] - t[i]) / std::sqrt(12.0);
-              j = i;
-            }
-            break;
-          }
+      // The half-height crossing of the filtered step only places the window; the arrest itself
+      // is fitted to the raw samples as the onset is, in reversed time (the rest level before,
+      // the deceleration's step and ramp after): every arrest time in the window weighed by its
+      // likelihood. On a step well above the noise this is the uniform spread within the sample
+      // interval, dt/sqrt(12); near the noise, where a filtered half-height is off by several
+      // samples and its noise-over-slope sigma too small, the spread the noise allows.
+      const std::size_t lo = std::max({i0 + 1, j > 3 * w ? j - 3 * w : 0, (i0 + j) / 2});
+      // Candidates reach further after the filtered crossing than before it: a step near the
+      // noise falls below the crossing's threshold (6 filtered sigma) before it ends.
+      const std::size_t hi = std::min(n, j + 12 * w + 1);
+      const std::size_t clo = std::max(lo + 1, j > 2 * w ? j - 2 * w : 0);
+      const std::size_t chi = std::min(hi > 4 * w + 2 ? hi - 4 * w : hi - 2, j + 8 * w);
+      if (lo + 4 < clo + 1 && clo < chi) {
+        const std::size_t len = hi - lo;
+        std::vector<double> rt(len), ra(len);
+        for (std::size_t k = 0; k < len; ++k) {
+          rt[k] = -t[hi - 1 - k];
+          ra[k] = a[hi - 1 - k];
+        }
+        // Real interval (i, i + 1) is reversed interval (hi - 2 - i, hi - 1 - i).
+        const OnsetFit fit = fit_onset(rt, ra, tail, 0, len, hi - 1 - chi, hi - 1 - clo, m.noise_mps2);
+        t_a = -fit.t0_s;
+        sigma_ta = fit.sigma_s;
+        j = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t_a) - t.begin());
+        j = std::clamp<std::size_t>(j, i0 + 1, n - 1) - 1;   // the last sample before the arrest
+      } else {
+        std::vector<double> d{tail - af[j], tail - af[j + 1]};
+        std::vector<double> tt{t[j], t[j + 1]};
+        t_a = crossing(tt, d, 0, level);
+        const double slope = std::max(std::abs(d[0] - d[1]) / dt, step / (2.0 * w * dt));
+        sigma_ta = std::hypot(sf / slope, dt / std::sqrt(12.0));
       }
     }
     ja = j;
-    m.end_method = "arrest at the half-height of the deceleration's step to rest";
+    m.end_method = "arrest fitted as a step and ramp of the raw deceleration to the rest level, "
+                   "every arrest time weighed by its likelihood (near the filtered step's half-height)";
   } else if (end == End::rest) {
     // The file writes a = 0 on its last row (the stop) by convention: the deceleration of the row
     // before holds up to it.
@@ -436,6 +451,7 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
   double v0 = 0.0, u = kInf;   // prior value and variance; u infinite: from the trace alone
   double prior_bias_s = 0.0;   // B: the prior's error holds the bias error times this [s]
   bool onset_in_prior = true;  // the prior is the speed at contact, not at the estimated onset
+  // (with a free fall integrated to the estimated onset, its error holds g times the onset's)
   if (opt.velocity_mps) {
     v0 = *opt.velocity_mps;
     u = opt.velocity_sigma_mps * opt.velocity_sigma_mps;
@@ -446,9 +462,10 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
     m.v_c_method = "v column of the trace v1 file at the impact";
   } else if (opt.released_at_start) {
     // Free fall from rest at the first sample: the speed at the onset is the integral of the free
-    // fall (bias removed), up to the estimated onset, so it is the speed there whatever the onset's
-    // error; its error is the walk over the fall (u below) and the bias estimate's error times the
-    // fall's duration, the same bias error that slopes the collision's integral (B below).
+    // fall (bias removed) up to the estimated onset, the last free-fall sample held over the part
+    // interval to it. Its error is the walk over the fall (u below), the bias estimate's error
+    // times the fall's duration (the same bias error that slopes the collision's integral, B
+    // below) and g times the onset's error (the fall's acceleration held to a misplaced onset).
     if (i0 < 2) throw TraceError("--released-at-start: the trace has no free fall before the impact");
     for (std::size_t i = 1; i < i0; ++i) v0 += 0.5 * (a[i] + a[i - 1] - 2 * b) * (t[i] - t[i - 1]);
     v0 += (a[i0 - 1] - b) * (t0 - t[i0 - 1]);
@@ -468,10 +485,13 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
   } else {
     m.v_c_method = "deceleration integrated from the impact to the arrest (v = 0 there)";
   }
-  // The velocity profile's constant offset: the prior's error and the onset timing's (which moves
-  // the integral by the deceleration jump over the timing error).
+  // The velocity profile's constant offset: the prior's error and the onset timing's. The
+  // integral starts at the estimated onset with the first contact sample held back to it, so a
+  // late onset (by d0) leaves out the jump times d0 of the deceleration, an early one counts it
+  // in: the offset is J d0 whichever speed it starts from (given, or a free fall held at g up
+  // to the same onset, whose own g d0 the speed's error carries, err_v below).
   const double u_prior = u;
-  const double jump_e0 = onset_in_prior ? jump : 0.0;   // the onset's part of the offset
+  const double jump_e0 = jump;   // the onset's part of the offset
   const double B = prior_bias_s;
   if (u != kInf) u += (jump_e0 * sigma_t0) * (jump_e0 * sigma_t0);
 
@@ -496,7 +516,7 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
 
   const double q = m.noise_mps2 * m.noise_mps2 * dt;   // variance rate of the velocity's walk
   m.sigma_method = "white noise (rms from second differences) integrated, bias-estimate error, "
-                   "onset timing (the fit's spread), arrest timing (sample quantization), sampling "
+                   "onset and arrest timing (each fit's spread), sampling "
                    "of the integrals (Richardson) and v_c uncertainty propagated; arrest-pinned "
                    "(Gaussian conditioning); one error model for z_stop, t_stop and v_c (covariance)";
 
@@ -584,6 +604,7 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
       if (t[i] >= t_a) z[i] = z_a;
     m.z_stop_m = z_a;
     m.t_arrest_s = t_a;
+    m.t_arrest_sigma_s = sigma_ta;
 
     // Duration: first v* < threshold after the speed peak.
     std::size_t ip = i0;
@@ -618,9 +639,10 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
     ErrorTerms err_v;   // v_c: the prior's error less what the pin says of it
     err_v.prior = 1.0;
     err_v.bias = B;
-    // A free fall integrated to the estimated onset gives the speed there, a jump times the
-    // onset's error off the speed at contact.
-    err_v.onset = onset_in_prior ? 0.0 : -jump;
+    // A free fall held at g up to the estimated onset is g d0 off the speed at contact (before,
+    // this was taken as -J d0, the true speed at the misplaced onset, and overstated the speed's
+    // error and its correlation with the depth: 0.88 stated against 0.67 over 400 drops).
+    err_v.onset = onset_in_prior ? 0.0 : g;
     err_v.sampling_v = 1.0;
     err_v = err_v - k_v * pin;
     ErrorTerms err_z;   // depth: the integral of e less the pin's part, and the onset's travel

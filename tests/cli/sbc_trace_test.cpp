@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "regolith/cli/sbc_command.h"
 
@@ -51,6 +53,45 @@ TEST(SbcTrace, DepthAloneIsCalibratedEndToEnd) {
   c.target = inversion::Target::bulk_density;
   c.gravity_mps2 = 0.1;
   expect_calibrated(trace_coverage(c, kDraws, 13, 2));
+}
+
+// Depth and duration, speed given to 1 %, at 1 g: the row that covered 50 % of 80 draws with its
+// 68 % interval while the arrest was a filtered half-height (about 16 s in Release).
+TEST(SbcTrace, DepthAndDurationAreCalibratedEndToEnd) {
+  TraceCoverageSetting s;
+  s.with_duration = true;
+  expect_calibrated(trace_coverage(s, kDraws, 14, 2));
+}
+
+// The width table as CSV, one row a cell: what tools/telemetry-width-chart.sh draws. A faster
+// sensor narrows the interval at every noise level (8x from 2.5 to 20 kHz at 0.5 %, in
+// docs/telemetry.md; 10 draws a cell keep the sign of that).
+TEST(SbcTrace, WidthTableAsCsvNarrowsWithTheSampleRate) {
+  std::ostringstream out, err;
+  ASSERT_EQ(sbc_command({"--from-trace", "--width-table", "--draws", "10", "--format", "csv"}, out, err), 0)
+      << err.str();
+  std::istringstream lines(out.str());
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "noise_rel,sample_rate_hz,draws,median_width68_deg");
+  std::vector<std::vector<double>> rows;
+  while (std::getline(lines, line)) {
+    std::vector<double> cells;
+    std::istringstream in(line);
+    for (std::string c; std::getline(in, c, ',');) cells.push_back(std::stod(c));
+    ASSERT_EQ(cells.size(), 4u) << line;
+    EXPECT_TRUE(std::isfinite(cells[3]) && cells[3] > 0.0) << line;
+    rows.push_back(cells);
+  }
+  ASSERT_EQ(rows.size(), 16u);   // 4 noise levels x 4 sample rates
+  for (std::size_t i = 0; i < 16; i += 4) {
+    EXPECT_DOUBLE_EQ(rows[i][1], 2500.0);
+    EXPECT_DOUBLE_EQ(rows[i + 3][1], 20000.0);
+    EXPECT_LT(rows[i + 3][3], rows[i][3]) << "noise " << rows[i][0];
+  }
+  std::ostringstream jout, jerr;
+  ASSERT_EQ(sbc_command({"--from-trace", "--width-table", "--draws", "10", "--format", "json"}, jout, jerr), 0);
+  EXPECT_NE(jout.str().find("\"median_width68_deg\""), std::string::npos) << jout.str();
 }
 
 // The grain-scale force is a model error the likelihood does not hold: the intervals then miss

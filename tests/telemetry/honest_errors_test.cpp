@@ -58,7 +58,7 @@ struct OnsetTally {
   // 2 sigma less 3.5 binomial standard errors.
   void expect_honest(const char* what) const {
     const double p2 = 0.9545;
-    std::printf("%s: %d traces, onset inside 1 sigma %d, 2 sigma %d, mean error %.3f sigma, rms %.3f sigma\n",
+    std::printf("%s: %d traces, inside 1 sigma %d, 2 sigma %d, mean error %.3f sigma, rms %.3f sigma\n",
                 what, n, in1, in2, sum_z / n, std::sqrt(sum_z2 / n));
     EXPECT_NEAR(sum_z2 / n, 1.0, 3.5 * std::sqrt(2.0 / n)) << what;
     EXPECT_NEAR(sum_z / n, 0.0, 3.5 / std::sqrt(double(n))) << what;
@@ -87,46 +87,74 @@ TEST(HonestOnset, SoftContactOfASteelBallInSand) {
 }
 
 // Contact stiffness from soft to sharp (Fr 0.3-6, projectile density 1000-8000 kg/m^3), noise
-// 0.5-3 %, sample rates 2-20 kHz: two seeds per combination, 216 traces (at 2 kHz with the cut-off lowered to fs / 5).
-TEST(HonestOnset, OverStiffnessNoiseAndSampleRate) {
-  OnsetTally tally;
-  unsigned seed = 100;
-  for (double fr : {0.3, 1.0, 3.0, 6.0})
-    for (double rho : {1000.0, 3000.0, 8000.0})
-      for (double noise : {0.005, 0.015, 0.03})
-        for (double fs : {2e3, 6e3, 2e4})
-          for (int rep = 0; rep < 2; ++rep) {
-            auto sp = sand_impact(0.1, rho, fr, 9.81);
-            sp.noise_rel = noise;
-            sp.sample_rate_hz = fs;
-            sp.seed = ++seed;
-            const auto s = model::synthesize_trace(sp);
-            MeasureOptions o;
-            o.gravity_mps2 = 9.81;
-            o.diameter_m = 0.1;
-            // 2 kHz is below the default cut-off's 4 samples per period (500 Hz here): lower the
-            // cut-off to fs / 5, as the error message says.
-            const double tau = std::sqrt(0.1 / 9.81);
-            if (fs < 4.0 * o.cutoff_tstar / tau) o.cutoff_tstar = fs / 5.0 * tau;
-            // The shortest collisions at 2 kHz have fewer than 50 samples: refused, naming the
-            // rate needed (tested elsewhere); they are not counted.
-            try {
-              const Measurement m = measure(kinematic_trace(s), o);
-              tally.add(m.t_impact_s - s.t_impact_s, m.t_impact_sigma_s);
-            } catch (const TraceError& e) {
-              EXPECT_NE(std::string(e.what()).find("too low for this collision"), std::string::npos) << e.what();
+// 0.5-3 %, sample rates 2-20 kHz: two seeds per combination, 216 traces (at 2 kHz with the
+// cut-off lowered to fs / 5). One pass tallies both ends of the collision: the onset and the
+// arrest. The arrest's step (the friction's f(z_stop) less the weight) sits far below the peak
+// at high Fr, where 3 % noise of the peak is near the step itself: a filtered half-height was off
+// by up to 1.6 samples there against a stated dt/sqrt(12) (rms 0.46 dt over 1 g draws).
+struct TimingTallies {
+  OnsetTally onset, arrest;
+};
+
+const TimingTallies& timing_over_stiffness() {
+  static const TimingTallies tallies = [] {
+    TimingTallies out;
+    unsigned seed = 100;
+    for (double fr : {0.3, 1.0, 3.0, 6.0})
+      for (double rho : {1000.0, 3000.0, 8000.0})
+        for (double noise : {0.005, 0.015, 0.03})
+          for (double fs : {2e3, 6e3, 2e4})
+            for (int rep = 0; rep < 2; ++rep) {
+              auto sp = sand_impact(0.1, rho, fr, 9.81);
+              sp.noise_rel = noise;
+              sp.sample_rate_hz = fs;
+              sp.seed = ++seed;
+              const auto s = model::synthesize_trace(sp);
+              MeasureOptions o;
+              o.gravity_mps2 = 9.81;
+              o.diameter_m = 0.1;
+              // 2 kHz is below the default cut-off's 4 samples per period (500 Hz here): lower
+              // the cut-off to fs / 5, as the error message says.
+              const double tau = std::sqrt(0.1 / 9.81);
+              if (fs < 4.0 * o.cutoff_tstar / tau) o.cutoff_tstar = fs / 5.0 * tau;
+              // The shortest collisions at 2 kHz have fewer than 50 samples: refused, naming
+              // the rate needed (tested elsewhere); they are not counted.
+              try {
+                const Measurement m = measure(kinematic_trace(s), o);
+                out.onset.add(m.t_impact_s - s.t_impact_s, m.t_impact_sigma_s);
+                out.arrest.add(*m.t_arrest_s - (s.t_impact_s + s.t_stop_s), *m.t_arrest_sigma_s);
+              } catch (const TraceError& e) {
+                EXPECT_NE(std::string(e.what()).find("too low for this collision"), std::string::npos) << e.what();
+              }
             }
-          }
+    return out;
+  }();
+  return tallies;
+}
+
+TEST(HonestOnset, OverStiffnessNoiseAndSampleRate) {
+  const OnsetTally& tally = timing_over_stiffness().onset;
   EXPECT_GT(tally.n, 190);   // of 216
-  tally.expect_honest("Fr 0.3-6, 1000-8000 kg/m^3, 0.5-3 %, 2-20 kHz");
+  tally.expect_honest("onset, Fr 0.3-6, 1000-8000 kg/m^3, 0.5-3 %, 2-20 kHz");
+}
+
+TEST(HonestArrest, OverStiffnessNoiseAndSampleRate) {
+  const OnsetTally& tally = timing_over_stiffness().arrest;
+  EXPECT_GT(tally.n, 190);   // of 216
+  tally.expect_honest("arrest, Fr 0.3-6, 1000-8000 kg/m^3, 0.5-3 %, 2-20 kHz");
 }
 
 // The stated covariance of (z_stop, t_stop, v_c) against the errors' empirical one, over 200
-// traces (Fr 0.5-6, 15-51 deg, speed from the trace or given to 1 %): each standardized product's
+// traces (Fr 0.5-6, 15-51 deg, speed from the trace, given to 1 % or from the free fall of a drop
+// released at the first sample): each standardized product's
 // mean must match the stated correlation within 4 of its standard errors (about 0.07 for a
 // variance, 0.03-0.06 for a correlation), and before the joint model the depth-speed correlation
-// (0.9) was dropped altogether.
-void expect_covariance(bool give_velocity) {
+// (0.9) was dropped altogether. The free fall's depth-speed correlation was stated 0.88 against
+// 0.67 measured before the speed's onset term was corrected (g d0, not -J d0).
+enum class Speed { from_trace, given, free_fall };
+
+void expect_covariance(Speed speed) {
+  const bool give_velocity = speed == Speed::given;
   std::mt19937_64 rng(11);
   std::normal_distribution<double> normal(0.0, 1.0);
   double emp[3][3] = {}, stated[3][3] = {};
@@ -136,6 +164,7 @@ void expect_covariance(bool give_velocity) {
     sp.grain_rel = 0.0;
     sp.froude = 0.5 + 5.5 * (k % 11) / 10.0;
     sp.seed = 3000 + k;
+    sp.from_rest = speed == Speed::free_fall;
     const model::Projectile pr{1.0, 0.1, {}, {}};
     const model::Material mat{(15.0 + (k % 7) * 6.0) * kPi / 180.0, 1400.0};
     sp.drag = model::scaled(model::physical_drag(pr, mat, 9.81));
@@ -143,6 +172,7 @@ void expect_covariance(bool give_velocity) {
     MeasureOptions o;
     o.gravity_mps2 = 9.81;
     o.diameter_m = 0.1;
+    o.released_at_start = speed == Speed::free_fall;
     if (give_velocity) {
       o.velocity_mps = s.v_c_mps * (1.0 + 0.01 * normal(rng));
       o.velocity_sigma_mps = 0.01 * *o.velocity_mps;
@@ -166,14 +196,16 @@ void expect_covariance(bool give_velocity) {
       // sqrt((1 + rho^2) / n).
       const double se = std::sqrt((1.0 + st * st) / n);
       std::printf("%s %s-%s: empirical %.3f, stated %.3f (se %.3f)\n",
-                  give_velocity ? "--velocity" : "trace alone", name[a], name[b], e, st, se);
+                  speed == Speed::given ? "--velocity" : speed == Speed::free_fall ? "--released-at-start" : "trace alone",
+                  name[a], name[b], e, st, se);
       EXPECT_NEAR(e, st, 4.0 * se) << name[a] << "-" << name[b];
     }
   EXPECT_GT(stated[kDepth][kSpeed] / n, 0.5);   // the correlation is there and large
 }
 
-TEST(HonestCovariance, StatedCovarianceMatchesTheErrorsSpeedFromTheTrace) { expect_covariance(false); }
-TEST(HonestCovariance, StatedCovarianceMatchesTheErrorsSpeedGiven) { expect_covariance(true); }
+TEST(HonestCovariance, StatedCovarianceMatchesTheErrorsSpeedFromTheTrace) { expect_covariance(Speed::from_trace); }
+TEST(HonestCovariance, StatedCovarianceMatchesTheErrorsSpeedGiven) { expect_covariance(Speed::given); }
+TEST(HonestCovariance, StatedCovarianceMatchesTheErrorsSpeedFromTheFreeFall) { expect_covariance(Speed::free_fall); }
 
 }  // namespace
 }  // namespace regolith::telemetry

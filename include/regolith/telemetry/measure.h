@@ -44,6 +44,7 @@ struct Measurement {
   std::optional<double> t_stop_s, t_stop_sigma_s;      // duration: impact to v* < threshold
   double t_impact_s = 0.0, t_impact_sigma_s = 0.0;     // onset, on the trace's clock
   std::optional<double> t_arrest_s;                    // where the deceleration steps to rest
+  std::optional<double> t_arrest_sigma_s;              // its 1-sigma (the arrest fit's spread)
   std::vector<std::string> flags;      // truncated, clipped, rebound, oblique
   std::vector<std::string> messages;   // one line per flag or warning with something to say
   // How each number was made.
