@@ -12,6 +12,9 @@ option(REGOLITH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(REGOLITH_BUILD_TESTS "Build the test suite" ON)
 option(REGOLITH_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(REGOLITH_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; see tools/fuzz.sh)" OFF)
+option(REGOLITH_PYTHON "Build the Python module when pybind11 and Debian's python3 are found" ON)
+# The layers are shared libraries with a SONAME (cmake/install.cmake says why).
+option(BUILD_SHARED_LIBS "Build the layer libraries as shared libraries" ON)
 
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(Eigen3 REQUIRED NO_MODULE)
@@ -55,9 +58,10 @@ add_library(regolith_model
   src/model/table1_laws.cpp
   src/model/prediction.cpp
   src/model/input_ranges.cpp
-  src/model/synthetic_trace.cpp)
+  src/model/synthetic_trace.cpp
+  src/model/predict_inputs.cpp)
 target_include_directories(regolith_model PUBLIC include)
-target_link_libraries(regolith_model PUBLIC regolith_integrate Boost::headers)
+target_link_libraries(regolith_model PUBLIC regolith_integrate regolith_util Boost::headers)
 
 add_library(regolith_inversion
   src/inversion/grid_posterior.cpp
@@ -72,7 +76,9 @@ add_library(regolith_inversion
   src/inversion/laplace_fit.cpp
   src/inversion/calibration_fit.cpp)
 target_include_directories(regolith_inversion PUBLIC include)
-target_link_libraries(regolith_inversion PUBLIC regolith_model Eigen3::Eigen Ceres::ceres NLopt::nlopt)
+# Eigen, Ceres and NLopt are used inside the layer only: no public header includes them.
+target_link_libraries(regolith_inversion PUBLIC regolith_model
+  PRIVATE Eigen3::Eigen Ceres::ceres NLopt::nlopt)
 
 add_library(regolith_cases
   src/cases/toml_fields.cpp
@@ -94,7 +100,7 @@ add_library(regolith_dem
   src/dem/liggghts_deck.cpp
   src/dem/liggghts_run.cpp)
 target_include_directories(regolith_dem PUBLIC include)
-target_link_libraries(regolith_dem PUBLIC regolith_model regolith_util OpenMP::OpenMP_CXX)
+target_link_libraries(regolith_dem PUBLIC regolith_model regolith_util PRIVATE OpenMP::OpenMP_CXX)
 # The contact kernel takes five square roots a contact: without errno the compiler emits the
 # hardware instruction alone, not a call guarded by a branch (results are unchanged: sqrt of a
 # negative number never occurs, and would give NaN either way).
@@ -106,7 +112,8 @@ add_library(regolith_telemetry
 target_include_directories(regolith_telemetry PUBLIC include)
 target_link_libraries(regolith_telemetry PUBLIC regolith_model regolith_util)
 
-add_library(regolith_cli
+# The commands are no library to build on: linked into the executable (and the tests) only.
+add_library(regolith_cli STATIC
   src/cli/command_table.cpp
   src/cli/output.cpp
   src/cli/invert_command.cpp
@@ -117,7 +124,6 @@ add_library(regolith_cli
   src/cli/demo_command.cpp
   src/cli/progress.cpp
   src/cli/predict_command.cpp
-  src/cli/predict_case.cpp
   src/cli/cases_command.cpp
   src/cli/calibrate_command.cpp
   src/cli/calibration_data.cpp
@@ -135,6 +141,12 @@ target_link_libraries(regolith_cli PUBLIC regolith_util regolith_model regolith_
 
 add_executable(regolith src/cli/main.cpp)
 target_link_libraries(regolith PRIVATE regolith_cli)
+
+include(cmake/install.cmake)
+if(REGOLITH_PYTHON)
+  add_subdirectory(python)
+endif()
+include(cmake/package.cmake)
 
 if(REGOLITH_BUILD_TESTS)
   enable_testing()

@@ -38,6 +38,9 @@ regolith_test(inversion_tests
   inversion/laplace_fit_test.cpp
   inversion/methods_agree_test.cpp
   inversion/calibration_fit_test.cpp)
+# The correlated-observation test builds its reference likelihood with Eigen's Cholesky, which
+# the library keeps private.
+target_link_libraries(inversion_tests PRIVATE Eigen3::Eigen)
 regolith_test(cases_tests
   cases/case_file_test.cpp
   cases/constants_file_test.cpp
@@ -93,3 +96,28 @@ foreach(t predict_batch invert_batch calibrate_data trace_v1 trace_foreign case_
   target_link_libraries(fuzz_replay_${t} PRIVATE regolith_cli)
   add_test(NAME fuzz_replay.${t} COMMAND fuzz_replay_${t} ${PROJECT_SOURCE_DIR}/fuzz/corpus/${t})
 endforeach()
+
+# The installed package as a user's C++ project sees it (tests/install/consumer): install, find,
+# build, run. Seconds: one small program against the installed headers and libraries. Checked in
+# the Release build; the sanitizer build installs no package a user would get.
+if(NOT REGOLITH_SANITIZE)
+  add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}
+    -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
+    -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DSANITIZE=${REGOLITH_SANITIZE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
+endif()
+
+# The Python module (docs/python.md): pytest on tests/python, against the built executable. Not in
+# the sanitizer build: the interpreter is not instrumented (docs/python.md "Tests").
+if(TARGET regolith_python AND NOT REGOLITH_SANITIZE)
+  execute_process(COMMAND ${REGOLITH_PYTHON_EXECUTABLE} -c "import pytest"
+    RESULT_VARIABLE regolith_no_pytest OUTPUT_QUIET ERROR_QUIET)
+  if(regolith_no_pytest)
+    message(STATUS "python3-pytest not found: the Python tests are not registered")
+  else()
+    add_test(NAME python COMMAND ${REGOLITH_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+      ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;REGOLITH_BINARY=$<TARGET_FILE:regolith>;REGOLITH_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+  endif()
+endif()

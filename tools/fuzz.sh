@@ -28,7 +28,8 @@ command -v clang++ >/dev/null || { echo "tools/fuzz.sh: clang++ is not installed
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DREGOLITH_FUZZ=ON \
-  -DREGOLITH_BUILD_TESTS=OFF -DREGOLITH_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+  -DREGOLITH_BUILD_TESTS=OFF -DREGOLITH_BUILD_BENCHMARKS=OFF -DREGOLITH_PYTHON=OFF \
+  -DBUILD_SHARED_LIBS=OFF "${launcher[@]}" >/dev/null
 nice -n 19 cmake --build build-fuzz -j"${FUZZ_JOBS:-2}" --target "${targets[@]/#/fuzz_}"
 
 status=0

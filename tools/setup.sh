@@ -4,7 +4,7 @@
 set -euo pipefail
 build_dir=${1:-build}
 packages=(
-  cmake g++ make
+  cmake g++ make dpkg-dev                     # dpkg-dev: dpkg-shlibdeps for cpack -G DEB
   libboost-dev libboost-program-options-dev   # Odeint, Math, Multiprecision; the CLI
   libeigen3-dev libceres-dev libnlopt-dev libnlopt-cxx-dev
   nlohmann-json3-dev
@@ -12,6 +12,9 @@ packages=(
   libgtest-dev libbenchmark-dev
   gnuplot-nox                                 # figures (docs/, tools/work-precision.sh)
   python3-emcee python3-scipy                 # bench/emcee_crosscheck.py (peer sampler)
+  pybind11-dev python3-dev python3-numpy       # the Python module (python/)
+  python3-pytest                              # its tests
+  python3-matplotlib                          # docs/python.md, run as a test
   liggghts openmpi-bin                        # DEM engine bridge (docs/dem.md, LIGGGHTS bridge): ~1.4 GB
 )
 missing=()

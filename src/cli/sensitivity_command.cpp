@@ -26,9 +26,27 @@ namespace po = boost::program_options;
 
 namespace {
 
-const std::vector<std::string> kDefaultMaterials{
-    "mission_cases/materials/glass-beads.toml", "mission_cases/materials/bennu.toml",
-    "mission_cases/materials/phobos.toml", "mission_cases/materials/didymos.toml"};
+#ifndef REGOLITH_BIN_TO_DATA
+#define REGOLITH_BIN_TO_DATA "../share/regolith"
+#endif
+
+// The default materials: mission_cases/materials/ of the working directory (the source tree), or
+// else of the installed data beside the executable (<prefix>/share/regolith, e.g. the .deb's
+// /usr/share/regolith), so that an installed `regolith sensitivity` runs from any folder.
+std::vector<std::string> default_materials() {
+  namespace fs = std::filesystem;
+  std::string folder = "mission_cases/materials/";
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) {
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    const fs::path installed = exe.parent_path() / REGOLITH_BIN_TO_DATA / "mission_cases/materials";
+    if (!ec && fs::is_directory(installed, ec)) folder = installed.lexically_normal().string() + "/";
+  }
+  std::vector<std::string> files;
+  for (const char* name : {"glass-beads.toml", "bennu.toml", "phobos.toml", "didymos.toml"})
+    files.push_back(folder + name);
+  return files;
+}
 
 std::string usage() {
   return "Usage: regolith sensitivity [--mass KG --diameter M] [--froude LIST]\n"
@@ -122,7 +140,7 @@ int sensitivity_command(const std::vector<std::string>& args, std::ostream& out,
       ("samples", po::value<std::string>()->default_value("161"), "points per curve (2-100000)")
       ("material", po::value<std::vector<std::string>>()->composing(),
        "material file of a Fig. 12 curve (repeatable; default: glass beads, Bennu, Phobos, Didymos "
-       "from mission_cases/materials/)")
+       "from mission_cases/materials/, or the installed share/regolith/mission_cases/materials/)")
       ("fr-max", po::value<std::string>()->default_value("15"), "Froude axis of Fig. 12, 0 to FR")
       ("constants", po::value<std::string>(), "constants file: alpha, eta, z1' (default: paper Eq. 12)")
       ("observed-depth", po::value<std::string>(), "a measured depth [m] to read off the curves")
@@ -193,13 +211,13 @@ int sensitivity_command(const std::vector<std::string>& args, std::ostream& out,
       observed = parse_flag_number("observed-depth", vm["observed-depth"].as<std::string>());
       if (auto e = model::check_positive_finite("--observed-depth", *observed, "m")) throw InputError(*e);
     }
-    const auto files = vm.count("material") ? vm["material"].as<std::vector<std::string>>() : kDefaultMaterials;
+    const auto files = vm.count("material") ? vm["material"].as<std::vector<std::string>>() : default_materials();
     std::vector<cases::MaterialCase> materials;
     try {
       for (const auto& f : files) materials.push_back(cases::read_material_file(f));
     } catch (const cases::CaseFileError& e) {
       throw InputError(std::string("--material: ") + e.what() +
-                       (vm.count("material") ? "" : " (the default materials are read from mission_cases/materials/: run from the source tree or give --material)"));
+                       (vm.count("material") ? "" : " (the default materials are read from mission_cases/materials/, or from the installed share/regolith/: run from the source tree, install regolith or give --material)"));
     }
     for (const auto& m : materials) {
       const std::string where = "--material " + m.file + ": ";

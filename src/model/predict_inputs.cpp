@@ -1,29 +1,57 @@
-// Validation of one predict case and the call into the model layer.
+// Validation of one predict case and the call into the closed forms or the ODE (the inputs of
+// model/predict_inputs.h).
 #include <cmath>
 #include <stdexcept>
 
-#include "regolith/cli/errors.h"
-#include "regolith/cli/output.h"
-#include "regolith/cli/predict_command.h"
+#include "regolith/model/predict_inputs.h"
+
+#include "regolith/model/eq12_closed_form.h"
 #include "regolith/model/input_ranges.h"
 
-namespace regolith::cli {
+namespace regolith::model {
+
+using util::InputError;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
+// The ranges prepare_case checks, looked up by name once (input_range searches the table by
+// name, which cost more than the prediction itself in a batch of closed forms).
+struct Ranges {
+  const InputRange& mass = input_range("mass");
+  const InputRange& diameter = input_range("diameter");
+  const InputRange& area = input_range("area");
+  const InputRange& gravity = input_range("gravity");
+  const InputRange& velocity = input_range("velocity");
+  const InputRange& froude = input_range("froude");
+  const InputRange& friction_angle = input_range("friction-angle");
+  const InputRange& bulk_density = input_range("bulk-density");
+  const InputRange& projectile_density = input_range("projectile-density");
+  const InputRange& alpha = input_range("alpha");
+  const InputRange& eta = input_range("eta");
+  const InputRange& z1_ratio = input_range("z1-ratio");
+  const InputRange& f0_prime = input_range("f0-prime");
+  const InputRange& h_prime = input_range("h-prime");
+};
+const Ranges& ranges() {
+  static const Ranges r;
+  return r;
+}
+
 // The value of a field in its accepted range (model/input_ranges.h names the ranges like the
-// flags), or an InputError naming field, value and range.
-double in_range(double v, const std::string& dashed, const FieldNamer& name) {
-  if (auto problem = model::range_problem(dashed, v, name(dashed)))
+// flags), or an InputError naming field, value and range. The label and the message are built
+// only for a value out of range: a batch or an array checks millions of good values.
+double in_range(double v, const InputRange& r, const FieldNamer& name) {
+  if (v >= r.lo && v <= r.hi) return v;   // false for NaN
+  if (auto problem = range_problem(r.name, v, name(r.name)))
     throw InputError(name.prefix() + *problem);
   return v;
 }
 
-double required(const std::optional<double>& v, const std::string& dashed, const std::string& unit,
+double required(const std::optional<double>& v, const InputRange& r, const char* unit,
                 const FieldNamer& name) {
-  if (!v) throw InputError(name.prefix() + name(dashed) + " is required (" + unit + ")");
-  return in_range(*v, dashed, name);
+  if (!v) throw InputError(name.prefix() + name(r.name) + " is required (" + unit + ")");
+  return in_range(*v, r, name);
 }
 
 // "--friction-angle and --bulk-density": the given inputs among `dashed`, joined.
@@ -42,13 +70,13 @@ std::string given_names(const std::vector<std::pair<std::string, bool>>& dashed,
 // ignored silently.
 void warn_unused(const PredictInput& in, const PredictSetup& setup, bool fit_path,
                  const FieldNamer& name, std::vector<std::string>& warnings) {
-  const model::LawInfo* law = model::find_law(setup.law);
   const bool eq12 = setup.law == "sunday2022";
+  const LawInfo* law = eq12 ? nullptr : find_law(setup.law);   // eq12's flags are its paths
   const bool uses_material = eq12 ? !fit_path : law && law->needs_material;
   const bool uses_area = eq12 ? !fit_path : law && law->uses_area;
   const bool uses_density = eq12 ? !fit_path : law && law->uses_projectile_density;
-  const std::string by = eq12 ? "the fit path of law sunday2022" : "law " + setup.law;
-  auto warn = [&](const std::string& names, bool plural) {
+  auto warn = [&](const std::string& names, bool plural) {   // builds text only for a warning
+    const std::string by = eq12 ? "the fit path of law sunday2022" : "law " + setup.law;
     warnings.push_back(names + (plural ? " are" : " is") + " not used by " + by +
                        " and had no effect");
   };
@@ -77,13 +105,14 @@ std::string FieldNamer::operator()(const std::string& dashed) const {
 PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
                           const FieldNamer& name) {
   auto fail = [&](const std::string& msg) { throw InputError(name.prefix() + msg); };
+  const Ranges& R = ranges();
 
   PreparedCase c;
-  model::Projectile proj;
-  proj.mass_kg = required(in.mass, "mass", "kg", name);
-  if (in.area) proj.area_m2 = in_range(*in.area, "area", name);
+  Projectile proj;
+  proj.mass_kg = required(in.mass, R.mass, "kg", name);
+  if (in.area) proj.area_m2 = in_range(*in.area, R.area, name);
   if (in.diameter) {
-    proj.diameter_m = in_range(*in.diameter, "diameter", name);
+    proj.diameter_m = in_range(*in.diameter, R.diameter, name);
   } else if (in.area) {
     proj.diameter_m = 2.0 * std::sqrt(*in.area / kPi);   // effective diameter D' (paper Sect. 4.3)
     c.derived.diameter_derived = true;
@@ -92,31 +121,31 @@ PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
          " (m^2) to use the effective diameter 2 sqrt(A/pi)");
   }
   if (in.projectile_density)
-    proj.density_kgpm3 = in_range(*in.projectile_density, "projectile-density", name);
+    proj.density_kgpm3 = in_range(*in.projectile_density, R.projectile_density, name);
   c.derived.diameter_m = proj.diameter_m;
   c.derived.projectile_density_kgpm3 = proj.density();
   c.derived.density_derived = !in.projectile_density;
-  const double g = required(in.gravity, "gravity", "m/s^2", name);
+  const double g = required(in.gravity, R.gravity, "m/s^2", name);
 
   if (in.velocity && in.froude)
     fail("give " + name("velocity") + " or " + name("froude") + ", not both");
   if (!in.velocity && !in.froude)
     fail(name("velocity") + " (m/s) or " + name("froude") + " is required");
   const double froude = in.velocity
-                            ? model::froude_number(in_range(*in.velocity, "velocity", name), g,
+                            ? froude_number(in_range(*in.velocity, R.velocity, name), g,
                                                    proj.diameter_m)
-                            : in_range(*in.froude, "froude", name);
+                            : in_range(*in.froude, R.froude, name);
   c.froude = froude;
 
-  const model::LawInfo* law = model::find_law(setup.law);
   const bool eq12 = setup.law == "sunday2022";
+  const LawInfo* law = eq12 ? nullptr : find_law(setup.law);   // eq12's flags are its paths
   const bool fit = eq12 && (in.f0_prime || in.h_prime);
   const bool law_needs_material = eq12 ? !fit : law && law->needs_material;
-  std::optional<model::Material> material;
-  if (in.friction_angle) in_range(*in.friction_angle, "friction-angle", name);
-  if (in.bulk_density) in_range(*in.bulk_density, "bulk-density", name);
+  std::optional<Material> material;
+  if (in.friction_angle) in_range(*in.friction_angle, R.friction_angle, name);
+  if (in.bulk_density) in_range(*in.bulk_density, R.bulk_density, name);
   if (in.friction_angle && in.bulk_density)
-    material = model::Material{*in.friction_angle * kPi / 180.0, *in.bulk_density};
+    material = Material{*in.friction_angle * kPi / 180.0, *in.bulk_density};
   else if (law_needs_material && in.bulk_density)
     fail(name("friction-angle") + " is required with " + name("bulk-density") + " (degrees)");
   else if (law_needs_material && in.friction_angle)
@@ -126,12 +155,12 @@ PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
   const bool law_uses_density = eq12 ? !fit : law && law->uses_projectile_density;
   if (in.area && !in.projectile_density && law_uses_density)
     c.warnings.push_back(
-        "projectile density " + rounded_number(c.derived.projectile_density_kgpm3, 4) +
+        "projectile density " + message_number(c.derived.projectile_density_kgpm3, 4) +
         " kg/m^3 is derived as m / (pi D^3 / 6), a sphere's, while " + name("area") +
         " describes a lander's face, whose mean density is usually far lower: give " +
         name("projectile-density"));
 
-  c.context = model::LawContext{proj, law_needs_material ? material : std::nullopt, g};
+  c.context = LawContext{proj, law_needs_material ? material : std::nullopt, g};
   if (eq12) {
     if (fit && (in.friction_angle || in.bulk_density || in.alpha || in.eta))
       fail("give either " + name("friction-angle") + " and " + name("bulk-density") +
@@ -144,24 +173,24 @@ PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
       fail(name("friction-angle") + " and " + name("bulk-density") + " (physical path) or " +
            name("f0-prime") + ", " + name("h-prime") + " and " + name("z1-ratio") +
            " (fit path) are required");
-    model::Eq12Drag drag;
+    Eq12Drag drag;
     if (fit) {
-      model::FitConstants k;
-      k.f0_prime_kg = required(in.f0_prime, "f0-prime", "kg", name);
-      k.h_prime_kg = required(in.h_prime, "h-prime", "kg", name);
-      k.z1_ratio = required(in.z1_ratio, "z1-ratio", "dimensionless", name);
-      drag = model::fit_drag(proj, g, k);
+      FitConstants k;
+      k.f0_prime_kg = required(in.f0_prime, R.f0_prime, "kg", name);
+      k.h_prime_kg = required(in.h_prime, R.h_prime, "kg", name);
+      k.z1_ratio = required(in.z1_ratio, R.z1_ratio, "dimensionless", name);
+      drag = fit_drag(proj, g, k);
     } else if (setup.constants) {
       if (in.alpha || in.eta || in.z1_ratio)
         fail("give --constants or " + name("alpha") + ", " + name("eta") + " and " +
              name("z1-ratio") + ", not both");
-      drag = model::physical_drag(proj, *material, g, *setup.constants);
+      drag = physical_drag(proj, *material, g, *setup.constants);
     } else {
-      model::ScalingConstants k;
-      if (in.alpha) k.alpha = in_range(*in.alpha, "alpha", name);
-      if (in.eta) k.eta = in_range(*in.eta, "eta", name);
-      if (in.z1_ratio) k.z1_ratio = in_range(*in.z1_ratio, "z1-ratio", name);
-      drag = model::physical_drag(proj, *material, g, k);
+      ScalingConstants k;
+      if (in.alpha) k.alpha = in_range(*in.alpha, R.alpha, name);
+      if (in.eta) k.eta = in_range(*in.eta, R.eta, name);
+      if (in.z1_ratio) k.z1_ratio = in_range(*in.z1_ratio, R.z1_ratio, name);
+      drag = physical_drag(proj, *material, g, k);
     }
     c.eq12 = drag;
     c.path = fit ? "fit" : "physical";
@@ -170,11 +199,11 @@ PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
       fail("law = " + setup.law + " takes its constants as --law-param KEY=VALUE, not " +
            name(in.f0_prime ? "f0-prime" : in.h_prime ? "h-prime" : in.alpha ? "alpha"
                 : in.eta ? "eta" : "z1-ratio"));
-    if (setup.options.method == model::Method::closed)
+    if (setup.options.method == Method::closed)
       fail("--method = closed is only available for law sunday2022 (the other laws have no "
            "closed-form duration); use auto or ode");
     try {
-      c.law = model::make_law(setup.law, setup.law_params, c.context);
+      c.law = make_law(setup.law, setup.law_params, c.context);
     } catch (const std::invalid_argument& e) {
       fail(e.what());
     }
@@ -183,25 +212,31 @@ PreparedCase prepare_case(const PredictInput& in, const PredictSetup& setup,
   return c;
 }
 
-model::Prediction predict_prepared(const PreparedCase& c, const PredictSetup& setup) {
-  model::Prediction p = c.eq12 ? model::predict_eq12(*c.eq12, c.froude, setup.options)
-                               : model::predict_law(*c.law, c.context, c.froude, setup.options);
+Prediction predict_prepared(const PreparedCase& c, const PredictSetup& setup) {
+  Prediction p = c.eq12 ? predict_eq12(*c.eq12, c.froude, setup.options)
+                               : predict_law(*c.law, c.context, c.froude, setup.options);
   p.path = c.path;
   for (const auto& w : c.warnings) p.warnings.push_back(w);
-  for (auto& w : model::calibration_warnings(c.context.projectile, c.context.material, c.froude))
+  for (auto& w : calibration_warnings(c.context.projectile, c.context.material, c.froude))
     p.warnings.push_back(w);
   return p;
 }
 
-model::Trajectory trajectory_prepared(const PreparedCase& c, const PredictSetup& setup,
+Trajectory trajectory_prepared(const PreparedCase& c, const PredictSetup& setup,
                                       int samples) {
-  return c.eq12 ? model::trajectory_eq12(*c.eq12, c.froude, samples, setup.options)
-                : model::trajectory_law(*c.law, c.context, c.froude, samples, setup.options);
+  return c.eq12 ? trajectory_eq12(*c.eq12, c.froude, samples, setup.options)
+                : trajectory_law(*c.law, c.context, c.froude, samples, setup.options);
 }
 
-model::Prediction predict_case(const PredictInput& in, const PredictSetup& setup,
+double depth_prepared(const PreparedCase& c, const PredictSetup& setup) {
+  if (c.eq12 && setup.options.method != Method::ode)
+    return depth_scaled(scaled(*c.eq12), c.froude) * c.eq12->diameter_m;   // as predict_eq12
+  return predict_prepared(c, setup).z_stop_m;
+}
+
+Prediction predict_case(const PredictInput& in, const PredictSetup& setup,
                                const FieldNamer& name) {
   return predict_prepared(prepare_case(in, setup, name), setup);
 }
 
-}  // namespace regolith::cli
+}  // namespace regolith::model
