@@ -93,6 +93,7 @@ std::vector<CommandSpec> build_table() {
                                             {"trajectory-spacing", K::choice, ""},
                                             {"batch", K::input_file, ""},
                                             {"keep-going", K::flag, ""},
+                                            {"quiet", K::flag, ""},
                                             {"format", K::format, ""}})});
   t.push_back({"invert",
                "friction angle or bulk density from a measured depth (and duration), with bands",
@@ -132,6 +133,7 @@ std::vector<CommandSpec> build_table() {
                                             {"plot", K::output_file, ""},
                                             {"batch", K::input_file, ""},
                                             {"keep-going", K::flag, ""},
+                                            {"threads", K::integer, "-"},
                                             {"quiet", K::flag, ""},
                                             {"format", K::format, ""}})});
   t.push_back({"telemetry",

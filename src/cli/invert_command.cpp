@@ -5,8 +5,10 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -16,6 +18,7 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "regolith/cases/constants_file.h"
 #include "regolith/cli/csv.h"
@@ -55,7 +58,7 @@ std::string usage() {
          "         [--method grid|mcmc|lsq] [--nuisance-points N]\n"
          "         [--seed S] [--walkers W] [--steps N] [--max-steps N] [--samples FILE.csv]\n"
          "         [--posterior FILE.csv] [--plot FILE.png]\n"
-         "         [--batch OBS.csv [--keep-going]] [--format table|markdown|json|csv] [--quiet]\n\n"
+         "         [--batch OBS.csv [--keep-going] [--threads N]] [--format table|markdown|json|csv] [--quiet]\n\n"
          "Inverts a measured penetration depth (from first contact) and optionally a collision\n"
          "duration (compared with the model's t_stop_vstar) for the regolith's friction angle, its\n"
          "bulk density, or both: Sunday et al. 2022 Eq. 12, Gaussian likelihood, uniform prior,\n"
@@ -428,7 +431,8 @@ void write_batch(const std::vector<BatchRow>& rows, const std::vector<std::strin
 }
 
 int run_batch(const std::string& path, const po::variables_map& vm, const Settings& settings,
-              bool keep_going, Format fmt, std::ostream& out, std::ostream& err, bool quiet) {
+              bool keep_going, Format fmt, std::ostream& out, std::ostream& err, bool quiet,
+              int threads) {
   const CsvTable t = read_csv_file(path);
   std::map<std::string, int> col;
   for (std::size_t c = 0; c < t.header.size(); ++c) {
@@ -486,13 +490,18 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
     groups[key].push_back(r);
   }
 
-  Progress progress(err, std::string("regolith invert: ") + (site_col >= 0 ? "sites" : "rows"),
-                    static_cast<long>(order.size()), progress_wanted(err, quiet));
-  std::vector<BatchRow> out_rows;
+  // Read every row (or site) first, in file order, then solve them on `threads` workers: each
+  // result lands in its own slot, so the output is the same at any thread count. Without
+  // --keep-going the first bad row in file order is the error, as with one thread; workers skip
+  // rows after a known error.
+  std::vector<BatchRow> out_rows(order.size());
+  std::vector<std::optional<inversion::SiteProblem>> problems(order.size());
+  std::vector<std::vector<bool>> from_areas(order.size());
   std::optional<inversion::FreeSet> free_set;
-  for (const auto& key : order) {
+  for (std::size_t g = 0; g < order.size(); ++g) {
+    const std::string& key = order[g];
     const auto& rows = groups[key];
-    BatchRow row;
+    BatchRow& row = out_rows[g];
     for (std::size_t r : rows)
       row.lines += (row.lines.empty() ? "" : ";") + std::to_string(t.lines[r].number);
     if (site_col >= 0) {
@@ -532,14 +541,51 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
         throw InputError(path + " line " + std::to_string(t.lines[rows[0]].number) +
                          ": solve_for differs from earlier rows (one batch solves for one set)");
       free_set = site.solve_for;
-      row.report = make_report(site, from_area, solve_checked(site, settings));
+      problems[g] = std::move(site);
+      from_areas[g] = std::move(from_area);
     } catch (const InputError& e) {
       if (!keep_going) throw;
       row.error = e.what();
     }
-    out_rows.push_back(std::move(row));
-    progress.step();
   }
+
+  Progress progress(err, std::string("regolith invert: ") + (site_col >= 0 ? "sites" : "rows"),
+                    static_cast<long>(order.size()), progress_wanted(err, quiet));
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> first_error{order.size()};   // file order of the first failed solve
+  std::vector<std::exception_ptr> failures(order.size());
+  auto work = [&] {
+    for (std::size_t g; (g = next++) < order.size();) {
+      if (problems[g] && g < first_error.load()) {
+        try {
+          out_rows[g].report = make_report(*problems[g], from_areas[g], solve_checked(*problems[g], settings));
+        } catch (const InputError& e) {
+          // A solve's refusal names no row: say which one it was.
+          const std::string where = site_col >= 0 ? path + " site " + order[g] + " (lines " + out_rows[g].lines + ")"
+                                                  : path + " line " + out_rows[g].lines;
+          const std::string text = where + ": " + e.what();
+          if (keep_going) {
+            out_rows[g].error = text;
+          } else {
+            failures[g] = std::make_exception_ptr(InputError(text));
+            for (std::size_t f = first_error.load(); g < f && !first_error.compare_exchange_weak(f, g);) {
+            }
+          }
+        } catch (...) {   // an internal error: reported as such by the caller, first in file order
+          failures[g] = std::current_exception();
+          for (std::size_t f = first_error.load(); g < f && !first_error.compare_exchange_weak(f, g);) {
+          }
+        }
+      }
+      progress.step();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < std::min<int>(threads, static_cast<int>(order.size())); ++i) pool.emplace_back(work);
+  work();
+  for (auto& th : pool) th.join();
+  for (const auto& f : failures)
+    if (f) std::rethrow_exception(f);
   progress.finish();
   std::vector<std::string> lead_header;
   if (site_col >= 0) lead_header = {"site", "impacts", "lines"};
@@ -574,6 +620,9 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
       ("plot", po::value<std::string>(), "draw the posterior with its bands to FILE.png")
       ("batch", po::value<std::string>(), "invert every row (or site) of OBS.csv")
       ("keep-going", "with --batch: report a bad row in an error column and go on")
+      ("threads", po::value<std::string>(),
+       "with --batch: worker threads, 1-64 (default: the machine's cores); the output is the same "
+       "at any count")
       ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv")
       ("quiet", "no progress counter on the terminal (nothing else changes)");
 
@@ -620,6 +669,11 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
     }
 
     const bool quiet = vm.count("quiet") > 0;
+    if (vm.count("threads") && !vm.count("batch"))
+      throw InputError("--threads applies only with --batch (one inversion runs on one thread)");
+    const int threads =
+        vm.count("threads") ? static_cast<int>(integer("threads", 1, 64))
+                            : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 64u));
     // Every file the command reads or writes, checked before any work (two outputs on one
     // file, an output over an input, a missing folder: exit 2 naming the flags).
     util::OutputTransaction files;
@@ -635,7 +689,7 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
           throw InputError(std::string("--") + f + " applies to one inversion, not to --batch");
       std::ostringstream os;
       run_batch(vm["batch"].as<std::string>(), vm, settings, vm.count("keep-going") > 0, fmt, os,
-                err, quiet);
+                err, quiet, threads);
       out << os.str();
       return kExitOk;
     }

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -15,6 +16,7 @@
 #include "regolith/cli/errors.h"
 #include "regolith/util/output_transaction.h"
 #include "regolith/cli/output.h"
+#include "regolith/cli/progress.h"
 #include "regolith/model/input_ranges.h"
 
 namespace regolith::cli {
@@ -226,7 +228,7 @@ std::string usage() {
         "          | --f0-prime KG --h-prime KG --z1-ratio Z)\n"
         "         [--projectile-density KG/M3] [--area M2] [--law NAME [--law-param KEY=VALUE ...]]\n"
         "         [--constants FILE.toml] [--method auto|closed|ode] [--trajectory FILE.csv [--samples N]]\n"
-        "         [--batch CASES.csv [--keep-going]] [--format table|markdown|json|csv]\n\n"
+        "         [--batch CASES.csv [--keep-going] [--quiet]] [--format table|markdown|json|csv]\n\n"
         "Predicts depth z_stop [m], duration t_stop [s], peak deceleration a_peak [m/s^2] of a\n"
         "projectile hitting a granular surface (Sunday et al. 2022, A&A, Eq. 12, or a Table 1 law).\n\n"
         "Example (the paper's 1 kg, 10 cm sphere on glass beads at 0.1 m/s on Phobos):\n"
@@ -299,7 +301,7 @@ Json cell_json(std::string_view cell, bool label) {
 }
 
 int run_batch(const std::string& path, const PredictSetup& setup, const PredictInput& flags,
-              bool keep_going, Format fmt, std::ostream& out, std::ostream& err) {
+              bool keep_going, Format fmt, std::ostream& out, std::ostream& err, bool quiet) {
   const CsvTable t = read_csv_file(path);
   const FieldNamer column_name{nullptr, 0, false};
   std::vector<std::pair<int, std::optional<double> PredictInput::*>> columns;
@@ -336,6 +338,11 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
   const std::size_t n = t.lines.size();
   const unsigned threads = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
   std::vector<BatchOutcome> parts(threads);
+  // A million rows take seconds: a counter on a terminal, updated every 4096 rows (a row costs
+  // microseconds, so a per-row update would cost more than the row).
+  Progress progress(err, "regolith predict: rows", static_cast<long>(n), progress_wanted(err, quiet));
+  std::atomic<long> rows_done{0};
+  constexpr std::size_t kProgressRows = 4096;
   // Runs in a worker thread: nothing may escape it (an exception there would end the process).
   auto work = [&](unsigned part) {
     BatchOutcome& o = parts[part];
@@ -347,6 +354,7 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
     std::vector<std::string_view> cells;
     std::vector<std::string> scratch;
     for (std::size_t r = lo; r < hi; ++r) {
+      if ((r - lo) % kProgressRows == kProgressRows - 1) progress.update(rows_done += kProgressRows);
       const int line_number = t.lines[r].number;
       try {
         t.cells(r, cells, scratch);
@@ -459,6 +467,7 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
   for (unsigned i = 1; i < threads; ++i) pool.emplace_back(work, i);
   work(0);
   for (auto& th : pool) th.join();
+  progress.finish();
   for (const auto& part : parts)   // parts are in row order
     if (part.first_error) {
       if (part.first_error->internal) throw BatchRowFailure(part.first_error->message);
@@ -567,6 +576,7 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
        "long no-arrest run)")
       ("batch", po::value<std::string>(), "CASES.csv: one case a row")
       ("keep-going", "in --batch, write bad rows with an error column instead of stopping")
+      ("quiet", "in --batch, no progress counter on the terminal (nothing else changes)")
       ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv");
 
   po::variables_map vm;
@@ -652,7 +662,7 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
       if (vm.count("trajectory")) throw InputError("--trajectory cannot be combined with --batch");
       for (const auto& w : unused) err << "regolith predict: warning: " << w << '\n';
       return run_batch(vm["batch"].as<std::string>(), setup, in, vm.count("keep-going") > 0, fmt,
-                       out, err);
+                       out, err, vm.count("quiet") > 0);
     }
     if (vm.count("keep-going")) throw InputError("--keep-going only applies to --batch");
 

@@ -290,6 +290,47 @@ TEST(InvertCommand, BatchBadRowNamesItsLineOrIsReportedWithKeepGoing) {
   std::remove(path.c_str());
 }
 
+// --batch solves rows on worker threads, each result in its own slot: the output is the same
+// bytes at any thread count, in every format, and the error without --keep-going is the first
+// failing row in file order (rows 3 and 5 cannot arrest: no angle stops 1000 kg on 10 kg/m^3).
+TEST(InvertCommand, BatchOutputIsTheSameAtAnyThreadCount) {
+  const std::string path = temp_path("threads.csv");
+  write_text(path,
+             "id,mass,velocity,velocity_sigma,depth,depth_sigma,duration,duration_sigma,bulk_density\n"
+             "a,1,1,0.05,0.05,0.002,,,1400\n"
+             "b,1,2,0.05,0.08,0.002,,,1400\n"
+             "c,1000,0.1,,0.05,0.005,,,10\n"
+             "d,1,1.5,0.05,0.06,0.002,0.06,0.003,1400\n"
+             "e,1000,0.2,,0.05,0.005,,,10\n"
+             "f,1,0.5,0.05,0.03,0.002,,,1400\n");
+  const std::vector<std::string> common{"--batch", path, "--diameter", "0.1", "--gravity", "9.81",
+                                        "--solve-for", "friction-angle", "--quiet"};
+  for (const std::string fmt : {"json", "csv", "table", "markdown"}) {
+    const Outcome one = invert(with(common, {"--keep-going", "--format", fmt, "--threads", "1"}));
+    ASSERT_EQ(one.rc, 0) << one.err;
+    for (const std::string n : {"2", "3", "7"}) {
+      const Outcome many = invert(with(common, {"--keep-going", "--format", fmt, "--threads", n}));
+      ASSERT_EQ(many.rc, 0) << many.err;
+      EXPECT_EQ(many.out, one.out) << fmt << " at " << n << " threads";
+    }
+  }
+  for (const std::string n : {"1", "2", "7"}) {
+    const Outcome r = invert(with(common, {"--threads", n}));
+    EXPECT_EQ(r.rc, 2);
+    EXPECT_NE(r.err.find(path + " line 4: no friction-angle in the prior range"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;   // one line: row c's
+    EXPECT_EQ(r.out, "");
+  }
+  const Outcome bad = invert(with(common, {"--threads", "0"}));
+  EXPECT_EQ(bad.rc, 2);
+  EXPECT_NE(bad.err.find("--threads = 0 is out of range"), std::string::npos) << bad.err;
+  const Outcome single = invert(with(kBase, {"--solve-for", "friction-angle", "--bulk-density", "1400",
+                                             "--threads", "2"}));
+  EXPECT_EQ(single.rc, 2);
+  EXPECT_NE(single.err.find("--threads applies only with --batch"), std::string::npos) << single.err;
+  std::remove(path.c_str());
+}
+
 TEST(InvertCommand, PlotIsAPngOrAClearError) {
   const std::string png = temp_path("post.png");
   std::remove(png.c_str());

@@ -1,6 +1,8 @@
 #include "regolith/cli/predict_command.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -197,6 +199,27 @@ TEST(PredictCommand, BatchKeepsInputColumnsAndAppendsKeys) {
             "warnings");
   EXPECT_EQ(row1.substr(0, 25), "a,1,0.1,9.81,0,22,1400,I,");
   EXPECT_EQ(row2.substr(0, 27), "b,1,0.1,0.001,3,22,1400,II,");
+}
+
+// --quiet only silences the terminal's counter: the output and stderr of a batch of more rows
+// than one progress update (4096) are the same with and without it, and nothing reaches a
+// stderr that is not a terminal.
+TEST(PredictCommand, BatchQuietChangesNothingButTheCounter) {
+  const std::string path = temp_path("many.csv");
+  {
+    std::ofstream f(path);
+    f << "mass,diameter,gravity,froude,friction_angle,bulk_density\n";
+    for (int i = 0; i < 9000; ++i) f << "1,0.1,9.81," << 0.5 + (i % 50) * 0.1 << ",30,1400\n";
+  }
+  const Outcome loud = predict({"--batch", path, "--format", "csv"});
+  const Outcome quiet = predict({"--batch", path, "--format", "csv", "--quiet"});
+  std::remove(path.c_str());
+  ASSERT_EQ(loud.rc, 0) << loud.err;
+  ASSERT_EQ(quiet.rc, 0) << quiet.err;
+  EXPECT_EQ(loud.out, quiet.out);
+  EXPECT_EQ(loud.err, "");
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_EQ(std::count(loud.out.begin(), loud.out.end(), '\n'), 9001);
 }
 
 TEST(PredictCommand, BatchBadRowStopsWithLineAndWritesNothing) {
