@@ -211,7 +211,7 @@ int sbc_trace_command(const std::vector<std::string>& args, std::ostream& out, s
       ("threads", po::value<std::string>()->default_value("2"), "worker threads (1-64)")
       ("only", po::value<std::string>(), "run only the settings whose description contains this text")
       ("width-table", "instead: the median 68 % width of the friction angle against noise and sample rate")
-      ("model-sigma", po::value<std::string>()->default_value("0.03"),
+      ("model-sigma", po::value<std::string>()->default_value("0.06"),
        "relative model sigma of the grain-force rows that carry one")
       ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv")
       ("quiet", "no progress counter on the terminal (nothing else changes)");
