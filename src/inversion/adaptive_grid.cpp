@@ -219,17 +219,7 @@ SitePosterior adaptive_grid_posterior(const JointModel& m, const AdaptiveGridOpt
   if (!s)
     throw NoPosterior("no " + name + " in the prior range gives a finite likelihood (no arrest "
                       "everywhere)");
-  ParameterSummary ps;
-  ps.name = name;
-  ps.unit = unit;
-  ps.prior = prior;
-  ps.median = s->median;
-  ps.map = s->map;
-  ps.ci68_lo = s->ci68_lo;
-  ps.ci68_hi = s->ci68_hi;
-  ps.ci95_lo = s->ci95_lo;
-  ps.ci95_hi = s->ci95_hi;
-  post.parameters.push_back(ps);
+  post.parameters.push_back(parameter_summary(*s, name, unit, prior));
   flag_1d(*s, prior.lo, prior.hi, name, unit, post.flags, post.messages);
   post.curve = curve_1d(ll, *s, 401);
 

@@ -15,6 +15,20 @@
 
 namespace regolith::inversion {
 
+ParameterSummary parameter_summary(const Summary1d& s, std::string name, std::string unit, Prior prior) {
+  ParameterSummary ps;
+  ps.name = std::move(name);
+  ps.unit = std::move(unit);
+  ps.prior = prior;
+  ps.median = s.median;
+  ps.map = s.map;
+  ps.ci68_lo = s.ci68_lo;
+  ps.ci68_hi = s.ci68_hi;
+  ps.ci95_lo = s.ci95_lo;
+  ps.ci95_hi = s.ci95_hi;
+  return ps;
+}
+
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -362,17 +376,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     if (!s)
       throw NoPosterior("no " + names[0] + " in the prior range gives a finite likelihood (no "
                         "arrest everywhere)");
-    ParameterSummary ps;
-    ps.name = names[0];
-    ps.unit = units[0];
-    ps.prior = priors[0];
-    ps.median = s->median;
-    ps.map = s->map;
-    ps.ci68_lo = s->ci68_lo;
-    ps.ci68_hi = s->ci68_hi;
-    ps.ci95_lo = s->ci95_lo;
-    ps.ci95_hi = s->ci95_hi;
-    post.parameters.push_back(ps);
+    post.parameters.push_back(parameter_summary(*s, names[0], units[0], priors[0]));
     flag_1d(*s, priors[0].lo, priors[0].hi, names[0], units[0], post.flags, post.messages);
     post.curve = curve_1d(ll, *s, 401);
   } else {
@@ -522,16 +526,8 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
       };
       const auto s = summarize_1d(ll_k, priors[k].lo, priors[k].hi, xmap[k], outer);
       if (!s) throw NoPosterior("the marginal of " + names[k] + " has no mass in its prior range");
-      ParameterSummary ps;
-      ps.name = names[k];
-      ps.unit = units[k];
-      ps.prior = priors[k];
-      ps.median = s->median;
-      ps.map = xmap[k];
-      ps.ci68_lo = s->ci68_lo;
-      ps.ci68_hi = s->ci68_hi;
-      ps.ci95_lo = s->ci95_lo;
-      ps.ci95_hi = s->ci95_hi;
+      ParameterSummary ps = parameter_summary(*s, names[k], units[k], priors[k]);
+      ps.map = xmap[k];   // the joint MAP, not the marginal's
       post.parameters.push_back(ps);
       flag_1d(*s, priors[k].lo, priors[k].hi, names[k], units[k], post.flags, post.messages);
     }

@@ -26,6 +26,9 @@ struct ParameterSummary {
   Prior prior;
 };
 
+// A 1-D marginal's quantiles under a parameter's name, unit and prior (the MAP its own).
+ParameterSummary parameter_summary(const Summary1d& s, std::string name, std::string unit, Prior prior);
+
 struct SitePosterior {
   FreeSet solve_for = FreeSet::friction_angle;
   std::string method = "grid";
