@@ -12,8 +12,10 @@ draws=${2:-40}
 out=${3:-$root/docs/figures}
 command -v gnuplot >/dev/null || { echo "telemetry-width-chart.sh: gnuplot not found (apt-get install gnuplot-nox)" >&2; exit 1; }
 csv=$out/telemetry-width.csv
+# Both files are written beside their targets and moved into place together at the end: a
+# failed run leaves neither a half-written file nor a staged one.
+trap 'rm -f "$csv.tmp" "$out/telemetry-width.png.tmp"' EXIT
 "$build/regolith" sbc --from-trace --width-table --draws "$draws" --seed 100 --format csv --quiet >"$csv.tmp"
-mv "$csv.tmp" "$csv"
 gnuplot <<GP
 set terminal pngcairo size 900,600 font ",11"
 set output "$out/telemetry-width.png.tmp"
@@ -27,8 +29,9 @@ set xtics (2.5, 5, 10, 20)
 set xrange [2:25]
 set yrange [0.05:1.2]
 set grid
-plot for [nz in "0.005 0.01 0.02 0.03"] "$csv" every ::1 using (\$1 == nz ? \$2 / 1e3 : 1/0):4 \
+plot for [nz in "0.005 0.01 0.02 0.03"] "$csv.tmp" every ::1 using (\$1 == nz ? \$2 / 1e3 : 1/0):4 \
      with linespoints lw 2 pt 7 title sprintf("%g %%", 100 * nz)
 GP
 mv "$out/telemetry-width.png.tmp" "$out/telemetry-width.png"
+mv "$csv.tmp" "$csv"
 echo "wrote $csv and $out/telemetry-width.png"
