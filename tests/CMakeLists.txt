@@ -31,6 +31,7 @@ regolith_test(cli_tests
 target_compile_definitions(cli_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 regolith_test(inversion_tests
   inversion/grid_posterior_test.cpp
+  inversion/posterior_1d_test.cpp
   inversion/calibration_test.cpp
   inversion/joint_model_test.cpp
   inversion/site_grid_test.cpp

@@ -212,7 +212,7 @@ inversion::SitePosterior solve(const inversion::SiteProblem& site, const Setting
         inversion::GridOptions opt = s.grid.grid;
         opt.nuisance_points = s.grid.nuisance_points;
         opt.progress = s.progress;
-        return from_single_impact(p, inversion::grid_posterior(p, opt));
+        return from_single_impact(p, inversion::grid_posterior(p, opt), opt.curve_points);
       }
       inversion::SiteGridOptions grid = s.grid;
       grid.progress = s.progress;
@@ -683,6 +683,10 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
       for (const char* f : {"posterior", "plot", "samples"})
         if (vm.count(f)) files.declare(std::string("--") + f, vm[f].as<std::string>());
 
+    // The 1-D density curve only for the outputs that draw or list it: it costs several times
+    // the summary itself (docs/performance.md, "Batch inversions").
+    settings.grid.grid.curve_points =
+        !vm.count("batch") && (vm.count("plot") || vm.count("posterior")) ? 401 : 0;
     if (vm.count("batch")) {
       for (const char* f : {"posterior", "plot", "samples"})
         if (vm.count(f))

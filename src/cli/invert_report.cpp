@@ -49,7 +49,8 @@ inversion::ParameterSummary parameter_summary(const inversion::Posterior& p,
   return ps;
 }
 
-SitePosterior from_single_impact(const inversion::Problem& p, const inversion::Posterior& post) {
+SitePosterior from_single_impact(const inversion::Problem& p, const inversion::Posterior& post,
+                                 int curve_points) {
   SitePosterior s;
   const bool phi = p.target == inversion::Target::friction_angle;
   s.solve_for = phi ? FreeSet::friction_angle : FreeSet::bulk_density;
@@ -63,7 +64,7 @@ SitePosterior from_single_impact(const inversion::Problem& p, const inversion::P
   s.evaluations = post.evaluations;
   s.reachable_depth_lo_m = post.reachable_depth_lo_m;
   s.reachable_depth_hi_m = post.reachable_depth_hi_m;
-  s.curve = inversion::posterior_curve(p, post, 401);
+  if (curve_points > 0) s.curve = inversion::posterior_curve(p, post, curve_points);
   return s;
 }
 

@@ -82,7 +82,9 @@ inversion::SitePosterior telemetry_posterior(const telemetry::Measurement& m,
                                              const TelemetryInversionInput& in) {
   const inversion::SiteProblem site = telemetry_site(m, in);
   try {
-    return inversion::adaptive_grid_posterior(inversion::JointModel(site));
+    inversion::AdaptiveGridOptions opt;
+    opt.grid.curve_points = 0;   // the telemetry report has no density figure
+    return inversion::adaptive_grid_posterior(inversion::JointModel(site), opt);
   } catch (const inversion::NoPosterior& e) {
     throw InputError(e.what());
   } catch (const inversion::GridTooLarge& e) {

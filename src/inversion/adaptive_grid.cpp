@@ -221,7 +221,7 @@ SitePosterior adaptive_grid_posterior(const JointModel& m, const AdaptiveGridOpt
                       "everywhere)");
   post.parameters.push_back(parameter_summary(*s, name, unit, prior));
   flag_1d(*s, prior.lo, prior.hi, name, unit, post.flags, post.messages);
-  post.curve = curve_1d(ll, *s, 401);
+  if (opt.grid.curve_points > 0) post.curve = curve_1d(ll, *s, opt.grid.curve_points);
 
   // Reach at the nominal inputs: the prior's ends bound the depth (it falls as x rises).
   std::vector<double> lo_corner(m.dimension(), 0.0), hi_corner(m.dimension(), 0.0);

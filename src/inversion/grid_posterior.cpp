@@ -271,10 +271,16 @@ double Likelihood::inner_log_integral(double x, double outer) const {
     u = un;
     hu = hn;
   }
+  double grad, hess;
+  if (gauss_newton(u, grad, hess)) {
+    scale = 1.0 / std::sqrt(hess);
+    // Stopped by the budget yet within a tenth of the integrand's width of its mode (|h'| /
+    // sqrt(-h'') is that distance for a Gaussian): the rule laid there is as good as at the mode
+    // (it integrates the shifted Gaussian's exp(c x) factor to rounding), so nothing is lost.
+    if (capped && std::abs(grad) * scale < 0.1) capped = false;
+  }
   ++searches_;
   if (capped) ++capped_searches_;
-  double grad, hess;
-  if (gauss_newton(u, grad, hess)) scale = 1.0 / std::sqrt(hess);
   LogSumExp sum;
   for (std::size_t j = 0; j < agh_x_.size(); ++j) {
     const double hj = h(u + std::sqrt(2.0) * scale * agh_x_[j]);
@@ -293,8 +299,11 @@ double Likelihood::log_likelihood(double x) const {
     const std::vector<double>& nodes = fr_axis ? k_nodes_ : fr_nodes_;
     const std::vector<double>& logw = fr_axis ? k_weights_ : fr_weights_;
     LogSumExp sum;
+    const long capped_before = capped_searches_;
     for (std::size_t i = 0; i < nodes.size(); ++i) sum.add(logw[i] + inner_log_integral(x, nodes[i]));
-    return sum.empty() ? -kInf : sum.value() + log_norm_;
+    const double l = sum.empty() ? -kInf : sum.value() + log_norm_;
+    if (capped_searches_ > capped_before) capped_call_values_.push_back(l);
+    return l;
   }
   const double D = p_.known.projectile.diameter_m;
   const double ts = time_scale(p_);
@@ -318,6 +327,31 @@ double Likelihood::log_likelihood(double x) const {
     }
   }
   return sum.empty() ? -kInf : sum.value() + log_norm_;
+}
+
+std::vector<double> Likelihood::regime_breaks(double lo, double hi, int max_breaks) const {
+  std::vector<double> out;
+  if (adaptive_ != NuisanceAxis::none) return out;
+  if (static_cast<long>(fr_nodes_.size()) * static_cast<long>(k_nodes_.size()) > max_breaks)
+    return out;
+  for (double k : k_nodes_)
+    for (double fr : fr_nodes_) {
+      // u(Z1) falls as the free parameter rises (more friction, or more drag); its sign change
+      // is the transition, found by bisection to the doubles' resolution.
+      auto u1 = [&](double x) { return model::speed2_at_z1_scaled(drag_of(p_, x, k), fr); };
+      double a = lo, b = hi;
+      const double ua = u1(a), ub = u1(b);
+      if (!(ua > 0.0) || !(ub <= 0.0)) continue;
+      for (int it = 0; it < 100; ++it) {
+        const double m = 0.5 * (a + b);
+        if (m <= a || m >= b) break;
+        if (u1(m) > 0.0) a = m;
+        else b = m;
+      }
+      out.push_back(0.5 * (a + b));
+    }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 double Likelihood::depth_m(double x) const {
@@ -541,7 +575,8 @@ Posterior grid_posterior(const Problem& p, const GridOptions& opt) {
     if (opt.progress && ++calls % 16 == 0) opt.progress(calls, std::max(1200L, calls + 16));
     return like.log_likelihood(x);
   };
-  const std::optional<Summary1d> s = summarize_1d(ll, lo, hi, x_root, opt);
+  const std::optional<Summary1d> s =
+      summarize_1d(ll, lo, hi, x_root, opt, like.regime_breaks(lo, hi));
   if (!s)
     throw NoPosterior("no " + name + " in the prior range " + num(lo) + ":" + num(hi) + " " +
                       unit + " gives a finite likelihood (no arrest everywhere)");
@@ -556,16 +591,20 @@ Posterior grid_posterior(const Problem& p, const GridOptions& opt) {
   const double map = s->map;
 
   flag_1d(*s, lo, hi, "", unit, post.flags, post.messages);
-  // A few capped searches far in the tails are normal (measured: 0.1 % of them on a 1e-6 m
-  // depth sigma); a posterior built mostly from capped ones is not.
-  if (like.capped_searches() > 0.1 * like.searches()) {
+  // Capped searches far in the tails are normal (measured: 0.1 % of them on a 1e-6 m depth
+  // sigma) and move nothing; one in a call where the posterior is above e^-10 of its peak (the
+  // mass that sets the quantiles) makes the posterior approximate.
+  const long near_peak = std::count_if(like.capped_call_values().begin(), like.capped_call_values().end(),
+                                       [&](double l) { return l > s->log_max - 10.0; });
+  if (near_peak > 0) {
     post.flags.push_back("nuisance_search_capped");
     post.messages.push_back(
         "nuisance_search_capped: " + std::to_string(like.capped_searches()) + " of " +
         std::to_string(like.searches()) + " adaptive searches for the nuisance's mode stopped " +
         "at their budget of " + std::to_string(Likelihood::kModeSearchBudget) +
-        " model evaluations (the observations lie far outside what the model reaches); the "
-        "posterior is approximate");
+        " model evaluations, in " + std::to_string(near_peak) + " likelihood calls where the "
+        "posterior is above e^-10 of its peak (the observations lie far outside what the model "
+        "reaches); the posterior is approximate");
   }
 
   if (p.obs.duration_s) {

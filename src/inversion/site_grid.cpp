@@ -378,7 +378,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
                         "arrest everywhere)");
     post.parameters.push_back(parameter_summary(*s, names[0], units[0], priors[0]));
     flag_1d(*s, priors[0].lo, priors[0].hi, names[0], units[0], post.flags, post.messages);
-    post.curve = curve_1d(ll, *s, 401);
+    if (opt.grid.curve_points > 0) post.curve = curve_1d(ll, *s, opt.grid.curve_points);
   } else {
     // Zooming coarse passes: the box where log L is within tail_log_drop of its maximum, shrunk
     // until it stops shrinking, then a Gauss-Legendre tensor grid over it.

@@ -112,7 +112,7 @@ TEST(GridPosterior, NoiseFreeDepthAndDurationRecoverTheAngle) {
 
 // A plain reference: trapezoid rule on a very fine grid over the whole prior.
 struct Reference {
-  double median, lo68, hi68;
+  double median, lo68, hi68, lo95, hi95;
 };
 Reference brute_force(const Problem& p, int n, const NuisanceRule& rule = {1, 1, NuisanceAxis::none}) {
   const Likelihood like(p, rule);
@@ -131,7 +131,7 @@ Reference brute_force(const Problem& p, int n, const NuisanceRule& rule = {1, 1,
     const std::size_t i = std::max<std::size_t>(1, it - cdf.begin());
     return xs[i - 1] + (xs[i] - xs[i - 1]) * (t - cdf[i - 1]) / (cdf[i] - cdf[i - 1]);
   };
-  return {q(0.5), q(0.15865525393145705), q(0.84134474606854295)};
+  return {q(0.5), q(0.15865525393145705), q(0.84134474606854295), q(0.025), q(0.975)};
 }
 
 TEST(GridPosterior, QuantilesMatchAFineTrapezoidReference) {
@@ -149,6 +149,69 @@ TEST(GridPosterior, QuantilesMatchAFineTrapezoidReference) {
   const Posterior p16 = grid_posterior(p, coarse);
   EXPECT_NEAR(p16.median, post.median, 1e-6);   // 1e-6: GL-10 on 16 panels is already converged
   EXPECT_NEAR(p16.ci95_hi, post.ci95_hi, 1e-6);
+}
+
+TEST(GridPosterior, ANarrowPeakOnALongTailMatchesBruteForce) {
+  // A 5 cm, 2 cm sphere at 0.48 m/s on Earth, 12 diameters deep to 14 %, the speed to 1 %: the
+  // posterior peaks 0.1 deg wide just above the no-arrest edge (14 deg) and trails to 60 deg.
+  // Its support is then the whole upper prior, and 32 uniform panels (1.4 deg each) stepped over
+  // the peak: the 95 % upper bound came out 0.08 deg low. The panels now refine on it.
+  Problem p;
+  p.target = Target::friction_angle;
+  p.known.projectile.mass_kg = 0.05;
+  p.known.projectile.diameter_m = 0.02;
+  p.known.gravity_mps2 = 9.81;
+  const double s = std::sqrt(9.81 * 0.02);
+  p.known.froude = 0.480819 / s;
+  p.known.froude_sigma = 0.00480819 / s;
+  p.known.property = 1400.0;
+  p.obs.depth_m = 0.246919052;
+  p.obs.depth_sigma_m = 0.0338328;
+  p.prior = default_prior(p.target);
+  const Posterior post = grid_posterior(p);
+  const Reference ref = brute_force(p, 400001, post.rule);
+  // 1e-4 deg: the trapezoid reference, 1.25e-4 deg apart (800 points across the peak), is good
+  // to ~1e-6 deg; the old uniform panels missed by up to 0.08 deg.
+  EXPECT_NEAR(post.median, ref.median, 1e-4);
+  EXPECT_NEAR(post.ci68_lo, ref.lo68, 1e-4);
+  EXPECT_NEAR(post.ci68_hi, ref.hi68, 1e-4);
+  EXPECT_NEAR(post.ci95_lo, ref.lo95, 1e-4);
+  EXPECT_NEAR(post.ci95_hi, ref.hi95, 1e-4);
+}
+
+TEST(GridPosterior, RegimeBreaksAreWhereANodeChangesRegime) {
+  // The speed to 5 % on 8 nodes: each node's impact passes Z1 below some angle.
+  Problem p = noise_free(Target::friction_angle, 0.006, 2.0, 30.0, 1400.0, 0.05);
+  p.known.froude_sigma = 0.1;
+  const NuisanceRule rule{8, 1, NuisanceAxis::none};
+  const Likelihood like(p, rule);
+  const std::vector<double> breaks = like.regime_breaks(p.prior.lo, p.prior.hi);
+  ASSERT_FALSE(breaks.empty());
+  EXPECT_LE(breaks.size(), 8u);
+  EXPECT_TRUE(std::is_sorted(breaks.begin(), breaks.end()));
+  std::vector<double> fr, w;
+  gauss_hermite(8, fr, w);
+  for (double x : breaks) {
+    // Just below a break some node is in regime II and just above it in regime I (1e-9 deg:
+    // the bisection runs to the doubles' resolution).
+    int changed = 0;
+    for (double t : fr) {
+      const double f = p.known.froude + std::sqrt(2.0) * p.known.froude_sigma * t;
+      model::Material m;
+      m.bulk_density_kgpm3 = 1400.0;
+      auto regime = [&](double phi) {
+        m.friction_angle_rad = phi * kPi / 180.0;
+        return model::regime_of(model::scaled(model::physical_drag(p.known.projectile, m,
+                                                                   p.known.gravity_mps2,
+                                                                   p.known.constants)),
+                                f);
+      };
+      if (regime(x - 1e-9) == model::Regime::II && regime(x + 1e-9) == model::Regime::I) ++changed;
+    }
+    EXPECT_EQ(changed, 1) << x;
+  }
+  // The adaptive rule's nodes move with x: no fixed breaks.
+  EXPECT_TRUE(Likelihood(p, NuisanceRule{16, 1, NuisanceAxis::froude}).regime_breaks(10, 60).empty());
 }
 
 // Brute force with the same nuisance quadrature, on a uniform grid over the whole prior.
@@ -452,8 +515,10 @@ TEST(GridPosterior, SpikeAgainstABoundIsAPointMassNotNaN) {
 TEST(GridPosterior, DepthOnlyPosteriorIsFast) {
   const Problem p = noise_free(Target::friction_angle, 1.62, 3.0, 30.0, 1400.0, 0.05);
   const Posterior post = grid_posterior(p);
-  // A 1-D depth-only posterior costs well under 2000 closed-form depths (~60 ns each).
-  EXPECT_LT(post.evaluations, 2000);
+  // A 1-D depth-only posterior costs about 300 likelihood calls (66 coarse, ~15 for the MAP,
+  // ~20 for the support, ~20 panels of 10; docs/performance.md): 400 leaves room, 800 was the
+  // count before the panels refined only where needed.
+  EXPECT_LT(post.evaluations, 400);
 }
 
 }  // namespace

@@ -230,5 +230,26 @@ TEST(AdaptiveGrid, PreciseCorrelatedObservationsRecoverTheTruth) {
   EXPECT_LT(*p.min_chi2, 1e-3);   // noise-free observations fit exactly
 }
 
+// The density curve is drawn only when asked for: without it the summary is the same to the bit
+// and costs a fraction of the calls (each curve point takes about 11).
+TEST(AdaptiveGrid, TheCurveIsOptionalAndChangesNothingElse) {
+  SiteProblem s = phobos_site(0.0649, 0.003);
+  s.impacts[0].velocity_mps = {0.1, 0.002};
+  const JointModel m(s);
+  const SitePosterior with = adaptive_grid_posterior(m);
+  AdaptiveGridOptions none;
+  none.grid.curve_points = 0;
+  const SitePosterior without = adaptive_grid_posterior(m, none);
+  EXPECT_EQ(with.curve.size(), 401u);
+  EXPECT_TRUE(without.curve.empty());
+  const auto& a = with.parameters[0];
+  const auto& b = without.parameters[0];
+  for (auto [x, y] : {std::pair{a.median, b.median}, {a.map, b.map}, {a.ci68_lo, b.ci68_lo},
+                      {a.ci68_hi, b.ci68_hi}, {a.ci95_lo, b.ci95_lo}, {a.ci95_hi, b.ci95_hi}})
+    EXPECT_EQ(x, y);
+  EXPECT_EQ(with.flags, without.flags);
+  EXPECT_LT(2 * without.evaluations, with.evaluations);
+}
+
 }  // namespace
 }  // namespace regolith::inversion

@@ -26,9 +26,10 @@ namespace regolith::cli {
 inversion::ParameterSummary parameter_summary(const inversion::Posterior& p,
                                               const inversion::Prior& prior);
 
-// The single-impact grid's result in the common form (its density curve on 401 points).
+// The single-impact grid's result in the common form, with its density curve on curve_points
+// points (0: none; a figure or a --posterior file asks for one).
 inversion::SitePosterior from_single_impact(const inversion::Problem& p,
-                                            const inversion::Posterior& post);
+                                            const inversion::Posterior& post, int curve_points);
 
 // What the model used for one impact that the user did not give directly.
 struct ImpactInputs {

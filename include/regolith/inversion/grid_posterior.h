@@ -65,10 +65,16 @@ struct NuisanceRule {
 };
 
 struct GridOptions {
-  int panels = 32;             // Gauss-Legendre panels over the support of the posterior
+  int panels = 8;             // Gauss-Legendre panels over the support of the posterior, at first
+  int max_panels = 512;        // the most the refinement may make
+  // A panel is halved while what its degree-9 interpolant misses exceeds this share of the mass.
+  double panel_tolerance = 1e-7;
   int nuisance_points = 0;     // Gauss-Hermite points per nuisance; 0: chosen from the problem
   double tail_log_drop = 40;   // support ends where log posterior is this far below its maximum
   bool quantiles = true;       // false: only the MAP, support and integral (nested marginals)
+  // Samples of the normalized 1-D density and its CDF kept for a figure or a CSV (each costs
+  // about 11 likelihood evaluations, several times the summary's own ~800); 0: none.
+  int curve_points = 401;
   // Called every 16 likelihood evaluations of the quadrature with (done, expected), expected
   // about 1,200 and raised when passed. Empty: nothing is reported.
   std::function<void(long, long)> progress;
@@ -115,11 +121,19 @@ class Likelihood {
   double depth_m(double x) const;
   double duration_vstar_s(double x) const;
   double log_normalization() const { return log_norm_; }   // log of the Gaussian prefactors
+  // The free parameter's values in (lo, hi) where one nuisance node's impact passes from regime
+  // I to II: there the depth and the duration are continuous with their slope but not their
+  // curvature, and a quadrature panel should end there. Empty for the adaptive rule (its nodes
+  // move with x) or when the plain rule has more than max_breaks node pairs.
+  std::vector<double> regime_breaks(double lo, double hi, int max_breaks = 64) const;
   long evaluations() const { return evaluations_; }
   // Adaptive mode searches (one per adaptive integral), and those that hit kModeSearchBudget
   // (their integral then uses the best point found, an approximation).
   long searches() const { return searches_; }
   long capped_searches() const { return capped_searches_; }
+  // The log likelihood returned by each call in which a search was capped (to tell the tails,
+  // where a capped search costs nothing, from the peak, where it shapes the posterior).
+  const std::vector<double>& capped_call_values() const { return capped_call_values_; }
   // Forward-model evaluations one adaptive mode search may spend: Gauss-Newton with
   // backtracking takes 20-36 (median, 99th percentile, measured on depth sigmas of 1e-7 to
   // 1e-5 relative) where the integrand is near a Gaussian, and hundreds or thousands only where
@@ -137,6 +151,7 @@ class Likelihood {
   mutable long evaluations_ = 0;
   mutable long searches_ = 0;
   mutable long capped_searches_ = 0;
+  mutable std::vector<double> capped_call_values_;
 };
 
 // Gauss-Hermite nodes and weights for the weight exp(-x^2), n points (n >= 1).

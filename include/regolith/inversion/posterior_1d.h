@@ -52,9 +52,11 @@ struct Summary1d {
 };
 
 // The posterior of ll on [lo, hi]; `hint` is a point near the mode (e.g. the noise-free root),
-// added to the coarse pass. Empty when ll is -inf on every coarse point.
+// added to the coarse pass; `breaks`, points where ll is not smooth (its curvature jumps), start
+// quadrature panels. Empty when ll is -inf on every coarse point.
 std::optional<Summary1d> summarize_1d(const LogLikelihood1d& ll, double lo, double hi, double hint,
-                                      const GridOptions& opt);
+                                      const GridOptions& opt,
+                                      const std::vector<double>& breaks = {});
 
 // Normalized density and CDF on n evenly spaced points of the summary's support; a single point
 // of infinite density when the support is narrower than the doubles resolve.
