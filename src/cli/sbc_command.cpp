@@ -34,7 +34,7 @@ const char* kUsage =
     "68 +/- 3 % and 95 +/- 2 % at 2,000 draws or more, else with 3.5 binomial standard errors.\n"
     "Deterministic for a seed, whatever the thread count. On a terminal, stderr shows the draws\n"
     "done so far (--quiet: not).\n\n"
-    "Example (the table in docs/inversion.md, about 2.5 minutes on two cores):\n"
+    "Example (the table in docs/inversion.md, about 20 s on two cores):\n"
     "  regolith sbc --draws 2000 --seed 100 --format markdown\n\n";
 
 }  // namespace

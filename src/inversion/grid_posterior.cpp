@@ -572,7 +572,7 @@ Posterior grid_posterior(const Problem& p, const GridOptions& opt) {
   // The quadrature of the posterior itself (posterior_1d.cpp).
   long calls = 0;
   auto ll = [&](double x) {
-    if (opt.progress && ++calls % 16 == 0) opt.progress(calls, std::max(1200L, calls + 16));
+    if (opt.progress && ++calls % 16 == 0) opt.progress(calls, std::max(450L, calls + 16));
     return like.log_likelihood(x);
   };
   const std::optional<Summary1d> s =

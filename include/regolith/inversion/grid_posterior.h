@@ -76,7 +76,7 @@ struct GridOptions {
   // about 11 likelihood evaluations, several times the summary's own ~800); 0: none.
   int curve_points = 401;
   // Called every 16 likelihood evaluations of the quadrature with (done, expected), expected
-  // about 1,200 and raised when passed. Empty: nothing is reported.
+  // about 450 and raised when passed. Empty: nothing is reported.
   std::function<void(long, long)> progress;
 };
 
