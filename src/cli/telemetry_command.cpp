@@ -441,10 +441,19 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
           cell(r.key, r.value ? exact_number(*r.value) : "");
           cell(r.key + "_sigma", r.sigma ? exact_number(*r.sigma) : "");
         }
-        cell("froude", exact_number(froude));
+        // The JSON keys in the JSON order, one column each (the method object as one sentence,
+        // the messages `;`-joined).
         cell("flags", csv_field(joined(m.flags)));
         cell("method", csv_field("filter: " + m.filter_method + "; onset: " + m.onset_method + "; v_c: " +
                                  m.v_c_method + "; end: " + m.end_method));
+        cell("froude", exact_number(froude));
+        cell("t_arrest", m.t_arrest_s ? exact_number(*m.t_arrest_s) : "");
+        cell("t_arrest_sigma", m.t_arrest_sigma_s ? exact_number(*m.t_arrest_sigma_s) : "");
+        cell("sample_rate_hz", exact_number(m.sample_rate_hz));
+        cell("cutoff_hz", exact_number(m.cutoff_hz));
+        cell("noise_mps2", exact_number(m.noise_mps2));
+        cell("bias_mps2", exact_number(m.bias_mps2));
+        cell("messages", csv_field(joined(m.messages)));
         out << head;
         if (invert) {
           // The inversion's CSV columns (as regolith invert prints them), prefixed.

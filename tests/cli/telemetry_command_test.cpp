@@ -277,5 +277,37 @@ TEST(TelemetryCommand, BeyondTestedFroudeReachesEveryFormat) {
   std::remove(path.c_str());
 }
 
+// CSV carries every key of the JSON report, in its order (the inversion's as prefixed columns).
+TEST(TelemetryCommand, CsvHasTheJsonKeys) {
+  const std::string path = temp_path("keys.csv");
+  write(path, telemetry::test::synthesize(ryugu_like(0.0)).csv());
+  const std::vector<std::string> args{"--signal", "specific-force", "--positive", "up", "--invert",
+                                      "--solve-for", "friction-angle", "--mass", "1", "--bulk-density",
+                                      "1190", "--no-duration", "--format"};
+  auto in = [&](const char* fmt) {
+    std::vector<std::string> a = args;
+    a.push_back(fmt);
+    return telemetry(with(path, kForeign, a));
+  };
+  const Outcome j = in("json");
+  const Outcome c = in("csv");
+  ASSERT_EQ(j.rc, 0) << j.err;
+  ASSERT_EQ(c.rc, 0) << c.err;
+  std::vector<std::string> want;
+  const auto report = nlohmann::ordered_json::parse(j.out);   // kept: items() refers into it
+  for (const auto& [key, value] : report.items())
+    if (key != "inversion") want.push_back(key);
+  std::vector<std::string> got;
+  std::string head = c.out.substr(0, c.out.find('\n'));
+  for (std::size_t a = 0; a <= head.size();) {
+    const std::size_t b = std::min(head.find(',', a), head.size());
+    const std::string k = head.substr(a, b - a);
+    if (k.rfind("inversion_", 0) != 0) got.push_back(k);
+    a = b + 1;
+  }
+  EXPECT_EQ(got, want);
+  std::remove(path.c_str());
+}
+
 }  // namespace
 }  // namespace regolith::cli
