@@ -261,13 +261,13 @@ std::optional<Summary1d> summarize_1d(const LogLikelihood1d& ll, double lo, doub
     for (const Panel& pn : panels) total += pn.mass;
     std::vector<Panel> next;
     bool split = false;
+    int count = static_cast<int>(panels.size());   // after the splits made so far this round
     for (const Panel& pn : panels) {
       const double m = 0.5 * (pn.a + pn.b);
-      const bool room = static_cast<int>(panels.size() + next.size()) < 2 * opt.max_panels;
-      if (room && pn.miss() > opt.panel_tolerance * total && m > pn.a && m < pn.b &&
-          static_cast<int>(next.size()) + 2 <= opt.max_panels) {
+      if (count < opt.max_panels && pn.miss() > opt.panel_tolerance * total && m > pn.a && m < pn.b) {
         next.push_back(make_panel(pn.a, m));
         next.push_back(make_panel(m, pn.b));
+        ++count;
         split = true;
       } else {
         next.push_back(pn);
