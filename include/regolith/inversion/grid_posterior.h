@@ -65,15 +65,15 @@ struct NuisanceRule {
 };
 
 struct GridOptions {
-  int panels = 8;             // Gauss-Legendre panels over the support of the posterior, at first
+  int panels = 8;              // Gauss-Legendre panels over the support of the posterior, at first
   int max_panels = 512;        // the most the refinement may make
   // A panel is halved while what its degree-9 interpolant misses exceeds this share of the mass.
   double panel_tolerance = 1e-7;
   int nuisance_points = 0;     // Gauss-Hermite points per nuisance; 0: chosen from the problem
   double tail_log_drop = 40;   // support ends where log posterior is this far below its maximum
   bool quantiles = true;       // false: only the MAP, support and integral (nested marginals)
-  // Samples of the normalized 1-D density and its CDF kept for a figure or a CSV (each costs
-  // about 11 likelihood evaluations, several times the summary's own ~800); 0: none.
+  // Samples of the normalized 1-D density and its CDF kept for a figure or a CSV (about 11
+  // likelihood evaluations each: 401 cost ten times the summary's own ~300-450); 0: none.
   int curve_points = 401;
   // Called every 16 likelihood evaluations of the quadrature with (done, expected), expected
   // about 450 and raised when passed. Empty: nothing is reported.
