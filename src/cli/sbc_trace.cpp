@@ -210,7 +210,8 @@ int sbc_trace_command(const std::vector<std::string>& args, std::ostream& out, s
       ("seed", po::value<std::string>()->default_value("100"), "seed of the first setting")
       ("threads", po::value<std::string>()->default_value("2"), "worker threads (1-64)")
       ("only", po::value<std::string>(), "run only the settings whose description contains this text")
-      ("width-table", "instead: the median 68 % width of the friction angle against noise and sample rate")
+      ("width-table", "instead: the median 68 % width of the friction angle against noise and sample "
+                      "rate (table and markdown: a grid; csv and json: one row a cell, for a chart)")
       ("model-sigma", po::value<std::string>()->default_value("0.06"),
        "relative model sigma of the grain-force rows that carry one")
       ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv")
@@ -219,7 +220,7 @@ int sbc_trace_command(const std::vector<std::string>& args, std::ostream& out, s
   if (!parse_command_line("sbc", args, desc, vm, err)) return kExitBadInput;
   if (vm.count("help")) {
     out << "Usage: regolith sbc --from-trace [--draws N] [--seed S] [--threads T] [--only TEXT]\n"
-           "         [--model-sigma REL] [--format table|markdown|json|csv]\n\n"
+           "         [--model-sigma REL] [--width-table] [--format table|markdown|json|csv]\n\n"
            "End-to-end simulation-based calibration of `regolith telemetry --invert`: each draw takes\n"
            "the truth from the prior (friction angle 10-60 deg with 1400 kg/m^3 known, or bulk density\n"
            "300-3500 kg/m^3 with 30 deg known) and Fr from 0.5-6, synthesizes the accelerometer trace\n"
@@ -228,6 +229,8 @@ int sbc_trace_command(const std::vector<std::string>& args, std::ostream& out, s
            "and counts how often the 68 % and 95 % intervals hold the truth. `pass`: 68 +/- 3 % and\n"
            "95 +/- 2 % at 2,000 draws or more, else within 3.5 binomial standard errors.\n"
            "Deterministic for a seed, whatever the thread count.\n\n"
+           "Example (the width chart of docs/telemetry.md, as CSV):\n"
+           "  regolith sbc --from-trace --width-table --draws 40 --format csv\n\n"
         << desc << "\n";
     return kExitOk;
   }
