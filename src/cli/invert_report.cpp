@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "regolith/cli/gnuplot.h"
+#include "regolith/inversion/quantiles.h"
 #include "regolith/model/eq12_closed_form.h"
 #include "regolith/model/prediction.h"
 
@@ -39,12 +40,7 @@ inversion::ParameterSummary parameter_summary(const inversion::Posterior& p,
   inversion::ParameterSummary ps;
   ps.name = p.target == inversion::Target::friction_angle ? "friction_angle" : "bulk_density";
   ps.unit = inversion::target_unit(p.target);
-  ps.median = p.median;
-  ps.map = p.map;
-  ps.ci68_lo = p.ci68_lo;
-  ps.ci68_hi = p.ci68_hi;
-  ps.ci95_lo = p.ci95_lo;
-  ps.ci95_hi = p.ci95_hi;
+  inversion::copy_quantiles(p, ps);
   ps.prior = prior;
   return ps;
 }

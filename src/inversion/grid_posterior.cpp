@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "regolith/inversion/quantiles.h"
 #include "regolith/model/eq12_closed_form.h"
 #include "regolith/model/eq12_duration.h"
 
@@ -337,12 +338,13 @@ std::vector<double> Likelihood::regime_breaks(double lo, double hi, int max_brea
   for (double k : k_nodes_)
     for (double fr : fr_nodes_) {
       // u(Z1) falls as the free parameter rises (more friction, or more drag); its sign change
-      // is the transition, found by bisection to the doubles' resolution.
+      // is the transition, found by bisection to 2^-45 of the prior (1e-12 deg): a panel edge
+      // needs no more, and every step costs a drag and a u(Z1) on a batch row's hot path.
       auto u1 = [&](double x) { return model::speed2_at_z1_scaled(drag_of(p_, x, k), fr); };
       double a = lo, b = hi;
       const double ua = u1(a), ub = u1(b);
       if (!(ua > 0.0) || !(ub <= 0.0)) continue;
-      for (int it = 0; it < 100; ++it) {
+      for (int it = 0; it < 45; ++it) {
         const double m = 0.5 * (a + b);
         if (m <= a || m >= b) break;
         if (u1(m) > 0.0) a = m;
@@ -580,12 +582,7 @@ Posterior grid_posterior(const Problem& p, const GridOptions& opt) {
   if (!s)
     throw NoPosterior("no " + name + " in the prior range " + num(lo) + ":" + num(hi) + " " +
                       unit + " gives a finite likelihood (no arrest everywhere)");
-  post.map = s->map;
-  post.median = s->median;
-  post.ci68_lo = s->ci68_lo;
-  post.ci68_hi = s->ci68_hi;
-  post.ci95_lo = s->ci95_lo;
-  post.ci95_hi = s->ci95_hi;
+  copy_quantiles(*s, post);
   post.support_lo = s->support_lo;
   post.support_hi = s->support_hi;
   const double map = s->map;

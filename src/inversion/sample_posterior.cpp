@@ -7,6 +7,7 @@
 
 #include "regolith/inversion/ensemble_sampler.h"
 #include "regolith/inversion/posterior_1d.h"
+#include "regolith/inversion/quantiles.h"
 #include "regolith/inversion/site_grid.h"
 
 namespace regolith::inversion {
@@ -144,12 +145,7 @@ McmcPosterior sample_posterior(const JointModel& m, const EnsembleOptions& opt,
     p.target = (k == 0 && angle_free) ? Target::friction_angle : Target::bulk_density;
     p.method = "mcmc";
     p.nuisance = nuisance;
-    p.median = c.median;
-    p.map = c.map;
-    p.ci68_lo = c.ci68_lo;
-    p.ci68_hi = c.ci68_hi;
-    p.ci95_lo = c.ci95_lo;
-    p.ci95_hi = c.ci95_hi;
+    copy_quantiles(c, p);
     p.support_lo = c.min;
     p.support_hi = c.max;
     p.evaluations = ch.evaluations;

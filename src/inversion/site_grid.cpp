@@ -11,6 +11,7 @@
 
 #include "regolith/inversion/log_sum_exp.h"
 #include "regolith/inversion/posterior_flags.h"
+#include "regolith/inversion/quantiles.h"
 #include "regolith/model/parameters.h"
 
 namespace regolith::inversion {
@@ -20,12 +21,7 @@ ParameterSummary parameter_summary(const Summary1d& s, std::string name, std::st
   ps.name = std::move(name);
   ps.unit = std::move(unit);
   ps.prior = prior;
-  ps.median = s.median;
-  ps.map = s.map;
-  ps.ci68_lo = s.ci68_lo;
-  ps.ci68_hi = s.ci68_hi;
-  ps.ci95_lo = s.ci95_lo;
-  ps.ci95_hi = s.ci95_hi;
+  copy_quantiles(s, ps);
   return ps;
 }
 
