@@ -42,6 +42,7 @@ endif()
 
 # What every layer needs the same way: reading a user's input file, the output transaction.
 add_library(regolith_util
+  src/util/caveats.cpp
   src/util/input_file.cpp
   src/util/output_transaction.cpp)
 target_include_directories(regolith_util PUBLIC include)
@@ -126,6 +127,7 @@ add_library(regolith_cli STATIC
   src/cli/predict_command.cpp
   src/cli/cases_command.cpp
   src/cli/calibrate_command.cpp
+  src/cli/caveats_output.cpp
   src/cli/calibration_data.cpp
   src/cli/sensitivity_command.cpp
   src/cli/csv.cpp

@@ -94,6 +94,6 @@ int main(int argc, char** argv) {
               density_at(curve, g.ci95_lo), density_at(curve, g.ci68_lo),
               density_at(curve, g.median), density_at(curve, g.ci68_hi),
               density_at(curve, g.ci95_hi));
-  std::printf("  \"flags\": \"%s\"\n}\n", p.flags.empty() ? "" : p.flags[0].c_str());
+  std::printf("  \"flags\": \"%s\"\n}\n", p.caveats.flags().empty() ? "" : std::string(regolith::util::flag_name(p.caveats.flags()[0])).c_str());
   return 0;
 }

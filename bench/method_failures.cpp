@@ -38,9 +38,8 @@ struct Bounds {
   double lo = 0.0, hi = 0.0;
 };
 
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+std::string join(const regolith::util::Caveats& c) {
+  const std::string s = c.joined_flags(", ");
   return s.empty() ? "none" : s;
 }
 
@@ -123,15 +122,15 @@ void one_d(std::FILE* out, const char* name, const SiteProblem& s) {
   const Posterior ref = grid_posterior(gp, ref_opt);
   const Bounds rb{ref.ci95_lo, ref.ci95_hi};
   const Posterior g = grid_posterior(gp);
-  row(out, name, "grid", {g.ci95_lo, g.ci95_hi}, rb, join(g.flags), "reference: grid at 512 panels");
+  row(out, name, "grid", {g.ci95_lo, g.ci95_hi}, rb, join(g.caveats), "reference: grid at 512 panels");
   const JointModel m(s);
   std::mt19937_64 rng(1);
   const McmcPosterior r = sample_posterior(m, EnsembleOptions{}, rng);
   row(out, name, "mcmc", {r.parameters[0].ci95_lo, r.parameters[0].ci95_hi}, rb,
-      join(r.parameters[0].flags), mcmc_note(r));
+      join(r.parameters[0].caveats), mcmc_note(r));
   const LaplaceFit f = laplace_fit(m);
   row(out, name, "lsq", {f.parameters[0].ci95_lo, f.parameters[0].ci95_hi}, rb,
-      join(f.parameters[0].flags), lsq_note(f));
+      join(f.parameters[0].caveats), lsq_note(f));
 }
 
 }  // namespace
@@ -177,15 +176,15 @@ int write_method_failures(const std::string& path) {
       const std::string note = "site grid (nested adaptive marginals), " +
                                std::to_string(m.evaluations() - before) + " evaluations";
       row(out, name.c_str(), "grid (site grid)", {g.parameters[0].ci95_lo, g.parameters[0].ci95_hi},
-          ref, join(g.flags), note);
+          ref, join(g.caveats), note);
     }
     std::mt19937_64 rng(1);
     const McmcPosterior r = sample_posterior(m, EnsembleOptions{}, rng);
     row(out, name.c_str(), "mcmc", {r.parameters[0].ci95_lo, r.parameters[0].ci95_hi}, ref,
-        join(r.parameters[0].flags), mcmc_note(r));
+        join(r.parameters[0].caveats), mcmc_note(r));
     const LaplaceFit f = laplace_fit(m);
     row(out, name.c_str(), "lsq", {f.parameters[0].ci95_lo, f.parameters[0].ci95_hi}, ref,
-        join(f.parameters[0].flags), lsq_note(f));
+        join(f.parameters[0].caveats), lsq_note(f));
   }
   std::fclose(out);
   return 0;

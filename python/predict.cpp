@@ -128,7 +128,7 @@ void run_chunk(Chunk& c, const std::vector<const double*>& inputs,
         note_warnings(c, pc.warnings);
       } else {
         p = model::predict_prepared(pc, setup);
-        note_warnings(c, p.warnings);
+        note_warnings(c, p.caveats.warnings);
       }
       const double nums[] = {p.froude, p.z_stop_m, p.t_stop_s, p.t_stop_vstar_s, p.z_stop_over_d,
                              p.t_stop_scaled, p.a_peak_mps2, p.z_h_m, pc.derived.diameter_m,

@@ -27,6 +27,7 @@ regolith_test(cli_tests
   cli/predict_constants_test.cpp
   cli/calibrate_command_test.cpp
   cli/csv_test.cpp
+  cli/caveats_output_test.cpp
   cli/sensitivity_command_test.cpp)
 target_compile_definitions(cli_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 regolith_test(inversion_tests
@@ -69,8 +70,9 @@ add_executable(synthetic_trace telemetry/synthetic_trace_main.cpp)
 target_link_libraries(synthetic_trace PRIVATE regolith_model)
 target_include_directories(synthetic_trace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
-# The utility layer (file input, output transaction) links nothing but itself.
+# The utility layer (caveats, file input, output transaction) links nothing but itself.
 add_executable(util_tests
+  util/caveats_test.cpp
   util/input_file_test.cpp
   util/output_transaction_test.cpp)
 target_link_libraries(util_tests PRIVATE regolith_util GTest::gtest_main)

@@ -15,6 +15,7 @@
 #include <optional>
 #include <sstream>
 
+#include "regolith/cli/caveats_output.h"
 #include "regolith/cli/dem_telemetry.h"
 #include "regolith/cli/errors.h"
 #include "regolith/util/output_transaction.h"
@@ -519,8 +520,7 @@ Json impact_json(const dem::ImpactResult& r, const DemTraceMeasurement& m, const
   j["scene"] = bed.scene.name;
   j["method"] = "embedded DEM (Hertz-Mindlin, rolling resistance; end: v* < 1e-2 after the speed peak)";
   j["extraction"] = m.extraction;
-  j["flags"] = m.flags;
-  j["messages"] = m.messages;
+  put_caveats(j, m.caveats, /*with_warnings=*/false);
   return j;
 }
 
@@ -680,7 +680,7 @@ int report_impact(const po::variables_map& vm, const dem::ImpactResult& r, const
     j["engine"] = "liggghts";
   }
   print_report(j, fmt, {"messages"}, out);   // the messages go to stderr below
-  for (const std::string& line : m.messages) err << "warning: " << line << '\n';
+  for (const std::string& line : m.caveats.messages()) err << "warning: " << line << '\n';
   if (r.status == "interrupted") {
     err << "regolith dem impact: interrupted at t = " << rounded_number(r.checkpoint.time_s, 4)
         << " s; trace and checkpoint " << checkpoint << " hold the state there"
@@ -814,12 +814,11 @@ int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
         row += ',';
         if (v) append_exact_number(row, *v);
       }
-      std::string flags;
-      for (const std::string& f : m.flags) flags += (flags.empty() ? "" : ";") + f;
+      const std::string flags = m.caveats.joined_flags(";");
       row += "," + r.status + "," + std::to_string(o.seed) + "," + std::to_string(bed.beads.size()) +
              ",embedded DEM scene " + sc.scene.name + "," + csv_field(flags) + "," + csv_field(m.extraction) + "\n";
       csv += row;
-      for (const std::string& line : m.messages)
+      for (const std::string& line : m.caveats.messages())
         err << "warning: g " << rounded_number(g, 4) << ", Fr " << rounded_number(frs[i], 4) << ": " << line << '\n';
     }
     if (g_interrupt.load()) break;

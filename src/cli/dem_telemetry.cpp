@@ -29,13 +29,13 @@ DemTraceMeasurement measure_dem_trace(const dem::ImpactResult& r, const std::str
     d.z_stop_m = m.z_stop_m;
     d.t_stop_s = m.t_stop_s;
     d.a_peak_mps2 = m.a_peak_mps2;
-    d.flags = m.flags;
-    d.messages = m.messages;
+    d.caveats = m.caveats;
     d.extraction = what + "; z_stop, t_stop: " + m.end_method + "; onset: " + m.onset_method +
                    "; a_peak: largest deceleration, " + m.filter_method;
   } catch (const telemetry::TraceError& e) {
-    d.flags = {"unmeasured"};
-    d.messages = {std::string("unmeasured: the telemetry layer rejects the trace: ") + e.what()};
+    d.caveats = {};
+    d.caveats.raise(util::Flag::unmeasured,
+                    std::string("the telemetry layer rejects the trace: ") + e.what());
     d.extraction = what + "; not measured";
   }
   return d;

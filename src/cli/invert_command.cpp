@@ -108,11 +108,7 @@ inversion::SitePosterior from_parameters(const inversion::SiteProblem& site,
         parameter_summary(p, phi ? site.friction_angle_prior : site.bulk_density_prior));
     post.method = p.method;
     post.nuisance = p.nuisance;
-    for (std::size_t k = 0; k < p.flags.size(); ++k) {
-      if (std::find(post.flags.begin(), post.flags.end(), p.flags[k]) == post.flags.end())
-        post.flags.push_back(p.flags[k]);
-    }
-    for (const auto& m : p.messages) post.messages.push_back(m);
+    post.caveats.merge(p.caveats);
   }
   return post;
 }
@@ -275,11 +271,11 @@ inversion::SitePosterior solve(const inversion::SiteProblem& site, const Setting
 inversion::SitePosterior solve_checked(const inversion::SiteProblem& site, const Settings& s) {
   inversion::SitePosterior post = solve(site, s);
   if (site.solve_for == inversion::FreeSet::both && inversion::observable_count(site) < 2 &&
-      std::find(post.flags.begin(), post.flags.end(), "degenerate") == post.flags.end()) {
-    post.flags.push_back("degenerate");
-    post.messages.push_back("degenerate: one depth cannot separate friction angle from bulk density "
-                            "(MODEL-NOTES \"Sensitivity\"); add a duration or impacts at other "
-                            "Froude numbers");
+      !post.caveats.has(util::Flag::degenerate)) {
+    post.caveats.raise(util::Flag::degenerate,
+                       "one depth cannot separate friction angle from bulk density "
+                       "(MODEL-NOTES \"Sensitivity\"); add a duration or impacts at other "
+                       "Froude numbers");
   }
   return post;
 }

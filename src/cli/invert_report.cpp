@@ -7,6 +7,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "regolith/cli/caveats_output.h"
 #include "regolith/cli/gnuplot.h"
 #include "regolith/inversion/quantiles.h"
 #include "regolith/model/eq12_closed_form.h"
@@ -22,11 +23,6 @@ namespace {
 
 Json number_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
-std::string joined(const std::vector<std::string>& v, const char* sep) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
 
 std::string dashed(std::string s) {
   std::replace(s.begin(), s.end(), '_', '-');
@@ -53,8 +49,7 @@ SitePosterior from_single_impact(const inversion::Problem& p, const inversion::P
   s.method = post.method;
   s.nuisance = post.nuisance;
   s.parameters.push_back(parameter_summary(post, p.prior));
-  s.flags = post.flags;
-  s.messages = post.messages;
+  s.caveats = post.caveats;
   s.min_chi2 = post.min_chi2;
   s.chi2_dof = post.min_chi2 ? 1 : 0;
   s.evaluations = post.evaluations;
@@ -107,7 +102,7 @@ void append_derived(std::string& row, const InvertReport& r) {
   row += ',' + over_impacts(r, [&](const ImpactInputs& in) { return exact(in.froude); });
   row += ',' + over_impacts(r, [](const ImpactInputs& in) { return in.regime; });
   row += ',';
-  append_csv_field(row, joined(r.warnings, "; "));
+  append_csv_field(row, warnings_cell(r.post.caveats));
 }
 
 }  // namespace
@@ -145,17 +140,16 @@ InvertReport make_report(const inversion::SiteProblem& site,
         model::scaled(model::physical_drag(proj, mat, g, site.constants.value));
     in.regime = model::regime_name(model::regime_of(d, in.froude));
     const std::string pre = several ? im.label + ": " : "";
-    for (const auto& w : model::calibration_warnings(proj, mat, in.froude)) r.warnings.push_back(pre + w);
+    for (const auto& w : model::calibration_warnings(proj, mat, in.froude))
+      post.caveats.warnings.push_back(pre + w);
     if (im.area_m2 && in.density_from_sphere)
-      r.warnings.push_back(pre + "an area is given but the projectile density is a sphere's, m / (pi D^3 / 6) = " +
+      post.caveats.warnings.push_back(pre + "an area is given but the projectile density is a sphere's, m / (pi D^3 / 6) = " +
                            rounded_number(in.projectile_density_kgpm3, 4) +
                            " kg/m^3: a lander or a pad is not a sphere: give --projectile-density (column projectile_density)");
     beyond = beyond || in.froude > kTestedFroudeMax;
     r.inputs.push_back(in);
   }
-  if (beyond && std::find(post.flags.begin(), post.flags.end(), "beyond_tested_froude") ==
-                    post.flags.end())
-    post.flags.push_back("beyond_tested_froude");
+  if (beyond) post.caveats.raise(util::Flag::beyond_tested_froude);
   r.post = std::move(post);
   return r;
 }
@@ -177,10 +171,9 @@ Json report_json(const InvertReport& r) {
   }
   j["method"] = post.method;
   j["nuisance"] = post.nuisance;
-  j["flags"] = post.flags;
-  j["messages"] = post.messages;
+  // A bare posterior has no derived inputs and no warnings key.
+  put_caveats(j, post.caveats, /*with_warnings=*/!r.inputs.empty());
   if (!r.inputs.empty()) {
-    j["warnings"] = r.warnings;
     Json d = Json::array();
     for (const auto& in : r.inputs)
       d.push_back({{"impact", in.label},
@@ -209,7 +202,7 @@ Json report_json(const InvertReport& r) {
 void print_report(const InvertReport& r, Format fmt, std::ostream& out) {
   const SitePosterior& post = r.post;
   const bool two = post.parameters.size() == 2;
-  const std::string flags = joined(post.flags, ";");
+  const std::string flags = post.caveats.joined_flags(";");
   switch (fmt) {
     case Format::json: {
       // Text a user passed in (labels) may hold invalid UTF-8: replaced by U+FFFD, so that the
@@ -260,7 +253,7 @@ void print_report(const InvertReport& r, Format fmt, std::ostream& out) {
         rows.push_back({pre + "68 % interval", "[" + m(ps.ci68_lo) + ", " + m(ps.ci68_hi) + "]" + u});
         rows.push_back({pre + "95 % interval", "[" + m(ps.ci95_lo) + ", " + m(ps.ci95_hi) + "]" + u});
       }
-      rows.push_back({"flags", flags.empty() ? "none" : flags});
+      rows.push_back({"flags", flags_cell(post.caveats)});
       if (post.min_chi2)
         rows.push_back({"min chi^2 (" + std::to_string(post.chi2_dof) + " dof)", m(*post.min_chi2)});
       // A diagnostic the method could not define (e.g. R-hat of a chain that never moved) is
@@ -278,8 +271,7 @@ void print_report(const InvertReport& r, Format fmt, std::ostream& out) {
         rows.push_back({pre + "regime (at the median)", in.regime});
       }
       os << render_table({"quantity", "value"}, rows, fmt == Format::markdown);
-      for (const auto& msg : post.messages) os << "note: " << msg << "\n";
-      for (const auto& w : r.warnings) os << "warning: " << w << "\n";
+      os << caveat_notes(post.caveats);
       out << os.str();
       break;
     }
@@ -362,28 +354,16 @@ std::string quoted(const std::string& text) {
 // The caveats printed under a figure: flags, then warnings, one label line each (at most 6, the
 // rest counted), in red and without enhanced-text markup (a '^' or '_' stays as written).
 std::string caveat_labels(const InvertReport& r, double bottom_screen) {
-  std::vector<std::string> lines;
-  if (!r.post.flags.empty()) lines.push_back("flags: " + joined(r.post.flags, ", "));
-  for (const auto& w : r.warnings) lines.push_back("warning: " + w);
-  const std::size_t shown = std::min<std::size_t>(lines.size(), 6);
-  if (lines.size() > shown) {
-    lines[shown - 1] = std::to_string(lines.size() - shown + 1) + " more caveats: see the text output";
-  }
+  const std::vector<std::string> lines = caveat_label_lines(r.post.caveats, 6);
   std::ostringstream sc;
-  for (std::size_t i = 0; i < shown; ++i)
+  for (std::size_t i = 0; i < lines.size(); ++i)
     sc << "set label " << 100 + i << " " << quoted(lines[i]) << " at screen 0.01, screen "
        << bottom_screen - 0.025 * static_cast<double>(i)
        << " left front noenhanced font ',8' tc rgb '#b00000'\n";
   return sc.str();
 }
 
-std::size_t caveat_count(const InvertReport& r) {
-  return std::min<std::size_t>((r.post.flags.empty() ? 0 : 1) + r.warnings.size(), 6);
-}
-
-bool has_flag(const SitePosterior& post, const std::string& f) {
-  return std::find(post.flags.begin(), post.flags.end(), f) != post.flags.end();
-}
+std::size_t caveat_count(const InvertReport& r) { return caveat_label_lines(r.post.caveats, 6).size(); }
 
 }  // namespace
 
@@ -410,7 +390,7 @@ FigureScript figure_script(const InvertReport& r) {
        << ", graph 1 nohead lc rgb 'black' dt 2\n";
     if (caveats) sc << "set bmargin at screen " << 0.1 + caveat_room << "\n" << caveat_labels(r, caveat_room);
     // A posterior against a prior bound: the bound drawn, so that the cut is visible.
-    if (has_flag(post, "at_prior_bound")) {
+    if (post.caveats.has(util::Flag::at_prior_bound)) {
       const double b = std::abs(ps.median - ps.prior.lo) < std::abs(ps.prior.hi - ps.median)
                            ? ps.prior.lo
                            : ps.prior.hi;
@@ -516,7 +496,7 @@ void append_batch_result(std::string& row, const InvertReport& r) {
       append_exact_number(row, x);
     }
   row += "," + r.post.method + ",";
-  append_csv_field(row, joined(r.post.flags, ";"));
+  append_csv_field(row, r.post.caveats.joined_flags(";"));
   append_derived(row, r);
 }
 
@@ -547,8 +527,8 @@ std::vector<std::string> batch_table_cells(const InvertReport& r) {
   c.push_back(over_impacts(r, [&](const ImpactInputs& in) {
     return m(in.projectile_density_kgpm3) + (in.density_from_sphere ? " (sphere)" : "");
   }));
-  c.push_back(r.post.flags.empty() ? "none" : joined(r.post.flags, ";"));
-  c.push_back(joined(r.warnings, "; "));
+  c.push_back(flags_cell(r.post.caveats));
+  c.push_back(warnings_cell(r.post.caveats));
   return c;
 }
 

@@ -61,7 +61,7 @@ void visit_fields(const model::Prediction& p, const DerivedInputs& d, Visitor&& 
   v.num("rho_p", d.projectile_density_kgpm3);
   v.str("rho_p_source", source_name(d.density_derived));
   v.str("method", p.method);
-  v.list("warnings", p.warnings);
+  v.list("warnings", p.caveats.warnings);
 }
 
 struct JsonFields {
@@ -190,8 +190,8 @@ std::string describe(const model::Prediction& p, const DerivedInputs& d, bool ma
   for (auto& r : rows)
     for (auto& cell : r) cell = md_cell(cell, markdown);
   os << render_table({"quantity", "key", "value", "note"}, rows, markdown);
-  if (markdown && !p.warnings.empty()) os << "\n";
-  for (const auto& w : p.warnings) os << (markdown ? "- warning: " : "warning: ") << w << "\n";
+  if (markdown && !p.caveats.warnings.empty()) os << "\n";
+  for (const auto& w : p.caveats.warnings) os << (markdown ? "- warning: " : "warning: ") << w << "\n";
   return os.str();
 }
 
@@ -407,7 +407,7 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
         const FieldNamer name{&t.source, line_number, false};
         const PreparedCase prepared = prepare_case(in, setup, name);
         const model::Prediction p = predict_prepared(prepared, setup);
-        if (!p.warnings.empty()) ++o.rows_with_warnings;
+        if (!p.caveats.warnings.empty()) ++o.rows_with_warnings;
         if (fmt == Format::csv) {
           const std::size_t mark = line.size();
           try {
@@ -441,7 +441,7 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
                           (prepared.derived.density_derived ? " (derived)" : ""),
                       p.method});
           o.table.push_back(std::move(row));
-          for (const auto& w : p.warnings)
+          for (const auto& w : p.caveats.warnings)
             o.table_notes.push_back("line " + std::to_string(line_number) + ": warning: " +
                                     md_cell(w, fmt == Format::markdown));
         }
@@ -672,7 +672,7 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
                        " is out of range: must be an integer in [2, 10000000]");
     const PreparedCase prepared = prepare_case(in, setup, FieldNamer{});
     model::Prediction p = predict_prepared(prepared, setup);
-    p.warnings.insert(p.warnings.end(), unused.begin(), unused.end());
+    p.caveats.warnings.insert(p.caveats.warnings.end(), unused.begin(), unused.end());
 
     if (vm.count("trajectory")) {
       const model::Trajectory tr =
@@ -707,7 +707,7 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
         break;
     }
     outputs.commit();
-    for (const auto& w : p.warnings) err << "regolith predict: warning: " << w << '\n';
+    for (const auto& w : p.caveats.warnings) err << "regolith predict: warning: " << w << '\n';
     out << text;
     return kExitOk;
   } catch (const InputError& e) {

@@ -104,7 +104,7 @@ DrawResult one_draw(const TraceCoverageSetting& s, std::uint64_t seed) {
     r.in68 = truth >= p.ci68_lo && truth <= p.ci68_hi;
     r.in95 = truth >= p.ci95_lo && truth <= p.ci95_hi;
     r.width68 = p.ci68_hi - p.ci68_lo;
-    for (const auto& f : post.flags) r.inconsistent = r.inconsistent || f == "observations_inconsistent";
+    r.inconsistent = post.caveats.has(util::Flag::observations_inconsistent);
   } catch (const telemetry::TraceError&) {
   } catch (const InputError&) {
   } catch (const std::exception& e) {

@@ -10,6 +10,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "regolith/cli/caveats_output.h"
 #include "regolith/cli/errors.h"
 #include "regolith/cli/gnuplot.h"
 #include "regolith/cli/output.h"
@@ -94,12 +95,6 @@ Json method_json(const telemetry::Measurement& m) {
   j["bias"] = m.bias_method;
   j["sigma"] = m.sigma_method;
   return j;
-}
-
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ";" : "") + v[i];
-  return s;
 }
 
 std::string trace_output(const telemetry::Measurement& m, double g, double D, const std::string& source) {
@@ -392,10 +387,10 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
       // The model was tested to Fr 10 (paper Sect. 4.2): beyond, every format says so.
       const double fr = m.v_c_mps / std::sqrt(g * D);
       if (fr > 10.0) {
-        post.flags.push_back("beyond_tested_froude");
-        post.messages.push_back("beyond_tested_froude: Fr = " + rounded_number(fr, 4) +
-                                " is beyond the tested Fr <= 10 of the collision model (paper Sect. 4.2): "
-                                "the interval is an extrapolation");
+        post.caveats.raise(util::Flag::beyond_tested_froude,
+                           "Fr = " + rounded_number(fr, 4) +
+                               " is beyond the tested Fr <= 10 of the collision model (paper "
+                               "Sect. 4.2): the interval is an extrapolation");
       }
     }
 
@@ -412,7 +407,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
           j[r.key] = number_or_null(r.value);
           j[r.key + "_sigma"] = number_or_null(r.sigma);
         }
-        j["flags"] = m.flags;
+        j["flags"] = m.caveats.flag_names();
         j["method"] = method_json(m);
         j["froude"] = froude;
         j["t_arrest"] = number_or_null(m.t_arrest_s);
@@ -421,7 +416,8 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         j["cutoff_hz"] = m.cutoff_hz;
         j["noise_mps2"] = m.noise_mps2;
         j["bias_mps2"] = m.bias_mps2;
-        j["messages"] = m.messages;
+        j["messages"] = m.caveats.messages();
+        j["warnings"] = m.caveats.warnings;
         if (invert) {
           // The inversion's own JSON report (as regolith invert prints it), as one object.
           std::ostringstream inv_out;
@@ -442,8 +438,8 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
           cell(r.key + "_sigma", r.sigma ? exact_number(*r.sigma) : "");
         }
         // The JSON keys in the JSON order, one column each (the method object as one sentence,
-        // the messages `;`-joined).
-        cell("flags", csv_field(joined(m.flags)));
+        // the messages and warnings "; "-joined).
+        cell("flags", csv_field(m.caveats.joined_flags(";")));
         cell("method", csv_field("filter: " + m.filter_method + "; onset: " + m.onset_method + "; v_c: " +
                                  m.v_c_method + "; end: " + m.end_method));
         cell("froude", exact_number(froude));
@@ -453,7 +449,8 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         cell("cutoff_hz", exact_number(m.cutoff_hz));
         cell("noise_mps2", exact_number(m.noise_mps2));
         cell("bias_mps2", exact_number(m.bias_mps2));
-        cell("messages", csv_field(joined(m.messages)));
+        cell("messages", csv_field(messages_cell(m.caveats)));
+        cell("warnings", csv_field(warnings_cell(m.caveats)));
         out << head;
         if (invert) {
           // The inversion's CSV columns (as regolith invert prints them), prefixed.
@@ -481,12 +478,12 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         for (const auto& r : rows_of(m))
           rows.push_back({r.key, r.value ? rounded_number(*r.value, 5) : "not reached",
                           r.sigma ? rounded_number(*r.sigma, 2) : "-", r.unit});
-        rows.push_back({"flags", m.flags.empty() ? "none" : joined(m.flags), "", ""});
+        rows.push_back({"flags", flags_cell(m.caveats), "", ""});
         os << render_table({"quantity", "value", "sigma", "unit"}, rows, md);
         os << "method: filter " << m.filter_method << "; onset " << m.onset_method << "; v_c "
            << m.v_c_method << "; end " << m.end_method << "; bias " << m.bias_method << "\n";
         os << "sigma: " << m.sigma_method << "\n";
-        for (const auto& msg : m.messages) os << "note: " << msg << "\n";
+        os << caveat_notes(m.caveats);
         out << os.str();
         if (invert) {
           out << "\n";

@@ -22,7 +22,7 @@ double correlation(double cov, double sa, double sb) {
 inversion::SiteProblem telemetry_site(const telemetry::Measurement& m, const TelemetryInversionInput& in) {
   if (!m.z_stop_m || !m.t_stop_s)
     throw InputError("--invert needs a depth, and the trace has none (flags: truncated): nothing to invert");
-  if (std::find(m.flags.begin(), m.flags.end(), "rebound") != m.flags.end())
+  if (m.caveats.has(util::Flag::rebound))
     throw InputError("--invert: the trace shows a rebound (flag rebound), and the model describes an "
                      "arrest in the bed: nothing to invert");
   const bool phi = in.target == inversion::Target::friction_angle;

@@ -220,7 +220,7 @@ SitePosterior adaptive_grid_posterior(const JointModel& m, const AdaptiveGridOpt
     throw NoPosterior("no " + name + " in the prior range gives a finite likelihood (no arrest "
                       "everywhere)");
   post.parameters.push_back(parameter_summary(*s, name, unit, prior));
-  flag_1d(*s, prior.lo, prior.hi, name, unit, post.flags, post.messages);
+  flag_1d(*s, prior.lo, prior.hi, name, unit, post.caveats);
   if (opt.grid.curve_points > 0) post.curve = curve_1d(ll, *s, opt.grid.curve_points);
 
   // Reach at the nominal inputs: the prior's ends bound the depth (it falls as x rises).

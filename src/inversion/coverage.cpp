@@ -84,7 +84,7 @@ CoverageResult coverage_check(const CoverageSetting& s, int draws, std::uint64_t
         if (on_draw) on_draw();
         continue;   // counts as not covered: a calibrated method must not do this
       }
-      flagged[i] = std::count(post.flags.begin(), post.flags.end(), "observations_inconsistent") > 0;
+      flagged[i] = post.caveats.has(util::Flag::observations_inconsistent);
       in68[i] = post.ci68_lo <= truth[i] && truth[i] <= post.ci68_hi;
       in95[i] = post.ci95_lo <= truth[i] && truth[i] <= post.ci95_hi;
       if (on_draw) on_draw();

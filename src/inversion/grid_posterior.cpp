@@ -493,14 +493,12 @@ Posterior grid_posterior(const Problem& p, const GridOptions& opt) {
       if (arrests(mid)) b = mid;
       else a = mid;
     }
-    post.flags.push_back("no_arrest_region");
-    post.messages.push_back("no_arrest_region: " + name + " below " + num(b) + " " + unit +
+    post.caveats.raise(util::Flag::no_arrest_region, name + " below " + num(b) + " " + unit +
                             " predicts no arrest (f_o <= m g) at the nominal inputs");
   }
   const double zo = p.obs.depth_m, sz = p.obs.depth_sigma_m;
   if (zo + 3.0 * sz < z_lo || zo - 3.0 * sz > z_hi) {
-    post.flags.push_back("observation_outside_model_range");
-    post.messages.push_back("observation_outside_model_range: depth " + num(zo) + " m is more than 3 sigma outside the depths the prior range reaches, [" +
+    post.caveats.raise(util::Flag::observation_outside_model_range, "depth " + num(zo) + " m is more than 3 sigma outside the depths the prior range reaches, [" +
                             num(z_lo) + ", " + (std::isfinite(z_hi) ? num(z_hi) : "inf") +
                             "] m (nominal inputs)");
   }
@@ -587,16 +585,15 @@ Posterior grid_posterior(const Problem& p, const GridOptions& opt) {
   post.support_hi = s->support_hi;
   const double map = s->map;
 
-  flag_1d(*s, lo, hi, "", unit, post.flags, post.messages);
+  flag_1d(*s, lo, hi, "", unit, post.caveats);
   // Capped searches far in the tails are normal (measured: 0.1 % of them on a 1e-6 m depth
   // sigma) and move nothing; one in a call where the posterior is above e^-10 of its peak (the
   // mass that sets the quantiles) makes the posterior approximate.
   const long near_peak = std::count_if(like.capped_call_values().begin(), like.capped_call_values().end(),
                                        [&](double l) { return l > s->log_max - 10.0; });
   if (near_peak > 0) {
-    post.flags.push_back("nuisance_search_capped");
-    post.messages.push_back(
-        "nuisance_search_capped: " + std::to_string(like.capped_searches()) + " of " +
+    post.caveats.raise(util::Flag::nuisance_search_capped,
+        std::to_string(like.capped_searches()) + " of " +
         std::to_string(like.searches()) + " adaptive searches for the nuisance's mode stopped " +
         "at their budget of " + std::to_string(Likelihood::kModeSearchBudget) +
         " model evaluations, in " + std::to_string(near_peak) + " likelihood calls where the "
@@ -608,8 +605,7 @@ Posterior grid_posterior(const Problem& p, const GridOptions& opt) {
     const double chi2 = profile_chi2(p, map);
     post.min_chi2 = chi2;
     if (chi2 > kChi2Dof1P001) {
-      post.flags.push_back("observations_inconsistent");
-      post.messages.push_back("observations_inconsistent: depth and duration cannot be fitted "
+      post.caveats.raise(util::Flag::observations_inconsistent, "depth and duration cannot be fitted "
                               "together (min chi^2 = " + num(chi2) + " > " + num(kChi2Dof1P001) +
                               ", 1 degree of freedom, p < 0.001)");
     }

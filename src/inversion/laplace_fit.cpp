@@ -173,11 +173,6 @@ std::string number(double v) {
   return s.str();
 }
 
-void add_flag(Posterior& p, const std::string& flag, const std::string& message) {
-  if (std::find(p.flags.begin(), p.flags.end(), flag) == p.flags.end()) p.flags.push_back(flag);
-  if (!message.empty()) p.messages.push_back(message);
-}
-
 }  // namespace
 
 std::string validate(const LaplaceOptions& o) {
@@ -251,10 +246,10 @@ LaplaceFit laplace_fit(const JointModel& m, const LaplaceOptions& opt) {
     out.sd.push_back(sd);
     const double tiny = 1e-9 * (hi - lo);
     if (x0 - lo <= tiny || hi - x0 <= tiny)
-      add_flag(p, "at_prior_bound",
+      p.caveats.raise(util::Flag::at_prior_bound,
                "the MAP is on the prior bound " + number(x0 - lo <= tiny ? lo : hi));
     if (out.rank_deficient) {
-      add_flag(p, "rank_deficient",
+      p.caveats.raise(util::Flag::rank_deficient,
                "J^T J at the MAP has condition number " + number(out.condition_number) + " > " +
                    number(opt.rank_condition_limit) +
                    ": the data do not fix the free parameters jointly (a flat direction); the band "
@@ -268,7 +263,7 @@ LaplaceFit laplace_fit(const JointModel& m, const LaplaceOptions& opt) {
     }
     const double b95_lo = x0 - kZ95 * sd, b95_hi = x0 + kZ95 * sd;
     if (b95_lo < lo || b95_hi > hi)
-      add_flag(p, "at_prior_bound",
+      p.caveats.raise(util::Flag::at_prior_bound,
                "the Gaussian 95 % band [" + number(b95_lo) + ", " + number(b95_hi) +
                    "] crosses the prior bound " + number(b95_lo < lo ? lo : hi) + " (clipped)");
     p.ci68_lo = std::max(lo, x0 - sd);
@@ -277,7 +272,8 @@ LaplaceFit laplace_fit(const JointModel& m, const LaplaceOptions& opt) {
     p.ci95_hi = std::min(hi, b95_hi);
     p.support_lo = p.ci95_lo;
     p.support_hi = p.ci95_hi;
-    if (2.0 * sd > 0.5 * (hi - lo)) add_flag(p, "unconstrained", "");
+    // Judged on the unclipped band, the Gaussian's own 68 % interval.
+    flag_interval(x0 - sd, x0 + sd, lo, hi, target_name(p.target), p.caveats);
 
     // Profile drops at -2, -1, +1, +2 sd, each started at the Gaussian's conditional mode.
     const double steps[4] = {-2.0, -1.0, 1.0, 2.0};
@@ -305,7 +301,7 @@ LaplaceFit laplace_fit(const JointModel& m, const LaplaceOptions& opt) {
     }
     if (off) {
       out.gaussian_band_unreliable = true;
-      add_flag(p, "gaussian_band_unreliable",
+      p.caveats.raise(util::Flag::gaussian_band_unreliable,
                "the profile log density drops by " + detail +
                    " where a Gaussian drops by 2, 0.5, 0.5, 2: the posterior is not near-Gaussian "
                    "and the Laplace band is not its credible interval");

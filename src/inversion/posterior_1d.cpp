@@ -371,25 +371,27 @@ std::vector<PosteriorSample> curve_1d(const LogLikelihood1d& ll, const Summary1d
   return out;
 }
 
+void flag_interval(double lo68, double hi68, double lo, double hi, const std::string& name,
+                   util::Caveats& caveats) {
+  if (hi68 - lo68 > 0.5 * (hi - lo))
+    caveats.raise(util::Flag::unconstrained,
+                  "the 68 % interval spans more than half the prior range; the data barely "
+                  "constrain " + (name.empty() ? std::string("it") : name));
+}
+
 void flag_1d(const Summary1d& s, double lo, double hi, const std::string& name,
-             const std::string& unit, std::vector<std::string>& flags,
-             std::vector<std::string>& messages) {
+             const std::string& unit, util::Caveats& caveats) {
   const double W = hi - lo;
   auto num = [](double v) { return model::message_number(v); };
-  if (s.ci68_hi - s.ci68_lo > 0.5 * W) {
-    flags.push_back("unconstrained");
-    messages.push_back("unconstrained: the 68 % interval spans more than half the prior "
-                       "range; the data barely constrain " + name);
-  }
+  flag_interval(s.ci68_lo, s.ci68_hi, lo, hi, name, caveats);
   const double map = s.map, lmax = s.log_max;
   const bool map_at_bound = map <= lo + 1e-9 * W || map >= hi - 1e-9 * W;
   if (map_at_bound || s.log_at_lo > lmax - 2.0 || s.log_at_hi > lmax - 2.0) {
-    flags.push_back("at_prior_bound");
     const bool lower = map_at_bound ? map <= lo + 1e-9 * W : s.log_at_lo > s.log_at_hi;
-    messages.push_back(std::string("at_prior_bound: ") +
-                       (map_at_bound ? "the MAP is at" : "the posterior is cut by") + " the " +
-                       (lower ? "lower" : "upper") + " prior bound " + num(lower ? lo : hi) +
-                       " " + unit + (name.empty() ? "" : " (" + name + ")"));
+    caveats.raise(util::Flag::at_prior_bound,
+                  std::string(map_at_bound ? "the MAP is at" : "the posterior is cut by") +
+                      " the " + (lower ? "lower" : "upper") + " prior bound " +
+                      num(lower ? lo : hi) + " " + unit + (name.empty() ? "" : " (" + name + ")"));
   }
 }
 

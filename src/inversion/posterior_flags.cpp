@@ -26,22 +26,18 @@ void flag_model_reach(const JointModel& m, const SiteProblem& p,
     const auto& obs = p.impacts[i].obs;
     if (obs.depth_m + 3.0 * obs.depth_sigma_m < z_min ||
         obs.depth_m - 3.0 * obs.depth_sigma_m > z_max) {
-      if (std::find(post.flags.begin(), post.flags.end(), "observation_outside_model_range") ==
-          post.flags.end())
-        post.flags.push_back("observation_outside_model_range");
-      post.messages.push_back("observation_outside_model_range: " + p.impacts[i].label +
-                              ": depth " + num(obs.depth_m) +
-                              " m is more than 3 sigma outside the depths the prior range "
-                              "reaches, [" + num(z_min) + ", " +
-                              (std::isfinite(z_max) ? num(z_max) : "inf") + "] m (nominal inputs)");
+      post.caveats.raise(util::Flag::observation_outside_model_range,
+                         p.impacts[i].label + ": depth " + num(obs.depth_m) +
+                             " m is more than 3 sigma outside the depths the prior range "
+                             "reaches, [" + num(z_min) + ", " +
+                             (std::isfinite(z_max) ? num(z_max) : "inf") + "] m (nominal inputs)");
     }
   }
   if (no_arrest) {
-    post.flags.push_back("no_arrest_region");
-    post.messages.push_back(std::string("no_arrest_region: part of the prior range predicts no "
-                                        "arrest (f_o <= m g)") +
-                            (p.impacts.size() > 1 ? " for at least one impact" : "") +
-                            " at the nominal inputs");
+    post.caveats.raise(util::Flag::no_arrest_region,
+                       std::string("part of the prior range predicts no arrest (f_o <= m g)") +
+                           (p.impacts.size() > 1 ? " for at least one impact" : "") +
+                           " at the nominal inputs");
   }
 }
 
@@ -52,11 +48,11 @@ void flag_inconsistency(double least_chi2, int dof, SitePosterior& post) {
   const boost::math::chi_squared dist(dof);
   const double crit = boost::math::quantile(boost::math::complement(dist, 0.001));
   if (least_chi2 > crit) {
-    post.flags.push_back("observations_inconsistent");
-    post.messages.push_back("observations_inconsistent: the observations cannot be fitted together "
-                            "(min chi^2 = " + model::message_number(least_chi2) + " > " +
-                            model::message_number(crit) + ", " + std::to_string(dof) +
-                            " degrees of freedom, p < 0.001)");
+    post.caveats.raise(util::Flag::observations_inconsistent,
+                       "the observations cannot be fitted together (min chi^2 = " +
+                           model::message_number(least_chi2) + " > " +
+                           model::message_number(crit) + ", " + std::to_string(dof) +
+                           " degrees of freedom, p < 0.001)");
   }
 }
 

@@ -151,8 +151,7 @@ McmcPosterior sample_posterior(const JointModel& m, const EnsembleOptions& opt,
     p.evaluations = ch.evaluations;
     const std::string param = target_name(p.target);
     if (ch.chain_too_short) {
-      p.flags.push_back("chain_too_short");
-      p.messages.push_back("chain_too_short: " + param + ": " + ch.message);
+      p.caveats.raise(util::Flag::chain_too_short, param + ": " + ch.message);
     }
     std::vector<double> v(count);
     for (std::size_t i = 0; i < count; ++i) v[i] = ch.samples[i * ch.dimension + k];
@@ -162,21 +161,15 @@ McmcPosterior sample_posterior(const JointModel& m, const EnsembleOptions& opt,
       double ratio = 0.0;
       const double bound = side == 0 ? co.lo : co.hi;
       if (piles_at(v, c.min, c.max, bound, side == 0, bin, ratio)) {
-        if (std::find(p.flags.begin(), p.flags.end(), "at_prior_bound") == p.flags.end())
-          p.flags.push_back("at_prior_bound");
         std::ostringstream msg;
-        msg << "at_prior_bound: " << param << ": the sampled density at the "
+        msg << param << ": the sampled density at the "
             << (side == 0 ? "lower" : "upper") << " prior bound " << model::message_number(bound)
             << " " << target_unit(p.target) << " is " << model::message_number(ratio, 3)
             << " of its peak (> e^-2): the bound cuts the posterior";
-        p.messages.push_back(msg.str());
+        p.caveats.raise(util::Flag::at_prior_bound, msg.str());
       }
     }
-    if (c.ci68_hi - c.ci68_lo > 0.5 * (co.hi - co.lo)) {
-      p.flags.push_back("unconstrained");
-      p.messages.push_back("unconstrained: " + param + ": the 68 % interval spans more than half "
-                           "the prior range; the data barely constrain it");
-    }
+    flag_interval(c.ci68_lo, c.ci68_hi, co.lo, co.hi, param, p.caveats);
     out.parameters.push_back(p);
   }
   return out;

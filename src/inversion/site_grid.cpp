@@ -373,7 +373,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
       throw NoPosterior("no " + names[0] + " in the prior range gives a finite likelihood (no "
                         "arrest everywhere)");
     post.parameters.push_back(parameter_summary(*s, names[0], units[0], priors[0]));
-    flag_1d(*s, priors[0].lo, priors[0].hi, names[0], units[0], post.flags, post.messages);
+    flag_1d(*s, priors[0].lo, priors[0].hi, names[0], units[0], post.caveats);
     if (opt.grid.curve_points > 0) post.curve = curve_1d(ll, *s, opt.grid.curve_points);
   } else {
     // Zooming coarse passes: the box where log L is within tail_log_drop of its maximum, shrunk
@@ -525,7 +525,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
       ParameterSummary ps = parameter_summary(*s, names[k], units[k], priors[k]);
       ps.map = xmap[k];   // the joint MAP, not the marginal's
       post.parameters.push_back(ps);
-      flag_1d(*s, priors[k].lo, priors[k].hi, names[k], units[k], post.flags, post.messages);
+      flag_1d(*s, priors[k].lo, priors[k].hi, names[k], units[k], post.caveats);
     }
     advance(stages);
     // One depth cannot separate the pair (MODEL-NOTES "Sensitivity"); nor can observables whose
@@ -564,13 +564,13 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
     const double e_hi = tr / 2 + disc, e_lo = std::max(0.0, tr / 2 - disc);
     if (n_obs < 2 || !(e_lo > 1e-10 * e_hi)) {
-      post.flags.push_back("degenerate");
-      post.messages.push_back(
+      post.caveats.raise(
+          util::Flag::degenerate,
           n_obs < 2
-              ? "degenerate: one depth cannot separate friction angle from bulk density (they enter "
+              ? "one depth cannot separate friction angle from bulk density (they enter "
                 "through mu sqrt(rho_g / rho_p) and mu rho_g / rho_p); the 2-D posterior is a ridge "
                 "bounded only by the prior. Add a duration or impacts at other Froude numbers"
-              : "degenerate: the observables' sensitivities to friction angle and bulk density "
+              : "the observables' sensitivities to friction angle and bulk density "
                 "are parallel at the MAP; the pair is not separated (a ridge bounded by the prior)");
     }
   }
@@ -595,11 +595,6 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     chi2 = least_chi2(m, start);
   }
   flag_inconsistency(chi2, dof, post);
-  // One flag per kind (each marginal may raise the same one; its messages say which).
-  std::vector<std::string> unique;
-  for (const auto& f : post.flags)
-    if (std::find(unique.begin(), unique.end(), f) == unique.end()) unique.push_back(f);
-  post.flags = unique;
   post.evaluations = m.evaluations() - evals_before;
   return post;
 }

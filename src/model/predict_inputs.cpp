@@ -216,9 +216,9 @@ Prediction predict_prepared(const PreparedCase& c, const PredictSetup& setup) {
   Prediction p = c.eq12 ? predict_eq12(*c.eq12, c.froude, setup.options)
                                : predict_law(*c.law, c.context, c.froude, setup.options);
   p.path = c.path;
-  for (const auto& w : c.warnings) p.warnings.push_back(w);
+  for (const auto& w : c.warnings) p.caveats.warnings.push_back(w);
   for (auto& w : calibration_warnings(c.context.projectile, c.context.material, c.froude))
-    p.warnings.push_back(w);
+    p.caveats.warnings.push_back(w);
   return p;
 }
 

@@ -55,7 +55,7 @@ void fill_from_ode(Prediction& p, const Accel& accel, const FMI& fmi, double v0,
     p.z_stop_m = p.t_stop_s = p.t_stop_vstar_s = 0.0;
     p.a_peak_mps2 = -accel(0.0, 0.0) * u.accel_mps2;
     p.z_h_m = 0.0;
-    p.warnings.push_back("released at rest where friction already holds the weight: no motion");
+    p.caveats.warnings.push_back("released at rest where friction already holds the weight: no motion");
     return;
   }
   if (r.status == Termination::stopped && never_arrests) {
@@ -65,7 +65,7 @@ void fill_from_ode(Prediction& p, const Accel& accel, const FMI& fmi, double v0,
     p.z_stop_m = p.t_stop_s = p.t_stop_vstar_s = kInf;
     p.a_peak_mps2 = std::max(r.peak_deceleration, 0.0) * u.accel_mps2;
     p.z_h_m = fmi(0.0, v0) >= 0.0 ? 0.0 : r.watch_z[2] * u.length_m;
-    p.warnings.push_back("the law's no-arrest condition holds; the integrator's apparent stop at " +
+    p.caveats.warnings.push_back("the law's no-arrest condition holds; the integrator's apparent stop at " +
                          num(r.z_end) + " D is the asymptote");
     return;
   }
@@ -77,7 +77,7 @@ void fill_from_ode(Prediction& p, const Accel& accel, const FMI& fmi, double v0,
     p.z_stop_m = p.t_stop_s = p.t_stop_vstar_s = kInf;
     p.a_peak_mps2 = std::max(r.peak_deceleration, 0.0) * u.accel_mps2;
     p.z_h_m = fmi(0.0, v0) >= 0.0 ? 0.0 : r.watch_z[2] * u.length_m;
-    p.warnings.push_back("no arrest within " + num(r.z_end) + " D (ODE " +
+    p.caveats.warnings.push_back("no arrest within " + num(r.z_end) + " D (ODE " +
                          integrate::termination_name(r.status) + ")");
     return;
   }
@@ -127,11 +127,11 @@ Prediction predict_eq12(const Eq12Drag& d, double froude, const PredictOptions& 
   // No arrest at this F means no arrest at any Fr: there is no transition to report.
   if (regime != Regime::no_arrest) p.fr_transition = fr_transition(s);
   if (p.fr_transition && std::isinf(*p.fr_transition))
-    p.warnings.push_back("fr_transition = 10^" + num(log10_fr_transition(s)) +
+    p.caveats.warnings.push_back("fr_transition = 10^" + num(log10_fr_transition(s)) +
                          " exceeds the double range");
   p.regime = regime_name(regime);
   if (regime == Regime::no_arrest)
-    p.warnings.push_back("f_o <= m g: saturated friction never exceeds the weight, the projectile "
+    p.caveats.warnings.push_back("f_o <= m g: saturated friction never exceeds the weight, the projectile "
                          "does not stop (terminal speed " +
                          num(std::sqrt((1.0 - s.F) / s.H) * u.speed_mps) + " m/s)");
 

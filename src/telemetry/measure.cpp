@@ -583,8 +583,7 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
       // u + C under the error model; beyond 5 sigma the two speeds disagree (a wrong --velocity, a
       // unit slip, a trace that does not begin at release).
       if (den > 0.0 && std::abs(r) > 5.0 * std::sqrt(den)) {
-        m.flags.push_back("speed_inconsistent");
-        m.messages.push_back("speed_inconsistent: the " +
+        m.caveats.raise(util::Flag::speed_inconsistent, "the " +
                              std::string(opt.released_at_start ? "free-fall speed " : "given speed ") +
                              message_number(v0, 4) + " m/s and the deceleration integrated to the arrest (" +
                              message_number(v0 - r, 4) + " m/s) differ by " + message_number(std::abs(r) / std::sqrt(den), 3) +
@@ -696,7 +695,6 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
     for (std::size_t i = i0; i < n; ++i) peak = std::max(peak, -(af[i] - b));
     m.a_peak_mps2 = peak;
     if (end == End::flight) {
-      m.flags.push_back("rebound");
       // Deepest point: the first v = 0 after the speed peak; duration to v* < threshold there.
       std::size_t ip = i0;
       for (std::size_t i = i0; i < n; ++i)
@@ -726,12 +724,11 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
       m.t_stop_s = ts - t0;
       m.t_stop_sigma_s = std::sqrt(var_v / (decel * decel) + sigma_t0 * sigma_t0 + dt * dt / 12.0);
       m.end_method = "rebound: depth at the first v = 0 (deepest point), duration to v* < threshold before it";
-      m.messages.push_back("rebound: the projectile moves back up (up to " + message_number(-vmin, 3) +
-                           " m/s) and the trace ends in free flight; z_stop is the deepest point");
+      m.caveats.raise(util::Flag::rebound, "the projectile moves back up (up to " + message_number(-vmin, 3) +
+                                               " m/s) and the trace ends in free flight; z_stop is the deepest point");
     } else {
-      m.flags.push_back("truncated");
       m.end_method = "none: the trace ends before the projectile stops";
-      m.messages.push_back("truncated: the trace ends at t = " + message_number(t.back()) +
+      m.caveats.raise(util::Flag::truncated, "the trace ends at t = " + message_number(t.back()) +
                            " s still decelerating (" + message_number(-(tail - b), 3) +
                            " m/s^2) at v = " + message_number(v.back(), 3) + " m/s, z = " +
                            message_number(z.back(), 4) + " m: z_stop and t_stop exceed these and are not reported "
@@ -745,7 +742,7 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
   // speed peak; depth: the last row when the file ends at v = 0 (predict), else z there (a DEM
   // run stops at that criterion while the projectile may still creep).
   if (tr.own_format && tr.v_mps.size() == n && tr.z_m.size() == n &&
-      std::find(m.flags.begin(), m.flags.end(), "rebound") == m.flags.end()) {
+      !m.caveats.has(util::Flag::rebound)) {
     std::size_t ip = i0;
     for (std::size_t i = i0; i < n; ++i)
       if (tr.v_mps[i] > tr.v_mps[ip]) ip = i;
@@ -771,10 +768,7 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
       m.z_stop_sigma_m = ends_at_rest ? std::abs(tr.z_m[n - 1] - tr.z_m[n - 2]) / 3.0
                                       : std::abs(tr.z_m[k] - tr.z_m[k - 1]) / 3.0;
       // Ending at the criterion is the end of the collision, even while still decelerating.
-      m.flags.erase(std::remove(m.flags.begin(), m.flags.end(), "truncated"), m.flags.end());
-      m.messages.erase(std::remove_if(m.messages.begin(), m.messages.end(),
-                                      [](const std::string& x) { return x.rfind("truncated:", 0) == 0; }),
-                       m.messages.end());
+      m.caveats.lower(util::Flag::truncated);
       m.end_method = std::string("trace v1 file: its own v column, first v* < ") +
                      message_number(opt.vstar_threshold, 3) + " after the speed peak; depth from its z column " +
                      (ends_at_rest ? "at the last row (v = 0)" : "at that instant");
@@ -782,8 +776,7 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
   }
 
   if (tr.clipped_runs > 0) {
-    m.flags.push_back("clipped");
-    m.messages.push_back("clipped: " + std::to_string(tr.clipped_runs) +
+    m.caveats.raise(util::Flag::clipped, std::to_string(tr.clipped_runs) +
                          " runs of 3 or more equal samples at the column's extreme (saturated "
                          "sensor): a_peak is a lower bound");
   }
@@ -801,8 +794,7 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
     }
     const double ratio = std::hypot(l1, l2) / std::max(m.v_c_mps, 1e-300);
     if (ratio > opt.oblique_tan) {
-      m.flags.push_back("oblique");
-      m.messages.push_back("oblique: the lateral axes take up " + message_number(ratio, 3) +
+      m.caveats.raise(util::Flag::oblique, "the lateral axes take up " + message_number(ratio, 3) +
                            " of the vertical speed change over the collision (impact about " +
                            message_number(std::atan(ratio) * 180.0 / 3.14159265358979323846, 3) +
                            " deg off the axis; the vertical model applies to normal impacts)");
@@ -811,18 +803,16 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
   // Depths no continuum model of this kind was tested at, or implausible for the stated diameter
   // (a diameter in cm or mm given as m): named flags, the numbers stand.
   if (m.z_stop_m && *m.z_stop_m > 10.0 * D) {
-    m.flags.push_back("beyond_10_diameters");
-    m.messages.push_back("beyond_10_diameters: z_stop = " + message_number(*m.z_stop_m, 4) + " m is " +
+    m.caveats.raise(util::Flag::beyond_10_diameters, "z_stop = " + message_number(*m.z_stop_m, 4) + " m is " +
                          message_number(*m.z_stop_m / D, 3) + " diameters deep (--diameter " + message_number(D) +
                          " m): beyond 10 D the collision model is untested; check --diameter (m) and the units");
   } else if (m.z_stop_m && *m.z_stop_m < 0.02 * D && !tr.own_format) {
-    m.flags.push_back("shallow_for_diameter");
-    m.messages.push_back("shallow_for_diameter: z_stop / D = " + message_number(*m.z_stop_m / D, 3) + " and Fr = " +
+    m.caveats.raise(util::Flag::shallow_for_diameter, "z_stop / D = " + message_number(*m.z_stop_m / D, 3) + " and Fr = " +
                          message_number(m.v_c_mps / speed_scale, 3) + " for --diameter " + message_number(D) +
                          " m: implausibly shallow and slow; is the diameter in cm or mm? (--diameter is in m, and "
                          "it sets the filter's cut-off)");
   }
-  for (const auto& s : tr.warnings) m.messages.push_back(s);
+  for (const auto& s : tr.warnings) m.caveats.warnings.push_back(s);
   // Where the joint error model of the pinned integration does not make the numbers (a trace v1
   // file's own columns, a rebound, a truncated trace), the errors are taken as independent.
   if (tr.own_format || !m.t_arrest_s) {

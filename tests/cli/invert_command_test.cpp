@@ -701,8 +701,7 @@ TEST(InvertCommand, FigureCarriesTheFlagsAndDistinctContours) {
   site.impacts.push_back(im);
   const auto one = make_report(site, {false}, inversion::site_grid_posterior(
                                                   inversion::JointModel(site)));
-  ASSERT_NE(std::find(one.post.flags.begin(), one.post.flags.end(), "at_prior_bound"),
-            one.post.flags.end());
+  ASSERT_TRUE(one.post.caveats.has(util::Flag::at_prior_bound));
   const FigureScript f1 = figure_script(one);
   EXPECT_NE(f1.script.find("flags: "), std::string::npos);
   EXPECT_NE(f1.script.find("at_prior_bound"), std::string::npos);

@@ -277,6 +277,33 @@ TEST(TelemetryCommand, BeyondTestedFroudeReachesEveryFormat) {
   std::remove(path.c_str());
 }
 
+// A caveat of the trace reader (--axis norm loses the sign) is a warning of the result in
+// every format, beside the flags and their messages.
+TEST(TelemetryCommand, TheReadersWarningReachesEveryFormat) {
+  auto sp = ryugu_like(0.0);
+  sp.lateral_tan = 0.0;   // three axes, no lateral force: the norm is the vertical axis
+  sp.noise_rel = 0.0;     // noise-free and unbiased, so that the norm rectifies nothing
+  sp.bias_rel = 0.0;
+  const std::string path = temp_path("norm.csv");
+  write(path, telemetry::test::synthesize(sp).csv());
+  for (const char* fmt : {"table", "markdown", "json", "csv"}) {
+    const Outcome r = telemetry({path, "--columns", "time,ax,ay,az", "--axis", "norm", "--time-unit", "s",
+                                 "--accel-unit", "m/s2", "--gravity", "9.81", "--diameter", "0.1", "--signal",
+                                 "specific-force", "--positive", "up", "--format", fmt});
+    ASSERT_EQ(r.rc, 0) << r.err;
+    EXPECT_NE(r.out.find("--axis norm loses the sign"), std::string::npos) << fmt;
+    if (std::string(fmt) == "json") {
+      const auto j = nlohmann::json::parse(r.out);
+      ASSERT_EQ(j["warnings"].size(), 1u);
+      for (const auto& m : j["messages"]) EXPECT_EQ(m.get<std::string>().find("--axis"), std::string::npos);
+    }
+    if (std::string(fmt) == "table") {
+      EXPECT_NE(r.out.find("\nwarning: --axis norm"), std::string::npos);
+    }
+  }
+  std::remove(path.c_str());
+}
+
 // CSV carries every key of the JSON report, in its order (the inversion's as prefixed columns).
 TEST(TelemetryCommand, CsvHasTheJsonKeys) {
   const std::string path = temp_path("keys.csv");

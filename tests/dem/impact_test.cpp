@@ -109,8 +109,8 @@ TEST(Impact, ItsTraceGoesThroughTheTelemetryLayerUnchanged) {
   mo.gravity_mps2 = *tr.gravity_mps2;
   mo.diameter_m = *tr.diameter_m;
   const telemetry::Measurement m = telemetry::measure(tr, mo);
-  ASSERT_TRUE(m.z_stop_m && m.t_stop_s) << m.end_method << " flags " << m.flags.size()
-                                        << (m.messages.empty() ? "" : m.messages[0]);
+  ASSERT_TRUE(m.z_stop_m && m.t_stop_s) << m.end_method << " flags " << m.caveats.flags().size()
+                                        << (m.caveats.messages().empty() ? "" : m.caveats.messages()[0]);
   // The DEM reports the first 0.1 ms sample past v* < 1e-2, telemetry the interpolated crossing:
   // they differ by at most one sample step in time and the depth covered in it.
   const double dt = r.trace[1].t - r.trace[0].t;

@@ -177,7 +177,7 @@ TEST(EnsembleSampler, JointModelAdapterSummarizesTheFreeParameter) {
   EXPECT_EQ(q.method, "mcmc");
   EXPECT_EQ(q.nuisance, "sampled jointly: velocity");
   EXPECT_EQ(q.target, Target::friction_angle);
-  EXPECT_TRUE(q.flags.empty()) << q.flags.size();
+  EXPECT_TRUE(q.caveats.flags().empty()) << q.caveats.joined_flags(",");
   EXPECT_LT(q.ci95_lo, q.ci68_lo);
   EXPECT_LT(q.ci68_lo, q.median);
   EXPECT_LT(q.median, q.ci68_hi);
@@ -193,7 +193,7 @@ TEST(EnsembleSampler, MassPiledAgainstAPriorBoundIsFlagged) {
   const JointModel m(s);
   std::mt19937_64 rng(9);
   const McmcPosterior p = sample_posterior(m, EnsembleOptions{}, rng);
-  const auto& f = p.parameters[0].flags;
+  const auto f = p.parameters[0].caveats.flag_names();
   EXPECT_NE(std::find(f.begin(), f.end(), "at_prior_bound"), f.end());
   EXPECT_LE(p.parameters[0].ci95_hi, 60.0);
 }

@@ -16,7 +16,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 bool has_flag(const Posterior& p, const std::string& f) {
-  return std::find(p.flags.begin(), p.flags.end(), f) != p.flags.end();
+  return p.caveats.has(util::flag_named(f).value());
 }
 
 // The paper's 1 kg, 10 cm sphere.
@@ -73,7 +73,7 @@ TEST(GridPosterior, NoiseFreeFrictionAngleIsRecoveredAcrossGravityAndFroude) {
         EXPECT_NEAR(post.map, phi, 1e-6) << "g " << g << " Fr " << fr;
         EXPECT_LT(post.ci95_lo, post.median);
         EXPECT_GT(post.ci95_hi, post.median);
-        EXPECT_TRUE(post.flags.empty()) << post.flags.front();
+        EXPECT_TRUE(post.caveats.flags().empty()) << post.caveats.joined_flags(",");
       }
     }
   }
@@ -102,7 +102,7 @@ TEST(GridPosterior, NoiseFreeDepthAndDurationRecoverTheAngle) {
       const Posterior post = grid_posterior(p);
       // 1e-6 deg: the noise-free recovery target.
       EXPECT_NEAR(post.median, 33.0, 1e-6) << "g " << g << " Fr " << fr;
-      EXPECT_TRUE(post.flags.empty()) << post.flags.front() << " g " << g << " Fr " << fr;
+      EXPECT_TRUE(post.caveats.flags().empty()) << post.caveats.joined_flags(",") << " g " << g << " Fr " << fr;
       // 1e-3: both observables fit exactly at the truth, up to the duration's ~1e-10 accuracy
       // measured in sigmas of 1e-9.
       EXPECT_LT(*post.min_chi2, 1e-3);
@@ -410,7 +410,7 @@ TEST(GridPosteriorFlags, ObservationOutsideModelRangeGivesTheReachableInterval) 
   EXPECT_NEAR(post.reachable_depth_lo_m, forward_depth(p, 60.0), 1e-15);
   EXPECT_NEAR(post.reachable_depth_hi_m, forward_depth(p, 10.0), 1e-15);
   bool said = false;
-  for (const auto& m : post.messages) said |= m.find("reaches, [") != std::string::npos;
+  for (const auto& m : post.caveats.messages()) said |= m.find("reaches, [") != std::string::npos;
   EXPECT_TRUE(said);
 }
 

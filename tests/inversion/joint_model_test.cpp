@@ -247,7 +247,7 @@ TEST(AdaptiveGrid, TheCurveIsOptionalAndChangesNothingElse) {
   for (auto [x, y] : {std::pair{a.median, b.median}, {a.map, b.map}, {a.ci68_lo, b.ci68_lo},
                       {a.ci68_hi, b.ci68_hi}, {a.ci95_lo, b.ci95_lo}, {a.ci95_hi, b.ci95_hi}})
     EXPECT_EQ(x, y);
-  EXPECT_EQ(with.flags, without.flags);
+  EXPECT_EQ(with.caveats.flag_names(), without.caveats.flag_names());
   EXPECT_LT(2 * without.evaluations, with.evaluations);
 }
 

@@ -11,7 +11,7 @@ namespace regolith::inversion {
 namespace {
 
 bool has(const Posterior& p, const std::string& flag) {
-  return std::find(p.flags.begin(), p.flags.end(), flag) != p.flags.end();
+  return p.caveats.has(util::flag_named(flag).value());
 }
 
 TEST(LaplaceFit, NoiseFreeDepthComesBackAsTheMap) {
@@ -23,7 +23,7 @@ TEST(LaplaceFit, NoiseFreeDepthComesBackAsTheMap) {
     EXPECT_LT(f.sd[0], 1e-6) << truth;
     EXPECT_LT(f.min_chi2, 1e-6) << truth;   // the observation is exactly reachable
     EXPECT_EQ(f.parameters[0].method, "lsq");
-    EXPECT_TRUE(f.parameters[0].flags.empty()) << truth;
+    EXPECT_TRUE(f.parameters[0].caveats.flags().empty()) << truth;
   }
 }
 
@@ -49,8 +49,8 @@ TEST(LaplaceFit, SkewedPosteriorIsFlagged) {
   EXPECT_TRUE(has(p, "gaussian_band_unreliable"));
   EXPECT_FALSE(has(p, "at_prior_bound"));
   EXPECT_TRUE(f.gaussian_band_unreliable);
-  ASSERT_FALSE(p.messages.empty());
-  EXPECT_NE(p.messages[0].find("not near-Gaussian"), std::string::npos);
+  ASSERT_FALSE(p.caveats.messages().empty());
+  EXPECT_NE(p.caveats.messages()[0].find("not near-Gaussian"), std::string::npos);
   // The skew is toward small angles: the profile falls faster below the MAP than above.
   EXPECT_GT(f.profile_drop[0][0], f.profile_drop[0][3]);
 }
@@ -75,8 +75,8 @@ TEST(LaplaceFit, BothFreeWithOneDepthIsRankDeficient) {
   EXPECT_GT(f.condition_number, 1e12);
   for (const Posterior& p : f.parameters) {
     EXPECT_TRUE(has(p, "rank_deficient"));
-    ASSERT_FALSE(p.messages.empty());
-    EXPECT_NE(p.messages.back().find("condition number"), std::string::npos);
+    ASSERT_FALSE(p.caveats.messages().empty());
+    EXPECT_NE(p.caveats.messages().back().find("condition number"), std::string::npos);
   }
   // The band is the prior, not Ceres's pseudo-inverse.
   EXPECT_EQ(f.parameters[0].ci95_lo, 10.0);

@@ -58,7 +58,7 @@ TEST(MethodsAgree, GridMcmcAndLsqOnANearGaussianPhobosPosterior) {
   // At this depth sigma (5 mm on 6.5 cm) the posterior is skewed enough that the Laplace band is
   // off by up to 0.25 of the 68 % width: lsq must say so rather than agree.
   const LaplaceFit lsq = laplace_fit(m);
-  const auto& f = lsq.parameters[0].flags;
+  const auto f = lsq.parameters[0].caveats.flag_names();
   EXPECT_NE(std::find(f.begin(), f.end(), "gaussian_band_unreliable"), f.end());
 }
 
@@ -68,7 +68,7 @@ TEST(MethodsAgree, LsqEqualsGridWhereThePosteriorIsNearGaussian) {
   const Posterior grid = grid_posterior(test::grid_problem(s));
   const LaplaceFit lsq = laplace_fit(JointModel(s));
   const Posterior& l = lsq.parameters[0];
-  EXPECT_TRUE(l.flags.empty()) << (l.messages.empty() ? "" : l.messages[0]);
+  EXPECT_TRUE(l.caveats.flags().empty()) << (l.caveats.messages().empty() ? "" : l.caveats.messages()[0]);
   const double width = grid.ci68_hi - grid.ci68_lo;
   const Quantiles qg = of(grid), ql = of(l);
   // The Laplace band's error is first order in the posterior's skewness, measured ~1.5 % of the

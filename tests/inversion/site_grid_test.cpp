@@ -14,7 +14,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 bool has_flag(const SitePosterior& p, const std::string& f) {
-  return std::find(p.flags.begin(), p.flags.end(), f) != p.flags.end();
+  return p.caveats.has(util::flag_named(f).value());
 }
 
 // Observables of the paper's 10 cm sphere of mass `mass` at `speed` on (phi, rho), built from the
@@ -210,7 +210,7 @@ TEST(SiteGrid, FlagsADepthNoPriorValueReachesAndANoArrestRegion) {
   const SitePosterior post = site_grid_posterior(JointModel(s));
   EXPECT_TRUE(has_flag(post, "observation_outside_model_range"));
   bool named = false;
-  for (const auto& m : post.messages) named = named || m.find("impact: depth 0.0005 m") != std::string::npos;
+  for (const auto& m : post.caveats.messages()) named = named || m.find("impact: depth 0.0005 m") != std::string::npos;
   EXPECT_TRUE(named);
   // A 100 kg/m^3 bed under 5 deg does not stop the sphere (f_o < m g).
   SiteProblem light = s;

@@ -72,7 +72,7 @@ TEST(Prediction, NoArrestIsAResultWithInfiniteDepth) {
     EXPECT_EQ(p.regime, "no_arrest");
     EXPECT_TRUE(std::isinf(p.z_stop_m));
     EXPECT_TRUE(std::isinf(p.t_stop_s));
-    EXPECT_FALSE(p.warnings.empty());
+    EXPECT_FALSE(p.caveats.warnings.empty());
   }
 }
 

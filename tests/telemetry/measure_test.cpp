@@ -90,7 +90,7 @@ TEST(Measure, DepthWithinOnePercentAndDurationWithinThreePercentEverywhere) {
           const Measurement m = measure(tr, o);
           SCOPED_TRACE("g " + std::to_string(g) + " case " + std::to_string(k) + " vel " + std::to_string(vel));
           ASSERT_TRUE(m.z_stop_m && m.t_stop_s);
-          EXPECT_TRUE(m.flags.empty());
+          EXPECT_TRUE(m.caveats.flags().empty());
           worst_z = std::max(worst_z, std::abs(*m.z_stop_m / s.z_stop_m - 1.0));
           worst_t = std::max(worst_t, std::abs(*m.t_stop_s / s.t_stop_vstar_s - 1.0));
           sum_z += std::abs(*m.z_stop_m / s.z_stop_m - 1.0);
@@ -175,7 +175,7 @@ TEST(Measure, TruncatedTraceIsFlaggedWithoutDepthOrDuration) {
   auto o = options(sp);
   o.velocity_mps = s.v_c_mps;
   const Measurement m = measure(parse_trace(s.csv(), "x", foreign(sp)), o);
-  EXPECT_EQ(m.flags, std::vector<std::string>{"truncated"});
+  EXPECT_EQ(m.caveats.flag_names(), std::vector<std::string>{"truncated"});
   EXPECT_FALSE(m.z_stop_m);
   EXPECT_FALSE(m.t_stop_s);
   // Without a speed nothing can be measured: an error, not a silent answer.
@@ -194,11 +194,11 @@ TEST(Measure, ClippedAndObliqueTracesAreFlagged) {
   auto o = options(sp);
   o.velocity_mps = s.v_c_mps;
   const Measurement m = measure(parse_trace(s.csv(), "x", ro), o);
-  EXPECT_NE(std::find(m.flags.begin(), m.flags.end(), "clipped"), m.flags.end());
-  EXPECT_NE(std::find(m.flags.begin(), m.flags.end(), "oblique"), m.flags.end());
+  EXPECT_TRUE(m.caveats.has(util::Flag::clipped));
+  EXPECT_TRUE(m.caveats.has(util::Flag::oblique));
   sp.lateral_tan = 0.05;   // 3 deg: not oblique
   const Measurement ok = measure(parse_trace(synthesize(sp).csv(), "x", ro), o);
-  EXPECT_TRUE(ok.flags.empty());
+  EXPECT_TRUE(ok.caveats.flags().empty());
 }
 
 TEST(Measure, ReboundIsFlaggedWithTheDeepestPoint) {
@@ -221,7 +221,7 @@ TEST(Measure, ReboundIsFlaggedWithTheDeepestPoint) {
   o.velocity_mps = vc;
   o.impact_time_s = tc;   // a half-sine contact has no step to detect (docs/telemetry.md)
   const Measurement m = measure(parse_trace(csv, "x", foreign(sp)), o);
-  EXPECT_EQ(m.flags, std::vector<std::string>{"rebound"});
+  EXPECT_EQ(m.caveats.flag_names(), std::vector<std::string>{"rebound"});
   ASSERT_TRUE(m.z_stop_m);
   // 1 %: the trapezoid over 100 samples of a half-sine, and the 6-digit cells.
   EXPECT_NEAR(*m.z_stop_m / z_max, 1.0, 0.01);

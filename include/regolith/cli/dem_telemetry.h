@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "regolith/dem/impact.h"
+#include "regolith/util/caveats.h"
 
 namespace regolith::cli {
 
@@ -17,8 +18,8 @@ struct DemTraceMeasurement {
   // Empty where the telemetry layer reports none: z_stop and t_stop of a `truncated` trace (a run
   // that met its time cap still moving), all three when the trace could not be measured.
   std::optional<double> z_stop_m, t_stop_s, a_peak_mps2;
-  std::vector<std::string> flags;      // telemetry's (truncated, rebound, clipped), or "unmeasured"
-  std::vector<std::string> messages;   // one line per flag, or why the trace was not measured
+  // telemetry's flags (truncated, rebound, clipped) and messages, or `unmeasured` and why
+  util::Caveats caveats;
   std::string extraction;              // the method, from the telemetry layer's own method strings
 };
 

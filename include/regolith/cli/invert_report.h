@@ -45,7 +45,7 @@ struct ImpactInputs {
 struct InvertReport {
   inversion::SitePosterior post;
   std::vector<ImpactInputs> inputs;      // one per impact; empty: not shown (bare posterior)
-  std::vector<std::string> warnings;     // caveats, one line each
+  // The caveats are post.caveats: its flags and messages, and the report's warnings there.
 };
 
 // Fr beyond which the model is extrapolated (paper Sect. 4.3; the same bound predict warns at).

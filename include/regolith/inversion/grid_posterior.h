@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "regolith/model/parameters.h"
+#include "regolith/util/caveats.h"
 
 namespace regolith::inversion {
 
@@ -92,8 +93,7 @@ struct Posterior {
   double ci68_lo = 0.0, ci68_hi = 0.0, ci95_lo = 0.0, ci95_hi = 0.0;   // equal-tailed
   std::string method = "grid";
   std::string nuisance;                      // "none" or "gauss-hermite ..."
-  std::vector<std::string> flags;            // see docs/inversion.md
-  std::vector<std::string> messages;         // one line per flag that has something to say
+  util::Caveats caveats;                     // flags (docs/inversion.md) and their messages
   double reachable_depth_lo_m = 0.0;         // depths the prior range reaches (nominal inputs)
   double reachable_depth_hi_m = 0.0;         // +infinity when part of the prior has no arrest
   std::optional<double> min_chi2;            // with a duration: least chi^2 over x and nuisances

@@ -62,10 +62,14 @@ std::optional<Summary1d> summarize_1d(const LogLikelihood1d& ll, double lo, doub
 // of infinite density when the support is narrower than the doubles resolve.
 std::vector<PosteriorSample> curve_1d(const LogLikelihood1d& ll, const Summary1d& s, int n);
 
-// Flags every one-parameter summary can carry: unconstrained and at_prior_bound, with their
-// messages (`name`, `unit` for the text).
+// Flags every one-parameter summary can carry: unconstrained (flag_interval) and at_prior_bound,
+// with their messages (`name`, `unit` for the text).
 void flag_1d(const Summary1d& s, double lo, double hi, const std::string& name,
-             const std::string& unit, std::vector<std::string>& flags,
-             std::vector<std::string>& messages);
+             const std::string& unit, util::Caveats& caveats);
+
+// unconstrained: a 68 % interval [lo68, hi68] wider than half the prior range [lo, hi]. The one
+// criterion of the grid, the sampler and the Laplace fit; `name` (may be empty) for the message.
+void flag_interval(double lo68, double hi68, double lo, double hi, const std::string& name,
+                   util::Caveats& caveats);
 
 }  // namespace regolith::inversion

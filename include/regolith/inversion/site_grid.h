@@ -34,8 +34,7 @@ struct SitePosterior {
   std::string method = "grid";
   std::string nuisance;                    // the quadrature used, e.g. "gauss-hermite 9 points ..."
   std::vector<ParameterSummary> parameters;   // one per free parameter
-  std::vector<std::string> flags;
-  std::vector<std::string> messages;
+  util::Caveats caveats;                   // flags (docs/inversion.md) and their messages
   std::optional<double> min_chi2;          // least chi^2 over all coordinates (prior terms in)
   int chi2_dof = 0;                        // observables minus free parameters
   long evaluations = 0;

@@ -12,6 +12,7 @@
 #include "regolith/model/drag_law.h"
 #include "regolith/model/eq12_closed_form.h"
 #include "regolith/model/parameters.h"
+#include "regolith/util/caveats.h"
 
 namespace regolith::model {
 
@@ -57,7 +58,7 @@ struct Prediction {
   std::string method;            // "closed" or "ode"
   std::string law;               // "sunday2022" or a Table 1 law name
   std::string path;              // sunday2022: "physical" (alpha, eta, z1') or "fit" (f'_o, h', z'_1)
-  std::vector<std::string> warnings;
+  util::Caveats caveats;         // warnings (a prediction raises no flag: its regime says it)
 };
 
 // Eq. 12 law. `auto` and `closed` use the closed forms; `ode` integrates the same law. The ODE

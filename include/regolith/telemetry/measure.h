@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "regolith/telemetry/trace.h"
+#include "regolith/util/caveats.h"
 
 namespace regolith::telemetry {
 
@@ -45,8 +46,9 @@ struct Measurement {
   double t_impact_s = 0.0, t_impact_sigma_s = 0.0;     // onset, on the trace's clock
   std::optional<double> t_arrest_s;                    // where the deceleration steps to rest
   std::optional<double> t_arrest_sigma_s;              // its 1-sigma (the arrest fit's spread)
-  std::vector<std::string> flags;      // truncated, clipped, rebound, oblique
-  std::vector<std::string> messages;   // one line per flag or warning with something to say
+  // Flags (truncated, rebound, clipped, oblique, speed_inconsistent, beyond_10_diameters,
+  // shallow_for_diameter) with their messages; the trace reader's warnings.
+  util::Caveats caveats;
   // How each number was made.
   std::string filter_method, onset_method, v_c_method, end_method, bias_method, sigma_method;
   double sample_rate_hz = 0.0, cutoff_hz = 0.0;        // cutoff 0 without the filter
