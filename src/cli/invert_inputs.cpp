@@ -6,6 +6,7 @@
 
 #include "regolith/cli/errors.h"
 #include "regolith/cli/output.h"
+#include "regolith/model/input_ranges.h"
 #include "regolith/model/parameters.h"
 
 namespace regolith::cli {
@@ -32,22 +33,30 @@ void require(const std::optional<std::string>& problem) {
 // the largest 1-sigma as a fraction of the value (a Gaussian wider than its mean is mostly
 // truncated away and no longer describes a measurement).
 const std::vector<AcceptedRange>& invert_accepted_ranges() {
-  static const std::vector<AcceptedRange> ranges{
-      {"mass", 1e-9, 1e9, "kg", 1.0},
-      {"diameter", 1e-6, 1e4, "m", 1.0},
-      {"area", 1e-12, 1e8, "m^2", 0.0},
-      {"projectile-density", 1e-2, 1e7, "kg/m^3", 0.0},
-      {"gravity", 1e-7, 1e3, "m/s^2", 1.0},
-      {"velocity", 0.0, 1e4, "m/s", 0.0},
-      {"velocity-sigma", 0.0, 1e4, "m/s", 0.0},
-      {"froude", 0.0, 1e3, "", 0.0},
-      {"depth", 0.0, 1e6, "m", 0.0},
-      {"duration", 0.0, 1e7, "s", 0.0},
-      {"bulk-density", 10.0, 1e5, "kg/m^3", 1.0},
-      {"friction-angle-sigma", 0.0, 45.0, "deg", 0.0},
-      {"alpha", 1e-3, 1e3, "dimensionless", 1.0},
-      {"eta", 1e-3, 1e3, "dimensionless", 1.0},
-      {"z1-ratio", 1e-3, 10.0, "dimensionless", 1.0}};
+  // What the forward model reads is accepted in the model's own ranges (model/input_ranges.h), so
+  // that an impact predict accepts, invert accepts too; the observations and sigmas are invert's.
+  static const std::vector<AcceptedRange> ranges = [] {
+    auto model_range = [](const char* key, const char* unit, double sigma_of_value) {
+      const model::InputRange& r = model::input_range(key);
+      return AcceptedRange{key, r.lo, r.hi, unit, sigma_of_value};
+    };
+    return std::vector<AcceptedRange>{
+        model_range("mass", "kg", 1.0),
+        model_range("diameter", "m", 1.0),
+        model_range("area", "m^2", 0.0),
+        model_range("projectile-density", "kg/m^3", 0.0),
+        model_range("gravity", "m/s^2", 1.0),
+        model_range("velocity", "m/s", 0.0),
+        {"velocity-sigma", 0.0, 1e4, "m/s", 0.0},
+        model_range("froude", "", 0.0),
+        {"depth", 0.0, 1e6, "m", 0.0},
+        {"duration", 0.0, 1e7, "s", 0.0},
+        model_range("bulk-density", "kg/m^3", 1.0),
+        {"friction-angle-sigma", 0.0, 45.0, "deg", 0.0},
+        model_range("alpha", "dimensionless", 1.0),
+        model_range("eta", "dimensionless", 1.0),
+        model_range("z1-ratio", "dimensionless", 1.0)};
+  }();
   return ranges;
 }
 

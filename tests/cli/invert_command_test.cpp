@@ -156,7 +156,7 @@ TEST(InvertCommand, BadInputIsOneLineNamingTheFieldAndExit2) {
        "--friction-angle = 90 is out of range: must lie in (0, 90) degrees"},
       {with(kBase, {"--solve-for", "bulk-density", "--friction-angle", "22", "--bulk-density-range",
                     "0:3000"}),
-       "--bulk-density-range = 0:3000 is out of range: must be LO:HI with 10 <= LO < HI <= 100000 (kg/m^3)"},
+       "--bulk-density-range = 0:3000 is out of range: must be LO:HI with 1 <= LO < HI <= 30000 (kg/m^3)"},
       {{"--mass", "1", "--diameter", "0.1", "--gravity", "0.006", "--froude", "4", "--depth",
         "0.07", "--depth-sigma", "0.005", "--velocity-sigma", "0.01", "--solve-for",
         "friction-angle", "--bulk-density", "1400"},
@@ -782,27 +782,27 @@ TEST(InvertCommand, ExtremeInputsAreExit2NamingTheFieldAndRange) {
     return with(base, phi);
   };
   const std::vector<Bad> cases{
-      {a({"--mass", "1e308"}), "--mass = 1e+308 is out of range: must lie in [1e-09, 1e+09] kg"},
+      // The forward model's ranges (model/input_ranges.h), the ones predict accepts.
+      {a({"--mass", "1e308"}), "--mass = 1e+308 is out of range: must lie in [1e-09, 1e+12] kg"},
       {a({"--diameter", "1e-320"}), "--diameter = 9.99989e-321 is out of range: must lie in [1e-06, 10000] m"},
       {a({"--diameter", "1e23", "--mass", "1"}),
        "--diameter = 1e+23 is out of range: must lie in [1e-06, 10000] m"},
       {a({"--diameter", "1000"}),
        "the projectile density m / (pi D^3 / 6) = 1.90986e-09 kg/m^3 from --mass and --diameter "
-       "is out of range: must lie in [0.01, 1e+07] kg/m^3"},
-      {a({"--gravity", "1e308"}), "--gravity = 1e+308 is out of range: must lie in [1e-07, 1000] m/s^2"},
+       "is out of range: must lie in [0.001, 1e+09] kg/m^3"},
+      {a({"--gravity", "1e308"}), "--gravity = 1e+308 is out of range: must lie in [1e-09, 10000] m/s^2"},
       {a({"--velocity", "1e308"}), "--velocity = 1e+308 is out of range: must lie in [0, 10000] m/s"},
-      {a({"--velocity", "9000"}),
-       "--velocity = 9000 m/s is out of range: its Froude number v / sqrt(g D) = 367423 (with "
-       "--gravity and --diameter) must lie in [0, 1000]"},
+      {a({"--velocity", "1e4", "--gravity", "1e-9", "--diameter", "1e-6", "--mass", "1e-12"}),
+       "--mass = 1e-12 is out of range: must lie in [1e-09, 1e+12] kg"},
       {a({"--mass-sigma", "2"}), "--mass-sigma = 2 is out of range: must lie in (0, 1] kg (at most --mass)"},
-      {with(a({}), {"--alpha", "1e300"}), "--alpha = 1e+300 is out of range: must lie in [0.001, 1000]"},
+      {with(a({}), {"--alpha", "1e300"}), "--alpha = 1e+300 is out of range: must lie in [0.001, 10000]"},
       {{"--mass", "1", "--diameter", "0.1", "--gravity", "0.006", "--velocity", "0.1", "--depth",
-        "0.07", "--depth-sigma", "0.005", "--solve-for", "friction-angle", "--bulk-density", "5"},
-       "--bulk-density = 5 is out of range: must lie in [10, 100000] kg/m^3"},
+        "0.07", "--depth-sigma", "0.005", "--solve-for", "friction-angle", "--bulk-density", "0.5"},
+       "--bulk-density = 0.5 is out of range: must lie in [1, 30000] kg/m^3"},
       {{"--mass", "1", "--diameter", "0.1", "--gravity", "0.006", "--velocity", "0.1", "--depth",
         "0.07", "--depth-sigma", "0.005", "--solve-for", "bulk-density", "--friction-angle", "30",
         "--bulk-density-range", "1e-300:1e308"},
-       "--bulk-density-range = 1e-300:1e308 is out of range: must be LO:HI with 10 <= LO < HI <= 100000 (kg/m^3)"},
+       "--bulk-density-range = 1e-300:1e308 is out of range: must be LO:HI with 1 <= LO < HI <= 30000 (kg/m^3)"},
   };
   for (const auto& b : cases) {
     const Outcome r = invert(b.args);
@@ -814,11 +814,12 @@ TEST(InvertCommand, ExtremeInputsAreExit2NamingTheFieldAndRange) {
 }
 
 TEST(InvertCommand, TheEdgesOfTheAcceptedRangesGiveAnswersWithoutNaN) {
+  // The forward model's edges (model/input_ranges.h): what predict accepts, invert accepts.
   const std::vector<std::vector<std::string>> edges{
-      {"--gravity", "1e-7"}, {"--gravity", "1000"}, {"--velocity", "0"},
-      {"--froude", "1000"},
-      {"--alpha", "0.001"}, {"--alpha", "1000"}, {"--z1-ratio", "10"},
-      {"--projectile-density", "0.01"}, {"--projectile-density", "1e7"}};
+      {"--gravity", "1e-9"}, {"--gravity", "1e4"}, {"--velocity", "0"}, {"--velocity", "1e4"},
+      {"--froude", "1e12"},
+      {"--alpha", "0.001"}, {"--alpha", "1e4"}, {"--eta", "1e4"}, {"--z1-ratio", "100"},
+      {"--projectile-density", "0.001"}, {"--projectile-density", "1e9"}};
   for (const auto& e : edges) {
     for (const char* solve : {"friction-angle", "both"}) {
       std::vector<std::string> args{"--mass", "1", "--diameter", "0.1", "--gravity", "0.006",
@@ -856,7 +857,7 @@ TEST(InvertCommand, BatchBothWithAnExtremeMassIsARowErrorNotAnInternalError) {
   const std::vector<std::string> args{"--batch", path, "--gravity", "0.006", "--solve-for", "both"};
   const Outcome r = invert(args);
   EXPECT_EQ(r.rc, 2);
-  EXPECT_NE(r.err.find(path + " line 2: mass = 1e+308 is out of range: must lie in [1e-09, 1e+09] kg"),
+  EXPECT_NE(r.err.find(path + " line 2: mass = 1e+308 is out of range: must lie in [1e-09, 1e+12] kg"),
             std::string::npos) << r.err;
   const Outcome k = invert(with(args, {"--keep-going", "--format", "json"}));
   ASSERT_EQ(k.rc, 0) << k.err;
