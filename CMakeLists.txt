@@ -70,6 +70,7 @@ add_library(regolith_inversion
   src/inversion/adaptive_grid.cpp
   src/inversion/posterior_1d.cpp
   src/inversion/site_grid.cpp
+  src/inversion/solve.cpp
   src/inversion/posterior_flags.cpp
   src/inversion/coverage.cpp
   src/inversion/ensemble_sampler.cpp

@@ -1,13 +1,15 @@
 include(GoogleTest)
 
-function(regolith_test name)
+# A test executable links the one library of the layer it tests (and what that links), so that
+# the build itself checks the layering: a test of a layer cannot reach one above it.
+function(regolith_test name library)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE regolith_cli GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${library} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-regolith_test(model_tests
+regolith_test(model_tests regolith_model
   model/eq12_closed_form_test.cpp
   model/eq12_duration_test.cpp
   model/parameters_test.cpp
@@ -16,9 +18,9 @@ regolith_test(model_tests
   model/eq12_robustness_test.cpp
   model/prediction_test.cpp
   model/input_ranges_test.cpp)
-regolith_test(integrate_tests
+regolith_test(integrate_tests regolith_integrate
   integrate/trajectory_test.cpp)
-regolith_test(cli_tests
+regolith_test(cli_tests regolith_cli
   cli/predict_command_test.cpp
   cli/invert_command_test.cpp
   cli/sbc_command_test.cpp
@@ -30,7 +32,7 @@ regolith_test(cli_tests
   cli/caveats_output_test.cpp
   cli/sensitivity_command_test.cpp)
 target_compile_definitions(cli_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-regolith_test(inversion_tests
+regolith_test(inversion_tests regolith_inversion
   inversion/grid_posterior_test.cpp
   inversion/posterior_1d_test.cpp
   inversion/calibration_test.cpp
@@ -39,29 +41,32 @@ regolith_test(inversion_tests
   inversion/ensemble_sampler_test.cpp
   inversion/laplace_fit_test.cpp
   inversion/methods_agree_test.cpp
+  inversion/solve_test.cpp
   inversion/calibration_fit_test.cpp)
 # The correlated-observation test builds its reference likelihood with Eigen's Cholesky, which
 # the library keeps private.
 target_link_libraries(inversion_tests PRIVATE Eigen3::Eigen)
-regolith_test(cases_tests
+regolith_test(cases_tests regolith_cases
   cases/case_file_test.cpp
   cases/constants_file_test.cpp
   cases/sensitivity_test.cpp)
 target_compile_definitions(cases_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-regolith_test(dem_tests
+regolith_test(dem_tests regolith_dem
   dem/contact_test.cpp
   dem/simulation_test.cpp
   dem/bed_test.cpp
   dem/impact_test.cpp
-  dem/liggghts_test.cpp
-  cli/dem_command_test.cpp)
-target_link_libraries(dem_tests PRIVATE regolith_dem)
-# dem impact and sweep measured through the telemetry layer (src/cli/dem_telemetry.cpp).
-target_sources(dem_tests PRIVATE cli/dem_telemetry_test.cpp)
-regolith_test(telemetry_cli_tests
+  dem/liggghts_test.cpp)
+# dem's command, and dem impact and sweep measured through the telemetry layer
+# (src/cli/dem_telemetry.cpp).
+regolith_test(dem_cli_tests regolith_cli
+  cli/dem_command_test.cpp
+  cli/dem_telemetry_test.cpp
+  cli/dem_liggghts_command_test.cpp)
+regolith_test(telemetry_cli_tests regolith_cli
   cli/telemetry_command_test.cpp
   cli/sbc_trace_test.cpp)
-regolith_test(telemetry_tests
+regolith_test(telemetry_tests regolith_telemetry
   telemetry/measure_test.cpp
   telemetry/honest_errors_test.cpp
   telemetry/trace_reader_test.cpp)

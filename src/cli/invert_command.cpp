@@ -34,6 +34,7 @@
 #include "regolith/inversion/grid_posterior.h"
 #include "regolith/inversion/laplace_fit.h"
 #include "regolith/inversion/site_grid.h"
+#include "regolith/inversion/solve.h"
 #include "regolith/model/parameters.h"
 
 namespace regolith::cli {
@@ -87,78 +88,10 @@ std::string usage() {
 }
 
 struct Settings {
-  std::string method = "grid";
-  inversion::SiteGridOptions grid;
-  inversion::EnsembleOptions mcmc;
-  std::uint64_t seed = 1;
-  inversion::LaplaceOptions lsq;
+  inversion::SolveOptions solve;
   std::string samples_path;          // --samples FILE.csv (mcmc)
   std::string* samples_text = nullptr;   // where mcmc leaves that file's text, written last
-  std::function<void(long, long)> progress;   // long single inversions (both, mcmc); may be empty
 };
-
-// A sampler's or fit's per-parameter summaries in the common form; flags and messages merged.
-inversion::SitePosterior from_parameters(const inversion::SiteProblem& site,
-                                         const std::vector<inversion::Posterior>& params) {
-  inversion::SitePosterior post;
-  post.solve_for = site.solve_for;
-  for (const auto& p : params) {
-    const bool phi = p.target == inversion::Target::friction_angle;
-    post.parameters.push_back(
-        parameter_summary(p, phi ? site.friction_angle_prior : site.bulk_density_prior));
-    post.method = p.method;
-    post.nuisance = p.nuisance;
-    post.caveats.merge(p.caveats);
-  }
-  return post;
-}
-
-// The density of --posterior and --plot for the sampler: a histogram of the first coordinate.
-std::vector<inversion::PosteriorSample> histogram(const std::vector<double>& samples, int dim,
-                                                  int bins) {
-  const std::size_t n = samples.size() / dim;
-  double lo = samples[0], hi = samples[0];
-  for (std::size_t i = 0; i < n; ++i) {
-    lo = std::min(lo, samples[i * dim]);
-    hi = std::max(hi, samples[i * dim]);
-  }
-  if (!(hi > lo)) return {{lo, std::numeric_limits<double>::infinity(), 1.0}};
-  std::vector<double> count(bins, 0.0);
-  const double w = (hi - lo) / bins;
-  for (std::size_t i = 0; i < n; ++i)
-    count[std::min(bins - 1, static_cast<int>((samples[i * dim] - lo) / w))] += 1.0;
-  std::vector<inversion::PosteriorSample> out;
-  double cum = 0.0;
-  for (int b = 0; b < bins; ++b) {
-    cum += count[b] / n;
-    out.push_back({lo + (b + 0.5) * w, count[b] / (n * w), cum - 0.5 * count[b] / n});
-  }
-  return out;
-}
-
-// The Laplace approximation's density (a Gaussian of the fit's sd at the MAP) over its 95 % band
-// widened to 4 sd, clipped to the prior; renormalized there.
-std::vector<inversion::PosteriorSample> laplace_curve(const inversion::ParameterSummary& p,
-                                                      double sd) {
-  if (!(sd > 0.0) || !std::isfinite(sd)) return {};
-  const double a = std::max(p.prior.lo, p.map - 4 * sd), b = std::min(p.prior.hi, p.map + 4 * sd);
-  std::vector<inversion::PosteriorSample> out;
-  const int n = 401;
-  double z = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double x = a + (b - a) * i / (n - 1);
-    const double d = std::exp(-0.5 * std::pow((x - p.map) / sd, 2));
-    out.push_back({x, d, 0.0});
-  }
-  double cum = 0.0;
-  for (int i = 1; i < n; ++i) z += 0.5 * (out[i].density + out[i - 1].density) * (out[i].x - out[i - 1].x);
-  for (int i = 0; i < n; ++i) {
-    if (i > 0) cum += 0.5 * (out[i].density + out[i - 1].density) * (out[i].x - out[i - 1].x);
-    out[i].cdf = cum / z;
-  }
-  for (auto& o : out) o.density /= z;
-  return out;
-}
 
 // The samples file of --method mcmc: one row per kept sample (step-major), every coordinate and
 // its log density.
@@ -198,86 +131,26 @@ std::string breakdown(const inversion::SiteProblem& site) {
          "(docs/inversion.md, \"Accepted ranges\")";
 }
 
-// One site's posterior by the chosen method. Throws InputError for a problem no parameter value
-// explains (message from the method).
-inversion::SitePosterior solve(const inversion::SiteProblem& site, const Settings& s) {
+// One site's posterior by the chosen method (the library's front door), its failures as
+// InputError (exit 2) in the command's words.
+inversion::SitePosterior solve_checked(const inversion::SiteProblem& site, const Settings& s) {
   try {
-    if (s.method == "grid") {
-      if (is_single_impact_problem(site)) {
-        const inversion::Problem p = single_impact_problem(site);
-        inversion::GridOptions opt = s.grid.grid;
-        opt.nuisance_points = s.grid.nuisance_points;
-        opt.progress = s.progress;
-        return from_single_impact(p, inversion::grid_posterior(p, opt), opt.curve_points);
-      }
-      inversion::SiteGridOptions grid = s.grid;
-      grid.progress = s.progress;
-      return inversion::site_grid_posterior(inversion::JointModel(site), grid);
-    }
-    if (s.method == "mcmc") {
-      std::mt19937_64 rng(s.seed);
-      const inversion::JointModel model(site);
-      inversion::EnsembleOptions mcmc = s.mcmc;
-      mcmc.progress = s.progress;
-      const inversion::McmcPosterior m = inversion::sample_posterior(model, mcmc, rng);
-      inversion::SitePosterior post = from_parameters(site, m.parameters);
-      const auto& c = m.chain;
-      post.diagnostics = {{"walkers", double(c.walkers), true},
-                          {"steps", double(c.steps), true},
-                          {"burn_in_steps", double(c.burn_in_steps), true},
-                          {"acceptance_fraction", c.acceptance_fraction, false},
-                          {"autocorrelation_time_steps", c.max_autocorrelation_time_steps, false}};
-      for (int k = 0; k < model.free_dimension(); ++k) {
-        const auto& cs = c.coordinates[k];
-        const std::string pre = post.parameters[k].name + "_";
-        post.diagnostics.push_back({pre + "effective_sample_size", cs.effective_sample_size, false});
-        post.diagnostics.push_back({pre + "split_rhat", cs.split_rhat, false});
-      }
-      post.evaluations = c.evaluations;
-      if (model.free_dimension() == 1) post.curve = histogram(c.samples, c.dimension, 60);
-      if (s.samples_text) *s.samples_text = samples_csv(m);
-      return post;
-    }
-    if (s.method == "lsq") {
-      const inversion::JointModel model(site);
-      const inversion::LaplaceFit f = inversion::laplace_fit(model, s.lsq);
-      inversion::SitePosterior post = from_parameters(site, f.parameters);
-      post.diagnostics = {{"condition_number", f.condition_number, false}};
-      post.evaluations = f.evaluations;
-      inversion::flag_inconsistency(f.min_chi2, inversion::observable_count(site) - model.free_dimension(), post);
-      if (model.free_dimension() == 1) post.curve = laplace_curve(post.parameters[0], f.sd[0]);
-      return post;
-    }
+    if (!s.samples_text) return inversion::solve(site, s.solve);
+    inversion::McmcPosterior chain;
+    inversion::SitePosterior post = inversion::solve(site, s.solve, &chain);
+    if (s.solve.method == inversion::Method::mcmc) *s.samples_text = samples_csv(chain);
+    return post;
   } catch (const inversion::NoPosterior& e) {
     throw InputError(e.what());
   } catch (const inversion::GridTooLarge& e) {
     throw InputError(std::string("--method grid: ") + e.what());
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
-  } catch (const std::domain_error&) {
-    // A special function or quadrature given a NaN or an overflow (Boost's domain, overflow
-    // and evaluation errors): inputs the accepted ranges let through but the arithmetic does
-    // not hold for. Named as such, exit 2, never an internal error.
-    throw InputError(breakdown(site));
-  } catch (const std::overflow_error&) {
-    throw InputError(breakdown(site));
-  } catch (const boost::math::evaluation_error&) {
+  } catch (const inversion::ArithmeticBreakdown&) {
+    // Inputs the accepted ranges let through but the arithmetic does not hold for: named as
+    // such, exit 2, never an internal error.
     throw InputError(breakdown(site));
   }
-  throw InputError("--method = " + s.method + " is not accepted: use grid, mcmc or lsq");
-}
-
-// Every method: with both free, fewer than two observables cannot separate them.
-inversion::SitePosterior solve_checked(const inversion::SiteProblem& site, const Settings& s) {
-  inversion::SitePosterior post = solve(site, s);
-  if (site.solve_for == inversion::FreeSet::both && inversion::observable_count(site) < 2 &&
-      !post.caveats.has(util::Flag::degenerate)) {
-    post.caveats.raise(util::Flag::degenerate,
-                       "one depth cannot separate friction angle from bulk density "
-                       "(MODEL-NOTES \"Sensitivity\"); add a duration or impacts at other "
-                       "Froude numbers");
-  }
-  return post;
 }
 
 // --constants FILE: the scaling constants and their covariance from a calibration, instead of
@@ -632,9 +505,12 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
   try {
     const Format fmt = parse_format(vm["format"].as<std::string>());
     Settings settings;
-    settings.method = vm["method"].as<std::string>();
-    if (settings.method != "grid" && settings.method != "mcmc" && settings.method != "lsq")
-      throw InputError("--method = " + settings.method + " is not accepted: use grid, mcmc or lsq");
+    const std::string method = vm["method"].as<std::string>();
+    const std::optional<inversion::Method> m = inversion::method_named(method);
+    if (!m) throw InputError("--method = " + method + " is not accepted: use grid, mcmc or lsq");
+    inversion::SolveOptions& so = settings.solve;
+    so.method = *m;
+    const bool mcmc = so.method == inversion::Method::mcmc;
     auto integer = [&](const char* flag, double lo, double hi) {
       const std::string text = vm[flag].as<std::string>();
       const double v = parse_flag_number(flag, text);
@@ -645,15 +521,15 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
       return static_cast<long long>(v);
     };
     for (const char* f : {"seed", "walkers", "steps", "max-steps", "samples"})
-      if (vm.count(f) && settings.method != "mcmc")
+      if (vm.count(f) && !mcmc)
         throw InputError(std::string("--") + f + " applies only with --method mcmc");
-    if (vm.count("seed")) settings.seed = static_cast<std::uint64_t>(integer("seed", 0, 9e15));
-    if (vm.count("walkers")) settings.mcmc.walkers = static_cast<int>(integer("walkers", 4, 4096));
-    if (vm.count("steps")) settings.mcmc.steps = integer("steps", 100, 1e8);
-    if (vm.count("max-steps")) settings.mcmc.max_steps = integer("max-steps", 100, 1e8);
+    if (vm.count("seed")) so.seed = static_cast<std::uint64_t>(integer("seed", 0, 9e15));
+    if (vm.count("walkers")) so.mcmc.walkers = static_cast<int>(integer("walkers", 4, 4096));
+    if (vm.count("steps")) so.mcmc.steps = integer("steps", 100, 1e8);
+    if (vm.count("max-steps")) so.mcmc.max_steps = integer("max-steps", 100, 1e8);
     if (vm.count("samples")) settings.samples_path = vm["samples"].as<std::string>();
     {
-      const std::string bad = inversion::validate(settings.mcmc);
+      const std::string bad = inversion::validate(so.mcmc);
       if (!bad.empty()) throw InputError(bad);
     }
     if (vm.count("nuisance-points")) {
@@ -661,7 +537,7 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
       if (!(n >= 1 && n <= 64 && n == std::floor(n)))
         throw InputError("--nuisance-points = " + vm["nuisance-points"].as<std::string>() +
                          " is out of range: must be an integer in [1, 64]");
-      settings.grid.nuisance_points = static_cast<int>(n);
+      so.grid.nuisance_points = static_cast<int>(n);
     }
 
     const bool quiet = vm.count("quiet") > 0;
@@ -681,7 +557,7 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
 
     // The 1-D density curve only for the outputs that draw or list it: it costs several times
     // the summary itself (docs/performance.md, "Batch inversions").
-    settings.grid.grid.curve_points =
+    so.grid.grid.curve_points =
         !vm.count("batch") && (vm.count("plot") || vm.count("posterior")) ? 401 : 0;
     if (vm.count("batch")) {
       for (const char* f : {"posterior", "plot", "samples"})
@@ -705,7 +581,7 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
     apply_constants_file(vm, site);
     bool area_only = false;
     site.impacts.push_back(read_impact(flags, "the impact", site.gravity_mps2.value, &area_only));
-    if ((vm.count("plot") || vm.count("posterior")) && settings.method != "grid" &&
+    if ((vm.count("plot") || vm.count("posterior")) && so.method != inversion::Method::grid &&
         site.solve_for == inversion::FreeSet::both)
       throw InputError("--plot and --posterior with --solve-for both need --method grid (for "
                        "mcmc, --samples FILE.csv has the joint samples)");
@@ -714,10 +590,9 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
     // Progress for the runs that take seconds: the 2-D grid and the sampler.
     // The grid and the sampler report; the counter shows only once a run passes half a
     // second, so a quick one stays silent. lsq has no count to show.
-    Progress progress(err, settings.method == "mcmc" ? "regolith invert: mcmc steps"
-                                                     : "regolith invert: grid", 0,
-                      settings.method != "lsq" && progress_wanted(err, quiet));
-    settings.progress = progress.callback();
+    Progress progress(err, mcmc ? "regolith invert: mcmc steps" : "regolith invert: grid", 0,
+                      so.method != inversion::Method::lsq && progress_wanted(err, quiet));
+    so.progress = progress.callback();
     const InvertReport report = make_report(site, {area_only}, solve_checked(site, settings));
     progress.finish();
     const inversion::SitePosterior& post = report.post;

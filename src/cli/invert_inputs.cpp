@@ -317,35 +317,4 @@ inversion::SiteProblem read_site(const FieldSource& src) {
   return s;
 }
 
-bool is_single_impact_problem(const inversion::SiteProblem& s) {
-  if (s.solve_for == inversion::FreeSet::both || s.impacts.size() != 1) return false;
-  if (s.gravity_mps2.sigma > 0.0) return false;
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b)
-      if (s.constants.covariance[a][b] != 0.0) return false;
-  const auto& im = s.impacts[0];
-  return !(im.mass_kg.sigma > 0.0) && !(im.diameter_m.sigma > 0.0);
-}
-
-inversion::Problem single_impact_problem(const inversion::SiteProblem& s) {
-  const auto& im = s.impacts[0];
-  inversion::Problem p;
-  const bool phi = s.solve_for == inversion::FreeSet::friction_angle;
-  p.target = phi ? inversion::Target::friction_angle : inversion::Target::bulk_density;
-  p.known.projectile.mass_kg = im.mass_kg.value;
-  p.known.projectile.diameter_m = im.diameter_m.value;
-  p.known.projectile.area_m2 = im.area_m2;
-  p.known.projectile.density_kgpm3 = im.projectile_density_kgpm3;
-  p.known.gravity_mps2 = s.gravity_mps2.value;
-  const double speed_scale = std::sqrt(s.gravity_mps2.value * im.diameter_m.value);
-  p.known.froude = im.velocity_mps.value / speed_scale;
-  p.known.froude_sigma = im.velocity_mps.sigma / speed_scale;
-  p.known.property = phi ? s.bulk_density_kgpm3.value : s.friction_angle_deg.value;
-  p.known.property_sigma = phi ? s.bulk_density_kgpm3.sigma : s.friction_angle_deg.sigma;
-  p.known.constants = s.constants.value;
-  p.obs = im.obs;
-  p.prior = phi ? s.friction_angle_prior : s.bulk_density_prior;
-  return p;
-}
-
 }  // namespace regolith::cli

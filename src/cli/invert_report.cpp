@@ -31,34 +31,6 @@ std::string dashed(std::string s) {
 
 }  // namespace
 
-inversion::ParameterSummary parameter_summary(const inversion::Posterior& p,
-                                              const inversion::Prior& prior) {
-  inversion::ParameterSummary ps;
-  ps.name = p.target == inversion::Target::friction_angle ? "friction_angle" : "bulk_density";
-  ps.unit = inversion::target_unit(p.target);
-  inversion::copy_quantiles(p, ps);
-  ps.prior = prior;
-  return ps;
-}
-
-SitePosterior from_single_impact(const inversion::Problem& p, const inversion::Posterior& post,
-                                 int curve_points) {
-  SitePosterior s;
-  const bool phi = p.target == inversion::Target::friction_angle;
-  s.solve_for = phi ? FreeSet::friction_angle : FreeSet::bulk_density;
-  s.method = post.method;
-  s.nuisance = post.nuisance;
-  s.parameters.push_back(parameter_summary(post, p.prior));
-  s.caveats = post.caveats;
-  s.min_chi2 = post.min_chi2;
-  s.chi2_dof = post.min_chi2 ? 1 : 0;
-  s.evaluations = post.evaluations;
-  s.reachable_depth_lo_m = post.reachable_depth_lo_m;
-  s.reachable_depth_hi_m = post.reachable_depth_hi_m;
-  if (curve_points > 0) s.curve = inversion::posterior_curve(p, post, curve_points);
-  return s;
-}
-
 namespace {
 
 std::string density_text(const ImpactInputs& in) {

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "regolith/cli/errors.h"
-#include "regolith/inversion/adaptive_grid.h"
+#include "regolith/inversion/solve.h"
 
 namespace regolith::cli {
 
@@ -82,15 +82,20 @@ inversion::SitePosterior telemetry_posterior(const telemetry::Measurement& m,
                                              const TelemetryInversionInput& in) {
   const inversion::SiteProblem site = telemetry_site(m, in);
   try {
-    inversion::AdaptiveGridOptions opt;
-    opt.grid.curve_points = 0;   // the telemetry report has no density figure
-    return inversion::adaptive_grid_posterior(inversion::JointModel(site), opt);
+    inversion::SolveOptions opt;
+    // A trace's observations are far more precise than the speed's prior and correlated with it.
+    opt.grid_rule = inversion::GridRule::adaptive;
+    opt.grid.grid.curve_points = 0;   // the telemetry report has no density figure
+    return inversion::solve(site, opt);
   } catch (const inversion::NoPosterior& e) {
     throw InputError(e.what());
   } catch (const inversion::GridTooLarge& e) {
     throw InputError(e.what());
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
+  } catch (const inversion::ArithmeticBreakdown&) {
+    throw InputError("--invert: the model's arithmetic breaks down at the measured inputs (a "
+                     "non-finite value inside the forward model or a quadrature)");
   }
 }
 

@@ -17,6 +17,10 @@
 #include "regolith/cli/errors.h"
 #include "regolith/cli/telemetry_command.h"
 #include "regolith/dem/bed.h"
+#include "regolith/dem/impact.h"
+#include "regolith/dem/scene.h"
+#include "regolith/telemetry/measure.h"
+#include "regolith/telemetry/trace.h"
 
 namespace regolith::cli {
 namespace {
@@ -224,6 +228,41 @@ TEST(DemTelemetry, LiggghtsReadBackGoesThroughTheTelemetryLayer) {
   EXPECT_NEAR(j["t_stop"].get<double>(), ts, 1e-12);
   EXPECT_NEAR(j["z_stop"].get<double>(), v0 * ts - 0.5 * A * ts * ts, 2.5e-8);
   fs::remove_all(dir);
+}
+
+// The 230-bead scene of the DEM's own impact tests (8 cm container, 4 cm of beads), at 1 g.
+const dem::Bed& tiny_dem_bed() {
+  static const dem::Bed bed = [] {
+    dem::Scene s = dem::small_scene();
+    s.container_diameter_m = 0.08;
+    s.bed_depth_m = 0.04;
+    dem::PrepareOptions o;
+    o.seed = 11;
+    return dem::prepare_bed(s, o);
+  }();
+  return bed;
+}
+
+TEST(DemTelemetry, AnImpactsTraceGoesThroughTheTelemetryLayerUnchanged) {
+  // The contract: a DEM trace is read by the telemetry layer with no flags, and gives the
+  // DEM's own depth and duration back.
+  dem::ImpactOptions o;
+  o.velocity_mps = 0.6;
+  const dem::ImpactResult r = dem::run_impact(tiny_dem_bed(), o);
+  const telemetry::Trace tr = telemetry::parse_trace(dem::trace_csv(r), "dem trace", {});
+  ASSERT_TRUE(tr.own_format);
+  telemetry::MeasureOptions mo;
+  mo.gravity_mps2 = *tr.gravity_mps2;
+  mo.diameter_m = *tr.diameter_m;
+  const telemetry::Measurement m = telemetry::measure(tr, mo);
+  ASSERT_TRUE(m.z_stop_m && m.t_stop_s) << m.end_method << " flags " << m.caveats.flags().size()
+                                        << (m.caveats.messages().empty() ? "" : m.caveats.messages()[0]);
+  // The DEM reports the first 0.1 ms sample past v* < 1e-2, telemetry the interpolated crossing:
+  // they differ by at most one sample step in time and the depth covered in it.
+  const double dt = r.trace[1].t - r.trace[0].t;
+  EXPECT_NEAR(*m.t_stop_s, r.summary.t_stop_s, dt);
+  EXPECT_NEAR(*m.z_stop_m, r.summary.z_stop_m, 2.0 * dt * 1e-2 * std::sqrt(mo.gravity_mps2 * mo.diameter_m));
+  EXPECT_DOUBLE_EQ(m.v_c_mps, 0.6);
 }
 
 }  // namespace

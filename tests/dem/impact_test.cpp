@@ -9,8 +9,6 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "regolith/telemetry/measure.h"
-#include "regolith/telemetry/trace.h"
 
 namespace regolith::dem {
 namespace {
@@ -95,28 +93,6 @@ TEST(Impact, StopsInsideTheBedAndWritesTraceV1) {
   const double above = r.first_contact_z_m - r.surface_mean_m;
   EXPECT_GT(above, 0.0);
   EXPECT_LT(above, tiny_bed().scene.bead_diameter_m);
-}
-
-TEST(Impact, ItsTraceGoesThroughTheTelemetryLayerUnchanged) {
-  // The contract: a DEM trace is read by the telemetry layer with no flags, and gives the
-  // DEM's own depth and duration back.
-  ImpactOptions o;
-  o.velocity_mps = 0.6;
-  const ImpactResult r = run_impact(tiny_bed(), o);
-  const telemetry::Trace tr = telemetry::parse_trace(trace_csv(r), "dem trace", {});
-  ASSERT_TRUE(tr.own_format);
-  telemetry::MeasureOptions mo;
-  mo.gravity_mps2 = *tr.gravity_mps2;
-  mo.diameter_m = *tr.diameter_m;
-  const telemetry::Measurement m = telemetry::measure(tr, mo);
-  ASSERT_TRUE(m.z_stop_m && m.t_stop_s) << m.end_method << " flags " << m.caveats.flags().size()
-                                        << (m.caveats.messages().empty() ? "" : m.caveats.messages()[0]);
-  // The DEM reports the first 0.1 ms sample past v* < 1e-2, telemetry the interpolated crossing:
-  // they differ by at most one sample step in time and the depth covered in it.
-  const double dt = r.trace[1].t - r.trace[0].t;
-  EXPECT_NEAR(*m.t_stop_s, r.summary.t_stop_s, dt);
-  EXPECT_NEAR(*m.z_stop_m, r.summary.z_stop_m, 2.0 * dt * 1e-2 * std::sqrt(mo.gravity_mps2 * mo.diameter_m));
-  EXPECT_DOUBLE_EQ(m.v_c_mps, 0.6);
 }
 
 TEST(Impact, SameSeedAndThreadsGiveABitwiseIdenticalTrace) {

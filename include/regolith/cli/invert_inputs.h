@@ -51,9 +51,4 @@ inversion::Impact read_impact(const FieldSource& src, const std::string& label,
 // constants with their sigmas. The impacts are left empty.
 inversion::SiteProblem read_site(const FieldSource& src);
 
-// True when the problem is the single-impact, one-parameter case the specialized grid handles
-// (nuisances: speed and the known property only), and its Problem.
-bool is_single_impact_problem(const inversion::SiteProblem& s);
-inversion::Problem single_impact_problem(const inversion::SiteProblem& s);
-
 }  // namespace regolith::cli

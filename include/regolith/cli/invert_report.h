@@ -22,15 +22,6 @@ class OutputTransaction;
 
 namespace regolith::cli {
 
-// One parameter's quantiles from a method's Posterior summary.
-inversion::ParameterSummary parameter_summary(const inversion::Posterior& p,
-                                              const inversion::Prior& prior);
-
-// The single-impact grid's result in the common form, with its density curve on curve_points
-// points (0: none; a figure or a --posterior file asks for one).
-inversion::SitePosterior from_single_impact(const inversion::Problem& p,
-                                            const inversion::Posterior& post, int curve_points);
-
 // What the model used for one impact that the user did not give directly.
 struct ImpactInputs {
   std::string label;                     // "the impact", "line 3"
