@@ -44,6 +44,7 @@ endif()
 add_library(regolith_util
   src/util/caveats.cpp
   src/util/input_file.cpp
+  src/util/number_text.cpp
   src/util/output_transaction.cpp)
 target_include_directories(regolith_util PUBLIC include)
 add_library(regolith_integrate
@@ -71,6 +72,7 @@ add_library(regolith_inversion
   src/inversion/posterior_1d.cpp
   src/inversion/site_grid.cpp
   src/inversion/solve.cpp
+  src/inversion/inputs.cpp
   src/inversion/posterior_flags.cpp
   src/inversion/coverage.cpp
   src/inversion/ensemble_sampler.cpp
@@ -119,7 +121,6 @@ add_library(regolith_cli STATIC
   src/cli/command_table.cpp
   src/cli/output.cpp
   src/cli/invert_command.cpp
-  src/cli/invert_inputs.cpp
   src/cli/invert_report.cpp
   src/cli/gnuplot.cpp
   src/cli/sbc_command.cpp

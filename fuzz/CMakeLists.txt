@@ -5,7 +5,7 @@
 add_library(regolith_fuzz_tables STATIC
   ${PROJECT_SOURCE_DIR}/src/cli/csv.cpp
   ${PROJECT_SOURCE_DIR}/src/cli/calibration_data.cpp
-  ${PROJECT_SOURCE_DIR}/src/cli/invert_inputs.cpp
+  ${PROJECT_SOURCE_DIR}/src/inversion/inputs.cpp
   ${PROJECT_SOURCE_DIR}/src/cli/output.cpp)
 target_link_libraries(regolith_fuzz_tables PUBLIC regolith_model regolith_util Boost::program_options)
 

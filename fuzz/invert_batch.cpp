@@ -2,12 +2,12 @@
 #include <algorithm>
 
 #include "batch_table.h"
-#include "regolith/cli/invert_inputs.h"
+#include "regolith/inversion/inputs.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::vector<std::string> columns = [] {
     std::vector<std::string> c;
-    for (const auto& k : regolith::cli::invert_input_keys()) {
+    for (const auto& k : regolith::inversion::invert_input_keys()) {
       std::string name = k.key;
       // Prior ranges (LO:HI) and solve-for are text, not numbers.
       if (name == "solve-for" || name.find("-range") != std::string::npos) continue;

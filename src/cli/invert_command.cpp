@@ -26,7 +26,7 @@
 #include "regolith/cli/gnuplot.h"
 #include "regolith/inversion/posterior_flags.h"
 #include "regolith/util/output_transaction.h"
-#include "regolith/cli/invert_inputs.h"
+#include "regolith/inversion/inputs.h"
 #include "regolith/cli/invert_report.h"
 #include "regolith/cli/output.h"
 #include "regolith/cli/progress.h"
@@ -307,7 +307,7 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
   for (std::size_t c = 0; c < t.header.size(); ++c) {
     const std::string& h = t.header[c];
     bool known = is_label_column(h);
-    for (const auto& k : invert_input_keys()) known = known || h == underscored(k.key);
+    for (const auto& k : inversion::invert_input_keys()) known = known || h == underscored(k.key);
     if (!known)
       throw InputError(path + ": column '" + h + "' is not an input of regolith invert (see "
                        "regolith invert --help)");
@@ -315,7 +315,7 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
   }
   // A flag fills a column the file lacks; a flag and a column for the same field would leave
   // one of them silently unused.
-  for (const auto& k : invert_input_keys())
+  for (const auto& k : inversion::invert_input_keys())
     if (vm.count(k.key) && col.count(underscored(k.key)))
       throw InputError(std::string("--") + k.key + " cannot be combined with the " +
                        underscored(k.key) + " column of " + path +
@@ -328,7 +328,7 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
     t.cells(r, cells, scratch);
     values.assign(cells.begin(), cells.end());
     const int line = t.lines[r].number;
-    FieldSource src;
+    inversion::FieldSource src;
     src.get = [&, line](const std::string& key) -> std::optional<std::string> {
       const auto it = col.find(underscored(key));
       if (it != col.end() && !values[it->second].empty()) return values[it->second];
@@ -384,14 +384,14 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
       std::vector<bool> from_area;
       std::vector<std::string> values, first_values;
       for (std::size_t n = 0; n < rows.size(); ++n) {
-        const FieldSource src = row_source(rows[n], values);
+        const inversion::FieldSource src = row_source(rows[n], values);
         if (n == 0) {
-          site = read_site(src);
+          site = inversion::read_site(src);
           apply_constants_file(vm, site);
           first_values = values;
         } else {
           // Site-level fields must agree with the site's first row.
-          for (const auto& k : invert_input_keys()) {
+          for (const auto& k : inversion::invert_input_keys()) {
             if (!k.site_level) continue;
             const auto it = col.find(underscored(k.key));
             if (it == col.end() || values[it->second] == first_values[it->second]) continue;
@@ -402,7 +402,7 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
           }
         }
         bool area_only = false;
-        site.impacts.push_back(read_impact(src, "line " + std::to_string(t.lines[rows[n]].number),
+        site.impacts.push_back(inversion::read_impact(src, "line " + std::to_string(t.lines[rows[n]].number),
                                            site.gravity_mps2.value, &area_only));
         from_area.push_back(area_only);
       }
@@ -469,7 +469,7 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
 int invert_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   po::options_description desc("Options (SI units; angles in degrees)");
   desc.add_options()("help", "show this help");
-  for (const auto& k : invert_input_keys())
+  for (const auto& k : inversion::invert_input_keys())
     desc.add_options()(k.key, po::value<std::string>(), k.help);
   desc.add_options()
       ("method", po::value<std::string>()->default_value("grid"),
@@ -571,16 +571,16 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
     }
     if (vm.count("keep-going")) throw InputError("--keep-going applies only with --batch");
 
-    FieldSource flags;
+    inversion::FieldSource flags;
     flags.get = [&](const std::string& key) -> std::optional<std::string> {
       if (!vm.count(key)) return std::nullopt;
       return vm[key].as<std::string>();
     };
     flags.name = [](const std::string& key) { return "--" + key; };
-    inversion::SiteProblem site = read_site(flags);
+    inversion::SiteProblem site = inversion::read_site(flags);
     apply_constants_file(vm, site);
     bool area_only = false;
-    site.impacts.push_back(read_impact(flags, "the impact", site.gravity_mps2.value, &area_only));
+    site.impacts.push_back(inversion::read_impact(flags, "the impact", site.gravity_mps2.value, &area_only));
     if ((vm.count("plot") || vm.count("posterior")) && so.method != inversion::Method::grid &&
         site.solve_for == inversion::FreeSet::both)
       throw InputError("--plot and --posterior with --solve-for both need --method grid (for "

@@ -93,7 +93,6 @@ InvertReport make_report(const inversion::SiteProblem& site,
   mat.bulk_density_kgpm3 = rho_g;
   const double g = site.gravity_mps2.value;
   const bool several = site.impacts.size() > 1 || site.impacts.at(0).label.rfind("line", 0) == 0;
-  bool beyond = false;
   for (std::size_t i = 0; i < site.impacts.size(); ++i) {
     const inversion::Impact& im = site.impacts[i];
     model::Projectile proj;
@@ -118,10 +117,8 @@ InvertReport make_report(const inversion::SiteProblem& site,
       post.caveats.warnings.push_back(pre + "an area is given but the projectile density is a sphere's, m / (pi D^3 / 6) = " +
                            rounded_number(in.projectile_density_kgpm3, 4) +
                            " kg/m^3: a lander or a pad is not a sphere: give --projectile-density (column projectile_density)");
-    beyond = beyond || in.froude > kTestedFroudeMax;
     r.inputs.push_back(in);
   }
-  if (beyond) post.caveats.raise(util::Flag::beyond_tested_froude);
   r.post = std::move(post);
   return r;
 }

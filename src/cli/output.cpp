@@ -42,20 +42,6 @@ bool parse_command_line(const std::string& command, const std::vector<std::strin
   }
 }
 
-std::optional<double> parse_double(std::string_view text) {
-  double v = 0.0;
-  const char* b = text.data();
-  const char* e = b + text.size();
-  // from_chars takes no leading '+': skip one, but not before a sign ("+-1" is no number).
-  if (!text.empty() && *b == '+') {
-    ++b;
-    if (b != e && (*b == '-' || *b == '+')) return std::nullopt;
-  }
-  const auto r = std::from_chars(b, e, v);
-  if (text.empty() || r.ec != std::errc() || r.ptr != e) return std::nullopt;
-  return v;
-}
-
 double parse_flag_number(const std::string& flag, const std::string& text) {
   if (const auto v = parse_double(text)) return *v;
   throw InputError("--" + flag + " = '" + text + "' is not a number");

@@ -16,6 +16,7 @@
 #include "regolith/cli/output.h"
 #include "regolith/cli/invert_report.h"
 #include "regolith/cli/telemetry_invert.h"
+#include "regolith/model/prediction.h"
 #include "regolith/telemetry/measure.h"
 #include "regolith/telemetry/trace.h"
 #include "regolith/util/output_transaction.h"
@@ -386,7 +387,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
       post = telemetry_posterior(m, inv);
       // The model was tested to Fr 10 (paper Sect. 4.2): beyond, every format says so.
       const double fr = m.v_c_mps / std::sqrt(g * D);
-      if (fr > 10.0) {
+      if (fr > model::kTestedFroudeMax) {
         post.caveats.raise(util::Flag::beyond_tested_froude,
                            "Fr = " + rounded_number(fr, 4) +
                                " is beyond the tested Fr <= 10 of the collision model (paper "

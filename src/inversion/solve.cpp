@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "regolith/inversion/posterior_flags.h"
+#include "regolith/model/prediction.h"
 #include "regolith/inversion/quantiles.h"
 
 namespace regolith::inversion {
@@ -86,6 +87,15 @@ void flag_too_few_observables(const SiteProblem& site, SitePosterior& post) {
                        "one depth cannot separate friction angle from bulk density "
                        "(MODEL-NOTES \"Sensitivity\"); add a duration or impacts at other "
                        "Froude numbers");
+}
+
+// Any impact beyond the Froude numbers the model was tested at (nominal inputs): the interval is
+// an extrapolation. The warning that gives the number is the report's.
+void flag_beyond_tested_froude(const SiteProblem& site, SitePosterior& post) {
+  for (const Impact& im : site.impacts)
+    if (im.velocity_mps.value / std::sqrt(site.gravity_mps2.value * im.diameter_m.value) >
+        model::kTestedFroudeMax)
+      post.caveats.raise(util::Flag::beyond_tested_froude);
 }
 
 SitePosterior solve_grid(const SiteProblem& site, const SolveOptions& o) {
@@ -189,6 +199,7 @@ SitePosterior solve(const SiteProblem& site, const SolveOptions& opt, McmcPoster
     throw ArithmeticBreakdown(e.what());
   }
   flag_too_few_observables(site, post);
+  flag_beyond_tested_froude(site, post);
   return post;
 }
 

@@ -101,7 +101,7 @@ void finish(Prediction& p, const Units& u) {
 std::vector<std::string> calibration_warnings(const Projectile& proj,
                                               const std::optional<Material>& mat, double froude) {
   std::vector<std::string> w;
-  if (froude > 10.0)
+  if (froude > kTestedFroudeMax)
     w.push_back("Fr = " + num(froude) +
                 " > 10: beyond the range the model was tested on (paper Sect. 4.3); extrapolated");
   const double rho_p = proj.density();

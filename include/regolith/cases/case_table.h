@@ -8,6 +8,7 @@
 
 #include "regolith/cases/case_file.h"
 #include "regolith/model/parameters.h"
+#include "regolith/model/prediction.h"
 
 namespace regolith::cases {
 
@@ -44,7 +45,7 @@ struct TableOptions {
 // (model/input_ranges.h), before anything is computed.
 CaseRow evaluate_case(const MissionCase& c, const TableOptions& opt = {});
 
-constexpr double kTestedFroudeMax = 10.0;   // paper Sect. 4.2, Fig. 12
+using model::kTestedFroudeMax;   // paper Sect. 4.2, Fig. 12
 const char* validity_of(double froude);
 
 }  // namespace regolith::cases

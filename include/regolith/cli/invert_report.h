@@ -39,11 +39,9 @@ struct InvertReport {
   // The caveats are post.caveats: its flags and messages, and the report's warnings there.
 };
 
-// Fr beyond which the model is extrapolated (paper Sect. 4.3; the same bound predict warns at).
-constexpr double kTestedFroudeMax = 10.0;
-
 // The report of a site's posterior: derived inputs at the posterior median and nominal inputs,
-// the model's calibration warnings (Fr > 10 also as the flag `beyond_tested_froude`), and a
+// the model's calibration warnings (Fr > 10, which inversion::solve also flags
+// `beyond_tested_froude`), and a
 // warning when an area is given but the projectile density is a sphere's.
 // `diameter_from_area[i]` says impact i's diameter is D' from its area.
 InvertReport make_report(const inversion::SiteProblem& site,

@@ -10,14 +10,16 @@
 #include <string_view>
 #include <vector>
 
+#include "regolith/util/number_text.h"
+
 namespace regolith::cli {
 
 enum class Format { table, markdown, json, csv };
 Format parse_format(const std::string& s);   // throws InputError naming --format
 
 // Parses a whole string as a double ("inf" and "nan" included, for the range checks to name);
-// nothing when it is not a number.
-std::optional<double> parse_double(std::string_view text);
+// nothing when it is not a number (util/number_text.h).
+using util::parse_double;
 
 // A flag's value; throws InputError "--FLAG = 'TEXT' is not a number".
 double parse_flag_number(const std::string& flag, const std::string& text);

@@ -39,6 +39,10 @@ struct PredictOptions {
   SampleSpacing spacing = SampleSpacing::linear;   // rows of trajectory_eq12 / trajectory_law
 };
 
+// The largest Froude number the model was tested at (paper Sect. 4.2, Fig. 12): beyond it every
+// result is an extrapolation and says so (a warning; in an inversion the flag beyond_tested_froude).
+constexpr double kTestedFroudeMax = 10.0;
+
 // Keys follow DESIGN.md. Quantities the physics leaves unbounded are +infinity (written inf in
 // CSV, null in JSON); quantities a law does not define are empty optionals (null / empty cell).
 struct Prediction {

@@ -1,6 +1,7 @@
-// The inputs of `regolith invert`, read the same way from command-line flags and from the rows
-// of a --batch file (columns named like the flags, with '_' for '-'), so that both give the same
-// checks and the same messages, each naming its flag or its file, line and column.
+// The inputs of an inversion, read the same way from command-line flags, from the rows of a
+// --batch file (columns named like the flags, with '_' for '-') and from Python's keywords, so
+// that all give the same checks, defaults and derived numbers, and the same messages, each
+// naming its flag, its keyword, or its file, line and column. Bad input throws util::InputError.
 #pragma once
 
 #include <functional>
@@ -11,7 +12,7 @@
 #include "regolith/inversion/grid_posterior.h"
 #include "regolith/inversion/joint_model.h"
 
-namespace regolith::cli {
+namespace regolith::inversion {
 
 // Where the values come from: `get("depth-sigma")` is the text of --depth-sigma or of the row's
 // depth_sigma cell (nothing when absent or empty); `name("depth-sigma")` names it in a message.
@@ -44,11 +45,11 @@ const std::vector<AcceptedRange>& invert_accepted_ranges();
 // One impact: projectile, speed, observations. Throws InputError naming the field. With --area
 // and no --diameter, the diameter is the effective D' = 2 sqrt(A / pi) (paper Sect. 4.3), as in
 // predict; `diameter_from_area` (when given) says so.
-inversion::Impact read_impact(const FieldSource& src, const std::string& label,
+Impact read_impact(const FieldSource& src, const std::string& label,
                               double gravity_mps2, bool* diameter_from_area = nullptr);
 
 // The site-level settings: what is solved for, the known property, priors, gravity and the
 // constants with their sigmas. The impacts are left empty.
-inversion::SiteProblem read_site(const FieldSource& src);
+SiteProblem read_site(const FieldSource& src);
 
-}  // namespace regolith::cli
+}  // namespace regolith::inversion

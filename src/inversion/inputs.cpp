@@ -1,15 +1,18 @@
-#include "regolith/cli/invert_inputs.h"
+#include "regolith/inversion/inputs.h"
 
 #include <cmath>
 #include <limits>
 #include <vector>
 
-#include "regolith/cli/errors.h"
-#include "regolith/cli/output.h"
 #include "regolith/model/input_ranges.h"
 #include "regolith/model/parameters.h"
+#include "regolith/util/errors.h"
+#include "regolith/util/number_text.h"
 
-namespace regolith::cli {
+namespace regolith::inversion {
+
+using util::InputError;
+using util::parse_double;
 
 namespace {
 
@@ -106,8 +109,8 @@ class Reader {
                        range_text(*r));
   }
   // value and optional sigma ("k" and "k-sigma"); a sigma without its value is an error.
-  inversion::Measured measured(const std::string& k, const std::string& unit) const {
-    inversion::Measured m;
+  Measured measured(const std::string& k, const std::string& unit) const {
+    Measured m;
     m.value = positive(k, unit);
     if (has(k + "-sigma")) m.sigma = sigma(k, m.value, unit);
     return m;
@@ -128,7 +131,7 @@ class Reader {
     return sd;
   }
   // LO:HI with floor < LO < HI < ceiling (or <= with `inclusive`).
-  inversion::Prior range(const std::string& k, double floor, double ceiling, bool inclusive,
+  Prior range(const std::string& k, double floor, double ceiling, bool inclusive,
                          const std::string& accepted) const {
     const std::string text = *s_.get(k);
     const auto colon = text.find(':');
@@ -180,10 +183,10 @@ const std::vector<InputKey>& invert_input_keys() {
   return keys;
 }
 
-inversion::Impact read_impact(const FieldSource& src, const std::string& label,
+Impact read_impact(const FieldSource& src, const std::string& label,
                               double gravity_mps2, bool* diameter_from_area) {
   const Reader r(src);
-  inversion::Impact im;
+  Impact im;
   im.label = label;
   im.mass_kg = r.measured("mass", "kg");
   if (r.has("area")) im.area_m2 = r.positive("area", "m^2");
@@ -250,22 +253,22 @@ inversion::Impact read_impact(const FieldSource& src, const std::string& label,
   return im;
 }
 
-inversion::SiteProblem read_site(const FieldSource& src) {
+SiteProblem read_site(const FieldSource& src) {
   const Reader r(src);
-  inversion::SiteProblem s;
+  SiteProblem s;
   if (!r.has("solve-for"))
     throw InputError(r.name("solve-for") + " is required: friction-angle, bulk-density or both");
   const std::string solve = *src.get("solve-for");
-  if (solve == "friction-angle") s.solve_for = inversion::FreeSet::friction_angle;
-  else if (solve == "bulk-density") s.solve_for = inversion::FreeSet::bulk_density;
-  else if (solve == "both") s.solve_for = inversion::FreeSet::both;
+  if (solve == "friction-angle") s.solve_for = FreeSet::friction_angle;
+  else if (solve == "bulk-density") s.solve_for = FreeSet::bulk_density;
+  else if (solve == "both") s.solve_for = FreeSet::both;
   else
     throw InputError(r.name("solve-for") + " = " + solve +
                      " is not accepted: use friction-angle, bulk-density or both");
   s.gravity_mps2 = r.measured("gravity", "m/s^2");
 
-  const bool phi_free = s.solve_for != inversion::FreeSet::bulk_density;
-  const bool rho_free = s.solve_for != inversion::FreeSet::friction_angle;
+  const bool phi_free = s.solve_for != FreeSet::bulk_density;
+  const bool rho_free = s.solve_for != FreeSet::friction_angle;
   for (const auto& [free, is_free] : {std::pair<std::string, bool>{"friction-angle", phi_free},
                                       {"bulk-density", rho_free}}) {
     if (is_free && r.has(free))
@@ -317,4 +320,4 @@ inversion::SiteProblem read_site(const FieldSource& src) {
   return s;
 }
 
-}  // namespace regolith::cli
+}  // namespace regolith::inversion
