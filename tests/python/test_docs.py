@@ -17,4 +17,5 @@ def test_python_page_runs(source_dir, tmp_path, monkeypatch):
     namespace = {}
     for block in blocks:
         exec(compile(block, "docs/python.md", "exec"), namespace)
-    assert namespace["figure_file"].stat().st_size > 0   # the figure was drawn
+    assert namespace["figure_file"].stat().st_size > 0   # the figures were drawn
+    assert namespace["posterior_file"].stat().st_size > 0
