@@ -1,6 +1,5 @@
 #include "regolith/cli/invert_command.h"
 
-#include <boost/math/policies/error_handling.hpp>
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
@@ -15,7 +14,6 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -24,15 +22,11 @@
 #include "regolith/cli/csv.h"
 #include "regolith/cli/errors.h"
 #include "regolith/cli/gnuplot.h"
-#include "regolith/inversion/posterior_flags.h"
 #include "regolith/util/output_transaction.h"
 #include "regolith/inversion/inputs.h"
 #include "regolith/cli/invert_report.h"
 #include "regolith/cli/output.h"
 #include "regolith/cli/progress.h"
-#include "regolith/inversion/ensemble_sampler.h"
-#include "regolith/inversion/grid_posterior.h"
-#include "regolith/inversion/laplace_fit.h"
 #include "regolith/inversion/site_grid.h"
 #include "regolith/inversion/solve.h"
 #include "regolith/model/parameters.h"

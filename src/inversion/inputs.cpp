@@ -183,8 +183,8 @@ const std::vector<InputKey>& invert_input_keys() {
   return keys;
 }
 
-Impact read_impact(const FieldSource& src, const std::string& label,
-                              double gravity_mps2, bool* diameter_from_area) {
+Impact read_impact(const FieldSource& src, const std::string& label, double gravity_mps2,
+                   bool* diameter_from_area) {
   const Reader r(src);
   Impact im;
   im.label = label;

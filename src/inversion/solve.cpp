@@ -16,8 +16,7 @@ namespace regolith::inversion {
 namespace {
 
 // A sampler's or fit's per-parameter summaries in the common form; flags and messages merged.
-SitePosterior from_parameters(const SiteProblem& site,
-                                         const std::vector<Posterior>& params) {
+SitePosterior from_parameters(const SiteProblem& site, const std::vector<Posterior>& params) {
   SitePosterior post;
   post.solve_for = site.solve_for;
   for (const auto& p : params) {
@@ -31,9 +30,8 @@ SitePosterior from_parameters(const SiteProblem& site,
   return post;
 }
 
-// The density of --posterior and --plot for the sampler: a histogram of the first coordinate.
-std::vector<PosteriorSample> histogram(const std::vector<double>& samples, int dim,
-                                                  int bins) {
+// The sampler's density for a figure or a density file: a histogram of the first coordinate.
+std::vector<PosteriorSample> histogram(const std::vector<double>& samples, int dim, int bins) {
   const std::size_t n = samples.size() / dim;
   double lo = samples[0], hi = samples[0];
   for (std::size_t i = 0; i < n; ++i) {
@@ -56,8 +54,7 @@ std::vector<PosteriorSample> histogram(const std::vector<double>& samples, int d
 
 // The Laplace approximation's density (a Gaussian of the fit's sd at the MAP) over its 95 % band
 // widened to 4 sd, clipped to the prior; renormalized there.
-std::vector<PosteriorSample> laplace_curve(const ParameterSummary& p,
-                                                      double sd) {
+std::vector<PosteriorSample> laplace_curve(const ParameterSummary& p, double sd) {
   if (!(sd > 0.0) || !std::isfinite(sd)) return {};
   const double a = std::max(p.prior.lo, p.map - 4 * sd), b = std::min(p.prior.hi, p.map + 4 * sd);
   std::vector<PosteriorSample> out;
@@ -234,8 +231,7 @@ Problem single_impact_problem(const SiteProblem& s) {
   return p;
 }
 
-ParameterSummary parameter_summary(const Posterior& p,
-                                              const Prior& prior) {
+ParameterSummary parameter_summary(const Posterior& p, const Prior& prior) {
   ParameterSummary ps;
   ps.name = p.target == Target::friction_angle ? "friction_angle" : "bulk_density";
   ps.unit = target_unit(p.target);

@@ -45,8 +45,8 @@ const std::vector<AcceptedRange>& invert_accepted_ranges();
 // One impact: projectile, speed, observations. Throws InputError naming the field. With --area
 // and no --diameter, the diameter is the effective D' = 2 sqrt(A / pi) (paper Sect. 4.3), as in
 // predict; `diameter_from_area` (when given) says so.
-Impact read_impact(const FieldSource& src, const std::string& label,
-                              double gravity_mps2, bool* diameter_from_area = nullptr);
+Impact read_impact(const FieldSource& src, const std::string& label, double gravity_mps2,
+                   bool* diameter_from_area = nullptr);
 
 // The site-level settings: what is solved for, the known property, priors, gravity and the
 // constants with their sigmas. The impacts are left empty.
