@@ -139,47 +139,6 @@ void write_plot(util::OutputTransaction& files, const telemetry::Measurement& m,
   render_png(files, path, "--plot", 900, 1000, {{"trace", d}}, s.str());
 }
 
-double median_of(std::vector<double> x) {
-  std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
-  return x[x.size() / 2];
-}
-
-// Unit slips caught before any measurement, each naming the likely unit (exit 2): a time column
-// in ms read as s leaves about a thousandth of the samples per scaled time sqrt(D/g) a trace
-// can have; an acceleration column in g read as m/s^2 puts the free fall or the rest a factor
-// 9.81 off the levels --gravity sets, which the g reading would meet.
-void check_unit_slips(const telemetry::Trace& tr, const telemetry::ReadOptions& ro, double g, double D) {
-  if (tr.own_format || tr.t_s.size() < 16) return;
-  const double tau = std::sqrt(D / g);
-  const double fs = static_cast<double>(tr.t_s.size() - 1) / (tr.t_s.back() - tr.t_s.front());
-  // 20 samples per unit t*: the coarsest a collision of a few t* can be measured at.
-  if (ro.time_scale_s && *ro.time_scale_s == 1.0 && fs * tau < 20.0 && fs * 1e3 * tau >= 20.0)
-    throw InputError("--time-unit = s gives " + rounded_number(fs, 4) + " samples/s, only " +
-                     rounded_number(fs * tau, 3) + " per scaled time sqrt(D/g) = " + rounded_number(tau, 4) +
-                     " s (a collision lasts a few of them): the time column looks like ms; give --time-unit ms");
-  if (!ro.accel_scale_mps2 || *ro.accel_scale_mps2 != 1.0 || !ro.signal) return;
-  // Levels of the first and last tenth of the record, in the kinematic reading, with the given
-  // scale and with 9.80665 times it.
-  const std::size_t n = tr.a_mps2.size(), k = std::max<std::size_t>(8, n / 10);
-  const double offset = *ro.signal == telemetry::Signal::specific_force ? g : 0.0;
-  auto level = [&](std::size_t b, std::size_t e, double scale) {
-    std::vector<double> x(tr.a_mps2.begin() + b, tr.a_mps2.begin() + e);
-    for (double& v : x) v = (v - offset) * scale + offset;
-    return median_of(std::move(x));
-  };
-  auto plausible = [&](double scale) {
-    const double first = level(0, k, scale), last = level(n - k, n, scale);
-    const double tol = 0.1 * g;
-    const bool start_ok = std::abs(first - g) <= tol;                                // free fall
-    const bool end_ok = std::abs(last) <= tol || std::abs(last - g) <= tol;         // rest, flight
-    return start_ok + end_ok;
-  };
-  if (plausible(1.0) < 2 && plausible(telemetry::kStandardGravity) == 2 && std::abs(g - 1.0) > 0.2)
-    throw InputError("--accel-unit = m/s2 puts the trace's free fall and rest levels a factor 9.81 off what "
-                     "--gravity = " + rounded_number(g, 4) + " m/s^2 gives, and a reading in g meets both: "
-                     "the acceleration column looks like g; give --accel-unit g");
-}
-
 }  // namespace
 
 int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out, std::ostream& err) {
@@ -311,7 +270,11 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
     };
     const double g = *pick("gravity", tr.gravity_mps2, "m/s^2", true);
     const double D = *pick("diameter", tr.diameter_m, "m", true);
-    check_unit_slips(tr, ro, g, D);
+    try {
+      telemetry::check_unit_slips(tr, ro, g, D);
+    } catch (const telemetry::TraceError& e) {
+      throw InputError(e.what());
+    }
     const bool invert = vm.count("invert") > 0;
     const std::optional<double> mass = pick("mass", tr.mass_kg, "kg", invert);
 

@@ -2,6 +2,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 
 #include "regolith/model/parameters.h"
@@ -156,6 +157,140 @@ std::size_t clipped_runs(const std::vector<double>& x) {
   return runs;
 }
 
+// How a source's columns become the trace's kinematic, positive-down m/s^2.
+struct Conversion {
+  double t_scale = 1.0, a_scale = 1.0, sign = 1.0, offset = 0.0;
+  bool norm = false;
+  int vertical = 1;              // the vertical one among the read columns (0 is time)
+  std::vector<int> laterals;     // a three-axis source's two other axes
+};
+
+// The conversion of a foreign source of `ncolumns` read columns (time and one axis, or time and
+// three), from the options: what is missing or contradictory is a TraceError naming the option.
+// Sets the trace's signal text and its warnings.
+Conversion foreign_conversion(const ReadOptions& opt, std::size_t ncolumns, Trace& tr) {
+  if (ncolumns == 4 && opt.axis == Axis::single)
+    throw TraceError("--axis is required with four --columns: x, y, z or norm");
+  if (ncolumns == 2 && opt.axis != Axis::single)
+    throw TraceError("--axis needs four --columns (TIME,AX,AY,AZ)");
+  if (!opt.signal)
+    throw TraceError("--signal is required for a foreign trace: kinematic (d2z/dt2, as a "
+                     "simulation gives) or specific-force (what an accelerometer reads)");
+  if (!opt.positive)
+    throw TraceError("--positive is required for a foreign trace: down or up (where the "
+                     "column's positive sign points)");
+  if (!opt.time_scale_s) throw TraceError("--time-unit is required for a foreign trace: s or ms");
+  if (!opt.accel_scale_mps2)
+    throw TraceError("--accel-unit is required for a foreign trace: m/s2 or g");
+  Conversion c;
+  c.t_scale = *opt.time_scale_s;
+  c.a_scale = *opt.accel_scale_mps2;
+  c.norm = opt.axis == Axis::norm;
+  if (c.norm && *opt.positive == Positive::down)
+    throw TraceError("--positive = down is not accepted with --axis norm: a norm has no sign "
+                     "and reads as an up-pointing axis (use --positive up)");
+  c.sign = *opt.positive == Positive::down ? 1.0 : -1.0;
+  if (*opt.signal == Signal::specific_force) {
+    if (!opt.gravity_mps2) throw TraceError("--gravity is required to convert a specific force");
+    c.offset = *opt.gravity_mps2;   // kinematic (down) = specific force (down) + g
+  }
+  tr.signal_text = std::string(*opt.signal == Signal::kinematic ? "kinematic" : "specific force") +
+                   ", positive " + (*opt.positive == Positive::down ? "down" : "up");
+  if (c.norm) {
+    tr.signal_text += ", norm of three axes";
+    tr.warnings.push_back("--axis norm loses the sign: the magnitude is read as an up-pointing "
+                          "axis, so free fall (kinematic) and a rebound cannot be told from a "
+                          "deceleration");
+  }
+  if (ncolumns == 4 && !c.norm) {
+    c.vertical = opt.axis == Axis::x ? 1 : opt.axis == Axis::y ? 2 : 3;
+    for (int k = 1; k <= 3; ++k)
+      if (k != c.vertical) c.laterals.push_back(k);
+  }
+  return c;
+}
+
+// The trace from its read columns (raw[0] the time, then the axes; a trace v1 file's a, z, v),
+// converted and checked: at least 16 rows, time strictly increasing without gaps, every value
+// finite once converted. `row(i)` names row i in a message ("FILE line 7"), `names[j]` column j.
+void fill_trace(Trace& tr, std::vector<std::vector<double>>& raw, const Conversion& c,
+                const std::function<std::string(std::size_t)>& row,
+                const std::vector<std::string>& names, const ReadOptions& opt) {
+  const std::size_t n = raw[0].size();
+  if (n < 16)
+    throw TraceError(tr.source + ": has " + std::to_string(n) + " data rows; at least 16 are needed");
+
+  // Time: strictly increasing, no gaps.
+  tr.t_s.resize(n);
+  for (std::size_t i = 0; i < n; ++i) tr.t_s[i] = raw[0][i] * c.t_scale;
+  std::vector<double> sorted;   // sample intervals, at most 2^16 evenly strided, for the median
+  const std::size_t stride = std::max<std::size_t>(1, n / 65536);
+  for (std::size_t i = 1; i < n; ++i) {
+    const double dti = tr.t_s[i] - tr.t_s[i - 1];
+    if (i % stride == 0) sorted.push_back(dti);
+    if (!(dti > 0))
+      throw TraceError(row(i) + ": time " + names[0] +
+                       " = " + message_number(raw[0][i], 10) + " is not after the previous " +
+                       message_number(raw[0][i - 1], 10) +
+                       " (time stamps must increase strictly: no repeats, no reordering)");
+  }
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double dt_med = sorted[sorted.size() / 2];
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    if (tr.t_s[i + 1] - tr.t_s[i] > opt.max_gap_samples * dt_med)
+      throw TraceError(row(i + 1) + ": gap of " +
+                       message_number(tr.t_s[i + 1] - tr.t_s[i]) + " s in " + names[0] + " after t = " +
+                       message_number(tr.t_s[i]) + " s, " + message_number((tr.t_s[i + 1] - tr.t_s[i]) / dt_med, 3) +
+                       " median sample intervals (" + message_number(dt_med) + " s); at most " +
+                       std::to_string(opt.max_gap_samples) + " accepted");
+
+  // Acceleration: kinematic, positive down, m/s^2.
+  tr.a_mps2.resize(n);
+  if (tr.own_format) {
+    tr.a_mps2 = std::move(raw[1]);
+    tr.z_m = std::move(raw[2]);
+    tr.v_mps = std::move(raw[3]);
+    // A simulation's record has no sensor range to clip at: a sphere in free flight reads
+    // a = g exactly for many samples, which is not clipping.
+    tr.clipped_runs = 0;
+  } else if (c.norm) {
+    for (int k = 1; k <= 3; ++k) tr.clipped_runs += clipped_runs(raw[k]);
+    for (std::size_t i = 0; i < n; ++i)
+      tr.a_mps2[i] = c.sign * c.a_scale * std::hypot(raw[1][i], raw[2][i], raw[3][i]) + c.offset;
+  } else {
+    tr.clipped_runs = clipped_runs(raw[c.vertical]);
+    for (std::size_t i = 0; i < n; ++i) tr.a_mps2[i] = c.sign * c.a_scale * raw[c.vertical][i] + c.offset;
+    if (!c.laterals.empty()) {
+      tr.lateral1_mps2.resize(n);
+      tr.lateral2_mps2.resize(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        tr.lateral1_mps2[i] = c.a_scale * raw[c.laterals[0]][i];
+        tr.lateral2_mps2[i] = c.a_scale * raw[c.laterals[1]][i];
+      }
+    }
+  }
+  // Finite cells may overflow once converted (a value near 1.8e308 in g, or a norm).
+  auto require_finite = [&](const std::vector<double>& x, const std::string& what) {
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (!std::isfinite(x[i]))
+        throw TraceError(row(i) + ": " + what +
+                         " is beyond the range of a double once converted to m/s^2");
+  };
+  const std::string vertical_name =
+      c.norm ? "the norm of columns '" + names[1] + "', '" + names[2] + "', '" + names[3] + "'"
+             : "column '" + names[c.vertical] + "'";
+  require_finite(tr.a_mps2, vertical_name);
+  if (!c.laterals.empty()) {
+    require_finite(tr.lateral1_mps2, "column '" + names[c.laterals[0]] + "'");
+    require_finite(tr.lateral2_mps2, "column '" + names[c.laterals[1]] + "'");
+  }
+}
+
+double median_of(std::vector<double> x) {
+  std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
+  return x[x.size() / 2];
+}
+
 }  // namespace
 
 Trace parse_trace(std::string_view text, const std::string& source, const ReadOptions& opt) {
@@ -191,8 +326,7 @@ Trace parse_trace(std::string_view text, const std::string& source, const ReadOp
 
   // Which columns hold time and acceleration, and how to convert them.
   std::vector<int> col;   // time, vertical (or the three axes)
-  double t_scale = 1.0, a_scale = 1.0, sign = 1.0, offset = 0.0;
-  bool norm = false;
+  Conversion conv;
   auto find = [&](const std::string& name) {
     for (std::size_t i = 0; i < header.size(); ++i)
       if (header[i] == name) return static_cast<int>(i);
@@ -215,49 +349,10 @@ Trace parse_trace(std::string_view text, const std::string& source, const ReadOp
     if (opt.columns.size() != 2 && opt.columns.size() != 4)
       throw TraceError(source + " is not a regolith trace v1 file: --columns TIME,ACCEL or "
                        "--columns TIME,AX,AY,AZ is required (its columns: " + join(header) + ")");
-    if (opt.columns.size() == 4 && opt.axis == Axis::single)
-      throw TraceError("--axis is required with four --columns: x, y, z or norm");
-    if (opt.columns.size() == 2 && opt.axis != Axis::single)
-      throw TraceError("--axis needs four --columns (TIME,AX,AY,AZ)");
-    if (!opt.signal)
-      throw TraceError("--signal is required for a foreign trace: kinematic (d2z/dt2, as a "
-                       "simulation gives) or specific-force (what an accelerometer reads)");
-    if (!opt.positive)
-      throw TraceError("--positive is required for a foreign trace: down or up (where the "
-                       "column's positive sign points)");
-    if (!opt.time_scale_s) throw TraceError("--time-unit is required for a foreign trace: s or ms");
-    if (!opt.accel_scale_mps2)
-      throw TraceError("--accel-unit is required for a foreign trace: m/s2 or g");
+    conv = foreign_conversion(opt, opt.columns.size(), tr);   // the options first, then the columns
     for (const auto& c : opt.columns) col.push_back(find(c));
-    t_scale = *opt.time_scale_s;
-    a_scale = *opt.accel_scale_mps2;
-    norm = opt.axis == Axis::norm;
-    if (norm && *opt.positive == Positive::down)
-      throw TraceError("--positive = down is not accepted with --axis norm: a norm has no sign "
-                       "and reads as an up-pointing axis (use --positive up)");
-    sign = *opt.positive == Positive::down ? 1.0 : -1.0;
-    if (*opt.signal == Signal::specific_force) {
-      if (!opt.gravity_mps2) throw TraceError("--gravity is required to convert a specific force");
-      offset = *opt.gravity_mps2;   // kinematic (down) = specific force (down) + g
-    }
-    tr.signal_text = std::string(*opt.signal == Signal::kinematic ? "kinematic" : "specific force") +
-                     ", positive " + (*opt.positive == Positive::down ? "down" : "up");
-    if (norm) {
-      tr.signal_text += ", norm of three axes";
-      tr.warnings.push_back("--axis norm loses the sign: the magnitude is read as an up-pointing "
-                            "axis, so free fall (kinematic) and a rebound cannot be told from a "
-                            "deceleration");
-    }
   }
 
-  // Which of the columns are the vertical one and which the laterals.
-  int vertical = 1;
-  std::vector<int> laterals;
-  if (!tr.own_format && opt.columns.size() == 4 && !norm) {
-    vertical = opt.axis == Axis::x ? 1 : opt.axis == Axis::y ? 2 : 3;
-    for (int k = 1; k <= 3; ++k)
-      if (k != vertical) laterals.push_back(k);
-  }
   const int ncols = static_cast<int>(col.size());
   const int max_col = *std::max_element(col.begin(), col.end());
 
@@ -309,76 +404,76 @@ Trace parse_trace(std::string_view text, const std::string& source, const ReadOp
     }
     line_of.push_back(cur.number);
   }
-  const std::size_t n = raw[0].size();
-  if (n < 16)
-    throw TraceError(source + ": has " + std::to_string(n) + " data rows; at least 16 are needed");
-
-  // Time: strictly increasing, no gaps.
-  tr.t_s.resize(n);
-  for (std::size_t i = 0; i < n; ++i) tr.t_s[i] = raw[0][i] * t_scale;
-  std::vector<double> sorted;   // sample intervals, at most 2^16 evenly strided, for the median
-  const std::size_t stride = std::max<std::size_t>(1, n / 65536);
-  for (std::size_t i = 1; i < n; ++i) {
-    const double dti = tr.t_s[i] - tr.t_s[i - 1];
-    if (i % stride == 0) sorted.push_back(dti);
-    if (!(dti > 0))
-      throw TraceError(source + " line " + std::to_string(line_of[i]) + ": time " + header[col[0]] +
-                       " = " + message_number(raw[0][i], 10) + " is not after the previous " +
-                       message_number(raw[0][i - 1], 10) +
-                       " (time stamps must increase strictly: no repeats, no reordering)");
-  }
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const double dt_med = sorted[sorted.size() / 2];
-  for (std::size_t i = 0; i + 1 < n; ++i)
-    if (tr.t_s[i + 1] - tr.t_s[i] > opt.max_gap_samples * dt_med)
-      throw TraceError(source + " line " + std::to_string(line_of[i + 1]) + ": gap of " +
-                       message_number(tr.t_s[i + 1] - tr.t_s[i]) + " s in " + header[col[0]] + " after t = " +
-                       message_number(tr.t_s[i]) + " s, " + message_number((tr.t_s[i + 1] - tr.t_s[i]) / dt_med, 3) +
-                       " median sample intervals (" + message_number(dt_med) + " s); at most " +
-                       std::to_string(opt.max_gap_samples) + " accepted");
-
-  // Acceleration: kinematic, positive down, m/s^2.
-  tr.a_mps2.resize(n);
-  if (tr.own_format) {
-    tr.a_mps2 = std::move(raw[1]);
-    tr.z_m = std::move(raw[2]);
-    tr.v_mps = std::move(raw[3]);
-    // A simulation's record has no sensor range to clip at: a sphere in free flight reads
-    // a = g exactly for many samples, which is not clipping.
-    tr.clipped_runs = 0;
-  } else if (norm) {
-    for (int k = 1; k <= 3; ++k) tr.clipped_runs += clipped_runs(raw[k]);
-    for (std::size_t i = 0; i < n; ++i)
-      tr.a_mps2[i] = sign * a_scale * std::hypot(raw[1][i], raw[2][i], raw[3][i]) + offset;
-  } else {
-    tr.clipped_runs = clipped_runs(raw[vertical]);
-    for (std::size_t i = 0; i < n; ++i) tr.a_mps2[i] = sign * a_scale * raw[vertical][i] + offset;
-    if (!laterals.empty()) {
-      tr.lateral1_mps2.resize(n);
-      tr.lateral2_mps2.resize(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        tr.lateral1_mps2[i] = a_scale * raw[laterals[0]][i];
-        tr.lateral2_mps2[i] = a_scale * raw[laterals[1]][i];
-      }
-    }
-  }
-  // Finite cells may overflow once converted (a value near 1.8e308 in g, or a norm).
-  auto require_finite = [&](const std::vector<double>& x, const std::string& what) {
-    for (std::size_t i = 0; i < x.size(); ++i)
-      if (!std::isfinite(x[i]))
-        throw TraceError(source + " line " + std::to_string(line_of[i]) + ": " + what +
-                         " is beyond the range of a double once converted to m/s^2");
-  };
-  const std::string vertical_name =
-      norm ? "the norm of columns '" + header[col[1]] + "', '" + header[col[2]] + "', '" + header[col[3]] + "'"
-           : "column '" + header[col[tr.own_format ? 1 : vertical]] + "'";
-  require_finite(tr.a_mps2, vertical_name);
-  if (!laterals.empty()) {
-    require_finite(tr.lateral1_mps2, "column '" + header[col[laterals[0]]] + "'");
-    require_finite(tr.lateral2_mps2, "column '" + header[col[laterals[1]]] + "'");
-  }
+  std::vector<std::string> names;
+  for (int j : col) names.push_back(header[j]);
+  fill_trace(tr, raw, conv, [&](std::size_t i) { return source + " line " + std::to_string(line_of[i]); },
+             names, opt);
   return tr;
 }
+
+Trace trace_from_samples(const std::vector<double>& t, const std::vector<std::vector<double>>& axes,
+                         const ReadOptions& opt, const std::string& source) {
+  if (axes.size() != 1 && axes.size() != 3)
+    throw TraceError(source + ": give one acceleration column or three axes (x, y, z), not " +
+                     std::to_string(axes.size()));
+  std::vector<std::string> names{"t"};
+  if (axes.size() == 1) names.push_back("a");
+  else names.insert(names.end(), {"ax", "ay", "az"});
+  std::vector<std::vector<double>> raw{t};
+  for (std::size_t k = 0; k < axes.size(); ++k) {
+    if (axes[k].size() != t.size())
+      throw TraceError(source + ": " + names[k + 1] + " has " + std::to_string(axes[k].size()) +
+                       " samples and t has " + std::to_string(t.size()) + ": one sample a time");
+    raw.push_back(axes[k]);
+  }
+  for (std::size_t j = 0; j < raw.size(); ++j)
+    for (std::size_t i = 0; i < raw[j].size(); ++i)
+      if (!std::isfinite(raw[j][i]))
+        throw TraceError(source + " element " + std::to_string(i) + ": " + names[j] + " = " +
+                         message_number(raw[j][i]) + " is not a finite number");
+  Trace tr;
+  tr.source = source;
+  const Conversion c = foreign_conversion(opt, raw.size(), tr);
+  fill_trace(tr, raw, c, [&](std::size_t i) { return source + " element " + std::to_string(i); },
+             names, opt);
+  return tr;
+}
+
+// A time column in ms read as s leaves about a thousandth of the samples per scaled time
+// sqrt(D/g) a trace can have; an acceleration column in g read as m/s^2 puts the free fall or the
+// rest a factor 9.81 off the levels the gravity sets, which the g reading would meet.
+void check_unit_slips(const Trace& tr, const ReadOptions& ro, double g, double D) {
+  if (tr.own_format || tr.t_s.size() < 16) return;
+  const double tau = std::sqrt(D / g);
+  const double fs = static_cast<double>(tr.t_s.size() - 1) / (tr.t_s.back() - tr.t_s.front());
+  // 20 samples per unit t*: the coarsest a collision of a few t* can be measured at.
+  if (ro.time_scale_s && *ro.time_scale_s == 1.0 && fs * tau < 20.0 && fs * 1e3 * tau >= 20.0)
+    throw TraceError("--time-unit = s gives " + message_number(fs, 4) + " samples/s, only " +
+                     message_number(fs * tau, 3) + " per scaled time sqrt(D/g) = " + message_number(tau, 4) +
+                     " s (a collision lasts a few of them): the time column looks like ms; give --time-unit ms");
+  if (!ro.accel_scale_mps2 || *ro.accel_scale_mps2 != 1.0 || !ro.signal) return;
+  // Levels of the first and last tenth of the record, in the kinematic reading, with the given
+  // scale and with 9.80665 times it.
+  const std::size_t n = tr.a_mps2.size(), k = std::max<std::size_t>(8, n / 10);
+  const double offset = *ro.signal == Signal::specific_force ? g : 0.0;
+  auto level = [&](std::size_t b, std::size_t e, double scale) {
+    std::vector<double> x(tr.a_mps2.begin() + b, tr.a_mps2.begin() + e);
+    for (double& v : x) v = (v - offset) * scale + offset;
+    return median_of(std::move(x));
+  };
+  auto plausible = [&](double scale) {
+    const double first = level(0, k, scale), last = level(n - k, n, scale);
+    const double tol = 0.1 * g;
+    const bool start_ok = std::abs(first - g) <= tol;                                // free fall
+    const bool end_ok = std::abs(last) <= tol || std::abs(last - g) <= tol;         // rest, flight
+    return start_ok + end_ok;
+  };
+  if (plausible(1.0) < 2 && plausible(kStandardGravity) == 2 && std::abs(g - 1.0) > 0.2)
+    throw TraceError("--accel-unit = m/s2 puts the trace's free fall and rest levels a factor 9.81 off what "
+                     "--gravity = " + message_number(g, 4) + " m/s^2 gives, and a reading in g meets both: "
+                     "the acceleration column looks like g; give --accel-unit g");
+}
+
 
 Trace read_trace_file(const std::string& path, const ReadOptions& opt) {
   std::string text;

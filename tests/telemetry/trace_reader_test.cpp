@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "regolith/telemetry/butterworth.h"
@@ -209,6 +210,70 @@ TEST(Butterworth, HalfAmplitudeAtCutoffUnitDcAndZeroPhase) {
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::cos(2 * kPi * 10 * fc * i / fs * 0.9);
   const auto yh = filtfilt(q, x, default_pad(fc, fs));
   EXPECT_LT(std::abs(yh[10000]), 2e-3);
+}
+
+// Samples in memory are read as the same samples in a CSV are: the same conversion, the same
+// laterals, signal text, warnings and clipping count, to the bit.
+TEST(TraceFromSamples, IsTheCsvReadingOfTheSameSamples) {
+  std::vector<double> t, ax, ay, az;
+  std::string csv = "time,ax,ay,az\n";
+  for (int i = 0; i < 40; ++i) {
+    t.push_back(i * 1.25e-4);
+    ax.push_back(0.1 * std::sin(i));
+    ay.push_back(i % 7 == 0 ? 2.0 : -0.05 * i);
+    az.push_back(i < 20 ? 0.0 : 9.5 + 0.01 * i);
+    char line[160];
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g\n", t.back(), ax.back(), ay.back(), az.back());
+    csv += line;
+  }
+  for (Axis axis : {Axis::z, Axis::x, Axis::norm}) {
+    ReadOptions o = foreign();
+    o.columns = {"time", "ax", "ay", "az"};
+    o.axis = axis;
+    o.signal = Signal::specific_force;
+    o.positive = Positive::up;
+    const Trace a = parse_trace(csv, "f.csv", o);
+    const Trace b = trace_from_samples(t, {ax, ay, az}, o, "arrays");
+    EXPECT_EQ(a.t_s, b.t_s);
+    EXPECT_EQ(a.a_mps2, b.a_mps2);
+    EXPECT_EQ(a.lateral1_mps2, b.lateral1_mps2);
+    EXPECT_EQ(a.lateral2_mps2, b.lateral2_mps2);
+    EXPECT_EQ(a.signal_text, b.signal_text);
+    EXPECT_EQ(a.warnings, b.warnings);
+    EXPECT_EQ(a.clipped_runs, b.clipped_runs);
+    EXPECT_FALSE(b.own_format);
+  }
+  ReadOptions o = foreign();
+  const Trace one = trace_from_samples(t, {az}, o, "arrays");
+  EXPECT_EQ(one.a_mps2, az);   // kinematic, positive down, m/s^2: as given
+}
+
+TEST(TraceFromSamples, BadSamplesAreNamedByElement) {
+  const std::vector<double> t{0, 1e-3, 2e-3}, a{1, 2, 3};
+  auto error = [](const std::vector<double>& tt, const std::vector<std::vector<double>>& axes,
+                  const ReadOptions& o) -> std::string {
+    try {
+      trace_from_samples(tt, axes, o, "arrays");
+    } catch (const TraceError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  std::vector<double> t20, a20(20, 1.0);
+  for (int i = 0; i < 20; ++i) t20.push_back(i * 1e-3);
+  EXPECT_NE(error(t, {a}, foreign()).find("has 3 data rows; at least 16"), std::string::npos);
+  EXPECT_NE(error(t20, {a}, foreign()).find("a has 3 samples and t has 20"), std::string::npos);
+  EXPECT_NE(error(t20, {a20, a20}, foreign()).find("not 2"), std::string::npos);
+  std::vector<double> bad = a20;
+  bad[5] = std::nan("");
+  EXPECT_NE(error(t20, {bad}, foreign()).find("arrays element 5: a = nan is not a finite number"),
+            std::string::npos);
+  std::vector<double> back = t20;
+  back[9] = back[8];
+  EXPECT_NE(error(back, {a20}, foreign()).find("arrays element 9: time t"), std::string::npos);
+  ReadOptions no_signal = foreign();
+  no_signal.signal.reset();
+  EXPECT_NE(error(t20, {a20}, no_signal).find("--signal is required"), std::string::npos);
 }
 
 }  // namespace

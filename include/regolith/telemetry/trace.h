@@ -60,4 +60,16 @@ struct Trace {
 Trace parse_trace(std::string_view text, const std::string& source, const ReadOptions& opt);
 Trace read_trace_file(const std::string& path, const ReadOptions& opt);
 
+// Unit slips caught before any measurement, at the body's gravity `g` and the diameter `D`: a
+// time column in ms read as s, an acceleration in g read as m/s^2. Throws TraceError naming the
+// likely unit. Nothing to check for a trace v1 file (it states its units).
+void check_unit_slips(const Trace& tr, const ReadOptions& opt, double g, double D);
+
+// A trace from samples already in memory (a notebook's arrays): time `t` in the time unit and
+// one acceleration column, or the three axes x, y, z, in the acceleration unit, read with a
+// foreign CSV's options (opt.columns unused; opt.axis picks among three axes) and the same
+// conversions and checks; a message names a row "SOURCE element i" (from 0).
+Trace trace_from_samples(const std::vector<double>& t, const std::vector<std::vector<double>>& axes,
+                         const ReadOptions& opt, const std::string& source);
+
 }  // namespace regolith::telemetry
