@@ -8,5 +8,6 @@ namespace regolith::python {
 void add_predict(pybind11::module_& m);
 void add_cases(pybind11::module_& m);   // the submodule regolith.cases
 void add_invert(pybind11::module_& m);
+void add_telemetry(pybind11::module_& m);   // the submodule regolith.telemetry
 
 }  // namespace regolith::python

@@ -240,6 +240,9 @@ std::string MeasureOptions::check() const {
     return bad("--velocity-sigma", velocity_sigma_mps, "must be >= 0 and finite (m/s)");
   if (impact_time_s && !std::isfinite(*impact_time_s))
     return bad("--impact-time", *impact_time_s, "must be finite (s)");
+  if (released_at_start && velocity_mps)
+    return "--released-at-start cannot be given with --velocity: one speed source";
+  if (velocity_sigma_mps > 0 && !velocity_mps) return "--velocity-sigma needs --velocity";
   return {};
 }
 

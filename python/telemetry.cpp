@@ -1,0 +1,187 @@
+// regolith.telemetry.measure: the CLI's telemetry on NumPy arrays. The samples become a trace by
+// telemetry::trace_from_samples (the conversion and checks of a foreign CSV), the unit-slip
+// guards and telemetry::measure are the CLI's own, so that a notebook and `regolith telemetry
+// FILE.csv` measure the same samples to the same numbers.
+#include <optional>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "module.h"
+#include "regolith/telemetry/measure.h"
+#include "regolith/telemetry/trace.h"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace regolith::python {
+namespace {
+
+// The layer's messages name the CLI's flags; here the keyword: "--time-unit" -> "time_unit".
+std::string in_python_words(const std::string& message) {
+  static const std::regex flag("--([a-z][a-z0-9]*(-[a-z0-9]+)*)");
+  std::string out;
+  auto it = std::sregex_iterator(message.begin(), message.end(), flag);
+  std::size_t at = 0;
+  for (; it != std::sregex_iterator(); ++it) {
+    out += message.substr(at, it->position() - at);
+    std::string k = (*it)[1];
+    for (char& c : k)
+      if (c == '-') c = '_';
+    out += k;
+    at = it->position() + it->length();
+  }
+  return out + message.substr(at);
+}
+
+std::vector<double> samples_of(const py::handle& x, const char* name) {
+  py::array_t<double, py::array::c_style | py::array::forcecast> a;
+  try {
+    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(x);
+  } catch (const py::error_already_set&) {
+    a = {};
+  }
+  if (!a || a.ndim() != 1) throw py::value_error(std::string(name) + " must be a 1-D array of numbers");
+  return std::vector<double>(a.data(), a.data() + a.size());
+}
+
+template <class E>
+E choice(const std::string& keyword, const std::string& v,
+         std::initializer_list<std::pair<const char*, E>> options) {
+  std::string accepted;
+  for (const auto& [name, e] : options) {
+    if (v == name) return e;
+    accepted += (accepted.empty() ? "" : ", ") + std::string(name);
+  }
+  throw py::value_error(keyword + " = " + v + " is not accepted: use " + accepted);
+}
+
+py::object number_or_none(const std::optional<double>& v) { return v ? py::cast(*v) : py::none(); }
+
+py::array_t<double> array_of(const std::vector<double>& v) {
+  py::array_t<double> a(v.size());
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+py::dict measure(const py::object& t, const py::object& a, const py::object& ax,
+                 const py::object& ay, const py::object& az, const std::optional<std::string>& axis,
+                 const std::string& signal, const std::string& positive,
+                 const std::string& time_unit, const std::string& accel_unit, double gravity,
+                 double diameter, std::optional<double> velocity,
+                 std::optional<double> velocity_sigma, bool released_at_start,
+                 std::optional<double> impact_time, std::optional<double> cutoff_tstar,
+                 bool filter, std::optional<double> vstar_threshold) {
+  telemetry::ReadOptions ro;
+  ro.signal = choice<telemetry::Signal>("signal", signal, {{"kinematic", telemetry::Signal::kinematic},
+                                                            {"specific-force", telemetry::Signal::specific_force},
+                                                            {"specific_force", telemetry::Signal::specific_force}});
+  ro.positive = choice<telemetry::Positive>("positive", positive, {{"down", telemetry::Positive::down},
+                                                                   {"up", telemetry::Positive::up}});
+  ro.time_scale_s = choice<double>("time_unit", time_unit, {{"s", 1.0}, {"ms", 1e-3}});
+  ro.accel_scale_mps2 = choice<double>("accel_unit", accel_unit,
+                                       {{"m/s2", 1.0}, {"m/s^2", 1.0}, {"g", telemetry::kStandardGravity}});
+  ro.gravity_mps2 = gravity;
+  std::vector<std::vector<double>> axes;
+  const bool three = !ax.is_none() || !ay.is_none() || !az.is_none();
+  if (three == !a.is_none())
+    throw py::value_error("give a (one vertical axis) or ax, ay and az (three axes), not both or neither");
+  if (three) {
+    if (ax.is_none() || ay.is_none() || az.is_none())
+      throw py::value_error("three axes need ax, ay and az");
+    if (!axis) throw py::value_error("axis is required with ax, ay, az: x, y, z or norm");
+    ro.axis = choice<telemetry::Axis>("axis", *axis, {{"x", telemetry::Axis::x}, {"y", telemetry::Axis::y},
+                                                      {"z", telemetry::Axis::z}, {"norm", telemetry::Axis::norm}});
+    axes = {samples_of(ax, "ax"), samples_of(ay, "ay"), samples_of(az, "az")};
+  } else {
+    if (axis) throw py::value_error("axis needs ax, ay and az (three axes)");
+    axes = {samples_of(a, "a")};
+  }
+  const std::vector<double> time = samples_of(t, "t");
+
+  telemetry::MeasureOptions mo;
+  mo.gravity_mps2 = gravity;
+  mo.diameter_m = diameter;
+  mo.filter = filter;
+  if (cutoff_tstar) {
+    if (!filter) throw py::value_error("cutoff_tstar cannot be given with filter=False");
+    mo.cutoff_tstar = *cutoff_tstar;
+  }
+  if (vstar_threshold) mo.vstar_threshold = *vstar_threshold;
+  mo.impact_time_s = impact_time;
+  mo.velocity_mps = velocity;
+  mo.velocity_sigma_mps = velocity_sigma.value_or(0.0);
+  mo.released_at_start = released_at_start;
+  if (const std::string e = mo.check(); !e.empty()) throw py::value_error(in_python_words(e));
+
+  telemetry::Measurement m;
+  try {
+    const telemetry::Trace tr = telemetry::trace_from_samples(time, axes, ro, "the samples");
+    telemetry::check_unit_slips(tr, ro, gravity, diameter);
+    py::gil_scoped_release unlocked;
+    m = telemetry::measure(tr, mo);
+  } catch (const telemetry::TraceError& e) {
+    throw py::value_error(in_python_words(e.what()));
+  }
+  py::dict r;
+  auto put = [&](const char* k, const std::optional<double>& v, const std::optional<double>& s) {
+    r[k] = number_or_none(v);
+    r[py::str(std::string(k) + "_sigma")] = number_or_none(s);
+  };
+  put("v_c", m.v_c_mps, m.v_c_sigma_mps);
+  put("a_peak", m.a_peak_mps2, m.a_peak_sigma_mps2);
+  put("z_stop", m.z_stop_m, m.z_stop_sigma_m);
+  put("t_stop", m.t_stop_s, m.t_stop_sigma_s);
+  put("t_impact", m.t_impact_s, m.t_impact_sigma_s);
+  r["flags"] = m.caveats.flag_names();
+  r["method"] = py::dict("filter"_a = m.filter_method, "onset"_a = m.onset_method,
+                         "v_c"_a = m.v_c_method, "end"_a = m.end_method, "bias"_a = m.bias_method,
+                         "sigma"_a = m.sigma_method);
+  r["froude"] = m.v_c_mps / std::sqrt(gravity * diameter);
+  r["t_arrest"] = number_or_none(m.t_arrest_s);
+  r["t_arrest_sigma"] = number_or_none(m.t_arrest_sigma_s);
+  r["sample_rate_hz"] = m.sample_rate_hz;
+  r["cutoff_hz"] = m.cutoff_hz;
+  r["noise_mps2"] = m.noise_mps2;
+  r["bias_mps2"] = m.bias_mps2;
+  r["messages"] = m.caveats.messages();
+  r["warnings"] = m.caveats.warnings;
+  // The measured history (what --output writes): time, filtered acceleration, v and z.
+  r["trace"] = py::dict("t"_a = array_of(m.t_s), "a"_a = array_of(m.a_mps2),
+                        "v"_a = array_of(m.v_mps), "z"_a = array_of(m.z_m));
+  return r;
+}
+
+}  // namespace
+
+void add_telemetry(py::module_& m) {
+  py::module_ t = m.def_submodule("telemetry", "Accelerometer traces measured as `regolith telemetry` measures them.");
+  t.def("measure", &measure, "t"_a, "a"_a = py::none(), py::kw_only(), "ax"_a = py::none(),
+        "ay"_a = py::none(), "az"_a = py::none(), "axis"_a = py::none(), "signal"_a,
+        "positive"_a, "time_unit"_a = "s", "accel_unit"_a = "m/s2", "gravity"_a, "diameter"_a,
+        "velocity"_a = py::none(), "velocity_sigma"_a = py::none(),
+        "released_at_start"_a = false, "impact_time"_a = py::none(),
+        "cutoff_tstar"_a = py::none(), "filter"_a = true, "vstar_threshold"_a = py::none(),
+        R"doc(The impact measured from an accelerometer trace, as `regolith telemetry` measures a
+foreign CSV of the same samples (Sunday et al. 2022, Appendix B; docs/telemetry.md).
+
+t: sample times (time_unit "s" or "ms"), strictly increasing. a: the vertical axis; or ax, ay,
+az with axis="x", "y", "z" or "norm". Units accel_unit "m/s2" or "g"; signal "kinematic"
+(d2z/dt2) or "specific_force" (what an accelerometer reads); positive "down" or "up" (where the
+axis' positive sign points). gravity [m/s^2] and diameter [m] set the scaled time sqrt(D/g).
+velocity [m/s] (with velocity_sigma) or released_at_start=True gives the impact speed; else it
+is integrated from the trace. impact_time [s] instead of the detected onset; cutoff_tstar
+(default 50.49 / t*) or filter=False; vstar_threshold (default 1e-2).
+
+Returns a dict keyed as `regolith telemetry --format json`: v_c, a_peak, z_stop, t_stop,
+t_impact, each with its _sigma (None where the trace does not reach it, e.g. truncated),
+flags, messages, warnings, method, froude, t_arrest, sample_rate_hz, cutoff_hz, noise_mps2,
+bias_mps2, and trace (arrays t, a filtered, v, z). Bad input raises ValueError with the CLI's
+message, naming the keyword.)doc");
+}
+
+}  // namespace regolith::python
