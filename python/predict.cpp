@@ -141,7 +141,8 @@ void run_chunk(Chunk& c, const std::vector<const double*>& inputs,
           out.masked[k][i] = !opts[k]->has_value();
           out.optionals[k][i] = opts[k]->value_or(0.0);
         }
-      const std::string* strs[] = {&p.regime, &p.method, &p.law, &p.path};
+      const std::string regime = model::regime_name(p.regime);
+      const std::string* strs[] = {&regime, &p.method, &p.law, &p.path};
       for (std::size_t k = 0; k < 4; ++k)
         if (out.strings[k]) c.strings[k].put(i - c.begin, *strs[k]);
       if (out.strings[4]) c.strings[4].put(i - c.begin, pc.derived.diameter_derived ? "derived" : "given");

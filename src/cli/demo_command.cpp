@@ -51,7 +51,7 @@ int demo_command(const std::vector<std::string>& all_args, std::ostream& out, st
       in.bulk_density = 1400.0;
       const model::Prediction p = predict_case(in, setup, FieldNamer{});
       rows.push_back({rounded_number(g), rounded_number(*in.velocity), rounded_number(p.froude),
-                      p.regime, rounded_number(p.z_stop_m * 100.0), rounded_number(p.z_stop_over_d),
+                      model::regime_name(p.regime), rounded_number(p.z_stop_m * 100.0), rounded_number(p.z_stop_over_d),
                       rounded_number(p.t_stop_s), rounded_number(p.t_stop_scaled),
                       rounded_number(p.a_peak_mps2), p.method});
     }

@@ -44,7 +44,7 @@ const char* source_name(bool derived) { return derived ? "derived" : "given"; }
 template <class Visitor>
 void visit_fields(const model::Prediction& p, const DerivedInputs& d, Visitor&& v) {
   v.num("froude", p.froude);
-  v.str("regime", p.regime);
+  v.str("regime", model::regime_name(p.regime));
   v.num("z_stop", p.z_stop_m);
   v.num("t_stop", p.t_stop_s);
   v.num("t_stop_vstar", p.t_stop_vstar_s);
@@ -149,12 +149,13 @@ std::string md_cell(const std::string& s, bool markdown) {
 }
 
 std::string regime_text(const model::Prediction& p) {
-  if (p.regime == "no_arrest")
+  if (p.regime == model::PredictedRegime::no_arrest)
     return "no_arrest (f_o <= m g: no arrest at any Fr, so no transition)";
-  if (!p.fr_transition) return p.regime;
-  if (std::isinf(*p.fr_transition)) return p.regime + "  (Fr_t beyond the double range)";
-  if (*p.fr_transition == 0.0) return p.regime + "  (Fr_t = 0: even Fr = 0 passes z_1)";
-  return p.regime + "  (Fr_t = " + shown("fr_transition", *p.fr_transition) + ")";
+  const std::string regime = model::regime_name(p.regime);
+  if (!p.fr_transition) return regime;
+  if (std::isinf(*p.fr_transition)) return regime + "  (Fr_t beyond the double range)";
+  if (*p.fr_transition == 0.0) return regime + "  (Fr_t = 0: even Fr = 0 passes z_1)";
+  return regime + "  (Fr_t = " + shown("fr_transition", *p.fr_transition) + ")";
 }
 
 std::string describe(const model::Prediction& p, const DerivedInputs& d, bool markdown) {
@@ -170,7 +171,7 @@ std::string describe(const model::Prediction& p, const DerivedInputs& d, bool ma
                   d.density_derived ? "derived: m / (pi D^3 / 6), a sphere's" : "given"});
   rows.push_back({"Froude number", "Fr", m("froude", p.froude), "v / sqrt(g D)"});
   rows.push_back({"regime", "", regime_text(p), ""});
-  if (p.regime == "no_arrest") {
+  if (p.regime == model::PredictedRegime::no_arrest) {
     rows.push_back({"penetration depth", "z_stop", "unbounded", "no arrest: the projectile does not stop"});
     rows.push_back({"duration", "t_stop", "unbounded", ""});
   } else {
@@ -429,11 +430,11 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
           o.json.push_back(std::move(j));
         } else {
           auto row = labels();
-          const bool bounded = p.regime != "no_arrest";
+          const bool bounded = p.regime != model::PredictedRegime::no_arrest;
           row.insert(row.end(),
                      {shown("d_eff", prepared.derived.diameter_m) +
                           (prepared.derived.diameter_derived ? " (derived)" : ""),
-                      shown("froude", p.froude), p.regime,
+                      shown("froude", p.froude), model::regime_name(p.regime),
                       bounded ? shown("z_stop", p.z_stop_m) : "unbounded",
                       bounded ? shown("t_stop", p.t_stop_s) : "unbounded",
                       shown("a_peak", p.a_peak_mps2),

@@ -105,14 +105,14 @@ SceneSizing size_scene(const Scene& base, double g, double fr_max) {
   const model::Eq12Drag d = model::physical_drag(p, m, g);
   const model::Prediction pr = model::predict_eq12(d, fr_max);
   SceneSizing s;
-  s.regime = pr.regime;
+  s.regime = model::regime_name(pr.regime);
   s.method = "regolith predict (sunday2022, physical path, phi 22 deg, rho_g " +
              std::to_string(static_cast<int>(m.bulk_density_kgpm3)) + " kg/m^3, " + pr.method + ")";
   const double D = base.projectile_diameter_m, d_b = base.bead_diameter_m;
   const double z = std::isfinite(pr.z_stop_m) ? pr.z_stop_m : 3.0 * D;
   s.z_stop_pred_m = pr.z_stop_m;
   s.t_stop_pred_s = pr.t_stop_vstar_s;
-  s.container_diameter_m = (pr.regime == "I" ? 3.0 : 4.5) * D;
+  s.container_diameter_m = (pr.regime == model::PredictedRegime::I ? 3.0 : 4.5) * D;
   // Below the deepest point of the projectile: half a diameter of beads (the floor must not be
   // felt) and at least five beads, plus the ~1 bead between first contact and the mean surface.
   s.bed_depth_m = z + std::max(0.5 * D, 5.0 * d_b) + d_b;

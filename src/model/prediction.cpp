@@ -9,7 +9,26 @@
 
 namespace regolith::model {
 
+const char* regime_name(PredictedRegime r) {
+  switch (r) {
+    case PredictedRegime::I: return "I";
+    case PredictedRegime::II: return "II";
+    case PredictedRegime::no_arrest: return "no_arrest";
+    case PredictedRegime::arrest: return "arrest";
+  }
+  return "?";
+}
+
 namespace {
+
+PredictedRegime predicted(Regime r) {
+  switch (r) {
+    case Regime::I: return PredictedRegime::I;
+    case Regime::II: return PredictedRegime::II;
+    case Regime::no_arrest: return PredictedRegime::no_arrest;
+  }
+  return PredictedRegime::no_arrest;
+}
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string num(double v) { return message_number(v, 4); }
@@ -61,7 +80,7 @@ void fill_from_ode(Prediction& p, const Accel& accel, const FMI& fmi, double v0,
   if (r.status == Termination::stopped && never_arrests) {
     // The law's own condition says it never stops: a stop found by the integrator is the speed
     // creeping to zero at the asymptote (e.g. Bingham friction equal to the weight).
-    p.regime = "no_arrest";
+    p.regime = PredictedRegime::no_arrest;
     p.z_stop_m = p.t_stop_s = p.t_stop_vstar_s = kInf;
     p.a_peak_mps2 = std::max(r.peak_deceleration, 0.0) * u.accel_mps2;
     p.z_h_m = fmi(0.0, v0) >= 0.0 ? 0.0 : r.watch_z[2] * u.length_m;
@@ -73,7 +92,7 @@ void fill_from_ode(Prediction& p, const Accel& accel, const FMI& fmi, double v0,
     if (r.status != Termination::depth_limit && r.status != Termination::time_limit)
       throw NumericalLimit(std::string("the ODE could not finish this case (") +
                            integrate::termination_name(r.status) + " at " + num(r.z_end) + " D)");
-    p.regime = "no_arrest";
+    p.regime = PredictedRegime::no_arrest;
     p.z_stop_m = p.t_stop_s = p.t_stop_vstar_s = kInf;
     p.a_peak_mps2 = std::max(r.peak_deceleration, 0.0) * u.accel_mps2;
     p.z_h_m = fmi(0.0, v0) >= 0.0 ? 0.0 : r.watch_z[2] * u.length_m;
@@ -129,7 +148,7 @@ Prediction predict_eq12(const Eq12Drag& d, double froude, const PredictOptions& 
   if (p.fr_transition && std::isinf(*p.fr_transition))
     p.caveats.warnings.push_back("fr_transition = 10^" + num(log10_fr_transition(s)) +
                          " exceeds the double range");
-  p.regime = regime_name(regime);
+  p.regime = predicted(regime);
   if (regime == Regime::no_arrest)
     p.caveats.warnings.push_back("f_o <= m g: saturated friction never exceeds the weight, the projectile "
                          "does not stop (terminal speed " +
@@ -142,7 +161,7 @@ Prediction predict_eq12(const Eq12Drag& d, double froude, const PredictOptions& 
     };
     auto fmi = [F, H, Z1](double z, double v) { return F * std::min(z / Z1, 1.0) - H * v * v; };
     fill_from_ode(p, accel, fmi, froude, {Z1}, u, opt, opt.no_arrest_depth_limit);
-    p.regime = regime_name(regime);   // the law's regimes are defined by its closed form
+    p.regime = predicted(regime);   // the law's regimes are defined by its closed form
     finish(p, u);
     return p;
   }
@@ -193,11 +212,12 @@ Prediction predict_law(const DragLaw& law, const LawContext& ctx, double froude,
   if (const auto z = law.closed_form_depth_m(froude * u.speed_mps); z && std::isfinite(*z))
     limit = std::max(limit, 2.0 * *z / D);
   fill_from_ode(p, accel, fmi, froude, kinks, u, opt, limit, law.never_arrests());
-  if (p.regime.empty()) {
+  // The ODE decides only no_arrest; otherwise the depth against the law's first kink does.
+  if (p.regime != PredictedRegime::no_arrest) {
     if (kinks.empty())
-      p.regime = "arrest";
+      p.regime = PredictedRegime::arrest;
     else
-      p.regime = p.z_stop_m <= kinks.front() * D ? "I" : "II";
+      p.regime = p.z_stop_m <= kinks.front() * D ? PredictedRegime::I : PredictedRegime::II;
   }
   finish(p, u);
   return p;

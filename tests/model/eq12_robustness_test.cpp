@@ -21,11 +21,11 @@ void expect_no_nan(const Prediction& p, int i) {
                    p.t_stop_scaled, p.a_peak_mps2, p.z_h_m, *p.f_o_N, *p.h_kgpm, *p.z_1_m})
     ASSERT_FALSE(std::isnan(v)) << "case " << i;
   // A transition exists exactly when the impact can arrest.
-  ASSERT_EQ(p.fr_transition.has_value(), p.regime != "no_arrest") << "case " << i;
+  ASSERT_EQ(p.fr_transition.has_value(), p.regime != PredictedRegime::no_arrest) << "case " << i;
   if (p.fr_transition) {
     ASSERT_FALSE(std::isnan(*p.fr_transition)) << "case " << i;
   }
-  if (p.regime == "no_arrest") {
+  if (p.regime == PredictedRegime::no_arrest) {
     EXPECT_TRUE(std::isinf(p.z_stop_m) && std::isinf(p.t_stop_s)) << i;
   } else {
     EXPECT_TRUE(std::isfinite(p.z_stop_m) && p.z_stop_m > 0.0) << "case " << i;
@@ -52,7 +52,7 @@ TEST(Eq12Robustness, WideBoxHasNoNaNAndDepthGrowsWithFroude) {
       const double fr = 100.0 * j / (points - 1) * std::uniform_real_distribution<double>(0.9, 1.0)(rng);
       const Prediction pr = predict_eq12(d, fr);
       expect_no_nan(pr, i * points + j);
-      if (pr.regime == "no_arrest") {
+      if (pr.regime == PredictedRegime::no_arrest) {
         ++no_arrests;
         continue;
       }

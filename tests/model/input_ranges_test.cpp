@@ -66,7 +66,7 @@ void expect_whole(const Prediction& p, const std::string& where) {
   if (p.fr_transition) {
     ASSERT_FALSE(std::isnan(*p.fr_transition)) << where;
   }
-  if (p.regime == "no_arrest") {
+  if (p.regime == PredictedRegime::no_arrest) {
     EXPECT_TRUE(std::isinf(p.z_stop_m) && std::isinf(p.t_stop_s)) << where;
     EXPECT_FALSE(p.fr_transition) << where;   // no arrest at any Fr: no transition
   } else {

@@ -36,7 +36,7 @@ TEST(Prediction, OdeAgreesWithClosedFormsAtDefaultTolerance) {
     const Eq12Drag d = physical_drag(p, m, log_uniform(rng, 1e-5, 10.0));
     const double fr = std::uniform_real_distribution<double>(0.0, 15.0)(rng);
     const Prediction c = predict_eq12(d, fr);
-    if (c.regime == "no_arrest") continue;
+    if (c.regime == PredictedRegime::no_arrest) continue;
     const Prediction o = predict_eq12(d, fr, ode);
     const std::string tag = "case " + std::to_string(i) + " Fr " + std::to_string(fr);
     EXPECT_EQ(c.method, "closed");
@@ -69,7 +69,7 @@ TEST(Prediction, NoArrestIsAResultWithInfiniteDepth) {
     PredictOptions o;
     o.method = m;
     const Prediction p = predict_eq12(d, 2.0, o);
-    EXPECT_EQ(p.regime, "no_arrest");
+    EXPECT_EQ(p.regime, PredictedRegime::no_arrest);
     EXPECT_TRUE(std::isinf(p.z_stop_m));
     EXPECT_TRUE(std::isinf(p.t_stop_s));
     EXPECT_FALSE(p.caveats.warnings.empty());

@@ -186,7 +186,7 @@ TEST(Table1Laws, BrzinskiBothRegimes) {
     const LawRun r = run("brzinski2013", {{"alpha", 20.0}}, ctx, s.v);
     EXPECT_NEAR(r.closed_m / s.reference, 1.0, kReferenceTol) << s.v;
     EXPECT_NEAR(r.ode.z_stop_m / r.closed_m, 1.0, kOdeTarget) << s.v;
-    EXPECT_EQ(r.ode.regime, s.regime) << s.v;
+    EXPECT_STREQ(regime_name(r.ode.regime), s.regime) << s.v;
   }
   // f is C^1 where the sphere is half immersed: both branches give c D^3 / 12 there, and the
   // one-sided slopes (c D^2 / 4 on both sides, f'' = 0 on both) agree to O(step^2).
@@ -215,7 +215,7 @@ TEST(Table1Laws, TsimringVolfsonBothRegimes) {
     const LawRun r = run("tsimring_volfson2005", p, ctx, s.v);
     EXPECT_NEAR(r.closed_m / s.reference, 1.0, kReferenceTol) << s.v;
     EXPECT_NEAR(r.ode.z_stop_m / r.closed_m, 1.0, kOdeTarget) << s.v;
-    EXPECT_EQ(r.ode.regime, s.regime) << s.v;
+    EXPECT_STREQ(regime_name(r.ode.regime), s.regime) << s.v;
   }
 }
 
@@ -296,7 +296,7 @@ TEST(Table1Laws, NoArrestCasesRunToTheDepthLimit) {
     EXPECT_TRUE(law->never_arrests()) << c.law;
     EXPECT_TRUE(std::isinf(*law->closed_form_depth_m(1.0))) << c.law;
     const Prediction p = predict_law(*law, ctx, froude(1.0, ctx));
-    EXPECT_EQ(p.regime, "no_arrest") << c.law;
+    EXPECT_EQ(p.regime, PredictedRegime::no_arrest) << c.law;
     EXPECT_TRUE(std::isinf(p.z_stop_m)) << c.law;
     EXPECT_TRUE(std::isinf(p.t_stop_s)) << c.law;
   }

@@ -43,11 +43,17 @@ struct PredictOptions {
 // result is an extrapolation and says so (a warning; in an inversion the flag beyond_tested_froude).
 constexpr double kTestedFroudeMax = 10.0;
 
+// What the projectile does, the `regime` of every output: Eq. 12's regimes (I stops before z_1,
+// II passes z_1, no_arrest never stops: f_o <= m g), and, for a Table 1 law without a saturation
+// depth, arrest.
+enum class PredictedRegime { I, II, no_arrest, arrest };
+const char* regime_name(PredictedRegime r);   // "I", "II", "no_arrest", "arrest"
+
 // Keys follow DESIGN.md. Quantities the physics leaves unbounded are +infinity (written inf in
 // CSV, null in JSON); quantities a law does not define are empty optionals (null / empty cell).
 struct Prediction {
   double froude = 0.0;
-  std::string regime;            // "I", "II", "no_arrest" (Eq. 12); other laws: see docs
+  PredictedRegime regime = PredictedRegime::I;
   double z_stop_m = 0.0;
   double t_stop_s = 0.0;
   double t_stop_vstar_s = 0.0;
