@@ -504,7 +504,7 @@ Json impact_json(const dem::ImpactResult& r, const DemTraceMeasurement& m, const
   j["steps"] = r.steps;
   j["wall_s"] = r.wall_s;
   j["particle_steps_per_s"] = r.particle_steps_per_s;
-  j["status"] = r.status;
+  j["status"] = dem::status_name(r.status);
   j["froude"] = r.froude;
   j["velocity_mps"] = r.velocity_mps;
   j["gravity_mps2"] = r.gravity_mps2;
@@ -556,7 +556,7 @@ int resume(const po::variables_map& vm, std::ostream& out, std::ostream& err) {
   const dem::ImpactProgress& p = *cp.impact;
   announce(err, cp.scene, cp.beads.size(), std::max(0.0, p.time_cap_s - cp.time_s), p.time_step_s,
            o.threads ? o.threads : 2, "impact resumed (at most)");
-  err << "regolith dem impact: resuming " << path << " (" << p.status << ") at t = " << rounded_number(cp.time_s, 4)
+  err << "regolith dem impact: resuming " << path << " (" << dem::status_name(p.status) << ") at t = " << rounded_number(cp.time_s, 4)
       << " s, step " << cp.contacts->steps << ", " << p.trace.size() << " samples\n";
   ProgressBar bar(err, show_progress(vm, err));
   o.progress = [&](double t, double cap, double z, double v) {
@@ -664,7 +664,7 @@ int report_impact(const po::variables_map& vm, const dem::ImpactResult& r, const
   std::string checkpoint;
   if (vm.count("checkpoint")) {
     checkpoint = vm["checkpoint"].as<std::string>();
-  } else if (r.status == "interrupted") {
+  } else if (r.status == dem::ImpactStatus::interrupted) {
     // The documented checkpoint of an interrupted run, beside the bed (a resumed run writes
     // back to the checkpoint it continued).
     checkpoint = interrupt_checkpoint;
@@ -681,13 +681,13 @@ int report_impact(const po::variables_map& vm, const dem::ImpactResult& r, const
   }
   print_report(j, fmt, {"messages"}, out);   // the messages go to stderr below
   for (const std::string& line : m.caveats.messages()) err << "warning: " << line << '\n';
-  if (r.status == "interrupted") {
+  if (r.status == dem::ImpactStatus::interrupted) {
     err << "regolith dem impact: interrupted at t = " << rounded_number(r.checkpoint.time_s, 4)
         << " s; trace and checkpoint " << checkpoint << " hold the state there"
         << (lig ? "" : "; regolith dem impact --resume " + checkpoint + " continues it") << "\n";
     return kExitInterrupted;
   }
-  if (r.status == "time_cap") err << "warning: the time cap was reached before v* < 1e-2\n";
+  if (r.status == dem::ImpactStatus::time_cap) err << "warning: the time cap was reached before v* < 1e-2\n";
   return kExitOk;
 }
 
@@ -797,7 +797,7 @@ int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
       };
       const dem::ImpactResult r = dem::run_impact(bed, o);
       bar.finish();
-      if (r.status == "interrupted") break;
+      if (r.status == dem::ImpactStatus::interrupted) break;
       const double D = r.diameter_m;
       const DemTraceMeasurement m = measure_dem_trace(
           r, dem_trace_text(r, false), "impact Fr " + exact_number(frs[i]) + " at g " + exact_number(g));
@@ -815,7 +815,7 @@ int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
         if (v) append_exact_number(row, *v);
       }
       const std::string flags = m.caveats.joined_flags(";");
-      row += "," + r.status + "," + std::to_string(o.seed) + "," + std::to_string(bed.beads.size()) +
+      row += "," + std::string(dem::status_name(r.status)) + "," + std::to_string(o.seed) + "," + std::to_string(bed.beads.size()) +
              ",embedded DEM scene " + sc.scene.name + "," + csv_field(flags) + "," + csv_field(m.extraction) + "\n";
       csv += row;
       for (const std::string& line : m.caveats.messages())

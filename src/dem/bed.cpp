@@ -14,6 +14,23 @@
 
 namespace regolith::dem {
 
+const char* status_name(ImpactStatus s) {
+  switch (s) {
+    case ImpactStatus::stopped: return "stopped";
+    case ImpactStatus::time_cap: return "time_cap";
+    case ImpactStatus::interrupted: return "interrupted";
+    case ImpactStatus::written: return "written";
+  }
+  return "?";
+}
+
+std::optional<ImpactStatus> status_named(std::string_view name) {
+  for (ImpactStatus s : {ImpactStatus::stopped, ImpactStatus::time_cap, ImpactStatus::interrupted,
+                         ImpactStatus::written})
+    if (name == status_name(s)) return s;
+  return std::nullopt;
+}
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -522,7 +539,7 @@ std::string serialize_bed(const Bed& b) {
     kv("impact_release_z_m", shortest_number(m.release_z_m));
     kv("impact_v_peak_mps", shortest_number(m.v_peak_mps));
     kv("impact_wall_s", shortest_number(m.wall_s));
-    kv("impact_status", m.status);
+    kv("impact_status", status_name(m.status));
   }
   kv("beads", std::to_string(b.beads.size()));
   body += "x,y,z,r,vx,vy,vz,wx,wy,wz\n";
@@ -656,9 +673,11 @@ Bed parse_bed(const std::string& file_text) {
     m.release_z_m = parse_num("impact_release_z_m", get("impact_release_z_m"));
     m.v_peak_mps = parse_num("impact_v_peak_mps", get("impact_v_peak_mps"));
     m.wall_s = parse_num("impact_wall_s", get("impact_wall_s"));
-    m.status = get("impact_status");
-    if (m.status != "interrupted" && m.status != "stopped" && m.status != "time_cap")
-      throw std::runtime_error("bed file: impact_status = " + m.status + " is not interrupted, stopped or time_cap");
+    const std::string status = get("impact_status");
+    const std::optional<ImpactStatus> st = status_named(status);
+    if (!st || *st == ImpactStatus::written)
+      throw std::runtime_error("bed file: impact_status = " + status + " is not interrupted, stopped or time_cap");
+    m.status = *st;
     if (!(m.sample_rate_hz > 0.0) || !(m.time_step_s > 0.0) || !std::isfinite(m.time_cap_s))
       throw std::runtime_error("bed file: impact_sample_rate_hz, impact_time_step_s must be > 0 and impact_time_cap_s finite");
     b.contacts = std::move(c);

@@ -77,8 +77,8 @@ ImpactResult sample_until_end(const Bed& bed, ImpactProgress m, Simulation& sim,
   const double scale = std::sqrt(g * D);
   double v_peak = m.v_peak_mps;
   // A checkpoint of a finished impact resumes to that impact's end: nothing is stepped.
-  const bool finished = m.status == "stopped" || m.status == "time_cap";
-  r.status = finished ? m.status : "time_cap";
+  const bool finished = m.status == ImpactStatus::stopped || m.status == ImpactStatus::time_cap;
+  r.status = finished ? m.status : ImpactStatus::time_cap;
   while (!finished && sim.time_s() < r.time_cap_s) {
     sim.run(per_sample);
     sample();
@@ -87,11 +87,11 @@ ImpactResult sample_until_end(const Bed& bed, ImpactProgress m, Simulation& sim,
     if (opt.progress) opt.progress(sim.time_s(), r.time_cap_s, r.trace.back().z, r.trace.back().v);
     // The paper's end: v* below the threshold after the speed has peaked.
     if (v / scale < m.vstar_stop && v < v_peak) {
-      r.status = "stopped";
+      r.status = ImpactStatus::stopped;
       break;
     }
     if (opt.interrupt && opt.interrupt->load()) {
-      r.status = "interrupted";
+      r.status = ImpactStatus::interrupted;
       break;
     }
   }
@@ -196,7 +196,7 @@ ImpactResult resume_impact(const Bed& checkpoint, const ImpactOptions& opt) {
 
 std::string trace_csv(const ImpactResult& r) {
   return trace_csv(r, "regolith dem impact (embedded DEM, " + std::to_string(r.particles - 1) +
-                          " beads, dt " + shortest_number(r.time_step_s) + " s, " + r.status + ")");
+                          " beads, dt " + shortest_number(r.time_step_s) + " s, " + status_name(r.status) + ")");
 }
 
 std::string trace_csv(const ImpactResult& r, const std::string& source) {

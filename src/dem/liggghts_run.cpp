@@ -250,7 +250,7 @@ ImpactResult liggghts_impact(const Bed& bed, const ImpactOptions& opt, const Lig
   r.particles = bed.beads.size() + 1;
   r.checkpoint = bed;
   if (lo.write_only) {
-    r.status = "written";
+    r.status = ImpactStatus::written;
     return r;
   }
   LiggghtsRun run;
@@ -274,7 +274,7 @@ ImpactResult liggghts_impact(const Bed& bed, const ImpactOptions& opt, const Lig
     while (k < r.trace.size() && r.trace[k].t < r.summary.t_stop_s) ++k;
     r.trace.resize(std::min(r.trace.size(), k + 1));
   }
-  r.status = r.summary.stopped ? "stopped" : "time_cap";
+  r.status = r.summary.stopped ? ImpactStatus::stopped : ImpactStatus::time_cap;
   // Steps run (to the first check past the stop), from LIGGGHTS's own loop lines.
   r.steps = run.loop_particle_steps / static_cast<long long>(r.particles);
   r.wall_s = run.wall_s;
@@ -286,7 +286,7 @@ ImpactResult liggghts_impact(const Bed& bed, const ImpactOptions& opt, const Lig
 std::string liggghts_trace_csv(const ImpactResult& r) {
   return trace_csv(r, "regolith dem impact --engine liggghts (LIGGGHTS 3.8, " +
                           std::to_string(r.particles - 1) + " beads, dt " +
-                          shortest_number(r.time_step_s) + " s, " + r.status + ")");
+                          shortest_number(r.time_step_s) + " s, " + status_name(r.status) + ")");
 }
 
 }  // namespace regolith::dem

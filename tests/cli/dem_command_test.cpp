@@ -161,7 +161,7 @@ std::string interrupted_checkpoint(const std::string& name, double velocity, std
     if (++seen == samples) stop.store(true);
   };
   const dem::ImpactResult r = dem::run_impact(bed, o);
-  EXPECT_EQ(r.status, "interrupted");
+  EXPECT_EQ(r.status, dem::ImpactStatus::interrupted);
   const std::string p = temp_path(name);
   std::ofstream(p) << dem::serialize_bed(r.checkpoint);
   return p;

@@ -158,7 +158,7 @@ TEST(BedFile, OlderVersionsStillReadWithTheirOwnChecksum) {
   c.bead_floor.push_back({2, {1e-7, 0.0, 0.0}});
   cp.contacts = c;
   ImpactProgress m;
-  m.velocity_mps = 0.5, m.time_cap_s = 1.0, m.time_step_s = 1e-5, m.status = "interrupted";
+  m.velocity_mps = 0.5, m.time_cap_s = 1.0, m.time_step_s = 1e-5, m.status = ImpactStatus::interrupted;
   m.trace = {{0.0, 0.0, 0.5, 9.81}, {1e-4, 5e-5, 0.5, 9.0}};
   cp.impact = m;
   const std::string v4 = serialize_bed(cp);

@@ -70,7 +70,7 @@ TEST(Impact, StopsInsideTheBedAndWritesTraceV1) {
   ImpactOptions o;
   o.velocity_mps = 0.6;
   const ImpactResult r = run_impact(tiny_bed(), o);
-  EXPECT_EQ(r.status, "stopped");
+  EXPECT_EQ(r.status, ImpactStatus::stopped);
   EXPECT_TRUE(r.summary.stopped);
   EXPECT_GT(r.summary.z_stop_m, 0.0);
   EXPECT_LT(r.summary.z_stop_m, tiny_bed().scene.bed_depth_m);
@@ -118,7 +118,7 @@ TEST(Impact, InterruptStopsAtASampleWithAConsistentCheckpoint) {
   o.velocity_mps = 0.6;
   o.interrupt = &stop;
   const ImpactResult r = run_impact(quick, o);
-  EXPECT_EQ(r.status, "interrupted");
+  EXPECT_EQ(r.status, ImpactStatus::interrupted);
   EXPECT_EQ(r.trace.size(), 2u);   // t = 0 and the first sample
   ASSERT_TRUE(r.checkpoint.projectile.has_value());
   // The checkpoint is a bed file that reads back to the same state.
@@ -172,10 +172,10 @@ TEST(Resume, AnImpactInterruptedTwiceEndsBitwiseAsTheUninterruptedOne) {
     o.threads = threads;
     o.parallel_min_beads = 0;   // every loop on `threads` threads, however small the bed
     const ImpactResult full = run_impact(tiny_bed(), o);
-    ASSERT_EQ(full.status, "stopped");
+    ASSERT_EQ(full.status, ImpactStatus::stopped);
     ASSERT_GT(full.trace.size(), 50u);   // both interruptions fall inside the impact (66 samples)
     const ImpactResult first = interrupted_after(20, o, [](const ImpactOptions& q) { return run_impact(tiny_bed(), q); });
-    ASSERT_EQ(first.status, "interrupted");
+    ASSERT_EQ(first.status, ImpactStatus::interrupted);
     ASSERT_EQ(first.trace.size(), 21u);   // t = 0 and 20 samples
     // Through the file text, as the command does it.
     const Bed cp1 = parse_bed(serialize_bed(first.checkpoint));
@@ -183,7 +183,7 @@ TEST(Resume, AnImpactInterruptedTwiceEndsBitwiseAsTheUninterruptedOne) {
     EXPECT_FALSE(cp1.contacts->bead_bead.empty());
     EXPECT_FALSE(cp1.contacts->projectile_bead.empty());   // the sphere is in the bed
     const ImpactResult second = interrupted_after(20, o, [&](const ImpactOptions& q) { return resume_impact(cp1, q); });
-    ASSERT_EQ(second.status, "interrupted");
+    ASSERT_EQ(second.status, ImpactStatus::interrupted);
     EXPECT_EQ(second.trace.size(), 41u);   // the whole trace so far, from t = 0
     // The last segment at the other thread count: the bits do not depend on it.
     ImpactOptions other = o;
@@ -201,6 +201,7 @@ TEST(Resume, WhatCannotBeResumedIsRefused) {
   o.velocity_mps = 0.6;
   ImpactResult r = interrupted_after(3, o, [](const ImpactOptions& q) { return run_impact(tiny_bed(), q); });
   Bed edited = r.checkpoint;
+  ASSERT_TRUE(edited.impact.has_value());
   edited.impact->time_step_s *= 2.0;   // another step is another physics
   EXPECT_THROW(resume_impact(edited, {}), std::invalid_argument);
 }
@@ -239,7 +240,7 @@ TEST(Checkpoint, CarriesVelocitiesSpringsForcesAndTraceAndRoundTripsBitwise) {
   EXPECT_EQ(back.impact->trace.back().a, r.trace.back().a);
   EXPECT_EQ(back.impact->v_peak_mps, r.checkpoint.impact->v_peak_mps);
   EXPECT_EQ(back.impact->release_z_m, r.checkpoint.impact->release_z_m);
-  EXPECT_EQ(back.impact->status, "interrupted");
+  EXPECT_EQ(back.impact->status, ImpactStatus::interrupted);
   // A checkpoint keeps the bead velocities (a prepared bed has them zeroed).
   double v2 = 0.0;
   for (std::size_t i = 0; i < back.beads.size(); ++i) v2 = std::max(v2, back.beads.vz[i] * back.beads.vz[i]);
@@ -298,7 +299,7 @@ TEST(Impact, FroudeCollapseBetweenEarthAndLowGravity) {
       o.velocity_mps = 1.0 * std::sqrt(gs[i] * bed.scene.projectile_diameter_m);
       o.seed = 1 + k;
       const ImpactResult r = run_impact(bed, o);
-      ASSERT_EQ(r.status, "stopped");
+      ASSERT_EQ(r.status, ImpactStatus::stopped);
       depth[i] += r.summary.z_stop_m / bed.scene.projectile_diameter_m / points;
     }
   }

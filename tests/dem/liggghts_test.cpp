@@ -243,8 +243,8 @@ TEST(LiggghtsBridge, SameSceneBothEnginesAgree) {
     lo.ranks = 1;
     lo.directory = scratch("impact" + std::to_string(k)).string();
     const ImpactResult l = liggghts_impact(bed, o, lo);
-    ASSERT_EQ(e.status, "stopped");
-    ASSERT_EQ(l.status, "stopped");
+    ASSERT_EQ(e.status, ImpactStatus::stopped);
+    ASSERT_EQ(l.status, ImpactStatus::stopped);
     // The same start: the set-up is made the same way (bitwise) and the first millisecond, one or
     // two bead contacts, follows the same law: speeds within 1 % of v_c there.
     EXPECT_EQ(l.first_contact_z_m, e.first_contact_z_m);

@@ -60,6 +60,17 @@ struct TraceRow {
   double t, z, v, a;   // [s], [m], [m/s], [m/s^2]; z, v, a downward, z from first contact
 };
 
+// How an impact run ended (or stands, for a checkpoint).
+enum class ImpactStatus {
+  stopped,       // v* fell below its threshold after the speed peak: the paper's end
+  time_cap,      // the time cap came first (still moving)
+  interrupted,   // stopped on request (SIGINT): its checkpoint resumes it
+  written,       // LIGGGHTS with write_only: the decks are written, nothing was run
+};
+const char* status_name(ImpactStatus s);   // "stopped", "time_cap", "interrupted", "written"
+// The status of that name; none for any other text.
+std::optional<ImpactStatus> status_named(std::string_view name);
+
 // An impact's own state at a sample, beside the simulation's: what it was started with, where it
 // stands, and its trace so far (impact.h, resume_impact).
 struct ImpactProgress {
@@ -73,7 +84,7 @@ struct ImpactProgress {
   double release_z_m = 0.0;         // projectile centre height at first contact: the depth reference
   double v_peak_mps = 0.0;          // largest downward speed sampled so far
   double wall_s = 0.0;              // wall time spent so far, all segments
-  std::string status;               // "interrupted", or how the impact ended
+  ImpactStatus status = ImpactStatus::interrupted;   // or how the impact ended
   std::vector<TraceRow> trace;      // every sample from t = 0
 };
 

@@ -41,7 +41,7 @@ TraceSummary summarize_trace(const std::vector<TraceRow>& trace, double gravity_
 struct ImpactResult {
   std::vector<TraceRow> trace;
   TraceSummary summary;
-  std::string status;                 // "stopped", "time_cap", "interrupted"
+  ImpactStatus status = ImpactStatus::time_cap;
   double velocity_mps = 0.0, froude = 0.0;
   double gravity_mps2 = 0.0, diameter_m = 0.0, mass_kg = 0.0;
   double impact_x_m = 0.0, impact_y_m = 0.0;   // impact point
