@@ -523,7 +523,7 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
     if (vm.count("max-steps")) so.mcmc.max_steps = integer("max-steps", 100, 1e8);
     if (vm.count("samples")) settings.samples_path = vm["samples"].as<std::string>();
     {
-      const std::string bad = inversion::validate(so.mcmc);
+      const std::string bad = so.mcmc.check();
       if (!bad.empty()) throw InputError(bad);
     }
     if (vm.count("nuisance-points")) {

@@ -146,8 +146,21 @@ BedMeasures measure_bed(const Scene& s, const Beads& b) {
   return m;
 }
 
+std::string PrepareOptions::check() const {
+  if (!(gravity_mps2 > 0.0 && std::isfinite(gravity_mps2))) return "gravity_mps2 must be finite and > 0";
+  if (!(settle_gravity_mps2 > 0.0 && std::isfinite(settle_gravity_mps2)))
+    return "settle_gravity_mps2 must be finite and > 0";
+  if (!(kinetic_threshold > 0.0) || !(relax_kinetic_threshold > 0.0))
+    return "kinetic_threshold and relax_kinetic_threshold must be > 0";
+  if (!(stage_factor > 1.0)) return "stage_factor must be > 1";
+  if (!(max_settle_time_s > 0.0)) return "max_settle_time_s must be > 0";
+  if (threads < 0) return "threads must be >= 0";
+  return "";
+}
+
 Bed prepare_bed(const Scene& s, const PrepareOptions& opt) {
   if (auto e = s.check(); !e.empty()) throw std::invalid_argument(e);
+  if (auto e = opt.check(); !e.empty()) throw std::invalid_argument("prepare options: " + e);
   Bed bed;
   bed.scene = s;
   bed.gravity_mps2 = opt.gravity_mps2;

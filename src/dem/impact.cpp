@@ -154,7 +154,18 @@ ImpactSetup impact_setup(const Bed& bed, const ImpactOptions& opt) {
   return u;
 }
 
+std::string ImpactOptions::check() const {
+  if (!(velocity_mps >= 0.0 && std::isfinite(velocity_mps))) return "velocity_mps must be finite and >= 0";
+  if (!(sample_rate_hz > 0.0 && std::isfinite(sample_rate_hz))) return "sample_rate_hz must be finite and > 0";
+  if (!(vstar_stop > 0.0 && vstar_stop < 1.0)) return "vstar_stop must lie in (0, 1)";
+  if (!(time_cap_s >= 0.0 && std::isfinite(time_cap_s))) return "time_cap_s must be finite and >= 0";
+  if (threads < 0) return "threads must be >= 0";
+  return "";
+}
+
 ImpactResult run_impact(const Bed& bed, const ImpactOptions& opt) {
+  if (const std::string bad = opt.check(); !bad.empty())
+    throw std::invalid_argument("impact options: " + bad);
   const Scene& s = bed.scene;
   const ImpactSetup u = impact_setup(bed, opt);
   ImpactProgress m;
@@ -179,6 +190,8 @@ ImpactResult run_impact(const Bed& bed, const ImpactOptions& opt) {
 }
 
 ImpactResult resume_impact(const Bed& checkpoint, const ImpactOptions& opt) {
+  if (const std::string bad = opt.check(); !bad.empty())
+    throw std::invalid_argument("impact options: " + bad);
   const SimulationState st = checkpoint_state(checkpoint);   // throws when there is nothing to resume
   const ImpactProgress& m = *checkpoint.impact;
   const Scene& s = checkpoint.scene;

@@ -197,6 +197,8 @@ Beads parse_bed_dump(const std::string& text) {
 }
 
 Bed liggghts_prepare(const Scene& s, const PrepareOptions& opt, const LiggghtsOptions& lo) {
+  if (auto e = s.check(); !e.empty()) throw std::invalid_argument(e);
+  if (auto e = opt.check(); !e.empty()) throw std::invalid_argument("prepare options: " + e);
   const fs::path dir = run_dir(lo);
   const DeckFiles files;
   if (!lo.read_back) write_text({{dir / "prepare.in", prepare_deck(s, opt, files)}});
@@ -232,6 +234,7 @@ Bed liggghts_prepare(const Scene& s, const PrepareOptions& opt, const LiggghtsOp
 }
 
 ImpactResult liggghts_impact(const Bed& bed, const ImpactOptions& opt, const LiggghtsOptions& lo) {
+  if (auto e = opt.check(); !e.empty()) throw std::invalid_argument("impact options: " + e);
   const fs::path dir = run_dir(lo);
   const Scene& s = bed.scene;
   const ImpactSetup u = impact_setup(bed, opt);

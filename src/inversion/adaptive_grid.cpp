@@ -165,7 +165,17 @@ class AdaptiveMarginal {
 
 }  // namespace
 
+std::string AdaptiveGridOptions::check() const {
+  if (std::string bad = grid.check(); !bad.empty()) return bad;
+  if (!(max_nuisances >= 0 && max_nuisances <= 3)) return "max_nuisances must lie in [0, 3]";
+  for (int k = 0; k < 3; ++k)
+    if (!(points[k] >= 1 && points[k] <= 64)) return "points must each lie in [1, 64]";
+  return "";
+}
+
 SitePosterior adaptive_grid_posterior(const JointModel& m, const AdaptiveGridOptions& opt) {
+  if (const std::string bad = opt.check(); !bad.empty())
+    throw std::invalid_argument("adaptive grid options: " + bad);
   const SiteProblem& p = m.problem();
   if (m.free_dimension() != 1)
     throw std::invalid_argument("the adaptive grid takes one free parameter");

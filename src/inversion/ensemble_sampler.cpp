@@ -112,7 +112,8 @@ double max_tau(const double* chain, long steps, int walkers, int dim, double c,
 
 }  // namespace
 
-std::string validate(const EnsembleOptions& o) {
+std::string EnsembleOptions::check() const {
+  const EnsembleOptions& o = *this;
   if (o.walkers < 2 || o.walkers % 2 != 0) return "walkers must be an even number >= 2";
   if (!(o.stretch_a > 1.0)) return "stretch_a must be > 1";
   if (o.steps < 8) return "steps must be >= 8";
@@ -208,7 +209,7 @@ double split_rhat(const std::vector<double>& chain, long steps, int walkers, int
 EnsembleResult run_ensemble(const LogDensityFn& f, const std::vector<double>& start,
                             const std::vector<double>& scale, const EnsembleOptions& opt_in,
                             std::mt19937_64& rng) {
-  const std::string bad = validate(opt_in);
+  const std::string bad = opt_in.check();
   if (!bad.empty()) throw std::invalid_argument("ensemble options: " + bad);
   const int dim = static_cast<int>(start.size());
   if (dim < 1 || scale.size() != start.size())

@@ -469,7 +469,20 @@ double profile_chi2(const Problem& p, double x_start) {
 
 }  // namespace
 
+std::string GridOptions::check() const {
+  if (!(panels >= 1 && panels <= max_panels)) return "panels must lie in [1, max_panels]";
+  if (!(max_panels <= 65536)) return "max_panels must be <= 65536";
+  if (!(panel_tolerance > 0.0 && panel_tolerance < 1.0)) return "panel_tolerance must lie in (0, 1)";
+  if (!(nuisance_points >= 0 && nuisance_points <= 64)) return "nuisance_points must lie in [0, 64]";
+  if (!(tail_log_drop > 0.0 && std::isfinite(tail_log_drop)))
+    return "tail_log_drop must be a finite number > 0";
+  if (!(curve_points >= 0 && curve_points <= 1000000)) return "curve_points must lie in [0, 1e6]";
+  return "";
+}
+
 Posterior grid_posterior(const Problem& p, const GridOptions& opt) {
+  if (const std::string bad = opt.check(); !bad.empty())
+    throw std::invalid_argument("grid options: " + bad);
   Posterior post;
   post.target = p.target;
   const double lo = p.prior.lo, hi = p.prior.hi;

@@ -175,7 +175,8 @@ std::string number(double v) {
 
 }  // namespace
 
-std::string validate(const LaplaceOptions& o) {
+std::string LaplaceOptions::check() const {
+  const LaplaceOptions& o = *this;
   if (o.global_evaluations < 10) return "global_evaluations must be >= 10";
   if (o.max_iterations < 1) return "max_iterations must be >= 1";
   if (!(o.rank_condition_limit > 1.0)) return "rank_condition_limit must be > 1";
@@ -184,7 +185,7 @@ std::string validate(const LaplaceOptions& o) {
 }
 
 LaplaceFit laplace_fit(const JointModel& m, const LaplaceOptions& opt) {
-  const std::string bad = validate(opt);
+  const std::string bad = opt.check();
   if (!bad.empty()) throw std::invalid_argument("laplace options: " + bad);
   const long evaluations_before = m.evaluations();
   const int n = m.dimension(), nf = m.free_dimension(), nr = m.residual_count();

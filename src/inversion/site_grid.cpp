@@ -257,7 +257,19 @@ std::string nuisance_name(const JointModel& m, int axis) {
   return n;
 }
 
+std::string SiteGridOptions::check() const {
+  if (std::string bad = grid.check(); !bad.empty()) return bad;
+  if (!(nuisance_points >= 0 && nuisance_points <= 64)) return "nuisance_points must lie in [0, 64]";
+  if (!(max_nodes >= 1)) return "max_nodes must be >= 1";
+  if (!(max_evaluations > 0.0)) return "max_evaluations must be > 0";
+  if (!(coarse_2d >= 3)) return "coarse_2d must be >= 3";
+  if (!(panels_2d >= 1)) return "panels_2d must be >= 1";
+  return "";
+}
+
 SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& opt) {
+  if (const std::string bad = opt.check(); !bad.empty())
+    throw std::invalid_argument("site grid options: " + bad);
   const SiteProblem& p = m.problem();
   SitePosterior post;
   post.solve_for = p.solve_for;

@@ -167,17 +167,18 @@ std::optional<Method> method_named(std::string_view name) {
   return std::nullopt;
 }
 
-std::string validate(const SolveOptions& o) {
-  switch (o.method) {
+std::string SolveOptions::check() const {
+  if (std::string bad = grid.check(); !bad.empty()) return bad;
+  switch (method) {
     case Method::grid: return "";
-    case Method::mcmc: return validate(o.mcmc);
-    case Method::lsq: return validate(o.lsq);
+    case Method::mcmc: return mcmc.check();
+    case Method::lsq: return lsq.check();
   }
   return "";
 }
 
 SitePosterior solve(const SiteProblem& site, const SolveOptions& opt, McmcPosterior* chain) {
-  const std::string bad = validate(opt);
+  const std::string bad = opt.check();
   if (!bad.empty()) throw std::invalid_argument(std::string(method_name(opt.method)) + " options: " + bad);
   SitePosterior post;
   try {

@@ -133,7 +133,17 @@ std::vector<std::string> calibration_warnings(const Projectile& proj,
   return w;
 }
 
+std::string PredictOptions::check() const {
+  if (std::string bad = ode.check(); !bad.empty()) return "ode: " + bad;
+  if (!(vstar_threshold > 0.0 && vstar_threshold < 1.0)) return "vstar_threshold must lie in (0, 1)";
+  if (!(no_arrest_depth_limit > 0.0 && std::isfinite(no_arrest_depth_limit)))
+    return "no_arrest_depth_limit must be a finite number > 0";
+  return "";
+}
+
 Prediction predict_eq12(const Eq12Drag& d, double froude, const PredictOptions& opt) {
+  if (const std::string bad = opt.check(); !bad.empty())
+    throw std::invalid_argument("predict options: " + bad);
   const ScaledDrag s = scaled(d);
   const Units u(d.diameter_m, d.gravity_mps2);
   Prediction p;
@@ -193,6 +203,8 @@ struct ScaledLaw {
 
 Prediction predict_law(const DragLaw& law, const LawContext& ctx, double froude,
                        const PredictOptions& opt) {
+  if (const std::string bad = opt.check(); !bad.empty())
+    throw std::invalid_argument("predict options: " + bad);
   if (opt.method == Method::closed)
     throw std::invalid_argument("method = closed is only available for law sunday2022; use ode");
   const double D = ctx.projectile.diameter_m, g = ctx.gravity_mps2, m = ctx.projectile.mass_kg;

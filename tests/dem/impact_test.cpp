@@ -95,6 +95,20 @@ TEST(Impact, StopsInsideTheBedAndWritesTraceV1) {
   EXPECT_LT(above, tiny_bed().scene.bead_diameter_m);
 }
 
+TEST(Impact, InvalidOptionsAreRefusedBeforeAnyStep) {
+  ImpactOptions o;
+  o.vstar_stop = 0.0;
+  EXPECT_THROW(run_impact(tiny_bed(), o), std::invalid_argument);
+  EXPECT_NE(o.check(), "");
+  o = ImpactOptions{};
+  o.time_cap_s = -1.0;
+  EXPECT_THROW(run_impact(tiny_bed(), o), std::invalid_argument);
+  PrepareOptions p;
+  p.stage_factor = 1.0;
+  EXPECT_NE(p.check().find("stage_factor"), std::string::npos);
+  EXPECT_THROW(prepare_bed(small_scene(), p), std::invalid_argument);
+}
+
 TEST(Impact, SameSeedAndThreadsGiveABitwiseIdenticalTrace) {
   ImpactOptions o;
   o.velocity_mps = 0.8;

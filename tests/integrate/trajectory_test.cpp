@@ -3,10 +3,29 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace regolith::integrate {
 namespace {
+
+// Invalid options are refused before any step, naming the field.
+TEST(Trajectory, InvalidOptionsAreRefused) {
+  auto accel = [](double, double) { return -1.0; };
+  Options o;
+  o.rtol = 0.0;
+  try {
+    trajectory(accel, 1.0, {}, o);
+    FAIL() << "rtol = 0 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rtol must lie in (0, 1)"), std::string::npos) << e.what();
+  }
+  o = Options{};
+  o.max_steps = 0;
+  EXPECT_THROW(trajectory(accel, 1.0, {}, o), std::invalid_argument);
+  EXPECT_NO_THROW(trajectory(accel, 1.0, {}, Options{}));
+}
 
 TEST(Trajectory, ConstantDecelerationHasExactStop) {
   // z'' = -2 from v0 = 3: stops at t = 1.5, z = 2.25.

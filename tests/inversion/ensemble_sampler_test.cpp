@@ -162,7 +162,7 @@ TEST(EnsembleSampler, NanLogDensityIsAnErrorAndBadOptionsAreRejected) {
   const LogDensityFn zero = [](const double*) { return -kInf; };
   EXPECT_THROW(run_ensemble(zero, {0.0}, {1.0}, o, rng), std::invalid_argument);
   o.walkers = 7;
-  EXPECT_EQ(validate(o), "walkers must be an even number >= 2");
+  EXPECT_EQ(o.check(), "walkers must be an even number >= 2");
   EXPECT_THROW(run_ensemble(Gauss2{}, {0.0, 0.0}, {1.0, 1.0}, o, rng), std::invalid_argument);
 }
 

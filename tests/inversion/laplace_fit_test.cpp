@@ -105,7 +105,7 @@ TEST(LaplaceFit, TwoImpactsAtDifferentSpeedsSeparateThePair) {
 TEST(LaplaceFit, BadOptionsAreRejected) {
   LaplaceOptions o;
   o.gaussian_tolerance = 0.0;
-  EXPECT_EQ(validate(o), "gaussian_tolerance must be > 0");
+  EXPECT_EQ(o.check(), "gaussian_tolerance must be > 0");
   EXPECT_THROW(laplace_fit(JointModel(test::phobos_site(25.0, 0.005, 0.0)), o),
                std::invalid_argument);
 }

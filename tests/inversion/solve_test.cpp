@@ -96,10 +96,21 @@ TEST(Solve, InvalidOptionsAreRefusedBeforeAnyWork) {
   opt.method = Method::mcmc;
   opt.mcmc.walkers = 3;
   EXPECT_THROW(solve(site, opt), std::invalid_argument);
-  EXPECT_NE(validate(opt), "");
+  EXPECT_NE(opt.check(), "");
   opt.method = Method::lsq;
   opt.lsq.max_iterations = 0;
   EXPECT_THROW(solve(site, opt), std::invalid_argument);
+  // Every grid checks its options where it is called, whoever calls it.
+  SolveOptions grid;
+  grid.grid.grid.panels = 0;
+  EXPECT_NE(grid.check().find("panels must lie in [1, max_panels]"), std::string::npos);
+  EXPECT_THROW(solve(site, grid), std::invalid_argument);
+  EXPECT_THROW(grid_posterior(single_impact_problem(site), grid.grid.grid), std::invalid_argument);
+  grid.grid_rule = GridRule::adaptive;
+  EXPECT_THROW(solve(site, grid), std::invalid_argument);
+  SiteGridOptions s;
+  s.coarse_2d = 2;
+  EXPECT_THROW(site_grid_posterior(JointModel(site), s), std::invalid_argument);
 }
 
 }  // namespace

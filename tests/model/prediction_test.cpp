@@ -120,5 +120,18 @@ TEST(Prediction, CalibrationWarningsAreWarningsNotErrors) {
   EXPECT_TRUE(std::isfinite(p.z_stop_m));
 }
 
+// Invalid options are refused where they are used, naming the field (the ODE's too).
+TEST(Prediction, InvalidOptionsAreRefused) {
+  const Eq12Drag d = physical_drag({1.0, 0.1, {}, {}}, {30.0 * kPi / 180.0, 1500.0}, 9.81);
+  PredictOptions o;
+  o.vstar_threshold = 1.0;
+  EXPECT_THROW(predict_eq12(d, 1.0, o), std::invalid_argument);
+  o = PredictOptions{};
+  o.ode.rtol = 2.0;
+  EXPECT_NE(o.check().find("ode: rtol"), std::string::npos);
+  EXPECT_THROW(predict_eq12(d, 1.0, o), std::invalid_argument);
+  EXPECT_NO_THROW(predict_eq12(d, 1.0, PredictOptions{}));
+}
+
 }  // namespace
 }  // namespace regolith::model

@@ -30,6 +30,8 @@ struct PrepareOptions {
   int threads = 0;
   std::function<void(const std::string& phase, double fraction)> progress;
   const std::atomic<bool>* interrupt = nullptr;
+
+  std::string check() const;   // "" when valid, else a line naming the field
 };
 
 // Where the beads are inserted, in both engines: the cylinder less 0.6 of the largest bead's

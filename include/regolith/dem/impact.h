@@ -23,6 +23,8 @@ struct ImpactOptions {
   std::size_t parallel_min_beads = 2000;   // SimulationOptions: smaller loops run on one thread
   std::function<void(double t_s, double cap_s, double z_m, double v_mps)> progress;
   const std::atomic<bool>* interrupt = nullptr;
+
+  std::string check() const;   // "" when valid, else a line naming the field
 };
 
 // TraceRow (t, z, v, a): bed.h, since a checkpoint carries the rows so far.

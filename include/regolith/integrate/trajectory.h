@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -32,7 +33,8 @@ struct Options {
   // Track the peak deceleration (costs a dense-output evaluation and three of a(z, v) per step).
   bool track_peak_deceleration = false;
 
-  // Empty when valid, else a message naming the field.
+  // Empty when valid, else a message naming the field; trajectory() throws std::invalid_argument
+  // with it.
   std::string check() const;
 };
 
@@ -158,6 +160,8 @@ template <class Accel, class Watch, class OnSample>
 auto trajectory(const Accel& accel, double v0, std::vector<double> kinks, const Options& opt,
                 const Watch& watch, const std::vector<double>& sample_times, OnSample&& on_sample) {
   using detail::State;
+  if (const std::string bad = opt.check(); !bad.empty())
+    throw std::invalid_argument("integrate options: " + bad);
   constexpr std::size_t N = std::tuple_size<decltype(watch(0.0, 0.0))>::value;
   Result<N> res;
   std::sort(kinks.begin(), kinks.end());

@@ -19,6 +19,8 @@ struct AdaptiveGridOptions {
   // (1, 2, 3): enough for a likelihood that is Gaussian in u to rounding and a skewed one to
   // ~1e-6 relative.
   int points[3] = {10, 8, 6};
+
+  std::string check() const;   // "" when valid, else a line naming the field (grid's too)
 };
 
 // One free parameter (friction angle or bulk density), any impacts and nuisances up to

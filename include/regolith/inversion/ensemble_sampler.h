@@ -36,10 +36,10 @@ struct EnsembleOptions {
   // Called now and then with (steps done, steps planned so far) per walker; the plan grows when
   // the chain is extended. Empty: nothing is reported.
   std::function<void(long, long)> progress;
-};
 
-// The validity check every Options struct here has: "" when valid, else a line naming the field.
-std::string validate(const EnsembleOptions& o);
+  // "" when valid, else a line naming the field (every options struct's check()).
+  std::string check() const;
+};
 
 // Integrated autocorrelation time of coordinate `coord` of a chain stored as
 // chain[(step * walkers + walker) * dim + coord], as emcee 3's integrated_time: the normalized

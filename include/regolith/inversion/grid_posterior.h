@@ -79,6 +79,8 @@ struct GridOptions {
   // Called every 16 likelihood evaluations of the quadrature with (done, expected), expected
   // about 450 and raised when passed. Empty: nothing is reported.
   std::function<void(long, long)> progress;
+
+  std::string check() const;   // "" when valid, else a line naming the field
 };
 
 struct PosteriorSample {

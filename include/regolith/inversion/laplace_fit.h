@@ -30,8 +30,8 @@ struct LaplaceOptions {
   double gaussian_tolerance = 0.1;  // |profile drop / Gaussian drop - 1| allowed at 1 and 2 sd
                                     // (measured: within it the 95 % bounds are within about
                                     // 0.1 sd of the exact ones, docs/inversion.md)
+  std::string check() const;        // "" when valid, else a line naming the field
 };
-std::string validate(const LaplaceOptions& o);   // "" when valid, else a line naming the field
 
 struct LaplaceFit {
   // One per free parameter (JointModel order), the grid's summary struct: method "lsq", median =

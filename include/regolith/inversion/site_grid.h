@@ -72,6 +72,8 @@ struct SiteGridOptions {
   // the rows of the tensor grid, the two nested marginals), one in model evaluations against
   // the estimate. Empty: nothing is reported.
   std::function<void(long, long)> progress;
+
+  std::string check() const;   // "" when valid, else a line naming the field (grid's too)
 };
 
 // Raised when the grid cannot integrate the problem's nuisances within max_nodes: the message

@@ -49,9 +49,10 @@ struct SolveOptions {
   // Called now and then with (done, expected) by long solves (two parameters on the grid, the
   // sampler). Empty: nothing is reported.
   std::function<void(long, long)> progress;
+
+  // "" when valid, else one line naming the field (the grid's and the chosen method's checks).
+  std::string check() const;
 };
-// "" when valid, else one line naming the field (the methods' own checks).
-std::string validate(const SolveOptions& o);
 
 // A special function or quadrature met a non-finite value at inputs the accepted ranges let
 // through: the arithmetic does not hold there. A result of the inputs, not a defect.

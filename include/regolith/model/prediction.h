@@ -37,6 +37,8 @@ struct PredictOptions {
   double vstar_threshold = 1e-2;   // end criterion of t_stop_vstar (paper Appendix B)
   double no_arrest_depth_limit = 1e3;   // [D] where an ODE run with no arrest is stopped
   SampleSpacing spacing = SampleSpacing::linear;   // rows of trajectory_eq12 / trajectory_law
+
+  std::string check() const;   // "" when valid, else a line naming the field (ode's too)
 };
 
 // The largest Froude number the model was tested at (paper Sect. 4.2, Fig. 12): beyond it every
