@@ -26,18 +26,14 @@ void require(const std::optional<std::string>& problem) {
 
 // Where the inversion's arithmetic holds: the accepted range of every number it reads, checked
 // after the basic ones (a number, positive, finite) so that an extreme value is named with its
-// range instead of reaching the forward model's special functions as an overflow or a NaN. The
-// bounds are generous (the model is tested on m 0.1-100 kg, D 2 cm-1 m, g 1e-5-10 m/s^2,
-// Fr 0-15), chosen inside where the Eq. 12 closed forms, their durations and the quadratures
-// return finite numbers in bounded work, and tried at their edges (tests/cli); an input inside
-// them that still breaks the arithmetic is caught and named as such (exit 2). Model-level
-// ranges, when the model defines them, replace this table (docs/inversion.md, "Accepted
-// ranges"). `sigma_of_value`:
+// range instead of reaching the forward model's special functions as an overflow or a NaN. What
+// the forward model reads takes the model's own ranges (model/input_ranges.h: an impact predict
+// accepts, invert accepts); the observations and sigmas have their own. All were tried at their
+// edges (tests/cli, "TheEdgesOfTheAcceptedRanges"); an input inside them that still breaks the
+// arithmetic is caught and named as such (exit 2). `sigma_of_value`:
 // the largest 1-sigma as a fraction of the value (a Gaussian wider than its mean is mostly
 // truncated away and no longer describes a measurement).
 const std::vector<AcceptedRange>& invert_accepted_ranges() {
-  // What the forward model reads is accepted in the model's own ranges (model/input_ranges.h), so
-  // that an impact predict accepts, invert accepts too; the observations and sigmas are invert's.
   static const std::vector<AcceptedRange> ranges = [] {
     auto model_range = [](const char* key, const char* unit, double sigma_of_value) {
       const model::InputRange& r = model::input_range(key);
