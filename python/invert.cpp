@@ -45,12 +45,21 @@ const inversion::InputKey* input_key(const std::string& keyword) {
 // significant digits read back to the same double), a (lo, hi) pair as "lo:hi", a string as is
 // (solve_for's "friction_angle" as "friction-angle").
 std::string text_of(const std::string& keyword, const py::handle& v) {
+  // Anything Python reads as a float (int, float, a NumPy scalar or 0-d array); not a bool.
   auto number = [&](const py::handle& x) {
-    if (py::isinstance<py::bool_>(x) || !(py::isinstance<py::int_>(x) || py::isinstance<py::float_>(x)))
-      throw py::value_error(keyword + " must be a number, not " +
-                            std::string(py::str(py::type::of(x).attr("__name__"))));
+    auto refuse = [&] {
+      return py::value_error(keyword + " must be a number, not " +
+                             std::string(py::str(py::type::of(x).attr("__name__"))));
+    };
+    if (py::isinstance<py::bool_>(x) || py::isinstance<py::str>(x)) throw refuse();
+    double d = 0.0;
+    try {
+      d = py::float_(py::reinterpret_borrow<py::object>(x)).cast<double>();
+    } catch (const py::error_already_set&) {
+      throw refuse();
+    }
     char buf[40];
-    std::snprintf(buf, sizeof buf, "%.17g", x.cast<double>());
+    std::snprintf(buf, sizeof buf, "%.17g", d);
     return std::string(buf);
   };
   if (py::isinstance<py::str>(v)) return dashed(v.cast<std::string>());

@@ -65,6 +65,16 @@ def test_a_site_of_two_impacts_is_the_cli_batch_site(cli_json, tmp_path):
     assert got["evaluations"] == want["evaluations"]
 
 
+def test_numpy_scalars_are_numbers():
+    import numpy as np
+    kw = dict(PHOBOS, depth=0.074, depth_sigma=0.005, solve_for="friction_angle",
+              bulk_density=1400)
+    plain = regolith.invert(**kw)
+    numpy = regolith.invert(**dict(kw, mass=np.int64(1), depth=np.float64(0.074),
+                                   depth_sigma=np.array(0.005)))
+    assert numpy["median"] == plain["median"]
+
+
 def test_the_curve_and_the_samples_are_arrays():
     kw = dict(PHOBOS, depth=0.074, depth_sigma=0.005, solve_for="friction_angle",
               bulk_density=1400)
@@ -80,6 +90,7 @@ def test_the_curve_and_the_samples_are_arrays():
     (dict(frction_angle=30), "frction_angle= is not an input"),
     (dict(bulk_density_range=(1, 2, 3)), "bulk_density_range must be a pair"),
     (dict(depth=[0.07]), "depth must be a number"),
+    (dict(depth=True), "depth must be a number, not bool"),
 ])
 def test_bad_input_is_a_value_error_naming_the_keyword(bad, words):
     kw = dict(PHOBOS, depth=0.074, depth_sigma=0.005, solve_for="friction_angle", bulk_density=1400)
