@@ -128,19 +128,14 @@ py::dict measure(const py::object& t, const py::object& a, const py::object& ax,
     throw py::value_error(in_python_words(e.what()));
   }
   py::dict r;
-  auto put = [&](const char* k, const std::optional<double>& v, const std::optional<double>& s) {
-    r[k] = number_or_none(v);
-    r[py::str(std::string(k) + "_sigma")] = number_or_none(s);
-  };
-  put("v_c", m.v_c_mps, m.v_c_sigma_mps);
-  put("a_peak", m.a_peak_mps2, m.a_peak_sigma_mps2);
-  put("z_stop", m.z_stop_m, m.z_stop_sigma_m);
-  put("t_stop", m.t_stop_s, m.t_stop_sigma_s);
-  put("t_impact", m.t_impact_s, m.t_impact_sigma_s);
+  for (const auto& o : telemetry::observables(m)) {
+    r[o.key] = number_or_none(o.value);
+    r[py::str(std::string(o.key) + "_sigma")] = number_or_none(o.sigma);
+  }
   r["flags"] = m.caveats.flag_names();
-  r["method"] = py::dict("filter"_a = m.filter_method, "onset"_a = m.onset_method,
-                         "v_c"_a = m.v_c_method, "end"_a = m.end_method, "bias"_a = m.bias_method,
-                         "sigma"_a = m.sigma_method);
+  py::dict method;
+  for (const auto& [key, sentence] : telemetry::method_sentences(m)) method[key] = sentence;
+  r["method"] = method;
   r["froude"] = m.v_c_mps / std::sqrt(gravity * diameter);
   r["t_arrest"] = number_or_none(m.t_arrest_s);
   r["t_arrest_sigma"] = number_or_none(m.t_arrest_sigma_s);

@@ -74,27 +74,9 @@ std::vector<std::string> split_commas(const std::string& s) {
 
 Json number_or_null(const std::optional<double>& x) { return x ? Json(*x) : Json(nullptr); }
 
-struct Row {
-  std::string key, unit;
-  std::optional<double> value, sigma;
-};
-
-std::vector<Row> rows_of(const telemetry::Measurement& m) {
-  return {{"v_c", "m/s", m.v_c_mps, m.v_c_sigma_mps},
-          {"a_peak", "m/s^2", m.a_peak_mps2, m.a_peak_sigma_mps2},
-          {"z_stop", "m", m.z_stop_m, m.z_stop_sigma_m},
-          {"t_stop", "s", m.t_stop_s, m.t_stop_sigma_s},
-          {"t_impact", "s", m.t_impact_s, m.t_impact_sigma_s}};
-}
-
 Json method_json(const telemetry::Measurement& m) {
   Json j;
-  j["filter"] = m.filter_method;
-  j["onset"] = m.onset_method;
-  j["v_c"] = m.v_c_method;
-  j["end"] = m.end_method;
-  j["bias"] = m.bias_method;
-  j["sigma"] = m.sigma_method;
+  for (const auto& [key, sentence] : telemetry::method_sentences(m)) j[key] = sentence;
   return j;
 }
 
@@ -289,10 +271,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
     if (has("vstar-threshold")) mo.vstar_threshold = v["vstar-threshold"];
     if (has("impact-time")) mo.impact_time_s = v["impact-time"];
     if (has("velocity")) mo.velocity_mps = v["velocity"];
-    if (vm.count("released-at-start")) {
-      if (has("velocity")) throw InputError("--released-at-start cannot be given with --velocity: one speed source");
-      mo.released_at_start = true;
-    }
+    mo.released_at_start = vm.count("released-at-start") > 0;   // with --velocity: mo.check()
     if (has("velocity-sigma")) {
       if (!has("velocity")) throw InputError("--velocity-sigma needs --velocity");
       mo.velocity_sigma_mps = v["velocity-sigma"];
@@ -367,9 +346,9 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
     switch (fmt) {
       case Format::json: {
         Json j;
-        for (const auto& r : rows_of(m)) {
+        for (const auto& r : telemetry::observables(m)) {
           j[r.key] = number_or_null(r.value);
-          j[r.key + "_sigma"] = number_or_null(r.sigma);
+          j[std::string(r.key) + "_sigma"] = number_or_null(r.sigma);
         }
         j["flags"] = m.caveats.flag_names();
         j["method"] = method_json(m);
@@ -397,9 +376,9 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
           head += (head.empty() ? "" : ",") + k;
           row += (row.empty() ? "" : ",") + x;
         };
-        for (const auto& r : rows_of(m)) {
+        for (const auto& r : telemetry::observables(m)) {
           cell(r.key, r.value ? exact_number(*r.value) : "");
-          cell(r.key + "_sigma", r.sigma ? exact_number(*r.sigma) : "");
+          cell(std::string(r.key) + "_sigma", r.sigma ? exact_number(*r.sigma) : "");
         }
         // The JSON keys in the JSON order, one column each (the method object as one sentence,
         // the messages and warnings "; "-joined).
@@ -439,7 +418,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         os << "Telemetry of " << *input << ": " << tr.signal_text << ", " << m.t_s.size() << " samples at "
            << rounded_number(m.sample_rate_hz, 4) << " Hz; Fr = " << rounded_number(froude, 4) << "\n";
         std::vector<std::vector<std::string>> rows;
-        for (const auto& r : rows_of(m))
+        for (const auto& r : telemetry::observables(m))
           rows.push_back({r.key, r.value ? rounded_number(*r.value, 5) : "not reached",
                           r.sigma ? rounded_number(*r.sigma, 2) : "-", r.unit});
         rows.push_back({"flags", flags_cell(m.caveats), "", ""});

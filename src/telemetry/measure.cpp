@@ -827,4 +827,17 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
   return m;
 }
 
+std::vector<Observable> observables(const Measurement& m) {
+  return {{"v_c", "m/s", m.v_c_mps, m.v_c_sigma_mps},
+          {"a_peak", "m/s^2", m.a_peak_mps2, m.a_peak_sigma_mps2},
+          {"z_stop", "m", m.z_stop_m, m.z_stop_sigma_m},
+          {"t_stop", "s", m.t_stop_s, m.t_stop_sigma_s},
+          {"t_impact", "s", m.t_impact_s, m.t_impact_sigma_s}};
+}
+
+std::vector<std::pair<const char*, std::string>> method_sentences(const Measurement& m) {
+  return {{"filter", m.filter_method}, {"onset", m.onset_method}, {"v_c", m.v_c_method},
+          {"end", m.end_method},       {"bias", m.bias_method},   {"sigma", m.sigma_method}};
+}
+
 }  // namespace regolith::telemetry

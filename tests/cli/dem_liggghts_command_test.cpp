@@ -15,29 +15,14 @@
 #include <string>
 #include <vector>
 
+#include "dem/liggghts_fixtures.h"
+
 namespace regolith::dem {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("regolith_liggghts_test_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
-// A bed of a few beads on a square grid, for the deck writer (no simulation needed).
-Bed grid_bed() {
-  Bed bed;
-  bed.scene = small_scene();
-  bed.gravity_mps2 = 9.81;
-  const double d = bed.scene.bead_diameter_m;
-  for (int i = -5; i <= 5; ++i)
-    for (int j = -5; j <= 5; ++j) bed.beads.add({i * d, j * d, 0.5 * d}, 0.5 * d);
-  bed.measures = measure_bed(bed.scene, bed.beads);
-  return bed;
-}
+using test::grid_bed;
+using test::scratch;
 
 // --- the CLI (no LIGGGHTS needed: decks are only written) ----------------------------------------
 

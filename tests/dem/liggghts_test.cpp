@@ -1,7 +1,6 @@
 #include "regolith/dem/liggghts_deck.h"
 #include "regolith/dem/liggghts_run.h"
 
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,29 +11,14 @@
 #include <set>
 #include <sstream>
 
+#include "dem/liggghts_fixtures.h"
+
 namespace regolith::dem {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("regolith_liggghts_test_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
-// A bed of a few beads on a square grid, for the deck writer (no simulation needed).
-Bed grid_bed() {
-  Bed bed;
-  bed.scene = small_scene();
-  bed.gravity_mps2 = 9.81;
-  const double d = bed.scene.bead_diameter_m;
-  for (int i = -5; i <= 5; ++i)
-    for (int j = -5; j <= 5; ++j) bed.beads.add({i * d, j * d, 0.5 * d}, 0.5 * d);
-  bed.measures = measure_bed(bed.scene, bed.beads);
-  return bed;
-}
+using test::grid_bed;
+using test::scratch;
 
 std::size_t line_of(const std::string& deck, const std::string& start) {
   std::istringstream in(deck);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "regolith/telemetry/trace.h"
@@ -73,5 +74,17 @@ constexpr int kDepth = 0, kDuration = 1, kSpeed = 2;   // rows of Measurement::c
 // not begin in free fall when the onset must be detected, a sample rate too low for the filter or
 // the collision (naming the rate needed), a truncated or rebounding trace with no impact speed.
 Measurement measure(const Trace& trace, const MeasureOptions& opt);
+
+// The measured numbers by their output keys, in output order (every client writes them so): v_c,
+// a_peak, z_stop, t_stop, t_impact, each with its unit and 1-sigma (empty where not reached).
+struct Observable {
+  const char* key;
+  const char* unit;
+  std::optional<double> value, sigma;
+};
+std::vector<Observable> observables(const Measurement& m);
+
+// How each number was made, by its output key: filter, onset, v_c, end, bias, sigma.
+std::vector<std::pair<const char*, std::string>> method_sentences(const Measurement& m);
 
 }  // namespace regolith::telemetry
