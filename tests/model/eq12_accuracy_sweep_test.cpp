@@ -55,6 +55,15 @@ void expect_accurate(const Case& c, int i) {
   const double t = duration_scaled(c.d, c.fr), t_ref = test::reference_duration(c.d, c.fr);
   EXPECT_NEAR(t / t_ref, 1.0, 1e-10)   // issue target for duration
       << "case " << i << " F " << c.d.F << " H " << c.d.H << " Z1 " << c.d.Z1 << " Fr " << c.fr;
+  // The end of collision at v* (what the inversion's duration likelihood uses), held to the same
+  // target: the paper's 1e-2, and 0.3, which moves the crossing from the end of the linear branch
+  // into its middle or past Z1.
+  for (const double vstar : {1e-2, 0.3}) {
+    const double tv = duration_vstar_scaled(c.d, c.fr, vstar);
+    const double tv_ref = test::reference_duration_vstar(c.d, c.fr, vstar);
+    EXPECT_NEAR(tv / tv_ref, 1.0, 1e-10)   // the duration target
+        << "case " << i << " v* " << vstar << " F " << c.d.F << " H " << c.d.H << " Fr " << c.fr;
+  }
 }
 
 TEST(Eq12AccuracySweep, PhysicalPathOverTestedBox) {
@@ -72,6 +81,17 @@ TEST(Eq12AccuracySweep, ExactlyAtRestAndAtTheEdgesOfTheBox) {
   for (int i = 0; i < 100; ++i) {
     Case c = physical_case(rng);
     c.fr = (i % 2 == 0) ? 0.0 : 15.0;
+    expect_accurate(c, i);
+  }
+}
+
+// Slow contacts, Fr 1e-6 to 1e-2: u ~ Fr^2 + 2 z puts a near-singular point within Fr^2 / 2 of
+// the surface, which a quadrature without the right substitution steps over (a 1e-4 error here).
+TEST(Eq12AccuracySweep, SlowContactsDownToFroude1e6) {
+  std::mt19937_64 rng(20224);
+  for (int i = 0; i < 100; ++i) {
+    Case c = (i % 2 == 0) ? physical_case(rng) : fit_case(rng);
+    c.fr = log_uniform(rng, 1e-6, 1e-2);
     expect_accurate(c, i);
   }
 }

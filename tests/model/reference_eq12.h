@@ -2,9 +2,9 @@
 //
 // It uses the printed kinetic-energy forms (paper Eq. A.8, Eq. 4 with exp(2 h z_1 / m)) in
 // 50-digit arithmetic, where their cancellation (up to ~16 digits at h' = 1e-8 m) is harmless;
-// roots by plain bisection; durations by Gauss-Kronrod after the substitutions z = w^2 and
-// z = z_e - w^2, which remove the 1/sqrt end singularities. Nothing here is shared with the
-// production code (no Lambert W, no rewritten forms, no tanh-sinh).
+// roots by plain bisection; durations by Gauss-Kronrod after the substitutions z = (r^2 - Fr^2) / 2
+// and z = z_e - w^2, which remove the 1/sqrt end singularities. Nothing here is shared with the
+// production code (no Lambert W, no rewritten forms; its own rule, 31 points, and substitutions).
 #pragma once
 
 #include <boost/math/quadrature/gauss_kronrod.hpp>
@@ -70,15 +70,33 @@ struct ReferenceEq12 {
     using boost::math::quadrature::gauss_kronrod;
     const Real half = zb / 2;
     const Real wmax = sqrt(half);
-    auto left = [&](const Real& w) { return 2 * w / sqrt(u_linear(w * w)); };
+    // Next to the surface z = (r^2 - Fr^2) / 2, so that u ~ Fr^2 + 2 z ~ r^2 and the integrand
+    // r / sqrt(u) stays smooth however small Fr is (z = w^2 would leave a feature of width Fr).
+    auto left = [&](const Real& r) {
+      const Real z = (r * r - fr2) / 2;
+      const Real u = u_linear(z);
+      return z > 0 && u > 0 ? Real(r / sqrt(u)) : Real(1);
+    };
     auto right = [&](const Real& w) {
       const Real u = u_linear(zb - w * w);
       return u > 0 ? Real(2 * w / sqrt(u)) : Real(2 / sqrt(2 * (k * zb - 1)));
     };
     // Far below the 1e-10 target, and above the ~1e-27 rounding noise of the printed form.
     const Real tol("1e-20");
-    return gauss_kronrod<Real, 31>::integrate(left, Real(0), wmax, 10, tol) +
+    return gauss_kronrod<Real, 31>::integrate(left, sqrt(fr2), sqrt(fr2 + 2 * half), 10, tol) +
            gauss_kronrod<Real, 31>::integrate(right, Real(0), wmax, 10, tol);
+  }
+  // First instant after the speed peak where u < vs2 (the paper's Appendix B end of collision),
+  // or the instant of the peak when the peak speed is already below it.
+  Real duration_vstar(const Real& vs2) const {
+    const Real ze = z_end();
+    const Real zp = z_peak() < ze ? z_peak() : ze;
+    if (u_linear(zp) <= vs2) return linear_time(zp);
+    if (passes_z1() && u1() >= vs2) {
+      const Real s = sqrt(H / (F - 1));
+      return linear_time(ze) + (atan(sqrt(u1()) * s) - atan(sqrt(vs2) * s)) / sqrt(H * (F - 1));
+    }
+    return linear_time(bisect([&](const Real& z) { return u_linear(z) - vs2; }, zp, ze));
   }
   Real duration() const {
     const Real ze = z_end();
@@ -94,6 +112,11 @@ struct ReferenceEq12 {
 inline double reference_depth(const ScaledDrag& d, double froude) {
   if (d.F <= 1.0) return std::numeric_limits<double>::infinity();
   return static_cast<double>(ReferenceEq12(d, froude).depth());
+}
+
+inline double reference_duration_vstar(const ScaledDrag& d, double froude, double vstar) {
+  if (d.F <= 1.0) return std::numeric_limits<double>::infinity();
+  return static_cast<double>(ReferenceEq12(d, froude).duration_vstar(Real(vstar) * Real(vstar)));
 }
 
 inline double reference_duration(const ScaledDrag& d, double froude) {
