@@ -2,11 +2,13 @@
 // inversion::read_site / read_impact as `regolith invert`'s flags (each number passed as its
 // shortest round-trip text, so that it reads back to the same double) and solved by the same
 // inversion::solve, so that a notebook and a shell script get the same intervals and flags.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <pybind11/numpy.h>
@@ -160,13 +162,16 @@ py::dict result_of(const inversion::SitePosterior& post, const inversion::McmcPo
   return r;
 }
 
-py::dict invert(const std::string& method, std::uint64_t seed, int curve_points,
+py::dict invert(const std::string& method, std::uint64_t seed, int curve_points, int threads,
                 const std::optional<std::vector<py::dict>>& impacts, const py::kwargs& kw) {
   const std::optional<inversion::Method> m = inversion::method_named(method);
   if (!m) throw py::value_error("method = " + method + " is not accepted: use grid, mcmc or lsq");
   if (curve_points < 0 || curve_points > 100000)
     throw py::value_error("curve_points = " + std::to_string(curve_points) +
                           " is out of range: must lie in [0, 100000]");
+  if (threads < 0 || threads > 256)
+    throw py::value_error("threads = " + std::to_string(threads) +
+                          " is out of range: must lie in [0, 256] (0: the machine's cores)");
   const Texts shared = texts_of(kw, false);
   std::vector<Texts> own;
   if (impacts) {
@@ -179,6 +184,8 @@ py::dict invert(const std::string& method, std::uint64_t seed, int curve_points,
   opt.method = *m;
   opt.seed = seed;
   opt.grid.grid.curve_points = curve_points;
+  opt.grid.threads =
+      threads > 0 ? threads : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 64u));
   inversion::SitePosterior post;
   inversion::McmcPosterior chain;
   try {
@@ -208,7 +215,7 @@ py::dict invert(const std::string& method, std::uint64_t seed, int curve_points,
 
 void add_invert(py::module_& m) {
   m.def("invert", &invert, py::kw_only(), "method"_a = "grid", "seed"_a = 1,
-        "curve_points"_a = 0, "impacts"_a = py::none(),
+        "curve_points"_a = 0, "threads"_a = 0, "impacts"_a = py::none(),
         R"doc(The posterior of the friction angle, the bulk density or both from measured depths
 (and durations), as `regolith invert` gives it: the same inputs, checks, methods and numbers.
 
@@ -222,7 +229,9 @@ A site: impacts=[dict(mass=..., velocity=..., depth=..., depth_sigma=...), ...],
 keywords (gravity, solve_for, the known property, priors) given once, outside.
 
 method: "grid" (default), "mcmc" (seed: the sampler's) or "lsq". curve_points: points of the
-1-D grid density returned as result["curve"] (x, density, cdf arrays; 0: none).
+1-D grid density returned as result["curve"] (x, density, cdf arrays; 0: none). threads: the
+workers of a two-parameter grid (0, the default: the machine's cores); the result is the same at
+any count.
 
 Returns a dict keyed as `regolith invert --format json`: median, map, ci68, ci95 (pairs), prior,
 unit (prefixed friction_angle_ / bulk_density_ for both), method, nuisance, flags, messages,

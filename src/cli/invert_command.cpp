@@ -53,7 +53,7 @@ std::string usage() {
          "         [--method grid|mcmc|lsq] [--nuisance-points N]\n"
          "         [--seed S] [--walkers W] [--steps N] [--max-steps N] [--samples FILE.csv]\n"
          "         [--posterior FILE.csv] [--plot FILE.png]\n"
-         "         [--batch OBS.csv [--keep-going] [--threads N]] [--format table|markdown|json|csv] [--quiet]\n\n"
+         "         [--batch OBS.csv [--keep-going]] [--threads N] [--format table|markdown|json|csv] [--quiet]\n\n"
          "Inverts a measured penetration depth (from first contact) and optionally a collision\n"
          "duration (compared with the model's t_stop_vstar) for the regolith's friction angle, its\n"
          "bulk density, or both: Sunday et al. 2022 Eq. 12, Gaussian likelihood, uniform prior,\n"
@@ -484,8 +484,8 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
       ("batch", po::value<std::string>(), "invert every row (or site) of OBS.csv")
       ("keep-going", "with --batch: report a bad row in an error column and go on")
       ("threads", po::value<std::string>(),
-       "with --batch: worker threads, 1-64 (default: the machine's cores); the output is the same "
-       "at any count")
+       "worker threads, 1-64 (default: the machine's cores): the rows of a --batch, or the grid "
+       "of one --solve-for both inversion; the output is the same at any count")
       ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv")
       ("quiet", "no progress counter on the terminal (nothing else changes)");
 
@@ -535,11 +535,12 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
     }
 
     const bool quiet = vm.count("quiet") > 0;
-    if (vm.count("threads") && !vm.count("batch"))
-      throw InputError("--threads applies only with --batch (one inversion runs on one thread)");
     const int threads =
         vm.count("threads") ? static_cast<int>(integer("threads", 1, 64))
                             : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 64u));
+    // A batch runs its rows on the threads, each row on one; a single two-parameter grid splits
+    // its own grid over them.
+    so.grid.threads = vm.count("batch") ? 1 : threads;
     // Every file the command reads or writes, checked before any work (two outputs on one
     // file, an output over an input, a missing folder: exit 2 naming the flags).
     util::OutputTransaction files;

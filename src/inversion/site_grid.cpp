@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <functional>
 #include <limits>
+#include <thread>
 
 #include "regolith/inversion/log_sum_exp.h"
 #include "regolith/inversion/posterior_flags.h"
@@ -257,6 +259,28 @@ std::string nuisance_name(const JointModel& m, int axis) {
   return n;
 }
 
+// Runs body(worker, i) for i in [0, n) on `workers` threads, row i on worker i % workers (this
+// thread is worker 0), and rethrows the first exception in worker order once all have stopped.
+// Each row writes only its own results, so they are the same at any worker count.
+template <class Body>
+void parallel_rows(int n, int workers, const Body& body) {
+  workers = std::max(1, std::min(workers, n));
+  std::vector<std::exception_ptr> failed(workers);
+  auto run = [&](int w) {
+    try {
+      for (int i = w; i < n; i += workers) body(w, i);
+    } catch (...) {
+      failed[w] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(run, w);
+  run(0);
+  for (auto& t : pool) t.join();
+  for (auto& e : failed)
+    if (e) std::rethrow_exception(e);
+}
+
 std::string SiteGridOptions::check() const {
   if (std::string bad = grid.check(); !bad.empty()) return bad;
   if (!(nuisance_points >= 0 && nuisance_points <= 64)) return "nuisance_points must lie in [0, 64]";
@@ -264,6 +288,7 @@ std::string SiteGridOptions::check() const {
   if (!(max_evaluations > 0.0)) return "max_evaluations must be > 0";
   if (!(coarse_2d >= 3)) return "coarse_2d must be >= 3";
   if (!(panels_2d >= 1)) return "panels_2d must be >= 1";
+  if (!(threads >= 1 && threads <= 256)) return "threads must lie in [1, 256]";
   return "";
 }
 
@@ -372,11 +397,31 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
                        num(nf == 1 ? kCalls1d : kCalls2d) + " calls), beyond its budget of " +
                        num(opt.max_evaluations) + ": use --method mcmc, or --nuisance-points N "
                        "for a smaller rule");
-  Marginal marginal(m, tensor_rule(shared_axes, shared_pts), std::move(per_impact));
+  const TensorRule shared_rule = tensor_rule(shared_axes, shared_pts);
+  Marginal marginal(m, shared_rule, per_impact);
   // The backstop at 3x the estimate's budget: the estimate is a typical count, not a bound.
   marginal.set_budget(static_cast<long>(3.0 * opt.max_evaluations), static_cast<long>(estimate),
                       nf == 1 ? opt.progress : std::function<void(long, long)>());
   const long evals_before = m.evaluations();
+  // Two free parameters: the other workers' copies of the model (each counts its own
+  // evaluations) and of the marginal. The 1-D quadrature is sequential and runs on this thread.
+  const int workers = nf == 2 ? opt.threads : 1;
+  std::vector<JointModel> worker_models(static_cast<std::size_t>(workers - 1), m);
+  std::vector<Marginal> worker_marginals;
+  worker_marginals.reserve(worker_models.size());
+  for (const JointModel& wm : worker_models) {
+    worker_marginals.emplace_back(wm, shared_rule, per_impact);
+    worker_marginals.back().set_budget(static_cast<long>(3.0 * opt.max_evaluations),
+                                       static_cast<long>(estimate), {});
+  }
+  auto marginal_of = [&](int w) -> const Marginal& {
+    return w == 0 ? marginal : worker_marginals[static_cast<std::size_t>(w - 1)];
+  };
+  auto worker_evaluations = [&] {
+    long n = 0;
+    for (const JointModel& wm : worker_models) n += wm.evaluations() - evals_before;
+    return n;
+  };
 
   if (nf == 1) {
     auto ll = [&](double x) { return marginal(&x); };
@@ -407,18 +452,26 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     for (int pass = 0; pass < 4; ++pass) {
       advance(pass);
       std::vector<double> ll(nc * nc);
-      double best = -kInf;
-      double xy[2];
-      for (int i = 0; i < nc; ++i)
+      auto node = [&](int i, int j, double* xy) {
+        xy[0] = box[0][0] + (box[0][1] - box[0][0]) * i / (nc - 1);
+        xy[1] = box[1][0] + (box[1][1] - box[1][0]) * j / (nc - 1);
+      };
+      parallel_rows(nc, workers, [&](int w, int i) {
+        double xy[2];
         for (int j = 0; j < nc; ++j) {
-          xy[0] = box[0][0] + (box[0][1] - box[0][0]) * i / (nc - 1);
-          xy[1] = box[1][0] + (box[1][1] - box[1][0]) * j / (nc - 1);
-          ll[i * nc + j] = marginal(xy);
+          node(i, j, xy);
+          ll[i * nc + j] = marginal_of(w)(xy);
+        }
+      });
+      double best = -kInf;
+      for (int i = 0; i < nc; ++i)
+        for (int j = 0; j < nc; ++j)
           if (ll[i * nc + j] > best) {
             best = ll[i * nc + j];
+            double xy[2];
+            node(i, j, xy);
             xmap = {xy[0], xy[1]};
           }
-        }
       if (best == -kInf) {
         if (pass == 0)
           throw NoPosterior("no (friction angle, bulk density) pair in the prior box gives a "
@@ -452,16 +505,20 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     panel_nodes(box[1][0], box[1][1], opt.panels_2d, g.y, g.wy);
     const std::size_t nx = g.x.size(), ny = g.y.size();
     g.ll.resize(nx * ny);
-    for (std::size_t i = 0; i < nx; ++i)
+    parallel_rows(static_cast<int>(nx), workers, [&](int w, int row) {
+      const auto i = static_cast<std::size_t>(row);
+      if (w == 0) advance(4 + static_cast<long>(i));
       for (std::size_t j = 0; j < ny; ++j) {
-        if (j == 0) advance(4 + static_cast<long>(i));
         const double xy[2] = {g.x[i], g.y[j]};
-        g.ll[i * ny + j] = marginal(xy);
+        g.ll[i * ny + j] = marginal_of(w)(xy);
+      }
+    });
+    for (std::size_t i = 0; i < nx; ++i)
+      for (std::size_t j = 0; j < ny; ++j)
         if (g.ll[i * ny + j] > lmax) {
           lmax = g.ll[i * ny + j];
           xmap = {g.x[i], g.y[j]};
         }
-      }
     // MAP: polish the best node with a bounded simplex on the marginal.
     {
       nlopt::opt o(nlopt::LN_NELDERMEAD, 2);
@@ -519,20 +576,27 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     inner.quantiles = false;
     GridOptions outer = opt.grid;
     outer.panels = 16;
-    for (int k = 0; k < 2; ++k) {
-      advance(4 + rows + k * marginal_weight);
+    // The two marginals are independent: with two workers, one each.
+    advance(4 + rows);
+    std::optional<Summary1d> summaries[2];
+    parallel_rows(2, workers, [&](int w, int k) {
       const int o = 1 - k;
+      const Marginal& mw = marginal_of(w);
       auto ll_k = [&](double v) {
-        auto ll_other = [&](double w) {
+        auto ll_other = [&](double x) {
           double xy[2];
           xy[k] = v;
-          xy[o] = w;
-          return marginal(xy);
+          xy[o] = x;
+          return mw(xy);
         };
         const auto s = summarize_1d(ll_other, priors[o].lo, priors[o].hi, xmap[o], inner);
         return s ? s->log_integral : -kInf;
       };
-      const auto s = summarize_1d(ll_k, priors[k].lo, priors[k].hi, xmap[k], outer);
+      summaries[k] = summarize_1d(ll_k, priors[k].lo, priors[k].hi, xmap[k], outer);
+      if (w == 0 && workers == 1 && k == 0) advance(4 + rows + marginal_weight);
+    });
+    for (int k = 0; k < 2; ++k) {
+      const auto& s = summaries[k];
       if (!s) throw NoPosterior("the marginal of " + names[k] + " has no mass in its prior range");
       ParameterSummary ps = parameter_summary(*s, names[k], units[k], priors[k]);
       ps.map = xmap[k];   // the joint MAP, not the marginal's
@@ -607,7 +671,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     chi2 = least_chi2(m, start);
   }
   flag_inconsistency(chi2, dof, post);
-  post.evaluations = m.evaluations() - evals_before;
+  post.evaluations = m.evaluations() - evals_before + worker_evaluations();
   return post;
 }
 

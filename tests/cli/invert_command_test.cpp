@@ -324,11 +324,24 @@ TEST(InvertCommand, BatchOutputIsTheSameAtAnyThreadCount) {
   const Outcome bad = invert(with(common, {"--threads", "0"}));
   EXPECT_EQ(bad.rc, 2);
   EXPECT_NE(bad.err.find("--threads = 0 is out of range"), std::string::npos) << bad.err;
-  const Outcome single = invert(with(kBase, {"--solve-for", "friction-angle", "--bulk-density", "1400",
-                                             "--threads", "2"}));
-  EXPECT_EQ(single.rc, 2);
-  EXPECT_NE(single.err.find("--threads applies only with --batch"), std::string::npos) << single.err;
   std::remove(path.c_str());
+}
+
+TEST(InvertCommand, OneTwoParameterInversionIsTheSameOnAnyNumberOfThreads) {
+  // The paper's sphere on Phobos, depth and duration: the grid's rows split over the threads.
+  const std::vector<std::string> args{"--mass", "1", "--diameter", "0.1", "--gravity", "0.006",
+                                      "--velocity", "0.142512", "--depth", "0.0384",
+                                      "--depth-sigma", "0.005", "--duration", "0.9776",
+                                      "--duration-sigma", "0.0293", "--solve-for", "both",
+                                      "--format", "json", "--quiet"};
+  const Outcome one = invert(with(args, {"--threads", "1"}));
+  ASSERT_EQ(one.rc, 0) << one.err;
+  EXPECT_NE(one.out.find("\"evaluations\""), std::string::npos) << one.out;
+  for (const std::string n : {"2", "3"}) {
+    const Outcome many = invert(with(args, {"--threads", n}));
+    ASSERT_EQ(many.rc, 0) << many.err;
+    EXPECT_EQ(many.out, one.out) << n << " threads";
+  }
 }
 
 TEST(InvertCommand, PlotIsAPngOrAClearError) {

@@ -180,6 +180,40 @@ TEST(SiteGrid, BothFromDepthAndDurationRecoversThePair) {
   EXPECT_GT(post.x_nodes.size(), 10u);
 }
 
+TEST(SiteGrid, TwoParametersGiveTheSameResultOnAnyNumberOfThreads) {
+  // Each worker fills its own rows and marginal; the maxima are taken in row order afterwards,
+  // so the numbers, flags and the evaluation count may not depend on the thread count.
+  SiteProblem s;
+  s.solve_for = FreeSet::both;
+  s.gravity_mps2 = {kG, 0.0};
+  const Truth t = truth(1.0, 0.1, kG, 30.0, 1400.0);
+  Impact im = impact(1.0, 0.1, t.depth_m, 0.003);
+  im.obs.duration_s = t.duration_s;
+  im.obs.duration_sigma_s = 0.03 * t.duration_s;
+  im.velocity_mps.sigma = 0.002;   // a speed nuisance: the per-impact rule is copied per worker
+  s.impacts.push_back(im);
+  SiteGridOptions opt;
+  opt.panels_2d = 6;   // a smaller figure grid keeps the test short
+  const SitePosterior one = site_grid_posterior(JointModel(s), opt);
+  for (const int threads : {2, 3}) {
+    opt.threads = threads;
+    const SitePosterior many = site_grid_posterior(JointModel(s), opt);
+    ASSERT_EQ(many.parameters.size(), 2u);
+    for (int k = 0; k < 2; ++k) {
+      const auto &a = one.parameters[k], &b = many.parameters[k];
+      EXPECT_EQ(a.median, b.median) << threads;
+      EXPECT_EQ(a.map, b.map) << threads;
+      EXPECT_EQ(a.ci68_lo, b.ci68_lo) << threads;
+      EXPECT_EQ(a.ci95_hi, b.ci95_hi) << threads;
+    }
+    EXPECT_EQ(many.density, one.density) << threads;
+    EXPECT_EQ(many.evaluations, one.evaluations) << threads;
+    EXPECT_EQ(many.caveats.flag_names(), one.caveats.flag_names()) << threads;
+  }
+  opt.threads = 0;
+  EXPECT_NE(opt.check().find("threads must lie in [1, 256]"), std::string::npos) << opt.check();
+}
+
 TEST(SiteGrid, ExtraNuisancesWidenTheInterval) {
   const Truth t = truth(1.0, 0.1, kG, 22.0, 1400.0);
   SiteProblem s;

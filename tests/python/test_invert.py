@@ -100,3 +100,16 @@ def test_bad_input_is_a_value_error_naming_the_keyword(bad, words):
     with pytest.raises(ValueError, match="method = newton is not accepted"):
         regolith.invert(**dict(PHOBOS, depth=0.074, depth_sigma=0.005,
                                solve_for="friction_angle", bulk_density=1400), method="newton")
+
+
+def test_both_is_the_cli_and_the_same_on_any_number_of_threads(cli_json):
+    kw = dict(PHOBOS, velocity=0.142512, depth=0.0384, depth_sigma=0.005, duration=0.9776,
+              duration_sigma=0.0293, solve_for="both")
+    want = cli_json("invert", *flags_of(kw, {}))
+    one = regolith.invert(**kw, threads=1)
+    two = regolith.invert(**kw, threads=2)
+    for key in ("friction_angle_median", "bulk_density_median", "evaluations", "flags"):
+        assert one[key] == want[key] == two[key], key
+    assert list(one["bulk_density_ci95"]) == want["bulk_density_ci95"] == list(two["bulk_density_ci95"])
+    with pytest.raises(ValueError, match="threads = -1 is out of range"):
+        regolith.invert(**kw, threads=-1)

@@ -68,6 +68,10 @@ struct SiteGridOptions {
   double max_evaluations = 8e6;
   int coarse_2d = 33;        // points per axis of each 2-D coarse pass
   int panels_2d = 16;        // Gauss-Legendre panels per axis of the figure's 2-D grid (8 points each)
+  // Worker threads for two free parameters (the coarse passes, the tensor grid's rows and the two
+  // nested marginals); one parameter runs on the calling thread. The result is the same at any
+  // count.
+  int threads = 1;
   // Called now and then with (done, total): two free parameters in stages (the coarse passes,
   // the rows of the tensor grid, the two nested marginals), one in model evaluations against
   // the estimate. Empty: nothing is reported.
