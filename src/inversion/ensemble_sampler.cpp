@@ -283,8 +283,12 @@ EnsembleResult run_ensemble(const LogDensityFn& f, const std::vector<double>& st
   r.steps = n;
   r.burn_in_steps = burn;
   r.kept_steps = n - burn;
-  r.samples.assign(e.chain.begin() + static_cast<long>(burn) * e.walkers * dim, e.chain.end());
-  r.log_density.assign(e.chain_lp.begin() + static_cast<long>(burn) * e.walkers, e.chain_lp.end());
+  // The kept steps move into the result (the burn-in shifted out in place): a copy would
+  // allocate and fault in a second chain, a tenth of a depth-only run (perf).
+  e.chain.erase(e.chain.begin(), e.chain.begin() + static_cast<long>(burn) * e.walkers * dim);
+  e.chain_lp.erase(e.chain_lp.begin(), e.chain_lp.begin() + static_cast<long>(burn) * e.walkers);
+  r.samples = std::move(e.chain);
+  r.log_density = std::move(e.chain_lp);
   r.map_point = e.best;
   r.map_log_density = e.best_lp;
   long acc = 0;
