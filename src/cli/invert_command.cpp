@@ -293,9 +293,10 @@ void write_batch(const std::vector<BatchRow>& rows, const std::vector<std::strin
   }
 }
 
-int run_batch(const std::string& path, const po::variables_map& vm, const Settings& settings,
+int run_batch(const std::string& path, const po::variables_map& vm, const Settings& batch_settings,
               bool keep_going, Format fmt, std::ostream& out, std::ostream& err, bool quiet,
               int threads) {
+  Settings settings = batch_settings;
   const CsvTable t = read_csv_file(path);
   std::map<std::string, int> col;
   for (std::size_t c = 0; c < t.header.size(); ++c) {
@@ -412,6 +413,8 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
     }
   }
 
+  // Rows run on one thread each; a batch of one row or site gives its grid the threads instead.
+  settings.solve.grid.threads = order.size() == 1 ? threads : 1;
   Progress progress(err, std::string("regolith invert: ") + (site_col >= 0 ? "sites" : "rows"),
                     static_cast<long>(order.size()), progress_wanted(err, quiet));
   std::atomic<std::size_t> next{0};
@@ -485,7 +488,8 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
       ("keep-going", "with --batch: report a bad row in an error column and go on")
       ("threads", po::value<std::string>(),
        "worker threads, 1-64 (default: the machine's cores): the rows of a --batch, or the grid "
-       "of one --solve-for both inversion; the output is the same at any count")
+       "of one --solve-for both inversion or of a batch's only site; the output is the same at "
+       "any count")
       ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv")
       ("quiet", "no progress counter on the terminal (nothing else changes)");
 
@@ -538,9 +542,8 @@ int invert_command(const std::vector<std::string>& args, std::ostream& out, std:
     const int threads =
         vm.count("threads") ? static_cast<int>(integer("threads", 1, 64))
                             : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 64u));
-    // A batch runs its rows on the threads, each row on one; a single two-parameter grid splits
-    // its own grid over them.
-    so.grid.threads = vm.count("batch") ? 1 : threads;
+    // A batch runs its rows on the threads (run_batch); one inversion gives them to its grid.
+    so.grid.threads = threads;
     // Every file the command reads or writes, checked before any work (two outputs on one
     // file, an output over an input, a missing folder: exit 2 naming the flags).
     util::OutputTransaction files;

@@ -6,9 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
 #include <exception>
 #include <functional>
 #include <limits>
+#include <mutex>
+#include <optional>
 #include <thread>
 
 #include "regolith/inversion/log_sum_exp.h"
@@ -35,9 +38,10 @@ constexpr int kMaxPointsPerAxis = 24;
 // How many rows of the 2-D tensor grid one nested marginal takes about as long as (for the
 // progress counter only).
 constexpr long kMarginalStageRows = 64;
-// Marginal-likelihood calls of the grid (measured on the Phobos sphere with a duration): about
-// 5,200 with one free parameter, 450,000 with two; rounded up, for the work estimate.
-constexpr double kCalls1d = 6000.0;
+// Marginal-likelihood calls of the grid, for the work estimate: with one free parameter the
+// adaptive 1-D quadrature makes 300-700 (a 30-impact site with a shared and 30 own nuisances:
+// 660), rounded up to 1,500; with two, about 200,000-450,000 (the Phobos sphere with a duration).
+constexpr double kCalls1d = 1500.0;
 constexpr double kCalls2d = 5e5;
 
 std::string num(double v) { return model::message_number(v); }
@@ -73,12 +77,108 @@ TensorRule tensor_rule(const std::vector<int>& axes, const std::vector<int>& poi
   return r;
 }
 
+// A fixed team of threads that runs one loop at a time: run(n, body) calls body(worker, i) for
+// i in [0, n), i on worker i % size() (the calling thread is worker 0), and returns when all
+// are done, rethrowing the first exception in worker order. The threads wait between loops, so
+// a loop costs a wake-up (microseconds), not a thread start: the site grid runs one per
+// likelihood call.
+class Team {
+ public:
+  explicit Team(int size) : failed_(static_cast<std::size_t>(std::max(1, size))) {
+    for (int w = 1; w < size; ++w) threads_.emplace_back([this, w] { serve(w); });
+  }
+  ~Team() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stop_ = true;
+    }
+    start_.notify_all();
+    for (auto& t : threads_) t.join();
+  }
+  Team(const Team&) = delete;
+  Team& operator=(const Team&) = delete;
+  int size() const { return static_cast<int>(threads_.size()) + 1; }
+
+  void run(int n, const std::function<void(int, int)>& body) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      body_ = &body;
+      n_ = n;
+      pending_ = size() - 1;
+      ++generation_;
+    }
+    start_.notify_all();
+    slice(0);
+    std::unique_lock<std::mutex> lock(mu_);
+    done_.wait(lock, [this] { return pending_ == 0; });
+    body_ = nullptr;
+    for (auto& e : failed_)
+      if (e) std::rethrow_exception(std::exchange(e, nullptr));
+  }
+
+ private:
+  void slice(int w) {
+    try {
+      for (int i = w; i < n_; i += size()) (*body_)(w, i);
+    } catch (...) {
+      failed_[static_cast<std::size_t>(w)] = std::current_exception();
+    }
+  }
+  void serve(int w) {
+    long seen = 0;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mu_);
+        start_.wait(lock, [&] { return stop_ || generation_ != seen; });
+        if (stop_) return;
+        seen = generation_;
+      }
+      slice(w);
+      std::lock_guard<std::mutex> lock(mu_);
+      if (--pending_ == 0) done_.notify_one();
+    }
+  }
+
+  std::vector<std::thread> threads_;
+  std::vector<std::exception_ptr> failed_;
+  std::mutex mu_;
+  std::condition_variable start_, done_;
+  const std::function<void(int, int)>* body_ = nullptr;
+  int n_ = 0, pending_ = 0;
+  long generation_ = 0;
+  bool stop_ = false;
+};
+
+// Nuisance nodes per likelihood call from which a site's impacts are integrated as separate
+// tasks (one per shared node and impact), for a Team to share: about 140 us a call on the
+// depth alone, well above a wake-up. Below it, one loop that stops at the first impact with no
+// likelihood. The choice depends on the problem only, so the evaluation count (which the
+// early stop changes) is the same at any thread count.
+constexpr double kSplitNodes = 2000.0;
+
 // log of the likelihood with every nuisance integrated out, at free parameters x.
 class Marginal {
  public:
   Marginal(const JointModel& m, TensorRule shared, std::vector<TensorRule> per_impact)
       : m_(m), shared_(std::move(shared)), impacts_(std::move(per_impact)),
-        theta_(m.dimension(), 0.0) {}
+        theta_(m.dimension(), 0.0) {
+    double nodes = 0.0;
+    for (const TensorRule& r : impacts_) nodes += static_cast<double>(r.nodes.size());
+    split_ = impacts_.size() >= 2 && nodes * static_cast<double>(shared_.nodes.size()) >= kSplitNodes;
+  }
+
+  bool split() const { return split_; }
+
+  // With a split problem, the impacts' integrals run on `team`, worker w on models[w - 1] (each
+  // worker needs its own model, which counts its evaluations, and coordinates).
+  void share(Team* team, const std::vector<JointModel>* models) {
+    team_ = team;
+    models_ = models;
+    thetas_.assign(static_cast<std::size_t>(team ? team->size() : 1), theta_);
+    starts_.clear();
+    if (models_)
+      for (const JointModel& wm : *models_) starts_.push_back(wm.evaluations());
+  }
 
   // A bound on the work: after `max_evaluations` model evaluations the next call throws
   // GridTooLarge (a backstop behind the estimate checked before the grid starts). `progress`
@@ -90,39 +190,88 @@ class Marginal {
     progress_ = std::move(progress);
   }
 
+  // Model evaluations since set_budget, the team's included.
+  long evaluations() const {
+    long n = m_.evaluations() - start_;
+    if (models_)
+      for (std::size_t w = 0; w < models_->size(); ++w) n += (*models_)[w].evaluations() - starts_[w];
+    return n;
+  }
+
   double operator()(const double* x) const {
-    const long done = m_.evaluations() - start_;
+    const long done = evaluations();
     if (done > max_evaluations_)
       throw GridTooLarge("the grid stopped after " + num(static_cast<double>(done)) +
                          " model evaluations, beyond its budget: use --method mcmc, or "
                          "--nuisance-points N for a smaller rule");
     if (progress_ && ++calls_ % 64 == 0) progress_(std::min(done, estimate_), estimate_);
+    if (split_) return split_value(x);
     for (int k = 0; k < m_.free_dimension(); ++k) theta_[k] = x[k];
     LogSumExp outer;
     for (std::size_t s = 0; s < shared_.nodes.size(); ++s) {
-      for (std::size_t a = 0; a < shared_.axes.size(); ++a)
-        theta_[shared_.axes[a]] = shared_.nodes[s][a];
+      set_shared(theta_, s);
       double total = shared_.logw[s];
-      for (std::size_t i = 0; i < impacts_.size() && total > -kInf; ++i) {
-        const TensorRule& r = impacts_[i];
-        LogSumExp inner;
-        for (std::size_t n = 0; n < r.nodes.size(); ++n) {
-          for (std::size_t a = 0; a < r.axes.size(); ++a) theta_[r.axes[a]] = r.nodes[n][a];
-          double chi2;
-          if (m_.impact_chi2(theta_.data(), i, chi2)) inner.add(r.logw[n] - 0.5 * chi2);
-        }
-        total += inner.value();
-      }
+      for (std::size_t i = 0; i < impacts_.size() && total > -kInf; ++i)
+        total += impact_log_integral(m_, theta_, i);
       outer.add(total);
     }
     return outer.value();
   }
 
  private:
+  void set_shared(std::vector<double>& theta, std::size_t s) const {
+    for (std::size_t a = 0; a < shared_.axes.size(); ++a) theta[shared_.axes[a]] = shared_.nodes[s][a];
+  }
+  // log of impact i's likelihood with its own nuisances integrated out, the shared ones at theta.
+  double impact_log_integral(const JointModel& m, std::vector<double>& theta, std::size_t i) const {
+    const TensorRule& r = impacts_[i];
+    LogSumExp inner;
+    for (std::size_t n = 0; n < r.nodes.size(); ++n) {
+      for (std::size_t a = 0; a < r.axes.size(); ++a) theta[r.axes[a]] = r.nodes[n][a];
+      double chi2;
+      if (m.impact_chi2(theta.data(), i, chi2)) inner.add(r.logw[n] - 0.5 * chi2);
+    }
+    return inner.value();
+  }
+  // Every (shared node, impact) integral as its own task, then the sums in the order of the loop
+  // above: the same value, at any team size.
+  double split_value(const double* x) const {
+    const std::size_t n_imp = impacts_.size(), n_shared = shared_.nodes.size();
+    if (thetas_.empty()) thetas_.assign(1, theta_);
+    values_.resize(n_imp * n_shared);
+    const std::function<void(int, int)> task = [&](int w, int t) {
+      std::vector<double>& theta = thetas_[static_cast<std::size_t>(w)];
+      for (int k = 0; k < m_.free_dimension(); ++k) theta[k] = x[k];
+      const auto s = static_cast<std::size_t>(t) / n_imp, i = static_cast<std::size_t>(t) % n_imp;
+      set_shared(theta, s);
+      values_[static_cast<std::size_t>(t)] =
+          impact_log_integral(w == 0 ? m_ : (*models_)[static_cast<std::size_t>(w - 1)], theta, i);
+    };
+    const int n_tasks = static_cast<int>(n_imp * n_shared);
+    if (team_) {
+      team_->run(n_tasks, task);
+    } else {
+      for (int t = 0; t < n_tasks; ++t) task(0, t);
+    }
+    LogSumExp outer;
+    for (std::size_t s = 0; s < n_shared; ++s) {
+      double total = shared_.logw[s];
+      for (std::size_t i = 0; i < n_imp; ++i) total += values_[s * n_imp + i];
+      outer.add(total);
+    }
+    return outer.value();
+  }
+
   const JointModel& m_;
   TensorRule shared_;
   std::vector<TensorRule> impacts_;
   mutable std::vector<double> theta_;
+  bool split_ = false;
+  Team* team_ = nullptr;
+  const std::vector<JointModel>* models_ = nullptr;
+  std::vector<long> starts_;
+  mutable std::vector<std::vector<double>> thetas_;
+  mutable std::vector<double> values_;
   long start_ = 0;
   long max_evaluations_ = std::numeric_limits<long>::max();
   long estimate_ = 0;
@@ -383,7 +532,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
   }
   post.nuisance = desc.empty() ? "none" : desc;
   // The work before it is done: nodes per marginal-likelihood call times the calls the method
-  // makes (measured: about 5,200 for one free parameter, 450,000 for two).
+  // makes (kCalls1d, kCalls2d).
   double nodes_per_call = 0.0;
   {
     double inner = 0.0;
@@ -403,16 +552,26 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
   marginal.set_budget(static_cast<long>(3.0 * opt.max_evaluations), static_cast<long>(estimate),
                       nf == 1 ? opt.progress : std::function<void(long, long)>());
   const long evals_before = m.evaluations();
-  // Two free parameters: the other workers' copies of the model (each counts its own
-  // evaluations) and of the marginal. The 1-D quadrature is sequential and runs on this thread.
-  const int workers = nf == 2 ? opt.threads : 1;
+  // The other workers' copies of the model (each counts its own evaluations). Two free
+  // parameters: each worker has its own marginal and takes whole grid rows. One: the 1-D
+  // quadrature is sequential, and a site large enough to split shares each likelihood call's
+  // impacts over a team.
+  const bool team_1d = nf == 1 && marginal.split() && opt.threads > 1;
+  const int workers = (nf == 2 || team_1d) ? opt.threads : 1;
   std::vector<JointModel> worker_models(static_cast<std::size_t>(workers - 1), m);
   std::vector<Marginal> worker_marginals;
   worker_marginals.reserve(worker_models.size());
-  for (const JointModel& wm : worker_models) {
-    worker_marginals.emplace_back(wm, shared_rule, per_impact);
-    worker_marginals.back().set_budget(static_cast<long>(3.0 * opt.max_evaluations),
-                                       static_cast<long>(estimate), {});
+  if (nf == 2) {
+    for (const JointModel& wm : worker_models) {
+      worker_marginals.emplace_back(wm, shared_rule, per_impact);
+      worker_marginals.back().set_budget(static_cast<long>(3.0 * opt.max_evaluations),
+                                         static_cast<long>(estimate), {});
+    }
+  }
+  std::optional<Team> team;
+  if (team_1d) {
+    team.emplace(workers);
+    marginal.share(&*team, &worker_models);
   }
   auto marginal_of = [&](int w) -> const Marginal& {
     return w == 0 ? marginal : worker_marginals[static_cast<std::size_t>(w - 1)];

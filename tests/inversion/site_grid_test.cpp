@@ -214,6 +214,39 @@ TEST(SiteGrid, TwoParametersGiveTheSameResultOnAnyNumberOfThreads) {
   EXPECT_NE(opt.check().find("threads must lie in [1, 256]"), std::string::npos) << opt.check();
 }
 
+TEST(SiteGrid, ALargeSiteSharesItsImpactsOverThreadsWithTheSameResult) {
+  // 30 drops at 0.05-0.2 m/s, each speed known to 3 %, on a surface whose bulk density is known
+  // to 100 kg/m^3: 9 shared nodes times 30 impacts' own, past the size from which each
+  // likelihood call's impact integrals are separate tasks for the threads.
+  SiteProblem s;
+  s.gravity_mps2 = {kG, 0.0};
+  s.bulk_density_kgpm3 = {1400.0, 100.0};
+  for (int i = 0; i < 30; ++i) {
+    const double v = 0.05 + 0.15 * i / 29.0;
+    Impact im = impact(1.0, v, truth(1.0, v, kG, 32.0, 1400.0).depth_m, 0.004);
+    im.velocity_mps.sigma = 0.03 * v;
+    s.impacts.push_back(im);
+  }
+  SiteGridOptions opt;
+  opt.nuisance_points = 9;      // 9 x 30 x 9 = 2,430 nodes a call
+  opt.grid.curve_points = 0;    // no figure's density curve: the summary is under test
+  const SitePosterior one = site_grid_posterior(JointModel(s), opt);
+  ASSERT_EQ(one.parameters.size(), 1u);
+  EXPECT_LT(one.parameters[0].ci95_lo, 32.0);   // noise-free depths: the truth inside
+  EXPECT_GT(one.parameters[0].ci95_hi, 32.0);
+  for (const int threads : {2, 3}) {
+    opt.threads = threads;
+    const SitePosterior many = site_grid_posterior(JointModel(s), opt);
+    const auto &a = one.parameters[0], &b = many.parameters[0];
+    EXPECT_EQ(a.median, b.median) << threads;
+    EXPECT_EQ(a.map, b.map) << threads;
+    EXPECT_EQ(a.ci68_lo, b.ci68_lo) << threads;
+    EXPECT_EQ(a.ci95_hi, b.ci95_hi) << threads;
+    EXPECT_EQ(many.evaluations, one.evaluations) << threads;
+    EXPECT_EQ(many.caveats.flag_names(), one.caveats.flag_names()) << threads;
+  }
+}
+
 TEST(SiteGrid, ExtraNuisancesWidenTheInterval) {
   const Truth t = truth(1.0, 0.1, kG, 22.0, 1400.0);
   SiteProblem s;
