@@ -327,6 +327,29 @@ TEST(InvertCommand, BatchOutputIsTheSameAtAnyThreadCount) {
   std::remove(path.c_str());
 }
 
+TEST(InvertCommand, ABatchOfOneLargeSiteIsTheSameOnAnyNumberOfThreads) {
+  // 30 drops, each speed to 3 %, the bulk density known to 100 kg/m^3: large enough that the
+  // site's impacts are shared over the threads the batch gives its only site.
+  const std::string path = temp_path("large_site.csv");
+  std::string csv = "site,mass,diameter,velocity,velocity_sigma,depth,depth_sigma\n";
+  for (int i = 0; i < 30; ++i) {
+    const double v = 0.05 + 0.005 * i;
+    csv += "a,1,0.1," + std::to_string(v) + "," + std::to_string(0.03 * v) + "," +
+           std::to_string(0.03 + 0.002 * i) + ",0.004\n";
+  }
+  write_text(path, csv);
+  const std::vector<std::string> args{"--batch", path, "--gravity", "0.006", "--solve-for",
+                                      "friction-angle", "--bulk-density", "1400",
+                                      "--bulk-density-sigma", "100", "--nuisance-points", "9",
+                                      "--format", "json", "--quiet"};
+  const Outcome one = invert(with(args, {"--threads", "1"}));
+  ASSERT_EQ(one.rc, 0) << one.err;
+  const Outcome two = invert(with(args, {"--threads", "2"}));
+  ASSERT_EQ(two.rc, 0) << two.err;
+  EXPECT_EQ(two.out, one.out);
+  std::remove(path.c_str());
+}
+
 TEST(InvertCommand, OneTwoParameterInversionIsTheSameOnAnyNumberOfThreads) {
   // The paper's sphere on Phobos, depth and duration: the grid's rows split over the threads.
   const std::vector<std::string> args{"--mass", "1", "--diameter", "0.1", "--gravity", "0.006",
