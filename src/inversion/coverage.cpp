@@ -5,6 +5,7 @@
 #include <random>
 #include <thread>
 
+#include "regolith/inversion/solve.h"
 #include "regolith/model/eq12_closed_form.h"
 #include "regolith/model/eq12_duration.h"
 
@@ -74,19 +75,24 @@ CoverageResult coverage_check(const CoverageSetting& s, int draws, std::uint64_t
       problems[i].obs.duration_sigma_s = st;
     }
   }
+  // Each draw is solved as `regolith invert` solves it: by the front door, as a one-impact site
+  // (which routes it to the single-impact grid), without the figure's density curve.
+  SolveOptions opt;
+  opt.grid.grid.curve_points = 0;
   std::vector<char> in68(draws, 0), in95(draws, 0), flagged(draws, 0);
   auto work = [&](int first, int step) {
     for (int i = first; i < draws; i += step) {
-      Posterior post;
+      SitePosterior post;
       try {
-        post = grid_posterior(problems[i]);
+        post = solve(site_of(problems[i]), opt);
       } catch (const NoPosterior&) {
         if (on_draw) on_draw();
         continue;   // counts as not covered: a calibrated method must not do this
       }
+      const ParameterSummary& q = post.parameters.at(0);
       flagged[i] = post.caveats.has(util::Flag::observations_inconsistent);
-      in68[i] = post.ci68_lo <= truth[i] && truth[i] <= post.ci68_hi;
-      in95[i] = post.ci95_lo <= truth[i] && truth[i] <= post.ci95_hi;
+      in68[i] = q.ci68_lo <= truth[i] && truth[i] <= q.ci68_hi;
+      in95[i] = q.ci95_lo <= truth[i] && truth[i] <= q.ci95_hi;
       if (on_draw) on_draw();
     }
   };

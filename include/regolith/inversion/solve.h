@@ -73,6 +73,8 @@ SitePosterior solve(const SiteProblem& site, const SolveOptions& opt,
 // (nuisances: the speed and the known property only), and its Problem.
 bool is_single_impact_problem(const SiteProblem& s);
 Problem single_impact_problem(const SiteProblem& s);
+// The converse: a single-impact Problem as a one-impact site (its speed from Fr sqrt(g D)).
+SiteProblem site_of(const Problem& p);
 
 // One parameter's quantiles from a method's Posterior summary, under its prior.
 ParameterSummary parameter_summary(const Posterior& p, const Prior& prior);
