@@ -33,6 +33,28 @@ TEST(Solve, TheGridOnOneImpactIsTheSingleImpactGrid) {
   EXPECT_TRUE(s.curve.empty());   // none asked for
 }
 
+// site_of is the converse of single_impact_problem: a Problem through both comes back the same
+// (its Froude numbers through the speed to rounding), and solves to the same interval.
+TEST(Solve, AProblemAsASiteComesBackTheSame) {
+  const Problem p = single_impact_problem(test::phobos_site(32.0, 0.0, 0.05, 0.03));
+  const SiteProblem site = site_of(p);
+  ASSERT_TRUE(is_single_impact_problem(site));
+  const Problem q = single_impact_problem(site);
+  EXPECT_EQ(q.target, p.target);
+  EXPECT_EQ(q.known.projectile.mass_kg, p.known.projectile.mass_kg);
+  EXPECT_EQ(q.known.gravity_mps2, p.known.gravity_mps2);
+  EXPECT_EQ(q.known.property, p.known.property);
+  EXPECT_NEAR(q.known.froude, p.known.froude, 4e-16 * p.known.froude);   // x s / s: two roundings
+  EXPECT_NEAR(q.known.froude_sigma, p.known.froude_sigma, 4e-16 * p.known.froude_sigma);
+  EXPECT_EQ(q.obs.depth_m, p.obs.depth_m);
+  EXPECT_EQ(q.prior.lo, p.prior.lo);
+  EXPECT_EQ(q.prior.hi, p.prior.hi);
+  SolveOptions opt;
+  opt.grid.grid.curve_points = 0;
+  const Posterior g = grid_posterior(p, opt.grid.grid);
+  EXPECT_NEAR(solve(site, opt).parameters[0].median, g.median, 1e-9);   // Fr moved by an ulp
+}
+
 // The adaptive rule is adaptive_grid_posterior, to the last bit.
 TEST(Solve, TheAdaptiveRuleIsTheAdaptiveGrid) {
   const SiteProblem site = test::phobos_site(40.0, 0.0, 0.02, 0.01);
