@@ -116,6 +116,15 @@ add_library(regolith_telemetry
 target_include_directories(regolith_telemetry PUBLIC include)
 target_link_libraries(regolith_telemetry PUBLIC regolith_model regolith_util)
 
+# Compositions of layers that do not know each other (a trace's measurement inverted): client
+# code shared by the command line and the Python module, not installed. Position independent,
+# for the Python module.
+add_library(regolith_compose STATIC
+  src/compose/telemetry_inversion.cpp)
+target_include_directories(regolith_compose PUBLIC include)
+target_link_libraries(regolith_compose PUBLIC regolith_inversion regolith_telemetry regolith_util)
+set_target_properties(regolith_compose PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # The commands are no library to build on: linked into the executable (and the tests) only.
 add_library(regolith_cli STATIC
   src/cli/command_table.cpp
@@ -136,11 +145,10 @@ add_library(regolith_cli STATIC
   src/cli/dem_command.cpp
   src/cli/dem_telemetry.cpp
   src/cli/telemetry_command.cpp
-  src/cli/telemetry_invert.cpp
   src/cli/sbc_trace.cpp)
 target_include_directories(regolith_cli PUBLIC include)
 target_link_libraries(regolith_cli PUBLIC regolith_util regolith_model regolith_inversion regolith_cases
-  regolith_dem regolith_telemetry Boost::program_options Threads::Threads
+  regolith_dem regolith_telemetry regolith_compose Boost::program_options Threads::Threads
   nlohmann_json::nlohmann_json)
 
 add_executable(regolith src/cli/main.cpp)

@@ -63,7 +63,7 @@ install(TARGETS regolith_util regolith_integrate regolith_model regolith_inversi
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/regolith DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-  PATTERN cli EXCLUDE)
+  PATTERN cli EXCLUDE PATTERN compose EXCLUDE)
 install(DIRECTORY mission_cases constants DESTINATION ${REGOLITH_INSTALL_DATADIR})
 
 set(regolith_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/regolith)

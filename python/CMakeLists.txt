@@ -25,7 +25,8 @@ target_compile_definitions(regolith_python PRIVATE REGOLITH_VERSION="${PROJECT_V
 set_target_properties(regolith_python PROPERTIES
   OUTPUT_NAME regolith
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
-target_link_libraries(regolith_python PRIVATE regolith_model regolith_inversion regolith_telemetry regolith_cases Threads::Threads)
+target_link_libraries(regolith_python PRIVATE regolith_model regolith_inversion regolith_telemetry
+  regolith_cases regolith_compose Threads::Threads)
 
 # Debian's python3 looks in /usr/lib/python3/dist-packages; relative to the prefix, so that
 # `cmake --install --prefix P` puts it under P/lib/python3/dist-packages.

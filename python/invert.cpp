@@ -113,54 +113,6 @@ inversion::FieldSource source_of(const Texts& own, const Texts* shared) {
 
 py::tuple pair(double a, double b) { return py::make_tuple(a, b); }
 
-// The result, keyed as `regolith invert --format json` (each parameter's keys prefixed with its
-// name when both are free), with the density curve as arrays and the sampler's samples.
-py::dict result_of(const inversion::SitePosterior& post, const inversion::McmcPosterior* chain) {
-  py::dict r;
-  const bool two = post.parameters.size() == 2;
-  r["solve_for"] = inversion::free_set_name(post.solve_for);
-  for (const auto& ps : post.parameters) {
-    const std::string pre = two ? ps.name + "_" : "";
-    r[py::str(pre + "unit")] = ps.unit;
-    r[py::str(pre + "median")] = ps.median;
-    r[py::str(pre + "map")] = ps.map;
-    r[py::str(pre + "ci68")] = pair(ps.ci68_lo, ps.ci68_hi);
-    r[py::str(pre + "ci95")] = pair(ps.ci95_lo, ps.ci95_hi);
-    r[py::str(pre + "prior")] = pair(ps.prior.lo, ps.prior.hi);
-  }
-  r["method"] = post.method;
-  r["nuisance"] = post.nuisance;
-  r["flags"] = post.caveats.flag_names();
-  r["messages"] = post.caveats.messages();
-  r["min_chi2"] = post.min_chi2 ? py::cast(*post.min_chi2) : py::none();
-  r["chi2_dof"] = post.chi2_dof;
-  for (const auto& d : post.diagnostics) {
-    if (d.count && std::isfinite(d.value)) r[py::str(d.name)] = static_cast<long long>(d.value);
-    else r[py::str(d.name)] = d.value;
-  }
-  r["evaluations"] = post.evaluations;
-  if (!post.curve.empty()) {
-    const std::size_t n = post.curve.size();
-    py::array_t<double> x(n), density(n), cdf(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      x.mutable_at(i) = post.curve[i].x;
-      density.mutable_at(i) = post.curve[i].density;
-      cdf.mutable_at(i) = post.curve[i].cdf;
-    }
-    r["curve"] = py::dict("x"_a = x, "density"_a = density, "cdf"_a = cdf);
-  }
-  if (chain && !chain->chain.samples.empty()) {
-    const std::size_t d = static_cast<std::size_t>(chain->chain.dimension);
-    const std::size_t n = chain->chain.samples.size() / d;
-    py::array_t<double> s({n, d});
-    std::copy(chain->chain.samples.begin(), chain->chain.samples.end(), s.mutable_data());
-    std::vector<std::string> names;
-    for (const auto& c : chain->coordinates) names.push_back(c.name);
-    r["samples"] = s;
-    r["sample_columns"] = names;
-  }
-  return r;
-}
 
 py::dict invert(const std::string& method, std::uint64_t seed, int curve_points, int threads,
                 const std::optional<std::vector<py::dict>>& impacts, const py::kwargs& kw) {
@@ -208,10 +160,59 @@ py::dict invert(const std::string& method, std::uint64_t seed, int curve_points,
   } catch (const inversion::ArithmeticBreakdown& e) {
     throw py::value_error(std::string("the model's arithmetic breaks down at these inputs: ") + e.what());
   }
-  return result_of(post, *m == inversion::Method::mcmc ? &chain : nullptr);
+  return invert_result(post, *m == inversion::Method::mcmc ? &chain : nullptr);
 }
 
 }  // namespace
+
+// The result, keyed as `regolith invert --format json` (each parameter's keys prefixed with its
+// name when both are free), with the density curve as arrays and the sampler's samples.
+py::dict invert_result(const inversion::SitePosterior& post, const inversion::McmcPosterior* chain) {
+  py::dict r;
+  const bool two = post.parameters.size() == 2;
+  r["solve_for"] = inversion::free_set_name(post.solve_for);
+  for (const auto& ps : post.parameters) {
+    const std::string pre = two ? ps.name + "_" : "";
+    r[py::str(pre + "unit")] = ps.unit;
+    r[py::str(pre + "median")] = ps.median;
+    r[py::str(pre + "map")] = ps.map;
+    r[py::str(pre + "ci68")] = pair(ps.ci68_lo, ps.ci68_hi);
+    r[py::str(pre + "ci95")] = pair(ps.ci95_lo, ps.ci95_hi);
+    r[py::str(pre + "prior")] = pair(ps.prior.lo, ps.prior.hi);
+  }
+  r["method"] = post.method;
+  r["nuisance"] = post.nuisance;
+  r["flags"] = post.caveats.flag_names();
+  r["messages"] = post.caveats.messages();
+  r["min_chi2"] = post.min_chi2 ? py::cast(*post.min_chi2) : py::none();
+  r["chi2_dof"] = post.chi2_dof;
+  for (const auto& d : post.diagnostics) {
+    if (d.count && std::isfinite(d.value)) r[py::str(d.name)] = static_cast<long long>(d.value);
+    else r[py::str(d.name)] = d.value;
+  }
+  r["evaluations"] = post.evaluations;
+  if (!post.curve.empty()) {
+    const std::size_t n = post.curve.size();
+    py::array_t<double> x(n), density(n), cdf(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      x.mutable_at(i) = post.curve[i].x;
+      density.mutable_at(i) = post.curve[i].density;
+      cdf.mutable_at(i) = post.curve[i].cdf;
+    }
+    r["curve"] = py::dict("x"_a = x, "density"_a = density, "cdf"_a = cdf);
+  }
+  if (chain && !chain->chain.samples.empty()) {
+    const std::size_t d = static_cast<std::size_t>(chain->chain.dimension);
+    const std::size_t n = chain->chain.samples.size() / d;
+    py::array_t<double> s({n, d});
+    std::copy(chain->chain.samples.begin(), chain->chain.samples.end(), s.mutable_data());
+    std::vector<std::string> names;
+    for (const auto& c : chain->coordinates) names.push_back(c.name);
+    r["samples"] = s;
+    r["sample_columns"] = names;
+  }
+  return r;
+}
 
 void add_invert(py::module_& m) {
   m.def("invert", &invert, py::kw_only(), "method"_a = "grid", "seed"_a = 1,

@@ -12,6 +12,8 @@
 #include <pybind11/stl.h>
 
 #include "module.h"
+#include "regolith/compose/telemetry_inversion.h"
+#include "regolith/util/errors.h"
 #include "regolith/telemetry/measure.h"
 #include "regolith/telemetry/trace.h"
 
@@ -75,7 +77,11 @@ py::dict measure(const py::object& t, const py::object& a, const py::object& ax,
                  double diameter, std::optional<double> velocity,
                  std::optional<double> velocity_sigma, bool released_at_start,
                  std::optional<double> impact_time, std::optional<double> cutoff_tstar,
-                 bool filter, std::optional<double> vstar_threshold) {
+                 bool filter, std::optional<double> vstar_threshold, bool invert,
+                 const std::optional<std::string>& solve_for, std::optional<double> mass,
+                 std::optional<double> bulk_density, std::optional<double> bulk_density_sigma,
+                 std::optional<double> friction_angle, std::optional<double> friction_angle_sigma,
+                 bool no_duration, std::optional<double> model_sigma) {
   telemetry::ReadOptions ro;
   ro.signal = choice<telemetry::Signal>("signal", signal, {{"kinematic", telemetry::Signal::kinematic},
                                                             {"specific-force", telemetry::Signal::specific_force},
@@ -118,6 +124,36 @@ py::dict measure(const py::object& t, const py::object& a, const py::object& ax,
   mo.released_at_start = released_at_start;
   if (const std::string e = mo.check(); !e.empty()) throw py::value_error(in_python_words(e));
 
+  // The inversion's inputs, checked before any work, as `regolith telemetry --invert` checks
+  // them (the composition and its check() are the command's).
+  compose::TelemetryInversionInput inv;
+  if (invert) {
+    if (!solve_for) throw py::value_error("solve_for is required with invert=True: friction_angle or bulk_density");
+    inv.target = choice<inversion::Target>("solve_for", *solve_for,
+                                           {{"friction_angle", inversion::Target::friction_angle},
+                                            {"bulk_density", inversion::Target::bulk_density}});
+    const bool phi_free = inv.target == inversion::Target::friction_angle;
+    const std::optional<double>& fixed = phi_free ? bulk_density : friction_angle;
+    const std::optional<double>& fixed_sigma = phi_free ? bulk_density_sigma : friction_angle_sigma;
+    const std::string free_name = phi_free ? "friction_angle" : "bulk_density";
+    const std::string fixed_name = phi_free ? "bulk_density" : "friction_angle";
+    if ((phi_free ? friction_angle : bulk_density) || (phi_free ? friction_angle_sigma : bulk_density_sigma))
+      throw py::value_error(free_name + " cannot be given with solve_for=" + free_name + ": it is the unknown");
+    if (!fixed) throw py::value_error(fixed_name + " is required with solve_for=" + free_name);
+    if (!mass) throw py::value_error("mass is required with invert=True (kg)");
+    inv.property = *fixed;
+    inv.property_sigma = fixed_sigma.value_or(0.0);
+    inv.projectile.mass_kg = *mass;
+    inv.projectile.diameter_m = diameter;
+    inv.gravity_mps2 = gravity;
+    inv.use_duration = !no_duration;
+    inv.model_sigma_rel = model_sigma.value_or(0.0);
+    if (const std::string e = inv.check(); !e.empty()) throw py::value_error(in_python_words(e));
+  } else if (solve_for || mass || bulk_density || bulk_density_sigma || friction_angle ||
+             friction_angle_sigma || no_duration || model_sigma) {
+    throw py::value_error("solve_for, mass, the known property, no_duration and model_sigma need invert=True");
+  }
+
   telemetry::Measurement m;
   try {
     const telemetry::Trace tr = telemetry::trace_from_samples(time, axes, ro, "the samples");
@@ -126,6 +162,15 @@ py::dict measure(const py::object& t, const py::object& a, const py::object& ax,
     m = telemetry::measure(tr, mo);
   } catch (const telemetry::TraceError& e) {
     throw py::value_error(in_python_words(e.what()));
+  }
+  std::optional<inversion::SitePosterior> post;
+  if (invert) {
+    try {
+      py::gil_scoped_release unlocked;
+      post = compose::telemetry_posterior(m, inv);
+    } catch (const util::InputError& e) {
+      throw py::value_error(in_python_words(e.what()));
+    }
   }
   py::dict r;
   for (const auto& o : telemetry::observables(m)) {
@@ -148,6 +193,7 @@ py::dict measure(const py::object& t, const py::object& a, const py::object& ax,
   // The measured history (what --output writes): time, filtered acceleration, v and z.
   r["trace"] = py::dict("t"_a = array_of(m.t_s), "a"_a = array_of(m.a_mps2),
                         "v"_a = array_of(m.v_mps), "z"_a = array_of(m.z_m));
+  if (post) r["inversion"] = invert_result(*post);
   return r;
 }
 
@@ -161,6 +207,10 @@ void add_telemetry(py::module_& m) {
         "velocity"_a = py::none(), "velocity_sigma"_a = py::none(),
         "released_at_start"_a = false, "impact_time"_a = py::none(),
         "cutoff_tstar"_a = py::none(), "filter"_a = true, "vstar_threshold"_a = py::none(),
+        "invert"_a = false, "solve_for"_a = py::none(), "mass"_a = py::none(),
+        "bulk_density"_a = py::none(), "bulk_density_sigma"_a = py::none(),
+        "friction_angle"_a = py::none(), "friction_angle_sigma"_a = py::none(),
+        "no_duration"_a = false, "model_sigma"_a = py::none(),
         R"doc(The impact measured from an accelerometer trace, as `regolith telemetry` measures a
 foreign CSV of the same samples (Sunday et al. 2022, Appendix B; docs/telemetry.md).
 
@@ -171,6 +221,15 @@ axis' positive sign points). gravity [m/s^2] and diameter [m] set the scaled tim
 velocity [m/s] (with velocity_sigma) or released_at_start=True gives the impact speed; else it
 is integrated from the trace. impact_time [s] instead of the detected onset; cutoff_tstar
 (default 50.49 / t*) or filter=False; vstar_threshold (default 1e-2).
+
+invert=True also inverts the measurement, as `regolith telemetry --invert` does: the depth,
+duration and speed with the covariance of their errors into the joint likelihood (the speed's
+error counted once, the depth-speed correlation kept: docs/telemetry.md, "Inversion"), which
+inverting the returned numbers by hand with regolith.invert would not do. It needs solve_for
+("friction_angle" or "bulk_density"), mass [kg] and the known property (bulk_density [kg/m^3] or
+friction_angle [deg], with its _sigma); no_duration=True leaves the duration out; model_sigma
+(relative, default 0) adds the model's own error. The posterior is result["inversion"], keyed
+as regolith.invert returns it.
 
 Returns a dict keyed as `regolith telemetry --format json`: v_c, a_peak, z_stop, t_stop,
 t_impact, each with its _sigma (None where the trace does not reach it, e.g. truncated),

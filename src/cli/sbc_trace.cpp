@@ -16,7 +16,7 @@
 
 #include "regolith/cli/errors.h"
 #include "regolith/cli/output.h"
-#include "regolith/cli/telemetry_invert.h"
+#include "regolith/compose/telemetry_inversion.h"
 #include "regolith/model/synthetic_trace.h"
 #include "regolith/telemetry/measure.h"
 
@@ -87,7 +87,7 @@ DrawResult one_draw(const TraceCoverageSetting& s, std::uint64_t seed) {
     mo.velocity_sigma_mps = s.velocity_rel_sigma * *mo.velocity_mps;
   }
 
-  TelemetryInversionInput in;
+  compose::TelemetryInversionInput in;
   in.target = s.target;
   in.projectile = proj;
   in.gravity_mps2 = g;
@@ -98,7 +98,7 @@ DrawResult one_draw(const TraceCoverageSetting& s, std::uint64_t seed) {
   DrawResult r;
   try {
     const telemetry::Measurement m = telemetry::measure(tr, mo);
-    const inversion::SitePosterior post = telemetry_posterior(m, in);
+    const inversion::SitePosterior post = compose::telemetry_posterior(m, in);
     const inversion::ParameterSummary& p = post.parameters.at(0);
     r.ok = true;
     r.in68 = truth >= p.ci68_lo && truth <= p.ci68_hi;

@@ -15,7 +15,7 @@
 #include "regolith/cli/gnuplot.h"
 #include "regolith/cli/output.h"
 #include "regolith/cli/invert_report.h"
-#include "regolith/cli/telemetry_invert.h"
+#include "regolith/compose/telemetry_inversion.h"
 #include "regolith/model/prediction.h"
 #include "regolith/telemetry/measure.h"
 #include "regolith/telemetry/trace.h"
@@ -279,7 +279,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
     if (const std::string e = mo.check(); !e.empty()) throw InputError(e);
 
     // Inversion inputs are checked before any work is done.
-    TelemetryInversionInput inv;
+    compose::TelemetryInversionInput inv;
     if (invert) {
       if (!vm.count("solve-for")) throw InputError("--solve-for is required with --invert: friction-angle or bulk-density");
       const std::string sf = vm["solve-for"].as<std::string>();
@@ -302,13 +302,8 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
       inv.projectile.diameter_m = D;
       inv.gravity_mps2 = g;
       inv.use_duration = vm.count("no-duration") == 0;
-      if (has("model-sigma")) {
-        const double ms = v["model-sigma"];
-        if (!(ms >= 0.0 && ms < 1.0))
-          throw InputError("--model-sigma = " + vm["model-sigma"].as<std::string>() +
-                           " is out of range: must be in [0, 1) (relative)");
-        inv.model_sigma_rel = ms;
-      }
+      if (has("model-sigma")) inv.model_sigma_rel = v["model-sigma"];
+      if (const std::string bad = inv.check(); !bad.empty()) throw InputError(bad);
     } else {
       for (const char* f : {"solve-for", "no-duration"})
         if (vm.count(f)) throw InputError(std::string("--") + f + " needs --invert");
@@ -326,15 +321,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
 
     inversion::SitePosterior post;
     if (invert) {
-      post = telemetry_posterior(m, inv);
-      // The model was tested to Fr 10 (paper Sect. 4.2): beyond, every format says so.
-      const double fr = m.v_c_mps / std::sqrt(g * D);
-      if (fr > model::kTestedFroudeMax) {
-        post.caveats.raise(util::Flag::beyond_tested_froude,
-                           "Fr = " + rounded_number(fr, 4) +
-                               " is beyond the tested Fr <= 10 of the collision model (paper "
-                               "Sect. 4.2): the interval is an extrapolation");
-      }
+      post = compose::telemetry_posterior(m, inv);   // beyond_tested_froude included
     }
 
     // Files: everything computed first, then all put in place together, or none.

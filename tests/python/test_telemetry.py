@@ -79,3 +79,41 @@ def test_bad_input_is_a_value_error_naming_the_keyword(samples, change, words):
         regolith.telemetry.measure(ts * scale, sf_up, **kw)
     with pytest.raises(ValueError, match="t must be a 1-D array"):
         regolith.telemetry.measure(np.zeros((3, 3)), sf_up, **OPTIONS)
+
+
+@pytest.mark.parametrize("extra,switches", [({}, []),
+                                            (dict(velocity=1.0, velocity_sigma=0.01), ["no_duration"])])
+def test_measured_and_inverted_in_one_call_as_the_cli(cli_json, samples, extra, switches):
+    # The composition of the command (the joint likelihood with the trace's error covariance),
+    # not the returned numbers inverted by hand: the same interval to the last digit.
+    ts, sf_up, csv = samples
+    inv = dict(invert=True, solve_for="friction_angle", mass=1.0, bulk_density=1400)
+    want = cli_json("telemetry", csv, "--columns", "time,acc", "--time-unit", "s",
+                    "--accel-unit", "m/s2", *cli_args(**OPTIONS, **extra),
+                    *["--" + s.replace("_", "-") for s in switches],
+                    "--invert", "--solve-for", "friction-angle", "--mass", "1",
+                    "--bulk-density", "1400")
+    got = regolith.telemetry.measure(ts, sf_up, **OPTIONS, **extra, **{s: True for s in switches},
+                                     **inv)
+    assert got["z_stop"] == want["z_stop"]
+    for key in ("median", "map", "flags", "messages", "evaluations", "nuisance"):
+        assert got["inversion"][key] == want["inversion"][key], key
+    for key in ("ci68", "ci95"):
+        assert list(got["inversion"][key]) == want["inversion"][key], key
+    assert 25 < got["inversion"]["median"] < 45   # the trace's truth: 35 deg
+
+
+@pytest.mark.parametrize("change,words", [
+    (dict(solve_for=None), "solve_for is required with invert=True"),
+    (dict(friction_angle=30), "friction_angle cannot be given with solve_for=friction_angle"),
+    (dict(bulk_density=None), "bulk_density is required with solve_for=friction_angle"),
+    (dict(mass=None), "mass is required with invert=True"),
+    (dict(model_sigma=1.5), r"model_sigma = 1.5 is out of range: must be in \[0, 1\)"),
+    (dict(invert=False), "need invert=True"),
+])
+def test_bad_inversion_input_is_a_value_error_before_any_work(samples, change, words):
+    ts, sf_up, _ = samples
+    kw = dict(OPTIONS, invert=True, solve_for="friction_angle", mass=1.0, bulk_density=1400)
+    kw.update(change)
+    with pytest.raises(ValueError, match=words):
+        regolith.telemetry.measure(ts, sf_up, **kw)

@@ -2,7 +2,7 @@
 // telemetry --invert` makes it. Each draw takes the truth from the prior, synthesizes the trace
 // (the Eq. 12 ODE, white noise, a constant bias, the sample rate: regolith/model/
 // synthetic_trace.h), measures it with the telemetry layer and inverts the measurement through
-// the same composition as the command (cli/telemetry_invert.h), then counts how often the 68 %
+// the same composition as the command (compose/telemetry_inversion.h), then counts how often the 68 %
 // and 95 % intervals hold the truth (docs/telemetry.md, "End-to-end calibration").
 #pragma once
 

@@ -1,12 +1,15 @@
-#include "regolith/cli/telemetry_invert.h"
+#include "regolith/compose/telemetry_inversion.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "regolith/cli/errors.h"
 #include "regolith/inversion/solve.h"
+#include "regolith/model/parameters.h"
+#include "regolith/model/prediction.h"
+#include "regolith/util/errors.h"
 
-namespace regolith::cli {
+
+namespace regolith::compose {
 
 namespace {
 
@@ -19,11 +22,29 @@ double correlation(double cov, double sa, double sb) {
 
 }  // namespace
 
+std::string TelemetryInversionInput::check() const {
+  const bool phi = target == inversion::Target::friction_angle;
+  if (!(projectile.mass_kg > 0.0 && std::isfinite(projectile.mass_kg)))
+    return "--mass = " + model::message_number(projectile.mass_kg) + " is out of range: must be > 0 kg";
+  if (phi && !(property > 0.0 && std::isfinite(property)))
+    return "--bulk-density = " + model::message_number(property) + " is out of range: must be > 0 kg/m^3";
+  if (!phi) {
+    if (auto e = model::check_friction_angle_deg("--friction-angle", property)) return *e;
+  }
+  if (!(property_sigma >= 0.0 && std::isfinite(property_sigma)))
+    return std::string(phi ? "--bulk-density-sigma" : "--friction-angle-sigma") + " = " +
+           model::message_number(property_sigma) + " is out of range: must be >= 0";
+  if (!(model_sigma_rel >= 0.0 && model_sigma_rel < 1.0))
+    return "--model-sigma = " + model::message_number(model_sigma_rel) +
+           " is out of range: must be in [0, 1) (relative)";
+  return "";
+}
+
 inversion::SiteProblem telemetry_site(const telemetry::Measurement& m, const TelemetryInversionInput& in) {
   if (!m.z_stop_m || !m.t_stop_s)
-    throw InputError("--invert needs a depth, and the trace has none (flags: truncated): nothing to invert");
+    throw util::InputError("--invert needs a depth, and the trace has none (flags: truncated): nothing to invert");
   if (m.caveats.has(util::Flag::rebound))
-    throw InputError("--invert: the trace shows a rebound (flag rebound), and the model describes an "
+    throw util::InputError("--invert: the trace shows a rebound (flag rebound), and the model describes an "
                      "arrest in the bed: nothing to invert");
   const bool phi = in.target == inversion::Target::friction_angle;
   inversion::SiteProblem s;
@@ -80,23 +101,34 @@ inversion::SiteProblem telemetry_site(const telemetry::Measurement& m, const Tel
 
 inversion::SitePosterior telemetry_posterior(const telemetry::Measurement& m,
                                              const TelemetryInversionInput& in) {
+  if (const std::string bad = in.check(); !bad.empty()) throw util::InputError(bad);
   const inversion::SiteProblem site = telemetry_site(m, in);
+  inversion::SitePosterior post;
   try {
     inversion::SolveOptions opt;
     // A trace's observations are far more precise than the speed's prior and correlated with it.
     opt.grid_rule = inversion::GridRule::adaptive;
     opt.grid.grid.curve_points = 0;   // the telemetry report has no density figure
-    return inversion::solve(site, opt);
+    post = inversion::solve(site, opt);
   } catch (const inversion::NoPosterior& e) {
-    throw InputError(e.what());
+    throw util::InputError(e.what());
   } catch (const inversion::GridTooLarge& e) {
-    throw InputError(e.what());
+    throw util::InputError(e.what());
   } catch (const std::invalid_argument& e) {
-    throw InputError(e.what());
+    throw util::InputError(e.what());
   } catch (const inversion::ArithmeticBreakdown&) {
-    throw InputError("--invert: the model's arithmetic breaks down at the measured inputs (a "
+    throw util::InputError("--invert: the model's arithmetic breaks down at the measured inputs (a "
                      "non-finite value inside the forward model or a quadrature)");
   }
+  // The model was tested to Fr 10 (paper Sect. 4.2): beyond, every client says so.
+  const double fr = m.v_c_mps / std::sqrt(in.gravity_mps2 * in.projectile.diameter_m);
+  if (fr > model::kTestedFroudeMax && !post.caveats.has(util::Flag::beyond_tested_froude)) {
+    post.caveats.raise(util::Flag::beyond_tested_froude,
+                       "Fr = " + model::message_number(fr, 4) +
+                           " is beyond the tested Fr <= 10 of the collision model (paper "
+                           "Sect. 4.2): the interval is an extrapolation");
+  }
+  return post;
 }
 
-}  // namespace regolith::cli
+}  // namespace regolith::compose
