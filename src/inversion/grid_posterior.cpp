@@ -593,7 +593,7 @@ Posterior grid_posterior(const Problem& p, const GridOptions& opt) {
   if (!s)
     throw NoPosterior("no " + name + " in the prior range " + num(lo) + ":" + num(hi) + " " +
                       unit + " gives a finite likelihood (no arrest everywhere)");
-  copy_quantiles(*s, post);
+  assign_summary(post, *s);
   post.support_lo = s->support_lo;
   post.support_hi = s->support_hi;
   const double map = s->map;

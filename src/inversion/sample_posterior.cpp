@@ -145,7 +145,7 @@ McmcPosterior sample_posterior(const JointModel& m, const EnsembleOptions& opt,
     p.target = (k == 0 && angle_free) ? Target::friction_angle : Target::bulk_density;
     p.method = "mcmc";
     p.nuisance = nuisance;
-    copy_quantiles(c, p);
+    assign_summary(p, c);
     p.support_lo = c.min;
     p.support_hi = c.max;
     p.evaluations = ch.evaluations;

@@ -26,7 +26,7 @@ ParameterSummary parameter_summary(const Summary1d& s, std::string name, std::st
   ps.name = std::move(name);
   ps.unit = std::move(unit);
   ps.prior = prior;
-  copy_quantiles(s, ps);
+  assign_summary(ps, s);
   return ps;
 }
 

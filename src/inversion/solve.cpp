@@ -257,7 +257,7 @@ ParameterSummary parameter_summary(const Posterior& p, const Prior& prior) {
   ParameterSummary ps;
   ps.name = p.target == Target::friction_angle ? "friction_angle" : "bulk_density";
   ps.unit = target_unit(p.target);
-  copy_quantiles(p, ps);
+  assign_summary(ps, p);
   ps.prior = prior;
   return ps;
 }

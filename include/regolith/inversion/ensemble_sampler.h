@@ -17,6 +17,7 @@
 
 #include "regolith/inversion/grid_posterior.h"
 #include "regolith/inversion/joint_model.h"
+#include "regolith/inversion/quantiles.h"
 
 namespace regolith::inversion {
 
@@ -53,11 +54,10 @@ double integrated_autocorrelation_time(const std::vector<double>& chain, long st
 // cut in two halves, the 2 x walkers half-chains compared (between- vs within-chain variance).
 double split_rhat(const std::vector<double>& chain, long steps, int walkers, int dim, int coord);
 
-struct CoordinateSummary {
+// map: the coordinate at the highest-density sample seen.
+struct CoordinateSummary : Summary {
   std::string name;
   double mean = 0.0, sd = 0.0;
-  double median = 0.0, map = 0.0;   // map: the coordinate at the highest-density sample seen
-  double ci68_lo = 0.0, ci68_hi = 0.0, ci95_lo = 0.0, ci95_hi = 0.0;   // equal-tailed
   double min = 0.0, max = 0.0;      // of the kept samples
   double autocorrelation_time_steps = 0.0;   // tau, in steps of the ensemble
   long window_steps = 0;                     // Sokal window M

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "regolith/inversion/quantiles.h"
 #include "regolith/model/parameters.h"
 #include "regolith/util/caveats.h"
 
@@ -89,10 +90,8 @@ struct PosteriorSample {
   double cdf = 0.0;
 };
 
-struct Posterior {
+struct Posterior : Summary {
   Target target = Target::friction_angle;
-  double median = 0.0, map = 0.0;
-  double ci68_lo = 0.0, ci68_hi = 0.0, ci95_lo = 0.0, ci95_hi = 0.0;   // equal-tailed
   std::string method = "grid";
   std::string nuisance;                      // "none" or "gauss-hermite ..."
   util::Caveats caveats;                     // flags (docs/inversion.md) and their messages

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "regolith/inversion/grid_posterior.h"
+#include "regolith/inversion/quantiles.h"
 
 namespace regolith::inversion {
 
@@ -42,9 +43,7 @@ double golden_section_max(F&& f, double a, double b, double rel_tol) {
   return fc >= fd ? c : d;
 }
 
-struct Summary1d {
-  double map = 0.0, median = 0.0;
-  double ci68_lo = 0.0, ci68_hi = 0.0, ci95_lo = 0.0, ci95_hi = 0.0;
+struct Summary1d : Summary {
   double support_lo = 0.0, support_hi = 0.0;
   double log_max = 0.0;                 // log likelihood at the MAP
   double log_at_lo = 0.0, log_at_hi = 0.0;   // at the prior bounds

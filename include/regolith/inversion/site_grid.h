@@ -14,15 +14,14 @@
 
 #include "regolith/inversion/joint_model.h"
 #include "regolith/inversion/posterior_1d.h"
+#include "regolith/inversion/quantiles.h"
 
 namespace regolith::inversion {
 
 // Quantiles of one free parameter.
-struct ParameterSummary {
+struct ParameterSummary : Summary {
   std::string name;      // "friction_angle" or "bulk_density"
   std::string unit;      // "deg" or "kg/m^3"
-  double median = 0.0, map = 0.0;
-  double ci68_lo = 0.0, ci68_hi = 0.0, ci95_lo = 0.0, ci95_hi = 0.0;
   Prior prior;
 };
 
