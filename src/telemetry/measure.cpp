@@ -583,13 +583,17 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
       corr_z_T = k_z * r;
       m.v_c_mps = v0 - k_v * r;
       // The given (or free-fall) speed against the trace's own: the pin's residual r has variance
-      // u + C under the error model; beyond 5 sigma the two speeds disagree (a wrong --velocity, a
-      // unit slip, a trace that does not begin at release).
-      if (den > 0.0 && std::abs(r) > 5.0 * std::sqrt(den)) {
+      // u + C under the error model, and the integral's own error beside it (the trapezoid rule's,
+      // by Richardson: what a noise-free record, a simulation's, is left with); beyond 5 sigma
+      // the two speeds disagree (a wrong --velocity, a unit slip, a trace that does not begin at
+      // release).
+      const double e_rule = sampling_error(t, af, i0, ja).first;
+      const double den_check = den + e_rule * e_rule;
+      if (den_check > 0.0 && std::abs(r) > 5.0 * std::sqrt(den_check)) {
         m.caveats.raise(util::Flag::speed_inconsistent, "the " +
                              std::string(opt.released_at_start ? "free-fall speed " : "given speed ") +
                              message_number(v0, 4) + " m/s and the deceleration integrated to the arrest (" +
-                             message_number(v0 - r, 4) + " m/s) differ by " + message_number(std::abs(r) / std::sqrt(den), 3) +
+                             message_number(v0 - r, 4) + " m/s) differ by " + message_number(std::abs(r) / std::sqrt(den_check), 3) +
                              " sigma; check " + (opt.released_at_start ? "--released-at-start" : "--velocity (m/s)"));
       }
       if (u > 0) m.v_c_method += " combined with the deceleration integral to the arrest";

@@ -66,6 +66,16 @@ TEST(TelemetryCommand, ReadsPredictTrajectoryWithNoFlags) {
   EXPECT_NEAR(j["v_c"].get<double>(), 0.3, 1e-12);   // the file's v column at the first row
   // The bands are honest for a noise-free trace too: the truth lies within 5 sigma.
   EXPECT_LT(std::abs(j["z_stop"].get<double>() - p["z_stop"].get<double>()), 5 * j["z_stop_sigma"].get<double>() + 1e-15);
+  // And no caveat: the file's speed and the integral of its deceleration agree within the
+  // integral's own (trapezoid) error, at the default 200 samples too.
+  EXPECT_TRUE(j["flags"].empty()) << j["flags"];
+  std::ostringstream out1, err1;
+  ASSERT_EQ(predict_command({"--mass", "1", "--diameter", "0.1", "--gravity", "9.81", "--velocity", "1",
+                             "--friction-angle", "35", "--bulk-density", "1400", "--trajectory", path},
+                            out1, err1), 0) << err1.str();
+  const Outcome r1 = telemetry({path, "--format", "json"});
+  ASSERT_EQ(r1.rc, 0) << r1.err;
+  EXPECT_TRUE(nlohmann::json::parse(r1.out)["flags"].empty()) << r1.out;
   std::remove(path.c_str());
 }
 

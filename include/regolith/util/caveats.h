@@ -46,8 +46,8 @@ enum class Flag : std::uint8_t {
   gaussian_band_unreliable,
   // cli (invert, telemetry --invert): some impact's Froude number exceeds 10, the tested range.
   beyond_tested_froude,
-  // telemetry (measure.cpp): the given speed and the integrated trace disagree beyond their
-  // combined sigma.
+  // telemetry (measure.cpp): the given speed and the integrated trace disagree by more than 5 of
+  // their combined sigmas (noise, bias, onset, arrest and the integral's trapezoid error).
   speed_inconsistent,
   // telemetry: the projectile moves back up after the arrest.
   rebound,
