@@ -83,14 +83,18 @@ py::dict measure(const py::object& t, const py::object& a, const py::object& ax,
                  std::optional<double> friction_angle, std::optional<double> friction_angle_sigma,
                  bool no_duration, std::optional<double> model_sigma) {
   telemetry::ReadOptions ro;
-  ro.signal = choice<telemetry::Signal>("signal", signal, {{"kinematic", telemetry::Signal::kinematic},
-                                                            {"specific-force", telemetry::Signal::specific_force},
-                                                            {"specific_force", telemetry::Signal::specific_force}});
-  ro.positive = choice<telemetry::Positive>("positive", positive, {{"down", telemetry::Positive::down},
-                                                                   {"up", telemetry::Positive::up}});
-  ro.time_scale_s = choice<double>("time_unit", time_unit, {{"s", 1.0}, {"ms", 1e-3}});
-  ro.accel_scale_mps2 = choice<double>("accel_unit", accel_unit,
-                                       {{"m/s2", 1.0}, {"m/s^2", 1.0}, {"g", telemetry::kStandardGravity}});
+  // The reader's own names for the choices, as the CLI reads its flags.
+  auto read_choice = [&ro](const char* field, const std::string& text) {
+    try {
+      telemetry::set_reading_choice(ro, field, text);
+    } catch (const telemetry::TraceError& e) {
+      throw py::value_error(in_python_words(e.what()));
+    }
+  };
+  read_choice("signal", signal);
+  read_choice("positive", positive);
+  read_choice("time-unit", time_unit);
+  read_choice("accel-unit", accel_unit);
   ro.gravity_mps2 = gravity;
   std::vector<std::vector<double>> axes;
   const bool three = !ax.is_none() || !ay.is_none() || !az.is_none();
@@ -100,8 +104,7 @@ py::dict measure(const py::object& t, const py::object& a, const py::object& ax,
     if (ax.is_none() || ay.is_none() || az.is_none())
       throw py::value_error("three axes need ax, ay and az");
     if (!axis) throw py::value_error("axis is required with ax, ay, az: x, y, z or norm");
-    ro.axis = choice<telemetry::Axis>("axis", *axis, {{"x", telemetry::Axis::x}, {"y", telemetry::Axis::y},
-                                                      {"z", telemetry::Axis::z}, {"norm", telemetry::Axis::norm}});
+    read_choice("axis", *axis);
     axes = {samples_of(ax, "ax"), samples_of(ay, "ay"), samples_of(az, "az")};
   } else {
     if (axis) throw py::value_error("axis needs ax, ay and az (three axes)");

@@ -195,37 +195,11 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
     if (vm.count("columns")) ro.columns = split_commas(vm["columns"].as<std::string>());
     if (vm.count("columns") && ro.columns.size() != 2 && ro.columns.size() != 4)
       throw InputError("--columns = " + vm["columns"].as<std::string>() + " is not accepted: give TIME,ACCEL or TIME,AX,AY,AZ");
-    if (vm.count("axis")) {
-      const std::string a = vm["axis"].as<std::string>();
-      if (a == "x") ro.axis = telemetry::Axis::x;
-      else if (a == "y") ro.axis = telemetry::Axis::y;
-      else if (a == "z") ro.axis = telemetry::Axis::z;
-      else if (a == "norm") ro.axis = telemetry::Axis::norm;
-      else throw InputError("--axis = " + a + " is not accepted: use x, y, z or norm");
-    }
-    if (vm.count("time-unit")) {
-      const std::string u = vm["time-unit"].as<std::string>();
-      if (u == "s") ro.time_scale_s = 1.0;
-      else if (u == "ms") ro.time_scale_s = 1e-3;
-      else throw InputError("--time-unit = " + u + " is not accepted: use s or ms");
-    }
-    if (vm.count("accel-unit")) {
-      const std::string u = vm["accel-unit"].as<std::string>();
-      if (u == "m/s2" || u == "m/s^2") ro.accel_scale_mps2 = 1.0;
-      else if (u == "g") ro.accel_scale_mps2 = telemetry::kStandardGravity;
-      else throw InputError("--accel-unit = " + u + " is not accepted: use m/s2 or g (9.80665 m/s^2)");
-    }
-    if (vm.count("signal")) {
-      const std::string s = vm["signal"].as<std::string>();
-      if (s == "kinematic") ro.signal = telemetry::Signal::kinematic;
-      else if (s == "specific-force") ro.signal = telemetry::Signal::specific_force;
-      else throw InputError("--signal = " + s + " is not accepted: use kinematic or specific-force");
-    }
-    if (vm.count("positive")) {
-      const std::string s = vm["positive"].as<std::string>();
-      if (s == "down") ro.positive = telemetry::Positive::down;
-      else if (s == "up") ro.positive = telemetry::Positive::up;
-      else throw InputError("--positive = " + s + " is not accepted: use down or up");
+    try {
+      for (const char* f : {"axis", "time-unit", "accel-unit", "signal", "positive"})
+        if (vm.count(f)) telemetry::set_reading_choice(ro, f, vm[f].as<std::string>());
+    } catch (const telemetry::TraceError& e) {
+      throw InputError(e.what());
     }
     if (has("gravity")) ro.gravity_mps2 = positive("gravity", "m/s^2");
 

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <stdexcept>
 
 #include "regolith/model/parameters.h"
 #include "regolith/telemetry/trace.h"
@@ -483,6 +484,37 @@ Trace read_trace_file(const std::string& path, const ReadOptions& opt) {
     throw TraceError(e.what());
   }
   return parse_trace(text, path, opt);
+}
+
+void set_reading_choice(ReadOptions& opt, const std::string& field, const std::string& text) {
+  auto refuse = [&](const char* accepted) {
+    throw TraceError("--" + field + " = " + text + " is not accepted: use " + accepted);
+  };
+  if (field == "signal") {
+    if (text == "kinematic") opt.signal = Signal::kinematic;
+    else if (text == "specific-force" || text == "specific_force") opt.signal = Signal::specific_force;
+    else refuse("kinematic or specific-force");
+  } else if (field == "positive") {
+    if (text == "down") opt.positive = Positive::down;
+    else if (text == "up") opt.positive = Positive::up;
+    else refuse("down or up");
+  } else if (field == "axis") {
+    if (text == "x") opt.axis = Axis::x;
+    else if (text == "y") opt.axis = Axis::y;
+    else if (text == "z") opt.axis = Axis::z;
+    else if (text == "norm") opt.axis = Axis::norm;
+    else refuse("x, y, z or norm");
+  } else if (field == "time-unit") {
+    if (text == "s") opt.time_scale_s = 1.0;
+    else if (text == "ms") opt.time_scale_s = 1e-3;
+    else refuse("s or ms");
+  } else if (field == "accel-unit") {
+    if (text == "m/s2" || text == "m/s^2") opt.accel_scale_mps2 = 1.0;
+    else if (text == "g") opt.accel_scale_mps2 = kStandardGravity;
+    else refuse("m/s2 or g (9.80665 m/s^2)");
+  } else {
+    throw std::invalid_argument("set_reading_choice: no reading choice named " + field);
+  }
 }
 
 }  // namespace regolith::telemetry

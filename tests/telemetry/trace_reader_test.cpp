@@ -37,6 +37,29 @@ std::string error_of(const std::string& text, const ReadOptions& o) {
   return "";
 }
 
+TEST(TraceReader, ReadingChoicesByNameAndOneLineForAnyOther) {
+  ReadOptions o;
+  set_reading_choice(o, "signal", "specific-force");
+  EXPECT_EQ(o.signal, Signal::specific_force);
+  set_reading_choice(o, "signal", "specific_force");   // Python's spelling
+  EXPECT_EQ(o.signal, Signal::specific_force);
+  set_reading_choice(o, "positive", "up");
+  EXPECT_EQ(o.positive, Positive::up);
+  set_reading_choice(o, "axis", "norm");
+  EXPECT_EQ(o.axis, Axis::norm);
+  set_reading_choice(o, "time-unit", "ms");
+  EXPECT_EQ(o.time_scale_s, 1e-3);
+  set_reading_choice(o, "accel-unit", "g");
+  EXPECT_EQ(o.accel_scale_mps2, kStandardGravity);
+  try {
+    set_reading_choice(o, "accel-unit", "ft/s2");
+    FAIL() << "accepted ft/s2";
+  } catch (const TraceError& e) {
+    EXPECT_STREQ(e.what(), "--accel-unit = ft/s2 is not accepted: use m/s2 or g (9.80665 m/s^2)");
+  }
+  EXPECT_THROW(set_reading_choice(o, "colour", "red"), std::invalid_argument);
+}
+
 TEST(TraceReader, SpecificForceOnAnUpAxisAtRestIsZeroKinematic) {
   ReadOptions o = foreign();
   o.signal = Signal::specific_force;

@@ -41,6 +41,13 @@ struct ReadOptions {
   int max_gap_samples = 3;               // a step longer than this many median intervals is a gap
 };
 
+// Sets one of the reading choices from its name, as the command line's flags and the Python
+// keywords spell them: field "signal" (kinematic, specific-force), "positive" (down, up),
+// "axis" (x, y, z, norm), "time-unit" (s, ms) or "accel-unit" (m/s2 or m/s^2, g = 9.80665
+// m/s^2); specific_force with an underscore is read too. Throws TraceError "--FIELD = TEXT is not
+// accepted: use ..." for any other text (std::invalid_argument for an unknown field).
+void set_reading_choice(ReadOptions& opt, const std::string& field, const std::string& text);
+
 struct Trace {
   std::string source;                    // file name, for messages
   bool own_format = false;               // `# regolith trace v1`
