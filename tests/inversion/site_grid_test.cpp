@@ -180,6 +180,19 @@ TEST(SiteGrid, BothFromDepthAndDurationRecoversThePair) {
   EXPECT_GT(post.x_nodes.size(), 10u);
 }
 
+// Every parameter's summary, the evaluation count and the flags of two runs, bit for bit.
+void expect_same_bits(const SitePosterior& one, const SitePosterior& many, int threads) {
+  ASSERT_EQ(many.parameters.size(), one.parameters.size());
+  for (std::size_t k = 0; k < one.parameters.size(); ++k) {
+    const Summary &a = one.parameters[k], &b = many.parameters[k];
+    for (auto field : {&Summary::median, &Summary::map, &Summary::ci68_lo, &Summary::ci68_hi,
+                       &Summary::ci95_lo, &Summary::ci95_hi})
+      EXPECT_EQ(a.*field, b.*field) << threads << " threads, parameter " << k;
+  }
+  EXPECT_EQ(many.evaluations, one.evaluations) << threads;
+  EXPECT_EQ(many.caveats.flag_names(), one.caveats.flag_names()) << threads;
+}
+
 TEST(SiteGrid, TwoParametersGiveTheSameResultOnAnyNumberOfThreads) {
   // Each worker fills its own rows and marginal; the maxima are taken in row order afterwards,
   // so the numbers, flags and the evaluation count may not depend on the thread count.
@@ -198,17 +211,8 @@ TEST(SiteGrid, TwoParametersGiveTheSameResultOnAnyNumberOfThreads) {
   for (const int threads : {2, 3}) {
     opt.threads = threads;
     const SitePosterior many = site_grid_posterior(JointModel(s), opt);
-    ASSERT_EQ(many.parameters.size(), 2u);
-    for (int k = 0; k < 2; ++k) {
-      const auto &a = one.parameters[k], &b = many.parameters[k];
-      EXPECT_EQ(a.median, b.median) << threads;
-      EXPECT_EQ(a.map, b.map) << threads;
-      EXPECT_EQ(a.ci68_lo, b.ci68_lo) << threads;
-      EXPECT_EQ(a.ci95_hi, b.ci95_hi) << threads;
-    }
+    expect_same_bits(one, many, threads);
     EXPECT_EQ(many.density, one.density) << threads;
-    EXPECT_EQ(many.evaluations, one.evaluations) << threads;
-    EXPECT_EQ(many.caveats.flag_names(), one.caveats.flag_names()) << threads;
   }
   opt.threads = 0;
   EXPECT_NE(opt.check().find("threads must lie in [1, 256]"), std::string::npos) << opt.check();
@@ -236,14 +240,7 @@ TEST(SiteGrid, ALargeSiteSharesItsImpactsOverThreadsWithTheSameResult) {
   EXPECT_GT(one.parameters[0].ci95_hi, 32.0);
   for (const int threads : {2, 3}) {
     opt.threads = threads;
-    const SitePosterior many = site_grid_posterior(JointModel(s), opt);
-    const auto &a = one.parameters[0], &b = many.parameters[0];
-    EXPECT_EQ(a.median, b.median) << threads;
-    EXPECT_EQ(a.map, b.map) << threads;
-    EXPECT_EQ(a.ci68_lo, b.ci68_lo) << threads;
-    EXPECT_EQ(a.ci95_hi, b.ci95_hi) << threads;
-    EXPECT_EQ(many.evaluations, one.evaluations) << threads;
-    EXPECT_EQ(many.caveats.flag_names(), one.caveats.flag_names()) << threads;
+    expect_same_bits(one, site_grid_posterior(JointModel(s), opt), threads);
   }
 }
 
