@@ -108,7 +108,7 @@ struct LinearBranch {
     const double slope_b = slope_back(z_b, u_b);
     if (fr2 > z_b) return side_time(back_from_z_b, u_b, slope_b, z_b);
     const double z_split = 0.5 * z_b;
-    auto from_surface = [this, z_b, at_end](double z) {
+    auto from_surface = [this, at_end](double z) {
       return at_end ? u_at(z, z_end - z) : u_fwd(z);
     };
     return side_time(from_surface, fr2, 2.0 * (1.0 - H * fr2), z_split) +
