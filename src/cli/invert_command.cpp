@@ -324,7 +324,7 @@ int run_batch(const std::string& path, const po::variables_map& vm, const Settin
     values.assign(cells.begin(), cells.end());
     const int line = t.lines[r].number;
     inversion::FieldSource src;
-    src.get = [&, line](const std::string& key) -> std::optional<std::string> {
+    src.get = [&](const std::string& key) -> std::optional<std::string> {
       const auto it = col.find(underscored(key));
       if (it != col.end() && !values[it->second].empty()) return values[it->second];
       if (vm.count(key)) return vm[key].as<std::string>();
