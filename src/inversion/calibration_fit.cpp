@@ -23,7 +23,6 @@ namespace regolith::inversion {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kHuge = 1e300;   // sum of squares of a parameter set the model cannot evaluate
 
 // Residuals model - data at log parameters u; false when the model cannot be evaluated there.

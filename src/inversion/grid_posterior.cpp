@@ -18,7 +18,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr int kMaxNuisancePoints = 64;
 constexpr int kMaxPlainPoints = 24;   // beyond this, adaptive Gauss-Hermite on that nuisance
 constexpr int kAdaptivePoints = 16;

@@ -213,7 +213,7 @@ Prediction predict_law(const DragLaw& law, const LawContext& ctx, double froude,
   p.froude = froude;
   p.law = law.name();
   const ScaledLaw accel{law, m, g, D, std::sqrt(g * D)};
-  auto fmi = [&accel, &law, m, g, D](double z, double v) {
+  auto fmi = [&accel, &law, m, D](double z, double v) {
     return accel.friction(z) - law.inertial_kgpm(z * D) * D * v * v / m;
   };
   std::vector<double> kinks;
