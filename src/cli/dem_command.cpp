@@ -171,7 +171,9 @@ dem::Bed load_bed(const std::string& path, const std::string& flag = "--bed") {
 void add_scene_options(po::options_description& d) {
   d.add_options()
       ("scene", po::value<std::string>()->default_value("auto"),
-       "auto (sized from the predicted regime), small (CI-sized, 4 cm sphere), paper (45 cm, 22 cm, 1 kg 10 cm)")
+       "auto (sized from the predicted regime), small (CI-sized: a 4 cm sphere, 4 bead diameters, "
+       "whose depths are not the continuum model's: Fr 1 gives 0.12-0.19 D against the model's "
+       "0.31 D), paper (45 cm, 22 cm, 1 kg 10 cm)")
       ("froude-max", po::value<std::string>()->default_value("10"), "auto scene: largest Froude number the bed must take")
       ("container-diameter", po::value<std::string>(), "override: container diameter [m]")
       ("bed-depth", po::value<std::string>(), "override: fill height [m]")
@@ -345,7 +347,9 @@ std::string prepare_usage() {
          "Prepares a bed of 1 cm +/- 5 % glass beads (embedded DEM, docs/dem.md): random insertion\n"
          "(seeded), settling at 9.81 m/s^2 until the kinetic energy is below 1e-4 m g d a bead, then\n"
          "relaxation to the target gravity in stages of at most a factor 3 (each to 1e-6 m g d a\n"
-         "bead at its gravity). The auto scene is sized from the forward model's regime at\n"
+         "bead at its gravity). The small scene tests the engine and the Froude scaling; with a\n"
+         "sphere only 4 bead diameters wide it stops at about half the continuum model's depth.\n"
+         "The auto scene is sized from the forward model's regime at\n"
          "--froude-max: container 3 D in regime I, 4.5 D in regime II; bed depth = predicted\n"
          "z_stop + max(D/2, 5 d) + d. Writes a versioned,\n"
          "checksummed bed file. Bead count, memory and a run-time estimate go to stderr first.\n\n"
