@@ -8,7 +8,6 @@
 #include "regolith/model/prediction.h"
 #include "regolith/util/errors.h"
 
-
 namespace regolith::compose {
 
 namespace {
@@ -42,10 +41,11 @@ std::string TelemetryInversionInput::check() const {
 
 inversion::SiteProblem telemetry_site(const telemetry::Measurement& m, const TelemetryInversionInput& in) {
   if (!m.z_stop_m || !m.t_stop_s)
-    throw util::InputError("--invert needs a depth, and the trace has none (flags: truncated): nothing to invert");
+    throw util::InputError(
+        "--invert needs a depth, and the trace has none (flags: truncated): nothing to invert");
   if (m.caveats.has(util::Flag::rebound))
-    throw util::InputError("--invert: the trace shows a rebound (flag rebound), and the model describes an "
-                     "arrest in the bed: nothing to invert");
+    throw util::InputError("--invert: the trace shows a rebound (flag rebound), and the model "
+                           "describes an arrest in the bed: nothing to invert");
   const bool phi = in.target == inversion::Target::friction_angle;
   inversion::SiteProblem s;
   s.solve_for = phi ? inversion::FreeSet::friction_angle : inversion::FreeSet::bulk_density;
@@ -117,8 +117,8 @@ inversion::SitePosterior telemetry_posterior(const telemetry::Measurement& m,
   } catch (const std::invalid_argument& e) {
     throw util::InputError(e.what());
   } catch (const inversion::ArithmeticBreakdown&) {
-    throw util::InputError("--invert: the model's arithmetic breaks down at the measured inputs (a "
-                     "non-finite value inside the forward model or a quadrature)");
+    throw util::InputError("--invert: the model's arithmetic breaks down at the measured inputs "
+                           "(a non-finite value inside the forward model or a quadrature)");
   }
   // The model was tested to Fr 10 (paper Sect. 4.2): beyond, every client says so.
   const double fr = m.v_c_mps / std::sqrt(in.gravity_mps2 * in.projectile.diameter_m);
