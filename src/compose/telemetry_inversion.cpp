@@ -46,20 +46,10 @@ inversion::SiteProblem telemetry_site(const telemetry::Measurement& m, const Tel
   if (m.caveats.has(util::Flag::rebound))
     throw util::InputError("--invert: the trace shows a rebound (flag rebound), and the model "
                            "describes an arrest in the bed: nothing to invert");
-  const bool phi = in.target == inversion::Target::friction_angle;
-  inversion::SiteProblem s;
-  s.solve_for = phi ? inversion::FreeSet::friction_angle : inversion::FreeSet::bulk_density;
-  const inversion::Prior prior = in.prior ? *in.prior : inversion::default_prior(in.target);
-  (phi ? s.friction_angle_prior : s.bulk_density_prior) = prior;
-  (phi ? s.bulk_density_kgpm3 : s.friction_angle_deg) = {in.property, in.property_sigma};
-  s.gravity_mps2 = {in.gravity_mps2, 0.0};
-
-  inversion::Impact im;
-  im.label = "the trace";
-  im.mass_kg = {in.projectile.mass_kg, 0.0};
-  im.diameter_m = {in.projectile.diameter_m, 0.0};
-  im.area_m2 = in.projectile.area_m2;
-  im.projectile_density_kgpm3 = in.projectile.density_kgpm3;
+  inversion::SiteProblem s = inversion::one_impact_site(
+      in.target, in.prior ? *in.prior : inversion::default_prior(in.target),
+      {in.property, in.property_sigma}, in.gravity_mps2, in.projectile, "the trace");
+  inversion::Impact& im = s.impacts[0];
   im.velocity_mps = {m.v_c_mps, m.v_c_sigma_mps};
   // The inversion needs positive sigmas; a noise-free trace (a simulation's) gets its sampling
   // resolution: a tenth of a sample's travel at the impact speed, a tenth of a sample in time.
@@ -95,7 +85,6 @@ inversion::SiteProblem telemetry_site(const telemetry::Measurement& m, const Tel
       im.correlation.depth_duration *= 0.98;
     }
   }
-  s.impacts.push_back(im);
   return s;
 }
 

@@ -284,7 +284,7 @@ EnsembleResult run_ensemble(const LogDensityFn& f, const std::vector<double>& st
   r.burn_in_steps = burn;
   r.kept_steps = n - burn;
   // The kept steps move into the result (the burn-in shifted out in place): a copy would
-  // allocate and fault in a second chain, a tenth of a depth-only run (perf).
+  // allocate and fault in a second chain, a fifth of a depth-only run (perf).
   e.chain.erase(e.chain.begin(), e.chain.begin() + static_cast<long>(burn) * e.walkers * dim);
   e.chain_lp.erase(e.chain_lp.begin(), e.chain_lp.begin() + static_cast<long>(burn) * e.walkers);
   r.samples = std::move(e.chain);

@@ -408,28 +408,6 @@ std::string nuisance_name(const JointModel& m, int axis) {
   return n;
 }
 
-// Runs body(worker, i) for i in [0, n) on `workers` threads, row i on worker i % workers (this
-// thread is worker 0), and rethrows the first exception in worker order once all have stopped.
-// Each row writes only its own results, so they are the same at any worker count.
-template <class Body>
-void parallel_rows(int n, int workers, const Body& body) {
-  workers = std::max(1, std::min(workers, n));
-  std::vector<std::exception_ptr> failed(workers);
-  auto run = [&](int w) {
-    try {
-      for (int i = w; i < n; i += workers) body(w, i);
-    } catch (...) {
-      failed[w] = std::current_exception();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < workers; ++w) pool.emplace_back(run, w);
-  run(0);
-  for (auto& t : pool) t.join();
-  for (auto& e : failed)
-    if (e) std::rethrow_exception(e);
-}
-
 std::string SiteGridOptions::check() const {
   if (std::string bad = grid.check(); !bad.empty()) return bad;
   if (!(nuisance_points >= 0 && nuisance_points <= 64)) return "nuisance_points must lie in [0, 64]";
@@ -569,10 +547,17 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     }
   }
   std::optional<Team> team;
-  if (team_1d) {
-    team.emplace(workers);
-    marginal.share(&*team, &worker_models);
-  }
+  if (workers > 1) team.emplace(workers);
+  if (team_1d) marginal.share(&*team, &worker_models);
+  // body(worker, row) for every row: on the team, row i on worker i % workers, or here. Each row
+  // writes only its own results, so they are the same at any worker count.
+  auto rows_of = [&](int n, const std::function<void(int, int)>& body) {
+    if (team) {
+      team->run(n, body);
+    } else {
+      for (int i = 0; i < n; ++i) body(0, i);
+    }
+  };
   auto marginal_of = [&](int w) -> const Marginal& {
     return w == 0 ? marginal : worker_marginals[static_cast<std::size_t>(w - 1)];
   };
@@ -615,7 +600,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
         xy[0] = box[0][0] + (box[0][1] - box[0][0]) * i / (nc - 1);
         xy[1] = box[1][0] + (box[1][1] - box[1][0]) * j / (nc - 1);
       };
-      parallel_rows(nc, workers, [&](int w, int i) {
+      rows_of(nc, [&](int w, int i) {
         double xy[2];
         for (int j = 0; j < nc; ++j) {
           node(i, j, xy);
@@ -664,7 +649,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     panel_nodes(box[1][0], box[1][1], opt.panels_2d, g.y, g.wy);
     const std::size_t nx = g.x.size(), ny = g.y.size();
     g.ll.resize(nx * ny);
-    parallel_rows(static_cast<int>(nx), workers, [&](int w, int row) {
+    rows_of(static_cast<int>(nx), [&](int w, int row) {
       const auto i = static_cast<std::size_t>(row);
       if (w == 0) advance(4 + static_cast<long>(i));
       for (std::size_t j = 0; j < ny; ++j) {
@@ -738,7 +723,7 @@ SitePosterior site_grid_posterior(const JointModel& m, const SiteGridOptions& op
     // The two marginals are independent: with two workers, one each.
     advance(4 + rows);
     std::optional<Summary1d> summaries[2];
-    parallel_rows(2, workers, [&](int w, int k) {
+    rows_of(2, [&](int w, int k) {
       const int o = 1 - k;
       const Marginal& mw = marginal_of(w);
       auto ll_k = [&](double v) {

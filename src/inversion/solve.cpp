@@ -232,24 +232,33 @@ Problem single_impact_problem(const SiteProblem& s) {
   return p;
 }
 
-SiteProblem site_of(const Problem& p) {
+SiteProblem one_impact_site(Target target, const Prior& prior, const Measured& known,
+                            double gravity_mps2, const model::Projectile& projectile,
+                            const std::string& label) {
   SiteProblem s;
-  const bool phi = p.target == Target::friction_angle;
+  const bool phi = target == Target::friction_angle;
   s.solve_for = phi ? FreeSet::friction_angle : FreeSet::bulk_density;
-  (phi ? s.friction_angle_prior : s.bulk_density_prior) = p.prior;
-  (phi ? s.bulk_density_kgpm3 : s.friction_angle_deg) = {p.known.property, p.known.property_sigma};
-  s.gravity_mps2 = {p.known.gravity_mps2, 0.0};
-  s.constants.value = p.known.constants;
+  (phi ? s.friction_angle_prior : s.bulk_density_prior) = prior;
+  (phi ? s.bulk_density_kgpm3 : s.friction_angle_deg) = known;
+  s.gravity_mps2 = {gravity_mps2, 0.0};
   Impact im;
-  im.label = "the impact";
-  im.mass_kg = {p.known.projectile.mass_kg, 0.0};
-  im.diameter_m = {p.known.projectile.diameter_m, 0.0};
-  im.area_m2 = p.known.projectile.area_m2;
-  im.projectile_density_kgpm3 = p.known.projectile.density_kgpm3;
+  im.label = label;
+  im.mass_kg = {projectile.mass_kg, 0.0};
+  im.diameter_m = {projectile.diameter_m, 0.0};
+  im.area_m2 = projectile.area_m2;
+  im.projectile_density_kgpm3 = projectile.density_kgpm3;
+  s.impacts.push_back(im);
+  return s;
+}
+
+SiteProblem site_of(const Problem& p) {
+  SiteProblem s = one_impact_site(p.target, p.prior, {p.known.property, p.known.property_sigma},
+                                  p.known.gravity_mps2, p.known.projectile, "the impact");
+  s.constants.value = p.known.constants;
+  Impact& im = s.impacts[0];
   const double speed_scale = std::sqrt(p.known.gravity_mps2 * p.known.projectile.diameter_m);
   im.velocity_mps = {p.known.froude * speed_scale, p.known.froude_sigma * speed_scale};
   im.obs = p.obs;
-  s.impacts.push_back(im);
   return s;
 }
 

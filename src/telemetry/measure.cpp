@@ -561,6 +561,8 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
     std::vector<double> corr_v(n, 0.0), corr_z(n, 0.0);
     double corr_z_T = 0.0;   // the correction of the depth at the arrest
     double k = 0.0, k_v = 1.0, k_z = T;   // with no prior (u infinite): r itself
+    // The trapezoid rule's own error of the velocity and depth integrals (Richardson).
+    const auto [e_sv, e_sz] = sampling_error(t, af, i0, ja);
     if (u == kInf) {
       for (std::size_t i = i0; i < n; ++i) {
         const double s = std::min(t[i], t_a) - t0;
@@ -583,12 +585,10 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
       corr_z_T = k_z * r;
       m.v_c_mps = v0 - k_v * r;
       // The given (or free-fall) speed against the trace's own: the pin's residual r has variance
-      // u + C under the error model, and the integral's own error beside it (the trapezoid rule's,
-      // by Richardson: what a noise-free record, a simulation's, is left with); beyond 5 sigma
-      // the two speeds disagree (a wrong --velocity, a unit slip, a trace that does not begin at
-      // release).
-      const double e_rule = sampling_error(t, af, i0, ja).first;
-      const double den_check = den + e_rule * e_rule;
+      // u + C under the error model, and the integral's own error e_sv beside it (what a
+      // noise-free record, a simulation's, is left with); beyond 5 sigma the two speeds disagree
+      // (a wrong --velocity, a unit slip, a trace that does not begin at release).
+      const double den_check = den + e_sv * e_sv;
       if (den_check > 0.0 && std::abs(r) > 5.0 * std::sqrt(den_check)) {
         m.caveats.raise(util::Flag::speed_inconsistent, "the " +
                              std::string(opt.released_at_start ? "free-fall speed " : "given speed ") +
@@ -603,7 +603,6 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
       z[i] -= corr_z[i];
       if (t[i] >= t_a) v[i] = 0.0;
     }
-    const auto [e_sv, e_sz] = sampling_error(t, af, i0, ja);
     fill_before(m.v_c_mps);
     const double z_a = z_end - corr_z_T;
     for (std::size_t i = i0; i < n; ++i)

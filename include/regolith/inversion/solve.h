@@ -75,6 +75,13 @@ bool is_single_impact_problem(const SiteProblem& s);
 Problem single_impact_problem(const SiteProblem& s);
 // The converse: a single-impact Problem as a one-impact site (its speed from Fr sqrt(g D)).
 SiteProblem site_of(const Problem& p);
+// A site of one impact, `label`, of `projectile` (mass, diameter and any area or density taken as
+// exact) under the gravity, solving for `target` within `prior` with the other property `known`;
+// the impact's speed and observations are the caller's to fill in (site_of, and the trace's
+// composition in compose/telemetry_inversion.h).
+SiteProblem one_impact_site(Target target, const Prior& prior, const Measured& known,
+                            double gravity_mps2, const model::Projectile& projectile,
+                            const std::string& label);
 
 // One parameter's quantiles from a method's Posterior summary, under its prior.
 ParameterSummary parameter_summary(const Posterior& p, const Prior& prior);
