@@ -38,7 +38,7 @@ double tanh_sinh_integral(F f, double a, double b) {
   return quad.integrate(f, a, b, kTanhSinhTolerance, &err);
 }
 
-// int_a^b f. Tanh-sinh costs about 3x the evaluations of Gauss-Kronrod on these integrands, so
+// int_a^b f. Tanh-sinh takes about 3x the time of Gauss-Kronrod on these integrands, so
 // it is only the fallback, on the unsubstituted integrand g over [xa, xb].
 template <class F, class G>
 double smooth_integral(F f, double a, double b, G g, double xa, double xb) {
