@@ -595,6 +595,7 @@ Posterior grid_posterior(const Problem& p, const GridOptions& opt) {
   assign_summary(post, *s);
   post.support_lo = s->support_lo;
   post.support_hi = s->support_hi;
+  post.entropy_nats = s->entropy;
   const double map = s->map;
 
   flag_1d(*s, lo, hi, "", unit, post.caveats);

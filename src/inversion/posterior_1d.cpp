@@ -231,14 +231,17 @@ std::optional<Summary1d> summarize_1d(const LogLikelihood1d& ll, double lo, doub
   const Legendre10& gl = legendre10();
   struct Panel {
     double a, b, mass;
+    double f_log_f;   // the integral of f ln f over the panel (f = density / peak density)
     std::array<double, kNodes> c;
     double miss() const { return 0.5 * (b - a) * (std::abs(c[kNodes - 2]) + std::abs(c[kNodes - 1])); }
   };
   auto make_panel = [&](double pa, double pb) {
-    Panel pn{pa, pb, 0.0, {}};
+    Panel pn{pa, pb, 0.0, 0.0, {}};
     const double c = 0.5 * (pa + pb), h = 0.5 * (pb - pa);
     std::array<double, kNodes> f;
     for (int i = 0; i < kNodes; ++i) f[i] = q.density(c + h * gl.t[i]);
+    for (int i = 0; i < kNodes; ++i)
+      if (f[i] > 0.0) pn.f_log_f += h * gl.w[i] * f[i] * std::log(f[i]);
     pn.c = legendre_coefficients(gl, f);
     pn.mass = h * 2.0 * pn.c[0];   // the integral of the series over [-1, 1] is 2 c_0
     return pn;
@@ -287,6 +290,10 @@ std::optional<Summary1d> summarize_1d(const LogLikelihood1d& ll, double lo, doub
   }
   edges[K] = b;
   const double Z = cum[K];
+  double f_log_f = 0.0;
+  for (const Panel& pn : panels) f_log_f += pn.f_log_f;
+  // With p = f / Z: -int p ln p = ln Z - (int f ln f) / Z, on the same nodes as the mass.
+  post.entropy = std::log(Z) - f_log_f / Z;
   auto quantile = [&](double prob) {
     const double target = prob * Z;
     int k = 0;

@@ -48,6 +48,21 @@ TEST(Summarize1d, AGaussianIsExactAndCheap) {
   EXPECT_LT(n.calls, 400);
 }
 
+// The entropy the forecast's information gain rests on: a Gaussian's is 0.5 ln(2 pi e s^2), and
+// a uniform density's the log of its width.
+TEST(Summarize1d, EntropyOfAGaussianAndOfAFlatDensity) {
+  const double m = 31.0, s = 0.37;
+  LogLikelihood1d gauss = [&](double x) { return -0.5 * (x - m) * (x - m) / (s * s); };
+  const auto g = summarize_1d(gauss, 10.0, 60.0, 30.0, GridOptions{});
+  ASSERT_TRUE(g);
+  // 1e-8: the mass's quadrature is exact to ~1e-9 here; the tail cut at e^-40 leaves ~1e-17.
+  EXPECT_NEAR(g->entropy, 0.5 * std::log(2.0 * 3.14159265358979323846 * std::exp(1.0) * s * s), 1e-8);
+  LogLikelihood1d flat = [](double) { return 0.0; };
+  const auto f = summarize_1d(flat, 10.0, 60.0, 30.0, GridOptions{});
+  ASSERT_TRUE(f);
+  EXPECT_NEAR(f->entropy, std::log(50.0), 1e-12);   // a constant: exact on every panel
+}
+
 TEST(Summarize1d, APeakMuchNarrowerThanTheSupportIsResolved) {
   // 70 % in a spike 0.03 wide, 30 % in a broad hump 10 wide: the support is the broad hump's,
   // 1,000 spike widths across, so uniform panels would step over the spike.

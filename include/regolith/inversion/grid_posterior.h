@@ -101,6 +101,8 @@ struct Posterior : Summary {
                                              // (nuisance prior terms included), 1 dof
   double support_lo = 0.0, support_hi = 0.0; // where the posterior mass lies (tail cut)
   long evaluations = 0;                      // likelihood evaluations
+  // Differential entropy of the posterior [nats], -int p ln p (ln of the parameter's unit).
+  double entropy_nats = 0.0;
   NuisanceRule rule;                         // the nuisance quadrature used
 };
 

@@ -48,6 +48,9 @@ struct Summary1d : Summary {
   double log_max = 0.0;                 // log likelihood at the MAP
   double log_at_lo = 0.0, log_at_hi = 0.0;   // at the prior bounds
   double log_integral = 0.0;             // log of the integral of exp(ll) over [lo, hi]
+  // Differential entropy of the normalized posterior, -int p ln p [nats; ln of the parameter's
+  // unit]: with a uniform prior of width W, ln W - entropy is the information the data gave.
+  double entropy = 0.0;
 };
 
 // The posterior of ll on [lo, hi]; `hint` is a point near the mode (e.g. the noise-free root),
