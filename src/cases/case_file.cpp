@@ -17,11 +17,20 @@ using Range = TableReader::Range;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-MaterialCase read_material_fields(TableReader& t, const std::string& file) {
+MaterialCase read_material_fields(TableReader& t, const std::string& file, int version) {
   MaterialCase m;
   m.file = file;
   m.name = t.required_string("name");
-  m.bulk_density_kgpm3 = t.quantity("bulk_density", "kg/m^3", Range::positive);
+  if (version >= 2) {
+    m.bulk_density_kgpm3 = t.quantity_with_spread("bulk_density", "kg/m^3", Range::positive);
+  } else {
+    if (t.has("bulk_density") && t.get("bulk_density").is_table())
+      for (const char* k : {"sigma", "min", "max"})
+        if (t.get("bulk_density").contains(k))
+          t.fail("bulk_density", std::string(k) + " needs schema version 2 (schema = '" +
+                                     kMaterialSchema + "' or '" + kCaseSchema + "')");
+    m.bulk_density_kgpm3 = t.quantity("bulk_density", "kg/m^3", Range::positive);
+  }
   m.friction_angle_deg = t.range_quantity("friction_angle", "deg", Range::angle);
   return m;
 }
@@ -81,19 +90,23 @@ namespace {
 
 MaterialCase material_from(const detail::Value& root, const std::string& path) {
   TableReader t(root, path, "");
-  detail::check_schema(t, kMaterialSchema);
+  const int version = detail::check_schema(t, {kMaterialSchema1, kMaterialSchema});
   t.reject_unknown({"schema", "name", "bulk_density", "friction_angle", "note"});
-  MaterialCase m = read_material_fields(t, path);
+  MaterialCase m = read_material_fields(t, path, version);
   t.optional_string("note");
   return m;
 }
 
 MissionCase case_from(const detail::Value& root, const std::string& path) {
   TableReader t(root, path, "");
-  detail::check_schema(t, kCaseSchema);
-  t.reject_unknown({"schema", "mission", "event", "target", "note", "projectile", "impact", "material"});
+  const int version = detail::check_schema(t, {kCaseSchema1, kCaseSchema});
+  if (version < 2 && t.has("measurement"))
+    t.fail("measurement", "the [measurement] table needs schema = '" + std::string(kCaseSchema) + "'");
+  t.reject_unknown({"schema", "mission", "event", "target", "note", "projectile", "impact",
+                    "material", "measurement"});
   MissionCase c;
   c.file = path;
+  c.schema_version = version;
   c.mission = t.required_string("mission");
   c.event = t.required_string("event");
   c.target = t.required_string("target");
@@ -119,7 +132,15 @@ MissionCase case_from(const detail::Value& root, const std::string& path) {
     c.material = read_material_file(p.string());
   } else {
     mat.reject_unknown({"name", "bulk_density", "friction_angle"});
-    c.material = read_material_fields(mat, path);
+    c.material = read_material_fields(mat, path, version);
+  }
+  if (t.has("measurement")) {
+    TableReader m = t.sub_table("measurement");
+    m.reject_unknown({"depth_sigma", "duration_sigma", "velocity_sigma"});
+    c.measurement.depth_sigma_m = m.optional_quantity("depth_sigma", "m", Range::positive);
+    c.measurement.duration_sigma_s = m.optional_quantity("duration_sigma", "s", Range::positive);
+    c.measurement.velocity_sigma_mps =
+        m.optional_quantity("velocity_sigma", "m/s", Range::non_negative);
   }
   return c;
 }

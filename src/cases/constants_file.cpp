@@ -99,7 +99,7 @@ ConstantsFile parse_constants_text(const std::string& text, const std::string& s
 namespace {
 ConstantsFile parse_constants(const Value& root, const std::string& path) {
   TableReader t(root, path, "");
-  detail::check_schema(t, kConstantsSchema);
+  detail::check_schema(t, {kConstantsSchema});
   t.reject_unknown({"schema", "method", "source", "scaling", "fit", "derived_at", "summary"});
   ConstantsFile c;
   c.method = t.optional_string("method").value_or("");

@@ -216,6 +216,37 @@ Sourced TableReader::quantity(const std::string& key, const std::string& unit, R
   return s;
 }
 
+Sourced TableReader::quantity_with_spread(const std::string& key, const std::string& unit,
+                                          Range range) {
+  const Value& v = get(key);
+  if (!v.is_table())
+    fail_at(v, field(key), "is " + type_name(v) + "; expected { value = ..., unit = \"" + unit +
+                               "\", source = \"...\" }");
+  TableReader q(v, file_, field(key));
+  Sourced s;
+  s.value = q.required_number("value");
+  read_provenance(q, unit, s);
+  check_range(q.get("value"), q.field("value"), s.value, range);
+  if (q.has("sigma")) {
+    s.sigma = q.required_number("sigma");
+    check_range(q.get("sigma"), q.field("sigma"), *s.sigma, Range::non_negative);
+  }
+  if (q.has("min") != q.has("max")) q.fail(q.has("min") ? "max" : "min", "is required with " +
+                                          std::string(q.has("min") ? "min" : "max"));
+  if (q.has("min")) {
+    s.min = q.required_number("min");
+    s.max = q.required_number("max");
+    check_range(q.get("min"), q.field("min"), *s.min, range);
+    check_range(q.get("max"), q.field("max"), *s.max, range);
+    if (!(*s.min <= s.value && s.value <= *s.max))
+      q.fail("min", "min = " + model::message_number(*s.min) + " and max = " +
+                        model::message_number(*s.max) + " must hold value = " +
+                        model::message_number(s.value) + " (min <= value <= max)");
+  }
+  q.reject_unknown({"value", "sigma", "min", "max", "unit", "source", "assumption", "note"});
+  return s;
+}
+
 SourcedRange TableReader::range_quantity(const std::string& key, const std::string& unit,
                                          Range range) {
   const Value& v = get(key);
@@ -409,10 +440,13 @@ Value parse_file(const std::string& path) {
   return parse_text(text, path);
 }
 
-void check_schema(TableReader& root, const std::string& expected) {
+int check_schema(TableReader& root, const std::vector<std::string>& accepted) {
   const std::string s = root.required_string("schema");
-  if (s != expected)
-    root.fail("schema", "schema = '" + s + "' is not accepted here; expected '" + expected + "'");
+  for (std::size_t i = 0; i < accepted.size(); ++i)
+    if (s == accepted[i]) return static_cast<int>(i) + 1;
+  std::string names;
+  for (const auto& a : accepted) names += (names.empty() ? "'" : " or '") + a + "'";
+  root.fail("schema", "schema = '" + s + "' is not accepted here; expected " + names);
 }
 
 }  // namespace regolith::cases::detail

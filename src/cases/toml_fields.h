@@ -44,6 +44,8 @@ class TableReader {
   // accepted (the schema fixes one per field); `range` is the accepted range of the value.
   enum class Range { positive, non_negative, angle };
   Sourced quantity(const std::string& key, const std::string& unit, Range range);
+  // The same, also taking `sigma` (>= 0) and `min` and `max` (together, min <= value <= max).
+  Sourced quantity_with_spread(const std::string& key, const std::string& unit, Range range);
   std::optional<Sourced> optional_quantity(const std::string& key, const std::string& unit,
                                            Range range);
   // A range quantity {min, max, unit, source, assumption, note}; `value` alone means min = max.
@@ -70,7 +72,8 @@ class TableReader {
 Value parse_file(const std::string& path);
 Value parse_text(const std::string& text, const std::string& path);
 
-// Checks the root's `schema` key against `expected`.
-void check_schema(TableReader& root, const std::string& expected);
+// Checks the root's `schema` key against the accepted names, oldest first; returns the version
+// (1 for the first name).
+int check_schema(TableReader& root, const std::vector<std::string>& accepted);
 
 }  // namespace regolith::cases::detail

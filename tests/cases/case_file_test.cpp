@@ -172,7 +172,7 @@ TEST(CaseFileErrors, WrongUnit) {
 TEST(CaseFileErrors, UnknownKeys) {
   EXPECT_EQ(rejection("root.toml", replaced(kGood, "target = \"T\"", "target = \"T\"\ncolour = 1")),
             "line 5: colour: is not a known key; accepted: schema, mission, event, target, note, "
-            "projectile, impact, material");
+            "projectile, impact, material, measurement");
   EXPECT_EQ(rejection("impact.toml", replaced(kGood, "[impact]", "[impact]\nspeeed = 3")),
             "line 13: impact.speeed: is not a known key; accepted: speed, gravity");
   EXPECT_EQ(rejection("quantity.toml", replaced(kGood, "source = \"s\", assumption", "source = \"s\", asumption")),
@@ -203,7 +203,7 @@ TEST(CaseFileErrors, WrongTypesAndRanges) {
             "(D' = 2 sqrt(A/pi))");
   EXPECT_EQ(rejection("schema.toml", replaced(kGood, "regolith-case-1", "regolith-case-9")),
             "line 1: schema: schema = 'regolith-case-9' is not accepted here; expected "
-            "'regolith-case-1'");
+            "'regolith-case-1' or 'regolith-case-2'");
 }
 
 TEST(CaseFileErrors, SyntaxErrorNamesItsLine) {
@@ -280,6 +280,66 @@ TEST(CaseFileErrors, SizesBeyondTheSchemaAreRejectedBeforeParsing) {
   const std::string path = write_temp("strings.toml", replaced(kGood, "source = \"s\" }\n\n[impact]",
                                                             "source = \"[[[[[,,,,]]\" } # [[[[[\n\n[impact]"));
   EXPECT_NO_THROW(read_case_file(path));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Schema version 2: the bulk density's spread and the measurement's accuracy.
+
+std::string version2(std::string text) {
+  text = replaced(text, "regolith-case-1", "regolith-case-2");
+  return replaced(text, "bulk_density = { value = 1190,",
+                  "bulk_density = { value = 1190, sigma = 120, min = 900, max = 1500,") +
+         "\n[measurement]\n"
+         "depth_sigma = { value = 0.01, unit = \"m\", source = \"s\", assumption = true }\n"
+         "duration_sigma = { value = 0.4, unit = \"s\", source = \"s\" }\n";
+}
+
+TEST(CaseFileVersion2, SpreadAndMeasurementAreRead) {
+  const MissionCase c = read_case_file(write_temp("v2.toml", version2(kGood)));
+  EXPECT_EQ(c.schema_version, 2);
+  ASSERT_TRUE(c.material.bulk_density_kgpm3.sigma);
+  EXPECT_EQ(*c.material.bulk_density_kgpm3.sigma, 120.0);
+  EXPECT_EQ(*c.material.bulk_density_kgpm3.min, 900.0);
+  EXPECT_EQ(*c.material.bulk_density_kgpm3.max, 1500.0);
+  ASSERT_TRUE(c.measurement.depth_sigma_m);
+  EXPECT_EQ(c.measurement.depth_sigma_m->value, 0.01);
+  EXPECT_TRUE(c.measurement.depth_sigma_m->assumption);
+  EXPECT_EQ(c.measurement.duration_sigma_s->value, 0.4);
+  EXPECT_FALSE(c.measurement.velocity_sigma_mps);
+  // Version 1 still reads, without either.
+  const MissionCase v1 = read_case_file(write_temp("v1.toml", kGood));
+  EXPECT_EQ(v1.schema_version, 1);
+  EXPECT_FALSE(v1.material.bulk_density_kgpm3.sigma);
+  EXPECT_FALSE(v1.measurement.depth_sigma_m);
+}
+
+TEST(CaseFileVersion2, Version2FieldsInAVersion1FileNameTheVersion) {
+  EXPECT_EQ(rejection("v1spread.toml", replaced(kGood, "bulk_density = { value = 1190,",
+                                                "bulk_density = { value = 1190, sigma = 100,")),
+            "line 18: material.bulk_density: sigma needs schema version 2 (schema = "
+            "'regolith-material-2' or 'regolith-case-2')");
+  EXPECT_EQ(rejection("v1measure.toml", std::string(kGood) + "\n[measurement]\n"
+                                        "depth_sigma = { value = 0.01, unit = \"m\", source = \"s\" }\n"),
+            "line 21: measurement: the [measurement] table needs schema = 'regolith-case-2'");
+}
+
+TEST(CaseFileVersion2, BadSpreadsAndAccuraciesAreRejected) {
+  const std::string good = version2(kGood);
+  EXPECT_EQ(rejection("v2minmax.toml", replaced(good, "min = 900, max = 1500", "min = 1200, max = 1500")),
+            "line 18: material.bulk_density.min: min = 1200 and max = 1500 must hold value = 1190 "
+            "(min <= value <= max)");
+  EXPECT_EQ(rejection("v2half.toml", replaced(good, "min = 900, max = 1500,", "min = 900,")),
+            "line 18: material.bulk_density.max: is required with min");
+  EXPECT_NE(rejection("v2neg.toml", replaced(good, "sigma = 120", "sigma = -1")).find("sigma"),
+            std::string::npos);
+  EXPECT_NE(rejection("v2zero.toml", replaced(good, "value = 0.01, unit = \"m\"", "value = 0, unit = \"m\""))
+                .find("measurement.depth_sigma.value"),
+            std::string::npos);
+  EXPECT_NE(rejection("v2unit.toml", replaced(good, "value = 0.4, unit = \"s\"", "value = 0.4, unit = \"ms\""))
+                .find("measurement.duration_sigma.unit: unit = 'ms' is not accepted; use 's'"),
+            std::string::npos);
+  EXPECT_NE(rejection("v2key.toml", good + "speed_sigma = 1\n").find("speed_sigma: is not a known key"),
+            std::string::npos);
 }
 
 }  // namespace

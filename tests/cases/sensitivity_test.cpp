@@ -93,7 +93,7 @@ TEST(Sensitivity, AMaterialWithoutArrestHasNoTransitionNotZero) {
   EXPECT_EQ(t[0].fr_transition_lo, 0.0);   // the placeholder the flag marks
   fluffy.friction_angle_deg.max = 3.0;
   EXPECT_TRUE(transitions(s, {fluffy})[0].no_arrest_hi);
-  const MaterialCase beads{"beads", "", {1400.0, "", false, ""}, {22.0, 22.0, "", false, ""}};
+  const MaterialCase beads{"beads", "", {1400.0, "", false, "", {}, {}, {}}, {22.0, 22.0, "", false, ""}};
   const auto b = transitions(s, {beads});
   EXPECT_FALSE(b[0].no_arrest_lo || b[0].no_arrest_hi);
 }

@@ -83,7 +83,7 @@ TEST(CasesCommand, BadInputIsExitTwoWithOneLine) {
   EXPECT_EQ(fmt.rc, 2);
   const Outcome material = cases({kCases + "materials/ryugu.toml"});   // not a case file
   EXPECT_EQ(material.rc, 2);
-  EXPECT_NE(material.err.find("schema = 'regolith-material-1' is not accepted here"), std::string::npos)
+  EXPECT_NE(material.err.find("schema = 'regolith-material-2' is not accepted here"), std::string::npos)
       << material.err;
 }
 

@@ -94,6 +94,10 @@ TEST(SensitivityCommand, OutOfRangeMaterialIsExitTwoNotNaN) {
     const auto at = t.find("value = 1850");
     ASSERT_NE(at, std::string::npos);
     t.replace(at, 12, "value = 1e308");
+    // The spread (schema 2) would be the first to object: leave it out.
+    const auto spread = t.find(", min = ");
+    ASSERT_NE(spread, std::string::npos);
+    t.erase(spread, t.find(", unit", spread) - spread);
     std::ofstream(material) << t;
   }
   const std::string p = prefix("heavy");

@@ -15,9 +15,13 @@ struct CaseFileError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Schema names written in every file's `schema` key; a reader accepts only its own version.
-inline constexpr const char* kCaseSchema = "regolith-case-1";
-inline constexpr const char* kMaterialSchema = "regolith-material-1";
+// Schema names written in every file's `schema` key. Version 2 adds what a forecast needs (the
+// bulk density's spread, the measurement's accuracy); a reader accepts both versions, and a
+// version-2 field in a version-1 file is an error that names the version it needs.
+inline constexpr const char* kCaseSchema = "regolith-case-2";
+inline constexpr const char* kCaseSchema1 = "regolith-case-1";
+inline constexpr const char* kMaterialSchema = "regolith-material-2";
+inline constexpr const char* kMaterialSchema1 = "regolith-material-1";
 
 // One number of a case file, in the unit the schema fixes for it (SI; degrees for angles).
 struct Sourced {
@@ -25,6 +29,10 @@ struct Sourced {
   std::string source;          // citation or derivation; never empty
   bool assumption = false;     // the number is assumed, not measured or published for this case
   std::string note;
+  // Version 2, the bulk density only: its 1-sigma spread, and the range it may take (min <=
+  // value <= max); the source covers them too.
+  std::optional<double> sigma;
+  std::optional<double> min, max;
 };
 
 // A range of one quantity (the friction angle), min <= max.
@@ -59,13 +67,22 @@ struct ProjectileCase {
   double density() const;              // [kg/m^3] projectile bulk density rho_p
 };
 
+// Version 2: the accuracy the mission expects of its measurement (each optional).
+struct MeasurementCase {
+  std::optional<Sourced> depth_sigma_m;
+  std::optional<Sourced> duration_sigma_s;
+  std::optional<Sourced> velocity_sigma_mps;
+};
+
 struct MissionCase {
   std::string file;
+  int schema_version = 2;
   std::string mission, event, target, note;
   ProjectileCase projectile;
   Sourced impact_speed_mps;     // v_c at first contact
   Sourced gravity_mps2;
   MaterialCase material;
+  MeasurementCase measurement;
 };
 
 // Reads one case file; a `[material] file = "..."` is resolved relative to the case file's folder.
