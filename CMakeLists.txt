@@ -75,6 +75,7 @@ add_library(regolith_inversion
   src/inversion/inputs.cpp
   src/inversion/posterior_flags.cpp
   src/inversion/coverage.cpp
+  src/inversion/forecast.cpp
   src/inversion/ensemble_sampler.cpp
   src/inversion/sample_posterior.cpp
   src/inversion/laplace_fit.cpp

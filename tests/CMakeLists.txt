@@ -42,7 +42,8 @@ regolith_test(inversion_tests regolith_inversion
   inversion/laplace_fit_test.cpp
   inversion/methods_agree_test.cpp
   inversion/solve_test.cpp
-  inversion/calibration_fit_test.cpp)
+  inversion/calibration_fit_test.cpp
+  inversion/forecast_test.cpp)
 # The correlated-observation test builds its reference likelihood with Eigen's Cholesky, which
 # the library keeps private.
 target_link_libraries(inversion_tests PRIVATE Eigen3::Eigen)
