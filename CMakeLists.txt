@@ -138,6 +138,9 @@ add_library(regolith_cli STATIC
   src/cli/progress.cpp
   src/cli/predict_command.cpp
   src/cli/cases_command.cpp
+  src/cli/case_forecast.cpp
+  src/cli/forecast_command.cpp
+  src/cli/sweep_range.cpp
   src/cli/calibrate_command.cpp
   src/cli/caveats_output.cpp
   src/cli/calibration_data.cpp

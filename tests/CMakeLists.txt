@@ -30,7 +30,8 @@ regolith_test(cli_tests regolith_cli
   cli/calibrate_command_test.cpp
   cli/csv_test.cpp
   cli/caveats_output_test.cpp
-  cli/sensitivity_command_test.cpp)
+  cli/sensitivity_command_test.cpp
+  cli/forecast_command_test.cpp)
 target_compile_definitions(cli_tests PRIVATE REGOLITH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 regolith_test(inversion_tests regolith_inversion
   inversion/grid_posterior_test.cpp

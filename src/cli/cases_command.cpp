@@ -5,12 +5,14 @@
 
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "regolith/cases/case_file.h"
 #include "regolith/cases/case_table.h"
 #include "regolith/cases/constants_file.h"
+#include "regolith/cli/case_forecast.h"
 #include "regolith/cli/errors.h"
 #include "regolith/cli/output.h"
 
@@ -48,6 +50,55 @@ void visit_row(const cases::CaseRow& r, Visitor&& v) {
   v.str("file", r.file);
 }
 
+// `--forecast`: the expected +/- on the friction angle (half the mean 68 % width) at the case's
+// own measurement accuracy.
+struct ForecastCell {
+  bool asked = false;
+  std::optional<double> depth_sigma_m, duration_sigma_s, plus_minus_deg;
+  std::string note;   // why there is no number, or a caveat on it
+};
+
+template <class Visitor>
+void visit_forecast(const ForecastCell& f, Visitor&& v) {
+  if (!f.asked) return;
+  v.opt("forecast_depth_sigma", f.depth_sigma_m);
+  v.opt("forecast_duration_sigma", f.duration_sigma_s);
+  v.opt("forecast_friction_angle_pm", f.plus_minus_deg);
+  v.str("forecast_note", f.note);
+}
+
+ForecastCell forecast_cell(const cases::MissionCase& c, int draws) {
+  ForecastCell f;
+  f.asked = true;
+  if (!c.measurement.depth_sigma_m) {
+    f.note = "no measurement.depth_sigma in the case (schema regolith-case-2)";
+    return f;
+  }
+  const CaseForecast cf = case_forecast(c, inversion::FreeSet::friction_angle, {});
+  if (!cf.setting) {
+    f.note = cf.unforecastable;
+    return f;
+  }
+  f.depth_sigma_m = cf.setting->depth_sigma.value;
+  if (cf.setting->duration_sigma) f.duration_sigma_s = cf.setting->duration_sigma->value;
+  inversion::ForecastOptions o;
+  o.draws = draws;
+  o.seed = 1;
+  o.threads = 2;
+  const inversion::ForecastResult r = inversion::forecast(*cf.setting, o);
+  if (r.used == 0) {
+    f.note = "no draw arrests: nothing to forecast";
+    return f;
+  }
+  f.plus_minus_deg = 0.5 * r.parameters.at(0).width68_mean;
+  if (r.no_arrest > 0)
+    f.note = "over the " + rounded_number(100.0 * r.used / r.draws, 3) +
+             " % of the draws that arrest and give a posterior";
+  if (cf.accuracy_assumed)
+    f.note += (f.note.empty() ? "" : "; ") + std::string("the measurement accuracy is an assumption");
+  return f;
+}
+
 // The last guard before a number is printed: no NaN reaches any format (every accepted case has
 // a finite or unbounded result; a NaN would be a defect, reported naming the key).
 double printable(const char* key, double x) {
@@ -58,6 +109,7 @@ double printable(const char* key, double x) {
 struct JsonRow {
   Json& j;
   void num(const char* k, double x) { j[k] = std::isinf(printable(k, x)) ? Json(nullptr) : Json(x); }
+  void opt(const char* k, std::optional<double> x) { j[k] = x ? Json(printable(k, *x)) : Json(nullptr); }
   void str(const char* k, const std::string& s) { j[k] = s; }
   void flag(const char* k, bool b) { j[k] = b; }
 };
@@ -72,6 +124,10 @@ struct CsvRow {
   void num(const char* k, double x) {
     sep();
     append_exact_number(out, printable(k, x));
+  }
+  void opt(const char* k, std::optional<double> x) {
+    sep();
+    if (x) append_exact_number(out, printable(k, *x));   // empty: no forecast (forecast_note)
   }
   void str(const char*, const std::string& s) {
     sep();
@@ -92,6 +148,7 @@ struct CsvHeader {
     out += k;
   }
   void num(const char* k, double) { key(k); }
+  void opt(const char* k, std::optional<double>) { key(k); }
   void str(const char* k, const std::string&) { key(k); }
   void flag(const char* k, bool) { key(k); }
 };
@@ -105,13 +162,17 @@ std::string band(double lo, double hi, const char* unit) {
 }
 
 std::string usage() {
-  return "Usage: regolith cases DIR_OR_FILE... [--format table|markdown|json|csv] [--constants FILE]\n\n"
+  return "Usage: regolith cases DIR_OR_FILE... [--format table|markdown|json|csv] [--constants FILE]\n"
+         "                      [--forecast [--draws N]]\n\n"
          "Reads mission-case files (TOML, docs/mission-cases.md; a folder contributes its *.toml\n"
          "files) and prints one row per event: impact speed v_c [m/s], gravity g [m/s^2],\n"
          "effective diameter D' = 2 sqrt(A/pi) [m], Froude number Fr = v_c / sqrt(g D'), regime,\n"
          "and the penetration depth z_stop [m] and duration t_stop [s] over the material's\n"
          "friction-angle range (Eq. 12 closed forms, physical path, alpha 19.6, eta 3.7,\n"
          "z1' 0.4, or --constants). Validity: 'tested' for Fr <= 10, 'extrapolated' beyond (paper Sect. 4.2).\n\n"
+         "--forecast adds the expected +/- on the friction angle (half the mean 68 % width of\n"
+         "`regolith forecast` over --draws draws, seed 1) at each case's own measurement accuracy\n"
+         "(its [measurement] table, schema regolith-case-2; paper Eq. 12 constants).\n\n"
          "Example (the paper's Table 2):\n"
          "  regolith cases mission_cases/ --format markdown\n\n";
 }
@@ -126,6 +187,8 @@ int cases_command(const std::vector<std::string>& args, std::ostream& out, std::
       "friction angles evaluated over each material's range, ends included (2-1000)")(
       "constants", po::value<std::string>(),
       "constants file (TOML, docs/calibration.md): alpha, eta, z1' (default: paper Eq. 12)")(
+      "forecast", "add the expected +/- on the friction angle at each case's measurement accuracy")(
+      "draws", po::value<std::string>()->default_value("500"), "draws of each --forecast (100-100000)")(
       "paths", po::value<std::vector<std::string>>(), "case files or folders");
   po::positional_options_description pos;
   pos.add("paths", -1);
@@ -152,10 +215,18 @@ int cases_command(const std::vector<std::string>& args, std::ostream& out, std::
       }
     }
 
+    const bool forecast = vm.count("forecast") > 0;
+    const int draws = static_cast<int>(parse_flag_integer("draws", vm["draws"].as<std::string>(), 100, 1e5));
+    if (forecast && vm.count("constants"))
+      throw InputError("--forecast uses the paper's Eq. 12 constants: leave out --constants");
     std::vector<cases::CaseRow> rows;
+    std::vector<ForecastCell> forecasts;
     try {
-      for (const auto& f : cases::case_files(vm["paths"].as<std::vector<std::string>>()))
-        rows.push_back(cases::evaluate_case(cases::read_case_file(f), opt));
+      for (const auto& f : cases::case_files(vm["paths"].as<std::vector<std::string>>())) {
+        const cases::MissionCase c = cases::read_case_file(f);
+        rows.push_back(cases::evaluate_case(c, opt));
+        forecasts.push_back(forecast ? forecast_cell(c, draws) : ForecastCell{});
+      }
     } catch (const cases::CaseFileError& e) {
       throw InputError(e.what());
     }
@@ -163,9 +234,10 @@ int cases_command(const std::vector<std::string>& args, std::ostream& out, std::
     switch (fmt) {
       case Format::json: {
         Json arr = Json::array();
-        for (const auto& r : rows) {
+        for (std::size_t i = 0; i < rows.size(); ++i) {
           Json j;
-          visit_row(r, JsonRow{j});
+          visit_row(rows[i], JsonRow{j});
+          visit_forecast(forecasts[i], JsonRow{j});
           arr.push_back(std::move(j));
         }
         // Invalid UTF-8 in a case's text (mission, event, note) becomes U+FFFD: valid JSON.
@@ -175,9 +247,13 @@ int cases_command(const std::vector<std::string>& args, std::ostream& out, std::
       case Format::csv: {
         std::string s;
         visit_row(cases::CaseRow{}, CsvHeader{s});
+        ForecastCell header;
+        header.asked = forecast;
+        visit_forecast(header, CsvHeader{s, false});
         s += '\n';
-        for (const auto& r : rows) {
-          visit_row(r, CsvRow{s});
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+          visit_row(rows[i], CsvRow{s});
+          visit_forecast(forecasts[i], CsvRow{s, false});
           s += '\n';
         }
         out << s;
@@ -186,7 +262,9 @@ int cases_command(const std::vector<std::string>& args, std::ostream& out, std::
       case Format::table:
       case Format::markdown: {
         std::vector<std::vector<std::string>> cells;
-        for (const auto& r : rows)
+        std::vector<std::string> notes;
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+          const cases::CaseRow& r = rows[i];
           cells.push_back({r.mission, r.event, r.target, rounded_number(r.v_c_mps, 3),
                            rounded_number(r.gravity_mps2, 3), rounded_number(r.d_eff_m, 3),
                            rounded_number(r.froude, 3), r.regime,
@@ -194,14 +272,30 @@ int cases_command(const std::vector<std::string>& args, std::ostream& out, std::
                            band(r.t_stop_lo_s, r.t_stop_hi_s, "s"),
                            rounded_number(r.phi_lo_deg, 3) + (r.phi_lo_deg == r.phi_hi_deg ? "" : "-" + rounded_number(r.phi_hi_deg, 3)),
                            r.validity + (r.has_assumption ? " *" : "")});
-        out << render_table({"mission", "event", "target", "v_c [m/s]", "g [m/s^2]", "D' [m]",
-                             "Fr", "regime", "z_stop", "t_stop", "phi [deg]", "validity"},
-                            cells, fmt == Format::markdown);
+          if (forecast) {
+            const ForecastCell& f = forecasts[i];
+            std::string cell = f.plus_minus_deg ? "+/- " + rounded_number(*f.plus_minus_deg, 3) : "-";
+            if (!f.note.empty()) {
+              notes.push_back(f.note);
+              cell += " [" + std::to_string(notes.size()) + "]";
+            }
+            cells.back().push_back(cell);
+          }
+        }
+        std::vector<std::string> header{"mission", "event", "target", "v_c [m/s]", "g [m/s^2]", "D' [m]",
+                                        "Fr", "regime", "z_stop", "t_stop", "phi [deg]", "validity"};
+        if (forecast) header.push_back("forecast phi [deg]");
+        out << render_table(header, cells, fmt == Format::markdown);
         out << (fmt == Format::markdown ? "\n" : "")
             << "Method: Eq. 12 closed forms (physical path, alpha " << rounded_number(opt.constants.alpha)
             << ", eta " << rounded_number(opt.constants.eta) << ", z1' " << rounded_number(opt.constants.z1_ratio)
             << (vm.count("constants") ? " from " + vm["constants"].as<std::string>() : std::string())
             << "); bands over the friction-angle range. * some input is an assumption (see the case file).\n";
+        if (forecast)
+          out << (fmt == Format::markdown ? "\n" : "")
+              << "Forecast: +/- half the mean 68 % width over " << draws
+              << " draws (regolith forecast) at the case's measurement accuracy.\n";
+        for (std::size_t i = 0; i < notes.size(); ++i) out << "[" << i + 1 << "] " << notes[i] << "\n";
         break;
       }
     }

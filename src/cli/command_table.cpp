@@ -5,6 +5,7 @@
 #include "regolith/cli/calibrate_command.h"
 #include "regolith/cli/cases_command.h"
 #include "regolith/cli/dem_command.h"
+#include "regolith/cli/forecast_command.h"
 #include "regolith/cli/invert_command.h"
 #include "regolith/cli/predict_command.h"
 #include "regolith/cli/sbc_command.h"
@@ -196,6 +197,25 @@ std::vector<CommandSpec> build_table() {
                 {"format", K::format, ""},
                 {"angle-samples", K::integer, "-"},
                 {"constants", K::input_file, ""},
+                {"forecast", K::flag, ""},
+                {"draws", K::integer, "-"},
+                {"paths", K::input_path, ""}}});
+  t.push_back({"forecast",
+               "before the mission: expected interval widths per case for a stated accuracy",
+               forecast_command, kAllFormats,
+               {{"help", K::help, ""},
+                {"depth-sigma", K::list, "m"},
+                {"duration-sigma", K::text, "s"},
+                {"no-duration", K::flag, ""},
+                {"velocity-sigma", K::number, "m/s"},
+                {"solve-for", K::choice, ""},
+                {"target-width", K::number, "-"},
+                {"draws", K::integer, "-"},
+                {"seed", K::integer, "-"},
+                {"threads", K::integer, "-"},
+                {"plot", K::output_prefix, ""},
+                {"format", K::format, ""},
+                {"quiet", K::flag, ""},
                 {"paths", K::input_path, ""}}});
   t.push_back({"calibrate",
                "fit f'_o, h', z'_1 (and alpha, eta) to (Fr, depth) data; rank the Table 1 laws",

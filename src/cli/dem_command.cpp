@@ -20,6 +20,7 @@
 #include "regolith/cli/errors.h"
 #include "regolith/util/output_transaction.h"
 #include "regolith/cli/output.h"
+#include "regolith/cli/sweep_range.h"
 #include "regolith/dem/bed.h"
 #include "regolith/dem/impact.h"
 #include "regolith/dem/liggghts_run.h"
@@ -698,18 +699,11 @@ int report_impact(const po::variables_map& vm, const dem::ImpactResult& r, const
 // --- sweep ----------------------------------------------------------------------------------
 
 std::vector<double> parse_range(const std::string& flag, const std::string& text) {
-  // LO:HI:N
-  const auto a = text.find(':'), b = text.rfind(':');
-  if (a == std::string::npos || a == b)
-    throw InputError("--" + flag + " = " + text + " is not LO:HI:N");
-  const double lo = parse_flag_number(flag, text.substr(0, a));
-  const double hi = parse_flag_number(flag, text.substr(a + 1, b - a - 1));
-  const double n = parse_flag_number(flag, text.substr(b + 1));
-  if (!(lo >= 0.0 && hi >= lo && hi <= 20.0) || !(n >= 1 && n <= 1000 && n == std::floor(n)))
+  const SweepText t = split_sweep(flag, text);
+  const double lo = parse_flag_number(flag, t.lo), hi = parse_flag_number(flag, t.hi);
+  if (!(lo >= 0.0 && hi >= lo && hi <= 20.0))
     throw InputError("--" + flag + " = " + text + " is out of range: 0 <= LO <= HI <= 20, N an integer in [1, 1000]");
-  std::vector<double> v;
-  for (int i = 0; i < static_cast<int>(n); ++i) v.push_back(n == 1 ? lo : lo + (hi - lo) * i / (n - 1));
-  return v;
+  return sweep_values(flag, text, lo, hi, t.n, 1, 1000);
 }
 
 std::vector<double> parse_list(const std::string& flag, const std::string& text) {

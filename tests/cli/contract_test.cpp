@@ -157,6 +157,11 @@ struct Fixtures {
              in / "case_dir/materials/glass-beads.toml");
     fs::copy(fs::path(REGOLITH_SOURCE_DIR) / "mission_cases/paper-sphere-glass-beads.toml",
              in / "case_dir/paper-sphere-glass-beads.toml");
+    // A case a forecast can draw from (a friction-angle range, a measurement table).
+    fs::copy(fs::path(REGOLITH_SOURCE_DIR) / "mission_cases/materials/phobos.toml",
+             in / "case_dir/materials/phobos.toml");
+    fs::copy(fs::path(REGOLITH_SOURCE_DIR) / "mission_cases/mmx-rover.toml",
+             in / "case_dir/mmx-rover.toml");
     files["case_dir"] = (in / "case_dir").string();
     // A trace v1 record and a bed, made by the executable itself.
     files["trace"] = (in / "trace.csv").string();
@@ -218,6 +223,7 @@ const std::map<std::string, Example>& examples() {
       // One setting of the end-to-end table, at the smallest draw count.
       {"sbc --from-trace", {{"--draws", "10", "--only", "g 0.1 m/s^2, depth, speed given", "--threads", "1"}, {}}},
       {"cases", {{"{case_dir}"}, {}}},
+      {"forecast", {{"{case_dir}", "--draws", "100", "--no-duration", "--threads", "1"}, {}}},
       {"calibrate", {{"{data}", "--no-laws", "--starts", "1"}, {}}},
       {"sensitivity", {{"--out", "{out}/s", "--samples", "5"}, {}}},
       {"demo", {{"--plot", "{out}/demo.png"}, {}}},
