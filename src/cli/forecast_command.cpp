@@ -282,7 +282,7 @@ void plot_resolvable(util::OutputTransaction& files, const std::string& path, co
     for (int j = 0; j < n_y; ++j) {
       const auto& p = pts[static_cast<std::size_t>(i) * n_y + j];
       // gnuplot's missing value: a surface that does not stop the projectile is left blank.
-      d += exact_number(p.froude) + " " + exact_number(p.friction_angle_deg) + " " +
+      d += exact_number(p.froude) + " " + exact_number(p.value) + " " +
            (std::isfinite(p.width68) ? exact_number(p.width68) : std::string("NaN")) + "\n";
       any = any || std::isfinite(p.width68);
     }
@@ -295,12 +295,12 @@ void plot_resolvable(util::OutputTransaction& files, const std::string& path, co
   g << "set title '" << title << ": 68 % width of " << yname << " from a noise-free reading, depth sigma "
     << sigma_text(s.depth_sigma, "m")
     << (s.duration_sigma ? ", duration sigma " + sigma_text(*s.duration_sigma, "s") : std::string())
-    << "'\nset logscale x\nset xlabel 'Froude number v / (g D)^{1/2}'\nset ylabel '" << yname
+    << "'\nset tmargin 5\nset logscale x\nset xlabel 'Froude number v / (g D)^{1/2}'\nset ylabel '" << yname
     << " [" << unit << "]'\nset cblabel '68 % width [" << unit << "]'\nset view map\n"
     << "set palette rgbformulae 33,13,10\nset key outside top center horizontal\n"
     << "set xrange [" << exact_number(pts.front().froude) << ":" << exact_number(pts.back().froude)
-    << "]\nset yrange [" << exact_number(pts.front().friction_angle_deg) << ":"
-    << exact_number(pts.back().friction_angle_deg) << "]\n"
+    << "]\nset yrange [" << exact_number(pts.front().value) << ":"
+    << exact_number(pts.back().value) << "]\n"
     << "set arrow from " << exact_number(it.table.froude) << ", graph 0 to "
     << exact_number(it.table.froude) << ", graph 1 nohead dt 2 lw 2 lc rgb 'black' front\n"
     << "set label 'case Fr' at " << exact_number(it.table.froude) << ", graph 1.03 center\n";

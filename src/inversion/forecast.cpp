@@ -594,21 +594,23 @@ SigmaSearch depth_sigma_for_width(ForecastSetting s, double target_width, double
 
 std::vector<ResolvablePoint> resolvable_map(const ForecastSetting& s,
                                             const std::vector<double>& froudes,
-                                            const std::vector<double>& angles_deg, int threads) {
-  if (s.solve_for != FreeSet::friction_angle)
-    throw std::invalid_argument("the resolvable region is drawn for the friction angle");
+                                            const std::vector<double>& values, int threads) {
+  if (s.solve_for == FreeSet::both)
+    throw std::invalid_argument("the resolvable region is drawn for one free parameter");
   if (const std::string e = s.check(); !e.empty()) throw std::invalid_argument(e);
-  const int nf = static_cast<int>(froudes.size()), na = static_cast<int>(angles_deg.size());
+  const int nf = static_cast<int>(froudes.size()), na = static_cast<int>(values.size());
+  const bool phi_is_free = s.solve_for == FreeSet::friction_angle;
   std::vector<ResolvablePoint> out(static_cast<std::size_t>(nf) * na);
   const double unit_speed = std::sqrt(s.gravity_mps2 * s.projectile.diameter_m);
   const bool dur = s.duration_sigma.has_value();
   parallel_for(nf * na, threads, [&](int k) {
-    const double fr = froudes[k / na], phi = angles_deg[k % na];
+    const double fr = froudes[k / na], x = values[k % na];
     ResolvablePoint& pt = out[k];
     pt.froude = fr;
-    pt.friction_angle_deg = phi;
+    pt.value = x;
     pt.width68 = kInf;
-    const Reading r = observe(s, phi, s.bulk_density_kgpm3.value, fr * unit_speed, dur);
+    const Reading r = phi_is_free ? observe(s, x, s.bulk_density_kgpm3.value, fr * unit_speed, dur)
+                                  : observe(s, s.friction_angle_deg.value, x, fr * unit_speed, dur);
     if (!r.arrest) return;
     Observation obs;
     obs.depth_m = r.depth_m;

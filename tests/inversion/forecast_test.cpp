@@ -241,13 +241,24 @@ TEST(Forecast, ResolvableMapIsTheNoiseFreeInversion) {
     pr.known.froude = p.froude;
     pr.known.property = s.bulk_density_kgpm3.value;
     pr.prior = s.friction_angle_range;
-    const test::Forward f = test::forward_truth(pr, p.friction_angle_deg, p.froude);
+    const test::Forward f = test::forward_truth(pr, p.value, p.froude);
     pr.obs.depth_m = f.depth_m;
     pr.obs.depth_sigma_m = s.depth_sigma.value;
     const Posterior post = grid_posterior(pr);
     // 1e-3 relative: the forecast's panels stop at 1e-5 of the mass, the full grid's at 1e-7.
     EXPECT_NEAR(p.width68 / (post.ci68_hi - post.ci68_lo), 1.0, 1e-3);
   }
+  // The bulk density's map: the angle known, the density free.
+  ForecastSetting d = s;
+  d.solve_for = FreeSet::bulk_density;
+  d.friction_angle_deg = {40.0, 0.0};
+  const auto rho = resolvable_map(d, {9.73}, {1500.0, 2000.0}, 1);
+  EXPECT_TRUE(std::isfinite(rho[0].width68) && rho[0].width68 > 0.0);
+  EXPECT_GT(rho[1].width68, 0.0);
+  // The sampler's light end does not arrest: an unbounded width, not an error.
+  ForecastSetting light = s;
+  light.projectile = {0.25, 0.02, kPi * 0.02 * 0.02 / 4.0, 7958.0};
+  EXPECT_TRUE(std::isinf(resolvable_map(light, {0.09}, {30.0}, 1)[0].width68));
 }
 
 TEST(Forecast, InvalidSettingsAreRejectedNamingTheField) {

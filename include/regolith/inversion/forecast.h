@@ -103,15 +103,17 @@ struct SigmaSearch {
 SigmaSearch depth_sigma_for_width(ForecastSetting s, double target_width, double lo, double hi,
                                   const ForecastOptions& opt);
 
-// The 68 % width that a noise-free reading at each (Froude number, friction angle) would give,
-// for the resolvable-region figure: the setting's projectile, gravity and sigmas, the speed set
-// by the Froude number. One free parameter (the friction angle) only. +infinity where the
-// surface does not stop the projectile.
+// The 68 % width that a noise-free reading at each (Froude number, value of the free parameter)
+// would give, for the resolvable-region figure: the setting's projectile, gravity and sigmas, the
+// speed set by the Froude number, the known property at its value. One free parameter only.
+// +infinity where the surface does not stop the projectile.
 struct ResolvablePoint {
-  double froude = 0.0, friction_angle_deg = 0.0, width68 = 0.0;
+  double froude = 0.0;
+  double value = 0.0;   // the free parameter: deg or kg/m^3
+  double width68 = 0.0;
 };
 std::vector<ResolvablePoint> resolvable_map(const ForecastSetting& s,
                                             const std::vector<double>& froudes,
-                                            const std::vector<double>& angles_deg, int threads);
+                                            const std::vector<double>& values, int threads);
 
 }  // namespace regolith::inversion
