@@ -12,6 +12,7 @@ add_executable(regolith_bench
   bench_ode.cpp
   work_precision.cpp
   bench_inversion.cpp
+  bench_forecast.cpp
   inversion_accuracy.cpp
   method_failures.cpp
   bench_dem.cpp)

@@ -41,7 +41,8 @@ CaseForecast case_forecast(const cases::MissionCase& c, inversion::FreeSet solve
     }
     s.friction_angle_range = {phi.min, phi.max};
   } else {
-    s.friction_angle_deg = {0.5 * (phi.min + phi.max), range_sigma(phi.min, phi.max)};
+    s.friction_angle_deg = {0.5 * (phi.min + phi.max),
+                            a.friction_angle_sigma_deg.value_or(range_sigma(phi.min, phi.max))};
   }
   if (solve_for != FreeSet::friction_angle) {
     if (!rho.min) {
@@ -51,7 +52,8 @@ CaseForecast case_forecast(const cases::MissionCase& c, inversion::FreeSet solve
     }
     s.bulk_density_range = {*rho.min, *rho.max};
   } else {
-    const double sigma = rho.sigma ? *rho.sigma : rho.min ? range_sigma(*rho.min, *rho.max) : 0.0;
+    const double spread = rho.sigma ? *rho.sigma : rho.min ? range_sigma(*rho.min, *rho.max) : 0.0;
+    const double sigma = a.bulk_density_sigma_kgpm3.value_or(spread);
     s.bulk_density_kgpm3 = {rho.value, sigma};
   }
   const cases::MeasurementCase& m = c.measurement;

@@ -208,6 +208,8 @@ std::vector<CommandSpec> build_table() {
                 {"duration-sigma", K::text, "s"},
                 {"no-duration", K::flag, ""},
                 {"velocity-sigma", K::number, "m/s"},
+                {"bulk-density-sigma", K::number, "kg/m^3"},
+                {"friction-angle-sigma", K::number, "deg"},
                 {"solve-for", K::choice, ""},
                 {"target-width", K::number, "-"},
                 {"draws", K::integer, "-"},

@@ -32,6 +32,7 @@ namespace {
 const char* kUsage =
     "Usage: regolith forecast CASE.toml|DIR... --depth-sigma M|P%|LO:HI:N\n"
     "         [--duration-sigma S|P%] [--no-duration] [--velocity-sigma M/S]\n"
+    "         [--bulk-density-sigma KG/M3 | --friction-angle-sigma DEG]\n"
     "         [--solve-for friction-angle|bulk-density|both] [--target-width W]\n"
     "         [--draws N] [--seed S] [--threads T] [--plot PREFIX]\n"
     "         [--format table|markdown|json|csv] [--quiet]\n\n"
@@ -46,7 +47,9 @@ const char* kUsage =
     "prior-to-posterior Kullback-Leibler divergence, in bits). Draws whose surface does not stop\n"
     "the projectile, or whose reading has no posterior, are counted as flagged and left out of\n"
     "the widths. A sigma ending in % is relative to each draw's noise-free value. A sigma not\n"
-    "given is taken from the case's [measurement] table (schema regolith-case-2).\n\n"
+    "given is taken from the case's [measurement] table (schema regolith-case-2). The known\n"
+    "property's spread is the case's (its sigma, or (max - min) / sqrt(12) of its range) unless\n"
+    "--bulk-density-sigma or --friction-angle-sigma gives another (0: known exactly).\n\n"
     "--depth-sigma LO:HI:N forecasts at N sigmas, ends included. --target-width W (deg, or\n"
     "kg/m^3 for bulk-density) gives the depth sigma at which the mean 68 % width is W, beside\n"
     "the other sigmas, searched between 1/1000 and 1000 times the depth sigma. --plot PREFIX\n"
@@ -327,6 +330,10 @@ int forecast_command(const std::vector<std::string>& args, std::ostream& out, st
        "1-sigma error of the duration reading [s] or P% (none: the depth alone)")
       ("no-duration", "ignore a duration sigma the case files give")
       ("velocity-sigma", po::value<std::string>(), "1-sigma error of the impact speed [m/s]")
+      ("bulk-density-sigma", po::value<std::string>(),
+       "sigma of the known bulk density [kg/m^3] (friction-angle forecasts; default: the case's)")
+      ("friction-angle-sigma", po::value<std::string>(),
+       "sigma of the known friction angle [deg] (bulk-density forecasts; default: the case's)")
       ("solve-for", po::value<std::string>()->default_value("friction-angle"),
        "friction-angle, bulk-density or both")
       ("target-width", po::value<std::string>(),
@@ -372,6 +379,19 @@ int forecast_command(const std::vector<std::string>& args, std::ostream& out, st
         throw InputError("--velocity-sigma = " + t + " is out of range: >= 0 m/s");
       acc.velocity_sigma_mps = v;
     }
+    auto known_sigma = [&](const char* flag, const char* unit, FreeSet needs) -> std::optional<double> {
+      if (!vm.count(flag)) return std::nullopt;
+      const std::string t = vm[flag].as<std::string>();
+      const double v = parse_flag_number(flag, t);
+      if (!(std::isfinite(v) && v >= 0.0))
+        throw InputError("--" + std::string(flag) + " = " + t + " is out of range: >= 0 " + unit);
+      if (solve_for != needs)
+        throw InputError("--" + std::string(flag) + " needs --solve-for " + inversion::free_set_name(needs) +
+                         " (the property it gives must be the known one)");
+      return v;
+    };
+    acc.bulk_density_sigma_kgpm3 = known_sigma("bulk-density-sigma", "kg/m^3", FreeSet::friction_angle);
+    acc.friction_angle_sigma_deg = known_sigma("friction-angle-sigma", "deg", FreeSet::bulk_density);
     std::optional<double> target;
     if (vm.count("target-width")) {
       if (solve_for == FreeSet::both)
@@ -442,7 +462,8 @@ int forecast_command(const std::vector<std::string>& args, std::ostream& out, st
             " % of the draws do not arrest and are left out of the widths");
       if (it.result->used > 0 && it.table.validity == "extrapolated")
         add("Fr > 10: beyond the range the model was tested in (paper Sect. 4.2)");
-      if (it.setup.accuracy_assumed) add("the case's measurement accuracy is an assumption");
+      if (it.result->used > 0 && it.setup.accuracy_assumed)
+        add("the case's measurement accuracy is an assumption");
     }
     progress.finish();
     if (target) {

@@ -75,6 +75,20 @@ TEST(ForecastCommand, EveryFormatAndTheCasesOwnAccuracy) {
   EXPECT_NE(md.out.find("|---"), std::string::npos);
 }
 
+TEST(ForecastCommand, AKnownDensityNarrowsTheAngle) {
+  // The shipped Phobos density is known to +/- 30 %: that spread, not the depth's 1 cm, sets
+  // most of the angle's width; known exactly, the same reading pins it better.
+  auto width = [](const Outcome& r) {
+    return nlohmann::json::parse(r.out)[0]["width68_mean"].get<double>();
+  };
+  const Outcome spread = forecast({kRover, "--no-duration", "--draws", "300", "--format", "json"});
+  const Outcome exact = forecast({kRover, "--no-duration", "--draws", "300", "--format", "json",
+                                  "--bulk-density-sigma", "0"});
+  ASSERT_EQ(spread.rc, 0) << spread.err;
+  ASSERT_EQ(exact.rc, 0) << exact.err;
+  EXPECT_LT(width(exact), 0.8 * width(spread));
+}
+
 TEST(ForecastCommand, BothGivesARowPerParameter) {
   const Outcome r = forecast({kRover, "--solve-for", "both", "--draws", "100", "--format", "json"});
   ASSERT_EQ(r.rc, 0) << r.err;
@@ -121,7 +135,7 @@ TEST(ForecastCommand, PlotWritesBothFigures) {
   const Outcome r = forecast({kRover, kCases + "mmx-sampler.toml", "--draws", "100", "--no-duration",
                               "--plot", prefix});
   ASSERT_EQ(r.rc, 0) << r.err;
-  for (const std::string f : {prefix + "-width.png", prefix + "-resolvable-mmx-rover.png",
+  for (const std::string& f : {prefix + "-width.png", prefix + "-resolvable-mmx-rover.png",
                               prefix + "-resolvable-mmx-sampler.png"}) {
     EXPECT_GT(std::filesystem::file_size(f), 1000u) << f;
     std::filesystem::remove(f);
@@ -150,6 +164,8 @@ TEST(ForecastCommand, BadInputIsExitTwoWithOneLineNamingTheFlag) {
       {{kRover, "--target-width", "0"}, "--target-width = 0 is out of range: > 0 deg"},
       {{kRover, "--draws", "10"}, "--draws"},
       {{kRover, "--format", "xml"}, "--format"},
+      {{kRover, "--bulk-density-sigma", "-5"}, "--bulk-density-sigma = -5 is out of range: >= 0 kg/m^3"},
+      {{kRover, "--friction-angle-sigma", "2"}, "--friction-angle-sigma needs --solve-for bulk-density"},
       {{kCases + "paper-sphere-glass-beads.toml", "--solve-for", "bulk-density", "--depth-sigma", "x"},
        "--depth-sigma = 'x' is not a number"},
       {{kCases + "no-such.toml"}, "no such file or folder"},
@@ -197,8 +213,9 @@ TEST(CasesCommand, ForecastAddsTheExpectedPlusMinus) {
       EXPECT_GT(row["forecast_friction_angle_pm"].get<double>(), 0.0);
       EXPECT_DOUBLE_EQ(row["forecast_depth_sigma"].get<double>(), 0.01);
     }
-    if (file.find("paper-sphere") != std::string::npos)
+    if (file.find("paper-sphere") != std::string::npos) {
       EXPECT_TRUE(row["forecast_friction_angle_pm"].is_null());
+    }
   }
   const Outcome table = test::run_command(cases_command, {kCases, "--forecast", "--draws", "100"});
   ASSERT_EQ(table.rc, 0) << table.err;

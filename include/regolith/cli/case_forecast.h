@@ -18,6 +18,8 @@ struct ForecastAccuracy {
   std::optional<inversion::NoiseSigma> duration_sigma;
   std::optional<double> velocity_sigma_mps;
   bool no_duration = false;   // ignore the case's duration sigma
+  // The known property's sigma in place of the case's spread (one parameter free).
+  std::optional<double> bulk_density_sigma_kgpm3, friction_angle_sigma_deg;
 };
 
 struct CaseForecast {
