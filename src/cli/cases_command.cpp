@@ -86,8 +86,9 @@ ForecastCell forecast_cell(const cases::MissionCase& c, int draws) {
   o.seed = 1;
   o.threads = 2;
   const inversion::ForecastResult r = inversion::forecast(*cf.setting, o);
-  if (r.used == 0) {
-    f.note = "no draw arrests: nothing to forecast";
+  if (!has_widths(r)) {
+    f.note = "only " + std::to_string(r.used) + " of " + std::to_string(r.draws) +
+             " draws arrest and give a posterior: nothing to forecast";
     return f;
   }
   f.plus_minus_deg = 0.5 * r.parameters.at(0).width68_mean;

@@ -138,7 +138,7 @@ void visit(const Item& it, std::size_t k, double target_width, V&& v) {
   const inversion::ForecastParameter* p =
       r && k < r->parameters.size() ? &r->parameters[k] : nullptr;
   auto opt = [&](bool have, double x) { return have ? std::optional<double>(x) : std::nullopt; };
-  const bool widths = p && r->used > 0;
+  const bool widths = p && has_widths(*r);
   v.str("mission", it.c->mission);
   v.str("event", it.c->event);
   v.str("solve_for", s ? inversion::free_set_name(s->solve_for) : "");
@@ -180,7 +180,7 @@ void visit(const Item& it, std::size_t k, double target_width, V&& v) {
   v.num("degenerate_fraction", share(r ? r->degenerate : 0));
   v.num("observation_outside_model_range_fraction", share(r ? r->observation_outside_model_range : 0));
   v.num("at_prior_bound_fraction", share(r ? r->at_prior_bound : 0));
-  v.num("info_bits", opt(r && r->used > 0, r ? r->info_bits : 0.0));
+  v.num("info_bits", opt(r && has_widths(*r), r ? r->info_bits : 0.0));
   const auto* q = it.search ? &*it.search : nullptr;
   v.num("target_width", opt(q, target_width));
   v.num("depth_sigma_needed",
@@ -452,17 +452,22 @@ int forecast_command(const std::vector<std::string>& args, std::ostream& out, st
     for (Item& it : items) {
       if (!it.setup.setting) continue;
       it.result = inversion::forecast(*it.setup.setting, fopt);
-      if (it.result->used == 0)
-        it.note = it.result->no_arrest == it.result->draws
-                      ? "no draw arrests (the projectile's weight exceeds the saturated friction over the prior): nothing to forecast"
-                      : "no draw gives a posterior: nothing to forecast";
+      const auto& r = *it.result;
+      if (r.no_arrest == r.draws)
+        it.note = "no draw arrests (the projectile's weight exceeds the saturated friction over the prior): nothing to forecast";
+      else if (r.used == 0)
+        it.note = "no draw gives a posterior: nothing to forecast";
+      else if (!has_widths(r))
+        it.note = "only " + std::to_string(r.used) + " of the " + std::to_string(r.draws) +
+                  " draws arrest and give a posterior (" + std::to_string(r.no_arrest) +
+                  " do not arrest): too few to read widths from";
       auto add = [&it](const std::string& n) { it.note += (it.note.empty() ? "" : "; ") + n; };
-      if (it.result->used > 0 && it.result->no_arrest > 0)
+      if (has_widths(r) && r.no_arrest > 0)
         add(rounded_number(100.0 * it.result->no_arrest / it.result->draws, 3) +
             " % of the draws do not arrest and are left out of the widths");
-      if (it.result->used > 0 && it.table.validity == "extrapolated")
+      if (has_widths(r) && it.table.validity == "extrapolated")
         add("Fr > 10: beyond the range the model was tested in (paper Sect. 4.2)");
-      if (it.result->used > 0 && it.setup.accuracy_assumed)
+      if (has_widths(r) && it.setup.accuracy_assumed)
         add("the case's measurement accuracy is an assumption");
     }
     progress.finish();
@@ -470,7 +475,7 @@ int forecast_command(const std::vector<std::string>& args, std::ostream& out, st
       inversion::ForecastOptions sopt = fopt;
       sopt.on_draw = {};
       for (Item& it : items) {
-        if (!it.result || it.result->used == 0) continue;
+        if (!it.result || !has_widths(*it.result)) continue;
         const NoiseSigma& ds = it.setup.setting->depth_sigma;
         const double hi = ds.relative ? std::min(1.0, 1e3 * ds.value) : 1e3 * ds.value;
         it.search = inversion::depth_sigma_for_width(*it.setup.setting, *target, 1e-3 * ds.value, hi, sopt);
@@ -485,7 +490,7 @@ int forecast_command(const std::vector<std::string>& args, std::ostream& out, st
         std::vector<std::pair<double, double>> pts;
         const Item* first = nullptr;
         for (const Item& it : items)
-          if (it.c == &mission[ci] && it.result && it.result->used > 0) {
+          if (it.c == &mission[ci] && it.result && has_widths(*it.result)) {
             if (!first) first = &it;
             pts.push_back({it.setup.setting->depth_sigma.value, it.result->parameters[0].width68_mean});
           }
@@ -502,7 +507,7 @@ int forecast_command(const std::vector<std::string>& args, std::ostream& out, st
             s.depth_sigma.value = centre * std::pow(10.0, k / 4.0);
             if (s.depth_sigma.relative && s.depth_sigma.value > 1.0) continue;
             const auto r = inversion::forecast(s, o);
-            if (r.used) pts.push_back({s.depth_sigma.value, r.parameters[0].width68_mean});
+            if (has_widths(r)) pts.push_back({s.depth_sigma.value, r.parameters[0].width68_mean});
           }
         }
         if (first->setup.setting->depth_sigma.relative) xunit = "(relative)";
@@ -582,7 +587,7 @@ int forecast_command(const std::vector<std::string>& args, std::ostream& out, st
           for (std::size_t k = 0; k < row_count(it); ++k) {
             const auto& s = it.setup.setting;
             const auto* r = it.result ? &*it.result : nullptr;
-            const auto* p = r && k < r->parameters.size() && r->used ? &r->parameters[k] : nullptr;
+            const auto* p = r && k < r->parameters.size() && has_widths(*r) ? &r->parameters[k] : nullptr;
             const std::string unit = p ? " " + p->unit : "";
             auto w = [&](double x) { return rounded_number(x, 3); };
             std::vector<std::string> row{
@@ -595,7 +600,7 @@ int forecast_command(const std::vector<std::string>& args, std::ostream& out, st
                 p ? w(p->width95_mean) + unit : "-",
                 p ? rounded_number(100.0 * p->coverage95, 3) + " %" : "-",
                 r ? rounded_number(100.0 * r->flagged_fraction(), 3) + " %" : "-",
-                r && r->used ? rounded_number(r->info_bits, 3) : "-"};
+                r && has_widths(*r) ? rounded_number(r->info_bits, 3) : "-"};
             if (target) {
               const auto* q = it.search ? &*it.search : nullptr;
               row.push_back(!q ? "-"

@@ -51,6 +51,9 @@ TEST(ForecastCommand, JsonRowsCarryTheContractKeysAndNoNaN) {
       EXPECT_LT(row["width68_mean"].get<double>(), row["width95_mean"].get<double>());
     } else if (file.find("mmx-sampler") != std::string::npos) {
       EXPECT_GT(row["no_arrest_fraction"].get<double>(), 0.9);
+      // The few draws that arrest are too few to read widths from: none are given.
+      EXPECT_TRUE(row["width68_mean"].is_null());
+      EXPECT_NE(row["note"].get<std::string>().find("too few"), std::string::npos) << row["note"];
     } else if (file.find("paper-sphere") != std::string::npos) {
       EXPECT_TRUE(row["width68_mean"].is_null());
       EXPECT_NE(row["note"].get<std::string>().find("one friction angle"), std::string::npos);

@@ -30,6 +30,11 @@ struct CaseForecast {
   bool accuracy_assumed = false;   // some accuracy taken from the case is marked an assumption
 };
 
+// Draws a forecast needs to give widths: below it (a case where all but a few draws fail to
+// arrest) a mean and quantiles over a handful of draws would read as a forecast they are not.
+constexpr int kMinForecastDraws = 20;
+inline bool has_widths(const inversion::ForecastResult& r) { return r.used >= kMinForecastDraws; }
+
 // Throws InputError when neither the flags nor the case give a depth sigma (naming both).
 CaseForecast case_forecast(const cases::MissionCase& c, inversion::FreeSet solve_for,
                            const ForecastAccuracy& accuracy);
