@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -17,6 +18,7 @@
 #include "regolith/util/output_transaction.h"
 #include "regolith/cli/output.h"
 #include "regolith/cli/progress.h"
+#include "regolith/cli/sweep_range.h"
 #include "regolith/model/input_ranges.h"
 
 namespace regolith::cli {
@@ -240,6 +242,10 @@ std::string usage() {
         "projectile_density, area, alpha, eta; label columns id,label,name,site,note pass through).\n"
         "A flag fills a column the file lacks; a flag and a column for the same field is an error.\n"
         "Output repeats the input columns and appends every result key.\n\n"
+        "Ranges: --friction-angle, --bulk-density and --velocity also take LO:HI[:N] (N points,\n"
+        "ends included, 11 when left out; several ranges give every combination): one row per\n"
+        "point, as a batch gives them (label: the point's values), and under a table the band of\n"
+        "depth and duration over the points. E.g. --friction-angle 20:45:6.\n\n"
         "Accepted ranges (SI; docs/model.md says why):";
   std::size_t width = 0;
   for (const auto& r : model::input_ranges()) {
@@ -284,6 +290,11 @@ struct BatchOutcome {
   std::vector<std::vector<std::string>> table;
   std::vector<std::string> table_notes;       // "line N: warning: ..." under the table
   std::size_t rows_with_warnings = 0;
+  // The band over the rows (ranges: printed under the table): least and greatest depth and
+  // duration, and whether some row does not arrest (its depth and duration unbounded).
+  double z_lo = std::numeric_limits<double>::infinity(), z_hi = -std::numeric_limits<double>::infinity();
+  double t_lo = std::numeric_limits<double>::infinity(), t_hi = -std::numeric_limits<double>::infinity();
+  bool unbounded = false;
   struct Failure {
     std::string message;
     bool internal = false;                    // not bad input: exit 1
@@ -301,9 +312,12 @@ Json cell_json(std::string_view cell, bool label) {
   return Json(std::string(cell));
 }
 
-int run_batch(const std::string& path, const PredictSetup& setup, const PredictInput& flags,
-              bool keep_going, Format fmt, std::ostream& out, std::ostream& err, bool quiet) {
-  const CsvTable t = read_csv_file(path);
+// `points`: the rows are the points of flag ranges, not a file's lines: numbered from 1 under
+// "point", with the band over them under the table.
+int run_rows(const CsvTable& t, const PredictSetup& setup, const PredictInput& flags,
+             bool keep_going, Format fmt, std::ostream& out, std::ostream& err, bool quiet,
+             bool points) {
+  const std::string& path = t.source;
   const FieldNamer column_name{nullptr, 0, false};
   std::vector<std::pair<int, std::optional<double> PredictInput::*>> columns;
   std::vector<int> label_columns;
@@ -356,7 +370,7 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
     std::vector<std::string> scratch;
     for (std::size_t r = lo; r < hi; ++r) {
       if ((r - lo) % kProgressRows == kProgressRows - 1) progress.update(rows_done += kProgressRows);
-      const int line_number = t.lines[r].number;
+      const int line_number = points ? static_cast<int>(r) + 1 : t.lines[r].number;
       try {
         t.cells(r, cells, scratch);
       } catch (const InputError& e) {   // a ragged row is a malformed file: always stop
@@ -409,6 +423,14 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
         const PreparedCase prepared = prepare_case(in, setup, name);
         const model::Prediction p = predict_prepared(prepared, setup);
         if (!p.caveats.warnings.empty()) ++o.rows_with_warnings;
+        if (p.regime == model::PredictedRegime::no_arrest) {
+          o.unbounded = true;
+        } else {
+          o.z_lo = std::min(o.z_lo, p.z_stop_m);
+          o.z_hi = std::max(o.z_hi, p.z_stop_m);
+          o.t_lo = std::min(o.t_lo, p.t_stop_s);
+          o.t_hi = std::max(o.t_hi, p.t_stop_s);
+        }
         if (fmt == Format::csv) {
           const std::size_t mark = line.size();
           try {
@@ -443,7 +465,7 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
                       p.method});
           o.table.push_back(std::move(row));
           for (const auto& w : p.caveats.warnings)
-            o.table_notes.push_back("line " + std::to_string(line_number) + ": warning: " +
+            o.table_notes.push_back((points ? "point " : "line ") + std::to_string(line_number) + ": warning: " +
                                     md_cell(w, fmt == Format::markdown));
         }
       } catch (const InputError& e) {
@@ -492,7 +514,7 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
     out << json_text(arr) << '\n';
   } else {
     const bool markdown = fmt == Format::markdown;
-    std::vector<std::string> header{"line"};
+    std::vector<std::string> header{points ? "point" : "line"};
     for (int c : label_columns) header.push_back(md_cell(t.header[c], markdown));
     header.insert(header.end(), {"D [m]", "Fr", "regime", "z_stop [m]", "t_stop [s]",
                                  "a_peak [m/s^2]", "rho_p [kg/m^3]", "method"});
@@ -507,6 +529,21 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
         first = false;
         out << (markdown ? "- " : "") << note << '\n';
       }
+    if (points) {
+      BatchOutcome all;
+      for (const auto& part : parts) {
+        all.z_lo = std::min(all.z_lo, part.z_lo), all.z_hi = std::max(all.z_hi, part.z_hi);
+        all.t_lo = std::min(all.t_lo, part.t_lo), all.t_hi = std::max(all.t_hi, part.t_hi);
+        all.unbounded = all.unbounded || part.unbounded;
+      }
+      auto band = [&](double lo, double hi, const char* unit) {
+        if (!(lo <= hi)) return std::string("unbounded");
+        return rounded_number(lo, 4) + "-" + (all.unbounded ? std::string("unbounded") : rounded_number(hi, 4) + " " + unit);
+      };
+      out << (markdown ? "\n" : "") << "Band over the " << n << " points: z_stop "
+          << band(all.z_lo, all.z_hi, "m") << ", t_stop " << band(all.t_lo, all.t_hi, "s")
+          << (all.unbounded ? " (some points do not arrest)" : "") << "\n";
+    }
   }
   // One line, not one a row: a batch of a million cases must not flood the terminal.
   if (warned > 0)
@@ -514,6 +551,27 @@ int run_batch(const std::string& path, const PredictSetup& setup, const PredictI
         << (fmt == Format::csv || fmt == Format::json ? "the warnings key" : "listed under the table")
         << ")\n";
   return kExitOk;
+}
+
+int run_batch(const std::string& path, const PredictSetup& setup, const PredictInput& flags,
+              bool keep_going, Format fmt, std::ostream& out, std::ostream& err, bool quiet) {
+  return run_rows(read_csv_file(path), setup, flags, keep_going, fmt, out, err, quiet, false);
+}
+
+// --friction-angle, --bulk-density, --velocity given as LO:HI[:N] (N points, ends included;
+// 11 when left out): their values, else nothing.
+std::optional<std::vector<double>> flag_range(const po::variables_map& vm, const std::string& flag) {
+  if (!vm.count(flag)) return std::nullopt;
+  const std::string text = vm[flag].as<std::string>();
+  const auto colons = std::count(text.begin(), text.end(), ':');
+  if (colons == 0) return std::nullopt;
+  const std::string full = colons == 1 ? text + ":11" : text;
+  const SweepText t = split_sweep(flag, full);
+  const double lo = parse_flag_number(flag, t.lo), hi = parse_flag_number(flag, t.hi);
+  for (const double end : {lo, hi})   // the ends named as the flag's, before any row is made
+    if (const auto problem = model::range_problem(flag, end, "--" + flag + " " + text))
+      throw InputError(*problem);
+  return sweep_values(flag, text, lo, hi, t.n, 2, 10000);
 }
 
 std::string trace_file(const model::Trajectory& tr, const PreparedCase& c,
@@ -655,9 +713,49 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
       unused.push_back("--rtol is not used by the closed forms (method " +
                        vm["method"].as<std::string>() + ", law sunday2022) and had no effect");
 
+    // Ranges: the points' grid (every combination of the ranged flags) as rows.
+    std::vector<std::pair<std::string, std::vector<double>>> ranges;
+    for (const char* f : {"friction-angle", "bulk-density", "velocity"})
+      if (auto v = flag_range(vm, f)) ranges.push_back({f, *v});
     PredictInput in;
-    for (const auto& [dashed, member] : case_fields())
-      if (vm.count(dashed)) in.*member = parse_flag_number(dashed, vm[dashed].as<std::string>());
+    for (const auto& [dashed, member] : case_fields()) {
+      const bool ranged = std::any_of(ranges.begin(), ranges.end(),
+                                      [&](const auto& r) { return r.first == dashed; });
+      if (vm.count(dashed) && !ranged) in.*member = parse_flag_number(dashed, vm[dashed].as<std::string>());
+    }
+    if (!ranges.empty()) {
+      if (vm.count("batch")) throw InputError("a range (" + ranges[0].first + " LO:HI[:N]) and --batch exclude each other");
+      if (vm.count("trajectory")) throw InputError("--trajectory takes one case, not a range");
+      if (vm.count("keep-going")) throw InputError("--keep-going only applies to --batch");
+      std::size_t count = 1;
+      for (const auto& r : ranges) count *= r.second.size();
+      if (count > 100000)
+        throw InputError("the ranges give " + std::to_string(count) + " points: at most 100000");
+      std::string csv, header;
+      for (const auto& r : ranges) {
+        std::string col = r.first;
+        std::replace(col.begin(), col.end(), '-', '_');
+        header += col + ",";
+      }
+      csv = header + "label\n";
+      std::vector<std::size_t> at(ranges.size(), 0);
+      for (std::size_t k = 0; k < count; ++k) {
+        std::string label;
+        for (std::size_t i = 0; i < ranges.size(); ++i) {
+          const double v = ranges[i].second[at[i]];
+          csv += exact_number(v) + ",";
+          label += (label.empty() ? "" : ", ") + ranges[i].first + " " + rounded_number(v, 6);
+        }
+        csv += csv_field(label) + "\n";
+        for (std::size_t i = ranges.size(); i-- > 0;) {   // the last range varies fastest
+          if (++at[i] < ranges[i].second.size()) break;
+          at[i] = 0;
+        }
+      }
+      for (const auto& w : unused) err << "regolith predict: warning: " << w << '\n';
+      return run_rows(parse_csv(csv, "the ranges"), setup, in, false, fmt, out, err,
+                      vm.count("quiet") > 0, true);
+    }
 
     if (vm.count("batch")) {
       if (vm.count("trajectory")) throw InputError("--trajectory cannot be combined with --batch");

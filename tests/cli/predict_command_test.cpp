@@ -646,5 +646,82 @@ TEST(DemoCommand, PrintsBothGravities) {
   EXPECT_NE(out.str().find("0.006"), std::string::npos);
 }
 
+// Ranges: LO:HI[:N] on the angle, the density or the speed gives one row per point, every
+// combination of several ranges, the band under a table, and each point what a single predict
+// of it gives.
+const std::vector<std::string> kPhobosSphere{"--mass", "1", "--diameter", "0.1", "--gravity", "0.006"};
+
+std::vector<std::string> plus(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+TEST(PredictRanges, OneRowPerPointEachAsASinglePredictGivesIt) {
+  const Outcome r = predict(plus(kPhobosSphere, {"--velocity", "0.1", "--friction-angle", "20:45:6",
+                                                 "--bulk-density", "1400", "--format", "json"}));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.size(), 6u);
+  EXPECT_EQ(j[0]["friction_angle"], 20.0);   // ends included
+  EXPECT_EQ(j[5]["friction_angle"], 45.0);
+  const Outcome one = predict(plus(kPhobosSphere, {"--velocity", "0.1", "--friction-angle", "30",
+                                                   "--bulk-density", "1400", "--format", "json"}));
+  ASSERT_EQ(one.rc, 0) << one.err;
+  EXPECT_EQ(j[2]["z_stop"], nlohmann::json::parse(one.out)["z_stop"]);   // the same arithmetic
+  // The depth falls with the angle.
+  for (std::size_t i = 1; i < j.size(); ++i)
+    EXPECT_LT(j[i]["z_stop"].get<double>(), j[i - 1]["z_stop"].get<double>());
+}
+
+TEST(PredictRanges, SeveralRangesGiveEveryCombinationInEveryFormat) {
+  const auto args = plus(kPhobosSphere, {"--velocity", "0.05:0.2:3", "--friction-angle", "25:35:2",
+                                         "--bulk-density", "1400"});
+  const Outcome csv = predict(plus(args, {"--format", "csv"}));
+  ASSERT_EQ(csv.rc, 0) << csv.err;
+  EXPECT_EQ(csv.out.rfind("friction_angle,velocity,label,froude,", 0), 0u) << csv.out;
+  EXPECT_EQ(std::count(csv.out.begin(), csv.out.end(), '\n'), 7);   // header and 2 x 3 rows
+  const Outcome table = predict(args);
+  ASSERT_EQ(table.rc, 0) << table.err;
+  EXPECT_NE(table.out.find("point"), std::string::npos);
+  EXPECT_NE(table.out.find("Band over the 6 points: z_stop "), std::string::npos) << table.out;
+  const Outcome md = predict(plus(args, {"--format", "markdown"}));
+  EXPECT_NE(md.out.find("| point |"), std::string::npos);
+  // Left out, N is 11.
+  const Outcome eleven = predict(plus(kPhobosSphere, {"--velocity", "0.1", "--friction-angle", "20:45",
+                                                      "--bulk-density", "1400", "--format", "json"}));
+  EXPECT_EQ(nlohmann::json::parse(eleven.out).size(), 11u);
+}
+
+TEST(PredictRanges, NoArrestIsAPointAndTheBandSaysUnbounded) {
+  const Outcome r = predict({"--mass", "0.25", "--diameter", "0.02", "--projectile-density", "7958",
+                             "--gravity", "0.006", "--velocity", "0.001", "--friction-angle",
+                             "30:80:3", "--bulk-density", "1850"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("no_arrest"), std::string::npos);
+  EXPECT_NE(r.out.find("-unbounded (some points do not arrest)"), std::string::npos) << r.out;
+}
+
+TEST(PredictRanges, BadRangesAreExitTwoWithOneLine) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> bad{
+      {{"--friction-angle", "20:95", "--bulk-density", "1400", "--velocity", "0.1"},
+       "--friction-angle 20:95 = 95 is out of range: must lie in [1, 89] deg"},
+      {{"--friction-angle", "45:20:3", "--bulk-density", "1400", "--velocity", "0.1"}, "LO <= HI"},
+      {{"--friction-angle", "20:45:1", "--bulk-density", "1400", "--velocity", "0.1"}, "N = 1 is out of range"},
+      {{"--friction-angle", "20:x", "--bulk-density", "1400", "--velocity", "0.1"}, "'x' is not a number"},
+      {{"--friction-angle", "20:45:2:3", "--bulk-density", "1400", "--velocity", "0.1"}, "is not LO:HI:N"},
+      {{"--friction-angle", "20:45", "--bulk-density", "1400", "--velocity", "0.1", "--trajectory",
+        "t.csv"}, "--trajectory takes one case, not a range"},
+      {{"--friction-angle", "1:89:400", "--bulk-density", "300:3000:400", "--velocity", "0.1"},
+       "the ranges give 160000 points: at most 100000"},
+  };
+  for (const auto& [args, says] : bad) {
+    const Outcome r = predict(plus(kPhobosSphere, args));
+    EXPECT_EQ(r.rc, 2) << says;
+    EXPECT_TRUE(r.out.empty()) << says;
+    EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace regolith::cli
