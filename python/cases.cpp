@@ -83,13 +83,17 @@ py::dict table_row(const cases::CaseRow& r) {
   d["friction_angle_hi"] = r.phi_hi_deg;
   d["froude"] = r.froude;
   d["regime"] = r.regime;
-  d["z_stop_lo"] = r.z_stop_lo_m;
-  d["z_stop_hi"] = r.z_stop_hi_m;
-  d["t_stop_lo"] = r.t_stop_lo_s;
-  d["t_stop_hi"] = r.t_stop_hi_s;
+  // An event outside the model (a rebound) has no band: None, with the reason in outside_model.
+  const bool band = r.outside_model.empty();
+  auto banded = [&](double v) { return band ? py::object(py::float_(v)) : py::object(py::none()); };
+  d["z_stop_lo"] = banded(r.z_stop_lo_m);
+  d["z_stop_hi"] = banded(r.z_stop_hi_m);
+  d["t_stop_lo"] = banded(r.t_stop_lo_s);
+  d["t_stop_hi"] = banded(r.t_stop_hi_s);
   d["validity"] = r.validity;
   d["method"] = r.method;
   d["assumptions"] = r.has_assumption;
+  d["outside_model"] = r.outside_model;
   d["file"] = r.file;
   return d;
 }
@@ -137,7 +141,8 @@ void add_cases(py::module_& m) {
       "the CLI's keys: v_c [m/s], gravity [m/s^2], d_eff [m], mass [kg], projectile_density and\n"
       "bulk_density [kg/m^3], friction_angle_lo/hi [deg], froude, regime, the depth band z_stop_lo/hi\n"
       "[m] and duration band t_stop_lo/hi [s] over the friction-angle range (inf where some angle\n"
-      "gives no arrest), validity, method, assumptions, file. `paths`: files or folders (a folder\n"
+      "gives no arrest; None for an event outside the model), validity, method, assumptions,\n"
+      "outside_model (why the model does not describe the event, or ''), file. `paths`: files or folders (a folder\n"
       "gives its *.toml files, sorted).");
 }
 

@@ -116,9 +116,18 @@ MissionCase case_from(const detail::Value& root, const std::string& path) {
   c.projectile = read_projectile(proj);
 
   TableReader impact = t.sub_table("impact");
-  impact.reject_unknown({"speed", "gravity"});
+  impact.reject_unknown({"speed", "gravity", "outside_model"});
   c.impact_speed_mps = impact.quantity("speed", "m/s", Range::non_negative);
   c.gravity_mps2 = impact.quantity("gravity", "m/s^2", Range::positive);
+  if (impact.has("outside_model")) {
+    if (version < 2)
+      impact.fail("outside_model", "needs schema = '" + std::string(kCaseSchema) + "'");
+    TableReader o = impact.sub_table("outside_model");
+    o.reject_unknown({"reason", "source"});
+    c.outside_model = OutsideModel{o.required_string("reason"), o.required_string("source")};
+    if (c.outside_model->reason.empty()) o.fail("reason", "is empty: say what the model does not describe");
+    if (c.outside_model->source.empty()) o.fail("source", "is empty: give the source");
+  }
 
   TableReader mat = t.sub_table("material");
   if (mat.has("file")) {

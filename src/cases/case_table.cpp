@@ -81,6 +81,7 @@ CaseRow evaluate_case(const MissionCase& c, const TableOptions& opt) {
   r.validity = validity_of(r.froude);
   r.method = "closed";
   r.has_assumption = any_assumption(c);
+  if (c.outside_model) r.outside_model = c.outside_model->reason;
 
   model::Projectile proj;
   proj.mass_kg = r.mass_kg;

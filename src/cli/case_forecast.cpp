@@ -30,6 +30,10 @@ CaseForecast case_forecast(const cases::MissionCase& c, inversion::FreeSet solve
   s.gravity_mps2 = c.gravity_mps2.value;
   s.speed_mps.value = c.impact_speed_mps.value;
 
+  if (c.outside_model) {
+    out.unforecastable = "outside the model: " + c.outside_model->reason + " (" + c.outside_model->source + ")";
+    return out;
+  }
   // What the material leaves to forecast, first: a case with nothing to forecast needs no accuracy.
   const cases::SourcedRange& phi = c.material.friction_angle_deg;
   const cases::Sourced& rho = c.material.bulk_density_kgpm3;

@@ -40,13 +40,16 @@ void visit_row(const cases::CaseRow& r, Visitor&& v) {
   v.num("friction_angle_hi", r.phi_hi_deg);
   v.num("froude", r.froude);
   v.str("regime", r.regime);
-  v.num("z_stop_lo", r.z_stop_lo_m);
-  v.num("z_stop_hi", r.z_stop_hi_m);
-  v.num("t_stop_lo", r.t_stop_lo_s);
-  v.num("t_stop_hi", r.t_stop_hi_s);
+  // An event outside the model gives no band: null (an empty CSV cell), with the reason.
+  const bool band = r.outside_model.empty();
+  v.opt("z_stop_lo", band ? std::optional<double>(r.z_stop_lo_m) : std::nullopt);
+  v.opt("z_stop_hi", band ? std::optional<double>(r.z_stop_hi_m) : std::nullopt);
+  v.opt("t_stop_lo", band ? std::optional<double>(r.t_stop_lo_s) : std::nullopt);
+  v.opt("t_stop_hi", band ? std::optional<double>(r.t_stop_hi_s) : std::nullopt);
   v.str("validity", r.validity);
   v.str("method", r.method);
   v.flag("assumptions", r.has_assumption);
+  v.str("outside_model", r.outside_model);
   v.str("file", r.file);
 }
 
@@ -110,7 +113,9 @@ double printable(const char* key, double x) {
 struct JsonRow {
   Json& j;
   void num(const char* k, double x) { j[k] = std::isinf(printable(k, x)) ? Json(nullptr) : Json(x); }
-  void opt(const char* k, std::optional<double> x) { j[k] = x ? Json(printable(k, *x)) : Json(nullptr); }
+  void opt(const char* k, std::optional<double> x) {
+    j[k] = x && !std::isinf(printable(k, *x)) ? Json(*x) : Json(nullptr);
+  }
   void str(const char* k, const std::string& s) { j[k] = s; }
   void flag(const char* k, bool b) { j[k] = b; }
 };
@@ -263,16 +268,17 @@ int cases_command(const std::vector<std::string>& args, std::ostream& out, std::
       case Format::table:
       case Format::markdown: {
         std::vector<std::vector<std::string>> cells;
-        std::vector<std::string> notes;
+        std::vector<std::string> notes, outside;
         for (std::size_t i = 0; i < rows.size(); ++i) {
           const cases::CaseRow& r = rows[i];
           cells.push_back({r.mission, r.event, r.target, rounded_number(r.v_c_mps, 3),
                            rounded_number(r.gravity_mps2, 3), rounded_number(r.d_eff_m, 3),
                            rounded_number(r.froude, 3), r.regime,
-                           band(r.z_stop_lo_m, r.z_stop_hi_m, "m"),
-                           band(r.t_stop_lo_s, r.t_stop_hi_s, "s"),
+                           r.outside_model.empty() ? band(r.z_stop_lo_m, r.z_stop_hi_m, "m") : "outside the model",
+                           r.outside_model.empty() ? band(r.t_stop_lo_s, r.t_stop_hi_s, "s") : "outside the model",
                            rounded_number(r.phi_lo_deg, 3) + (r.phi_lo_deg == r.phi_hi_deg ? "" : "-" + rounded_number(r.phi_hi_deg, 3)),
                            r.validity + (r.has_assumption ? " *" : "")});
+          if (!r.outside_model.empty()) outside.push_back(r.event + ": outside the model: " + r.outside_model);
           if (forecast) {
             const ForecastCell& f = forecasts[i];
             std::string cell = f.plus_minus_deg ? "+/- " + rounded_number(*f.plus_minus_deg, 3) : "-";
@@ -297,6 +303,7 @@ int cases_command(const std::vector<std::string>& args, std::ostream& out, std::
               << "Forecast: +/- half the mean 68 % width over " << draws
               << " draws (regolith forecast) at the case's measurement accuracy.\n";
         for (std::size_t i = 0; i < notes.size(); ++i) out << "[" << i + 1 << "] " << notes[i] << "\n";
+        for (const auto& line : outside) out << line << "\n";
         break;
       }
     }

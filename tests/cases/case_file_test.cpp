@@ -174,7 +174,7 @@ TEST(CaseFileErrors, UnknownKeys) {
             "line 5: colour: is not a known key; accepted: schema, mission, event, target, note, "
             "projectile, impact, material, measurement");
   EXPECT_EQ(rejection("impact.toml", replaced(kGood, "[impact]", "[impact]\nspeeed = 3")),
-            "line 13: impact.speeed: is not a known key; accepted: speed, gravity");
+            "line 13: impact.speeed: is not a known key; accepted: speed, gravity, outside_model");
   EXPECT_EQ(rejection("quantity.toml", replaced(kGood, "source = \"s\", assumption", "source = \"s\", asumption")),
             "line 8: projectile.mass.asumption: is not a known key; accepted: value, unit, source, "
             "assumption, note");
@@ -321,6 +321,31 @@ TEST(CaseFileVersion2, Version2FieldsInAVersion1FileNameTheVersion) {
   EXPECT_EQ(rejection("v1measure.toml", std::string(kGood) + "\n[measurement]\n"
                                         "depth_sigma = { value = 0.01, unit = \"m\", source = \"s\" }\n"),
             "line 21: measurement: the [measurement] table needs schema = 'regolith-case-2'");
+}
+
+TEST(CaseFileVersion2, AnEventOutsideTheModelSaysWhy) {
+  const std::string v2 = version2(kGood);
+  const std::string outside = replaced(v2, "gravity = { value = 1.4e-4, unit = \"m/s^2\", source = \"s\" }",
+                                       "gravity = { value = 1.4e-4, unit = \"m/s^2\", source = \"s\" }\n"
+                                       "outside_model = { reason = \"rebounded\", source = \"a paper\" }");
+  const MissionCase c = read_case_file(write_temp("outside.toml", outside));
+  ASSERT_TRUE(c.outside_model);
+  EXPECT_EQ(c.outside_model->reason, "rebounded");
+  EXPECT_EQ(evaluate_case(c).outside_model, "rebounded");
+  EXPECT_FALSE(read_case_file(write_temp("inside.toml", v2)).outside_model);
+  const std::string outside_v1 =
+      replaced(kGood, "gravity = { value = 1.4e-4, unit = \"m/s^2\", source = \"s\" }",
+               "gravity = { value = 1.4e-4, unit = \"m/s^2\", source = \"s\" }\n"
+               "outside_model = { reason = \"rebounded\", source = \"a paper\" }");
+  EXPECT_NE(rejection("outside1.toml", outside_v1)
+                .find("impact.outside_model: needs schema = 'regolith-case-2'"),
+            std::string::npos);
+  EXPECT_NE(rejection("outside_empty.toml", replaced(outside, "reason = \"rebounded\"", "reason = \"\""))
+                .find("impact.outside_model.reason: is empty"),
+            std::string::npos);
+  EXPECT_NE(rejection("outside_nosource.toml", replaced(outside, ", source = \"a paper\"", ""))
+                .find("impact.outside_model.source"),
+            std::string::npos);
 }
 
 TEST(CaseFileVersion2, BadSpreadsAndAccuraciesAreRejected) {

@@ -142,5 +142,19 @@ TEST(CasesCommand, InvalidUtf8InACaseIsNeverAnInternalError) {
   EXPECT_EQ(j[0]["event"], "MASCOT \xef\xbf\xbd landing");
 }
 
+TEST(CasesCommand, AnEventOutsideTheModelGivesNoBand) {
+  const Outcome j = cases({kCases + "hayabusa2-mascot.toml", "--format", "json"});
+  ASSERT_EQ(j.rc, 0) << j.err;
+  const auto row = nlohmann::json::parse(j.out)[0];
+  EXPECT_EQ(row["outside_model"], "hit a boulder and rebounded");
+  for (const char* k : {"z_stop_lo", "z_stop_hi", "t_stop_lo", "t_stop_hi"}) EXPECT_TRUE(row[k].is_null()) << k;
+  EXPECT_GT(row["froude"].get<double>(), 17.0);   // the paper's Fr is still given
+  const Outcome t = cases({kCases + "hayabusa2-mascot.toml"});
+  EXPECT_NE(t.out.find("outside the model"), std::string::npos);
+  EXPECT_NE(t.out.find("MASCOT landing: outside the model: hit a boulder and rebounded"), std::string::npos);
+  const Outcome csv = cases({kCases + "hayabusa2-mascot.toml", "--format", "csv"});
+  EXPECT_NE(csv.out.find(",,,,"), std::string::npos) << csv.out;   // the four empty band cells
+}
+
 }  // namespace
 }  // namespace regolith::cli

@@ -54,6 +54,10 @@ TEST(ForecastCommand, JsonRowsCarryTheContractKeysAndNoNaN) {
       // The few draws that arrest are too few to read widths from: none are given.
       EXPECT_TRUE(row["width68_mean"].is_null());
       EXPECT_NE(row["note"].get<std::string>().find("too few"), std::string::npos) << row["note"];
+    } else if (file.find("mascot") != std::string::npos) {
+      // It hit a boulder and rebounded: outside the model, no band and no forecast.
+      EXPECT_TRUE(row["width68_mean"].is_null());
+      EXPECT_NE(row["note"].get<std::string>().find("outside the model: hit a boulder"), std::string::npos);
     } else if (file.find("paper-sphere") != std::string::npos) {
       EXPECT_TRUE(row["width68_mean"].is_null());
       EXPECT_NE(row["note"].get<std::string>().find("one friction angle"), std::string::npos);

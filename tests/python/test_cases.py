@@ -16,7 +16,10 @@ def test_table_is_the_cli_table(cli_json, source_dir):
     for row, want in zip(rows, expected):
         assert set(row) == set(want)
         for k, v in want.items():
-            assert row[k] == (math.inf if v is None else v), k   # null: unbounded band
+            if v is None and row["outside_model"]:
+                assert row[k] is None, k   # an event outside the model: no band
+            else:
+                assert row[k] == (math.inf if v is None else v), k   # null: unbounded band
 
 
 def test_load_reads_a_case(source_dir):

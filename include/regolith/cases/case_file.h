@@ -74,6 +74,13 @@ struct MeasurementCase {
   std::optional<Sourced> velocity_sigma_mps;
 };
 
+// Version 2: an event the model does not describe (a rebound, a boulder): the model assumes a
+// projectile that comes to rest in a granular near-continuum (paper Sects. 1 and 4.2).
+struct OutsideModel {
+  std::string reason;   // e.g. "hit a boulder and rebounded"
+  std::string source;
+};
+
 struct MissionCase {
   std::string file;
   int schema_version = 2;
@@ -81,6 +88,7 @@ struct MissionCase {
   ProjectileCase projectile;
   Sourced impact_speed_mps;     // v_c at first contact
   Sourced gravity_mps2;
+  std::optional<OutsideModel> outside_model;   // [impact] outside_model
   MaterialCase material;
   MeasurementCase measurement;
 };

@@ -32,6 +32,9 @@ struct CaseRow {
   std::string validity;
   std::string method;             // always "closed" (Eq. 12 closed forms, physical path)
   bool has_assumption = false;    // some number of the case or its material is an assumption
+  // The event is one the model does not describe (a rebound): the reason; the table gives no
+  // band for it (the band fields keep what a granular surface would have done).
+  std::string outside_model;
 };
 
 struct TableOptions {
