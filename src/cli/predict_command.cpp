@@ -718,10 +718,11 @@ int predict_command(const std::vector<std::string>& args, std::ostream& out, std
     for (const char* f : {"friction-angle", "bulk-density", "velocity"})
       if (auto v = flag_range(vm, f)) ranges.push_back({f, *v});
     PredictInput in;
-    for (const auto& [dashed, member] : case_fields()) {
-      const bool ranged = std::any_of(ranges.begin(), ranges.end(),
-                                      [&](const auto& r) { return r.first == dashed; });
-      if (vm.count(dashed) && !ranged) in.*member = parse_flag_number(dashed, vm[dashed].as<std::string>());
+    for (const auto& field : case_fields()) {
+      const std::string& dashed = field.first;
+      bool ranged = false;
+      for (const auto& r : ranges) ranged = ranged || r.first == dashed;
+      if (vm.count(dashed) && !ranged) in.*field.second = parse_flag_number(dashed, vm[dashed].as<std::string>());
     }
     if (!ranges.empty()) {
       if (vm.count("batch")) throw InputError("a range (" + ranges[0].first + " LO:HI[:N]) and --batch exclude each other");
