@@ -167,10 +167,11 @@ double cell_quantile(const std::vector<double>& mass, double a, double b, double
   return b;
 }
 
-// Both parameters (docs/forecast.md, "Both"): rows of fixed friction angle, each with cells laid
-// over the bulk densities where that row's conditional posterior lies. A measured depth confines
-// the pair to a thin curve; a tensor grid of the prior box would need thousands of cells a side
-// to resolve it, but along each row the curve is one point, which a root of the depth finds.
+// Both parameters (docs/forecast.md, "How each draw is inverted"): rows of fixed friction
+// angle, each with cells laid over the bulk densities where that row's conditional posterior
+// lies. A measured depth confines the pair to a thin curve; a tensor grid of the prior box would
+// need thousands of cells a side to resolve it, but along each row the curve is one point, which
+// a root of the depth finds.
 class Grid2d {
  public:
   Grid2d(const ForecastSetting& s, const Draw& d) : s_(s), obs_(d.obs) {

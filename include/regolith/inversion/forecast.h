@@ -80,8 +80,9 @@ struct ForecastResult {
 // Deterministic for a seed whatever the thread count (the draws are made in order first).
 // One free parameter: each draw is inverted by the single-impact grid (grid_posterior), its
 // density curve left out and its panels refined to 1e-5 of the mass (widths to about 1e-4 of
-// themselves, far inside the spread over draws). Both: a two-stage tensor midpoint rule (the
-// prior box, then the box holding the mass, 40 x 40 each), the speed by Gauss-Hermite.
+// themselves, far inside the spread over draws). Both: 40 rows of friction angle (laid again
+// over the angles that hold the mass), each with 40 cells over the densities about that row's
+// depth root; the speed by 7-point Gauss-Hermite.
 // Throws std::invalid_argument when the setting fails check().
 ForecastResult forecast(const ForecastSetting& s, const ForecastOptions& opt);
 
