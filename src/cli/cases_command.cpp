@@ -223,6 +223,8 @@ int cases_command(const std::vector<std::string>& args, std::ostream& out, std::
 
     const bool forecast = vm.count("forecast") > 0;
     const int draws = static_cast<int>(parse_flag_integer("draws", vm["draws"].as<std::string>(), 100, 1e5));
+    if (!forecast && !vm["draws"].defaulted())
+      throw InputError("--draws only applies with --forecast");
     if (forecast && vm.count("constants"))
       throw InputError("--forecast uses the paper's Eq. 12 constants: leave out --constants");
     std::vector<cases::CaseRow> rows;

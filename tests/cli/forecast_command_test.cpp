@@ -229,6 +229,14 @@ TEST(CasesCommand, ForecastAddsTheExpectedPlusMinus) {
   EXPECT_NE(table.out.find("forecast phi [deg]"), std::string::npos);
   const Outcome plain = test::run_command(cases_command, {kCases, "--format", "csv"});
   EXPECT_EQ(plain.out.find("forecast_"), std::string::npos);   // only when asked for
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{kCases, "--draws", "200"},
+        std::vector<std::string>{kCases, "--forecast", "--draws", "5"},
+        std::vector<std::string>{kCases, "--forecast", "--constants", kCases + "../constants/sunday2022-eq12.toml"}}) {
+    const Outcome r = test::run_command(cases_command, bad);
+    EXPECT_EQ(r.rc, 2) << bad[1];
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+  }
 }
 
 }  // namespace
