@@ -203,21 +203,16 @@ std::optional<Sourced> TableReader::optional_quantity(const std::string& key,
 }
 
 Sourced TableReader::quantity(const std::string& key, const std::string& unit, Range range) {
-  const Value& v = get(key);
-  if (!v.is_table())
-    fail_at(v, field(key), "is " + type_name(v) + "; expected { value = ..., unit = \"" + unit +
-                               "\", source = \"...\" }");
-  TableReader q(v, file_, field(key));
-  Sourced s;
-  s.value = q.required_number("value");
-  read_provenance(q, unit, s);
-  check_range(q.get("value"), q.field("value"), s.value, range);
-  q.reject_unknown({"value", "unit", "source", "assumption", "note"});
-  return s;
+  return read_quantity(key, unit, range, false);
 }
 
 Sourced TableReader::quantity_with_spread(const std::string& key, const std::string& unit,
                                           Range range) {
+  return read_quantity(key, unit, range, true);
+}
+
+Sourced TableReader::read_quantity(const std::string& key, const std::string& unit, Range range,
+                                   bool spread) {
   const Value& v = get(key);
   if (!v.is_table())
     fail_at(v, field(key), "is " + type_name(v) + "; expected { value = ..., unit = \"" + unit +
@@ -227,12 +222,16 @@ Sourced TableReader::quantity_with_spread(const std::string& key, const std::str
   s.value = q.required_number("value");
   read_provenance(q, unit, s);
   check_range(q.get("value"), q.field("value"), s.value, range);
+  if (!spread) {
+    q.reject_unknown({"value", "unit", "source", "assumption", "note"});
+    return s;
+  }
   if (q.has("sigma")) {
     s.sigma = q.required_number("sigma");
     check_range(q.get("sigma"), q.field("sigma"), *s.sigma, Range::non_negative);
   }
-  if (q.has("min") != q.has("max")) q.fail(q.has("min") ? "max" : "min", "is required with " +
-                                          std::string(q.has("min") ? "min" : "max"));
+  if (q.has("min") != q.has("max"))
+    q.fail(q.has("min") ? "max" : "min", std::string("is required with ") + (q.has("min") ? "min" : "max"));
   if (q.has("min")) {
     s.min = q.required_number("min");
     s.max = q.required_number("max");

@@ -60,6 +60,7 @@ class TableReader {
   int line() const;
 
  private:
+  Sourced read_quantity(const std::string& key, const std::string& unit, Range range, bool spread);
   void check_range(const Value& v, const std::string& field, double x, Range range) const;
   const Value& table_;
   std::string file_, prefix_;

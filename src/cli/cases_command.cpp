@@ -145,20 +145,6 @@ struct CsvRow {
   }
 };
 
-struct CsvHeader {
-  std::string& out;
-  bool first = true;
-  void key(const char* k) {
-    if (!first) out += ',';
-    first = false;
-    out += k;
-  }
-  void num(const char* k, double) { key(k); }
-  void opt(const char* k, std::optional<double>) { key(k); }
-  void str(const char* k, const std::string&) { key(k); }
-  void flag(const char* k, bool) { key(k); }
-};
-
 std::string band(double lo, double hi, const char* unit) {
   printable("band", lo);
   printable("band", hi);
@@ -254,10 +240,10 @@ int cases_command(const std::vector<std::string>& args, std::ostream& out, std::
       }
       case Format::csv: {
         std::string s;
-        visit_row(cases::CaseRow{}, CsvHeader{s});
+        visit_row(cases::CaseRow{}, CsvHeaderRow{s});
         ForecastCell header;
         header.asked = forecast;
-        visit_forecast(header, CsvHeader{s, false});
+        visit_forecast(header, CsvHeaderRow{s, false});
         s += '\n';
         for (std::size_t i = 0; i < rows.size(); ++i) {
           visit_row(rows[i], CsvRow{s});

@@ -225,19 +225,6 @@ struct CsvRow {
   }
 };
 
-struct CsvHeader {
-  std::string& out;
-  bool first = true;
-  void key(const char* k) {
-    if (!first) out += ',';
-    first = false;
-    out += k;
-  }
-  void num(const char* k, std::optional<double>) { key(k); }
-  void count(const char* k, std::optional<long>) { key(k); }
-  void str(const char* k, const std::string&) { key(k); }
-};
-
 std::size_t row_count(const Item& it) {
   return it.result && !it.result->parameters.empty() ? it.result->parameters.size() : 1;
 }
@@ -565,7 +552,7 @@ int forecast_command(const std::vector<std::string>& args, std::ostream& out, st
       }
       case Format::csv: {
         std::string s;
-        if (!items.empty()) visit(items[0], 0, tw, CsvHeader{s});
+        if (!items.empty()) visit(items[0], 0, tw, CsvHeaderRow{s});
         s += '\n';
         for (const Item& it : items)
           for (std::size_t k = 0; k < row_count(it); ++k) {

@@ -47,6 +47,24 @@ void append_csv_row(std::string& out, std::initializer_list<double> values);
 // A rounded form for people: `digits` significant digits, "inf" spelled as given.
 std::string rounded_number(double v, int digits = 4);
 
+// The CSV header of a row visitor (a command's visit function calls num, opt, count, str or flag
+// with each key and its value): the keys, comma-separated, whatever the values. `first` false
+// continues a header already begun.
+struct CsvHeaderRow {
+  std::string& out;
+  bool first = true;
+  void key(const char* k) {
+    if (!first) out += ',';
+    first = false;
+    out += k;
+  }
+  template <class T> void num(const char* k, const T&) { key(k); }
+  template <class T> void opt(const char* k, const T&) { key(k); }
+  template <class T> void count(const char* k, const T&) { key(k); }
+  template <class T> void str(const char* k, const T&) { key(k); }
+  template <class T> void flag(const char* k, const T&) { key(k); }
+};
+
 // CSV field: quoted when it holds a comma, quote or line break.
 std::string csv_field(const std::string& s);
 void append_csv_field(std::string& out, std::string_view s);
