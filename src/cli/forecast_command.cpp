@@ -456,6 +456,12 @@ int forecast_command(const std::vector<std::string>& args, std::ostream& out, st
         add("Fr > 10: beyond the range the model was tested in (paper Sect. 4.2)");
       if (has_widths(r) && it.setup.accuracy_assumed)
         add("the case's measurement accuracy is an assumption");
+      // The forecast's own check, failed: said on the row, not left to a column.
+      for (const auto& p : r.parameters)
+        if (has_widths(r) && std::abs(p.coverage95 - 0.95) > coverage_band(r.used))
+          add("the 95 % interval covers the truth in " + rounded_number(100.0 * p.coverage95, 3) +
+              " % of " + std::to_string(r.used) + " draws (" + p.name + "), outside 95 +/- " +
+              rounded_number(100.0 * coverage_band(r.used), 3) + " %: the inversion is not calibrated here, do not trust this forecast");
     }
     progress.finish();
     if (target) {

@@ -96,6 +96,20 @@ TEST(ForecastCommand, AKnownDensityNarrowsTheAngle) {
   EXPECT_LT(width(exact), 0.8 * width(spread));
 }
 
+// The MMX sampler's density, the angle's spread crossing the arrest boundary (98 % of the draws
+// do not stop): the grid's Gauss-Hermite over an integrand with a cliff covers the truth in 71 %
+// of the 38 draws that do, outside 95 +/- 12 %. The row must say so, not only a column.
+TEST(ForecastCommand, AFailedCoverageCheckIsSaidOnTheRow) {
+  const Outcome r = forecast({kCases + "mmx-sampler.toml", "--solve-for", "bulk-density", "--threads", "1"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("do not trust this forecast"), std::string::npos) << r.out;
+  const Outcome j = forecast({kCases + "mmx-sampler.toml", "--solve-for", "bulk-density", "--format", "json"});
+  EXPECT_EQ(nlohmann::json::parse(j.out)[0]["coverage95_check"], "low");
+  // A calibrated case says nothing of the kind.
+  const Outcome ok = forecast({kRover, "--no-duration", "--draws", "300"});
+  EXPECT_EQ(ok.out.find("do not trust"), std::string::npos) << ok.out;
+}
+
 TEST(ForecastCommand, BothGivesARowPerParameter) {
   const Outcome r = forecast({kRover, "--solve-for", "both", "--draws", "100", "--format", "json"});
   ASSERT_EQ(r.rc, 0) << r.err;
