@@ -17,6 +17,21 @@ std::string num(double v) { return model::message_number(v); }
 
 }  // namespace
 
+double coverage_band(int used) { return used ? 3.5 * std::sqrt(0.95 * 0.05 / used) : 0.0; }
+
+std::string coverage_warning(const inversion::ForecastResult& r) {
+  if (!has_widths(r)) return "";
+  std::string out;
+  for (const auto& p : r.parameters)
+    if (std::abs(p.coverage95 - 0.95) > coverage_band(r.used))
+      out += (out.empty() ? "" : "; ") + std::string("the 95 % interval covers the truth in ") +
+             model::message_number(100.0 * p.coverage95, 3) + " % of " + std::to_string(r.used) +
+             " draws (" + p.name + "), outside 95 +/- " +
+             model::message_number(100.0 * coverage_band(r.used), 3) +
+             " %: the inversion is not calibrated here, do not trust this forecast";
+  return out;
+}
+
 CaseForecast case_forecast(const cases::MissionCase& c, inversion::FreeSet solve_for,
                            const ForecastAccuracy& a) {
   using inversion::FreeSet;

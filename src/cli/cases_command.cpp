@@ -100,6 +100,7 @@ ForecastCell forecast_cell(const cases::MissionCase& c, int draws) {
              " % of the draws that arrest and give a posterior";
   if (cf.accuracy_assumed)
     f.note += (f.note.empty() ? "" : "; ") + std::string("the measurement accuracy is an assumption");
+  if (const std::string w = coverage_warning(r); !w.empty()) f.note += (f.note.empty() ? "" : "; ") + w;
   return f;
 }
 

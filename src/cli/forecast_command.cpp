@@ -116,8 +116,6 @@ struct Item {
   std::string note;
 };
 
-// The binomial band the coverage is held to: 3.5 standard errors of 95 % at the used draws.
-double coverage_band(int used) { return used ? 3.5 * std::sqrt(0.95 * 0.05 / used) : 0.0; }
 
 const char* outcome_name(inversion::SigmaSearch::Outcome o) {
   using O = inversion::SigmaSearch::Outcome;
@@ -457,11 +455,7 @@ int forecast_command(const std::vector<std::string>& args, std::ostream& out, st
       if (has_widths(r) && it.setup.accuracy_assumed)
         add("the case's measurement accuracy is an assumption");
       // The forecast's own check, failed: said on the row, not left to a column.
-      for (const auto& p : r.parameters)
-        if (has_widths(r) && std::abs(p.coverage95 - 0.95) > coverage_band(r.used))
-          add("the 95 % interval covers the truth in " + rounded_number(100.0 * p.coverage95, 3) +
-              " % of " + std::to_string(r.used) + " draws (" + p.name + "), outside 95 +/- " +
-              rounded_number(100.0 * coverage_band(r.used), 3) + " %: the inversion is not calibrated here, do not trust this forecast");
+      if (const std::string w = coverage_warning(r); !w.empty()) add(w);
     }
     progress.finish();
     if (target) {

@@ -35,6 +35,12 @@ struct CaseForecast {
 constexpr int kMinForecastDraws = 20;
 inline bool has_widths(const inversion::ForecastResult& r) { return r.used >= kMinForecastDraws; }
 
+// The binomial band the 95 % coverage is held to: 3.5 standard errors of 95 % at `used` draws.
+double coverage_band(int used);
+// The forecast's own check, failed: one line saying so for each parameter whose 95 % coverage
+// lies outside the band ("" when it holds, or when there are no widths).
+std::string coverage_warning(const inversion::ForecastResult& r);
+
 // Throws InputError when neither the flags nor the case give a depth sigma (naming both).
 CaseForecast case_forecast(const cases::MissionCase& c, inversion::FreeSet solve_for,
                            const ForecastAccuracy& accuracy);
