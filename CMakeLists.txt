@@ -140,6 +140,7 @@ add_library(regolith_cli STATIC
   src/cli/cases_command.cpp
   src/cli/case_forecast.cpp
   src/cli/forecast_command.cpp
+  src/cli/forecast_plots.cpp
   src/cli/sweep_range.cpp
   src/cli/calibrate_command.cpp
   src/cli/caveats_output.cpp

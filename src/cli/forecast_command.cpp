@@ -14,7 +14,7 @@
 #include "regolith/cases/case_table.h"
 #include "regolith/cli/case_forecast.h"
 #include "regolith/cli/errors.h"
-#include "regolith/cli/gnuplot.h"
+#include "regolith/cli/forecast_plots.h"
 #include "regolith/cli/output.h"
 #include "regolith/cli/progress.h"
 #include "regolith/cli/sweep_range.h"
@@ -229,81 +229,6 @@ std::size_t row_count(const Item& it) {
 
 std::string slug(const std::string& file) { return std::filesystem::path(file).stem().string(); }
 
-// The 68 % width against the depth sigma, one curve per case (the first free parameter).
-void plot_widths(util::OutputTransaction& files, const std::string& path,
-                 const std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>>& curves,
-                 const std::string& xunit, const std::string& yname) {
-  std::vector<std::pair<std::string, std::string>> blocks;
-  std::ostringstream s;
-  s << "set grid\nset logscale xy\nset autoscale xfix\nset key outside right top\n"
-    << "set xlabel 'depth sigma " << xunit << "'\nset ylabel 'expected 68 % width of " << yname << "'\n"
-    << "set title 'Forecast: the mean width of the 68 % interval against the depth sigma'\n";
-  std::string plot;
-  int i = 0;
-  for (const auto& [name, pts] : curves) {
-    std::string d;
-    for (const auto& [x, y] : pts)
-      if (y > 0.0) d += exact_number(x) + " " + exact_number(y) + "\n";
-    if (d.empty()) continue;
-    const std::string b = "c" + std::to_string(i++);
-    blocks.push_back({b, d});
-    std::string title = name;
-    std::replace(title.begin(), title.end(), '\'', ' ');
-    plot += (plot.empty() ? "plot " : ", ") + std::string("$") + b +
-            " using 1:2 with linespoints lw 2 pt 7 ps 0.6 title '" + title + "'";
-  }
-  if (plot.empty()) {   // no case arrests anywhere: an empty frame that says so
-    s << "unset logscale\nset label 'no case gives a posterior' at graph 0.5, 0.5 center\n"
-      << "plot [0:1][0:1] -1 notitle\n";   // a line below the frame: gnuplot needs something to plot
-  } else {
-    s << plot << "\n";
-  }
-  render_png(files, path, "--plot", 1100, 600, blocks, s.str());
-}
-
-void plot_resolvable(util::OutputTransaction& files, const std::string& path, const Item& it,
-                     const std::vector<inversion::ResolvablePoint>& pts, int n_fr, int n_y,
-                     double target, const std::string& yname, const std::string& unit) {
-  std::string d;
-  bool any = false;
-  for (int i = 0; i < n_fr; ++i) {
-    for (int j = 0; j < n_y; ++j) {
-      const auto& p = pts[static_cast<std::size_t>(i) * n_y + j];
-      // gnuplot's missing value: a surface that does not stop the projectile is left blank.
-      d += exact_number(p.froude) + " " + exact_number(p.value) + " " +
-           (std::isfinite(p.width68) ? exact_number(p.width68) : std::string("NaN")) + "\n";
-      any = any || std::isfinite(p.width68);
-    }
-    d += "\n";
-  }
-  const auto& s = *it.setup.setting;
-  std::string title = it.c->mission + " " + it.c->event;
-  std::replace(title.begin(), title.end(), '\'', ' ');
-  std::ostringstream g;
-  g << "set title '" << title << ": 68 % width of " << yname << " from a noise-free reading, depth sigma "
-    << sigma_text(s.depth_sigma, "m")
-    << (s.duration_sigma ? ", duration sigma " + sigma_text(*s.duration_sigma, "s") : std::string())
-    << "'\nset tmargin 5\nset logscale x\nset xlabel 'Froude number v / (g D)^{1/2}'\nset ylabel '" << yname
-    << " [" << unit << "]'\nset cblabel '68 % width [" << unit << "]'\nset view map\n"
-    << "set palette rgbformulae 33,13,10\nset key outside top center horizontal\n"
-    << "set xrange [" << exact_number(pts.front().froude) << ":" << exact_number(pts.back().froude)
-    << "]\nset yrange [" << exact_number(pts.front().value) << ":"
-    << exact_number(pts.back().value) << "]\n"
-    << "set arrow from " << exact_number(it.table.froude) << ", graph 0 to "
-    << exact_number(it.table.froude) << ", graph 1 nohead dt 2 lw 2 lc rgb 'black' front\n"
-    << "set label 'case Fr' at " << exact_number(it.table.froude) << ", graph 1.03 center\n";
-  if (!any) {
-    g << "set label 'no arrest anywhere in the map: nothing to resolve' at graph 0.5, 0.5 center front\n";
-    g << "unset colorbox\nplot -1e30 notitle\n";
-  } else {
-    g << "set contour base\nunset clabel\nset cntrparam levels discrete " << exact_number(target)
-      << "\nset pm3d map\nsplot $m using 1:2:3 with pm3d notitle, $m using 1:2:3 nosurface with lines "
-      << "lw 3 lc rgb 'black' title 'width = " << rounded_number(target, 3) << " " << unit
-      << " (the target)'\n";
-  }
-  render_png(files, path, "--plot", 1000, 700, {{"m", d}}, g.str());
-}
-
 }  // namespace
 
 int forecast_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -471,7 +396,7 @@ int forecast_command(const std::vector<std::string>& args, std::ostream& out, st
 
     // Figures, when asked for, before anything is printed: a failed plot leaves no output.
     if (!prefix.empty()) {
-      std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> curves;
+      std::vector<WidthCurve> curves;
       std::string xunit = "[m]", yname;
       for (std::size_t ci = 0; ci < mission.size(); ++ci) {
         std::vector<std::pair<double, double>> pts;
@@ -502,7 +427,7 @@ int forecast_command(const std::vector<std::string>& args, std::ostream& out, st
                                                                        : "the bulk density [kg/m^3]";
         curves.push_back({mission[ci].mission + " " + mission[ci].event, pts});
       }
-      plot_widths(files, width_png, curves, xunit, yname.empty() ? "the parameter" : yname);
+      plot_forecast_widths(files, width_png, curves, xunit, yname.empty() ? "the parameter" : yname);
       if (map_drawn) {
         const bool phi = solve_for == FreeSet::friction_angle;
         const double w = target ? *target : phi ? 5.0 : 100.0;
@@ -517,10 +442,7 @@ int forecast_command(const std::vector<std::string>& args, std::ostream& out, st
             std::string why;
             for (const Item& x : items)
               if (x.c == &mission[ci]) why = x.note;
-            std::replace(why.begin(), why.end(), '\'', ' ');
-            render_png(files, map_png[ci], "--plot", 1000, 700, {},
-                       "unset border\nunset tics\nset label '" + why + "' at graph 0.5, 0.5 center\n"
-                       "plot [0:1][0:1] -1 notitle\n");
+            plot_nothing_to_draw(files, map_png[ci], why);
             continue;
           }
           const auto& s = *it->setup.setting;
@@ -531,8 +453,17 @@ int forecast_command(const std::vector<std::string>& args, std::ostream& out, st
           const inversion::Prior pr = phi ? s.friction_angle_range : s.bulk_density_range;
           for (int j = 0; j < n_y; ++j) ys.push_back(pr.lo + (pr.hi - pr.lo) * j / (n_y - 1));
           const auto pts = inversion::resolvable_map(s, frs, ys, fopt.threads);
-          plot_resolvable(files, map_png[ci], *it, pts, n_fr, n_y, w,
-                          phi ? "friction angle" : "bulk density", phi ? "deg" : "kg/m^3");
+          ResolvableFigure fig;
+          fig.title = it->c->mission + " " + it->c->event;
+          fig.sigmas = "depth sigma " + sigma_text(s.depth_sigma, "m") +
+                       (s.duration_sigma ? ", duration sigma " + sigma_text(*s.duration_sigma, "s") : "");
+          fig.case_froude = it->table.froude;
+          fig.parameter = phi ? "friction angle" : "bulk density";
+          fig.unit = phi ? "deg" : "kg/m^3";
+          fig.target = w;
+          fig.n_froude = n_fr;
+          fig.n_values = n_y;
+          plot_resolvable_region(files, map_png[ci], fig, pts);
         }
       }
     }
