@@ -93,6 +93,7 @@ TEST(ForecastCommand, AKnownDensityNarrowsTheAngle) {
                                   "--bulk-density-sigma", "0"});
   ASSERT_EQ(spread.rc, 0) << spread.err;
   ASSERT_EQ(exact.rc, 0) << exact.err;
+  // 0.8: measured 0.62 (3.8 deg against 6.1 at 2,000 draws); 300 draws move each mean by ~3 %.
   EXPECT_LT(width(exact), 0.8 * width(spread));
 }
 
