@@ -479,7 +479,6 @@ ForecastResult forecast(const ForecastSetting& s, const ForecastOptions& opt) {
   }
   std::vector<std::pair<std::string, std::string>> names;
   std::vector<Prior> priors;
-  std::vector<double> truth_of_phi(n), truth_of_rho(n);
   if (phi_free(s.solve_for)) {
     names.push_back({"friction_angle", "deg"});
     priors.push_back(s.friction_angle_range);

@@ -93,8 +93,8 @@ TEST(ForecastCommand, AKnownDensityNarrowsTheAngle) {
                                   "--bulk-density-sigma", "0"});
   ASSERT_EQ(spread.rc, 0) << spread.err;
   ASSERT_EQ(exact.rc, 0) << exact.err;
-  // 0.85: measured 0.75 (6.5 deg against 8.7); 300 draws move each mean by ~2 %.
-  EXPECT_LT(width(exact), 0.85 * width(spread));
+  // 0.8: measured 0.75 (6.5 deg against 8.7); 300 draws move each mean by ~2 %.
+  EXPECT_LT(width(exact), 0.8 * width(spread));
 }
 
 // The MMX sampler's density, the angle's spread crossing the arrest boundary (98 % of the draws
