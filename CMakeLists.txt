@@ -113,6 +113,9 @@ target_compile_options(regolith_dem PRIVATE -fno-math-errno)
 add_library(regolith_telemetry
   src/telemetry/trace_reader.cpp
   src/telemetry/butterworth.cpp
+  src/telemetry/filter_trace.cpp
+  src/telemetry/onset_arrest.cpp
+  src/telemetry/pinned_integration.cpp
   src/telemetry/measure.cpp)
 target_include_directories(regolith_telemetry PUBLIC include)
 target_link_libraries(regolith_telemetry PUBLIC regolith_model regolith_util)

@@ -70,6 +70,7 @@ regolith_test(telemetry_cli_tests regolith_cli
   cli/sbc_trace_test.cpp)
 regolith_test(telemetry_tests regolith_telemetry
   telemetry/measure_test.cpp
+  telemetry/measure_stages_test.cpp
   telemetry/honest_errors_test.cpp
   telemetry/trace_reader_test.cpp)
 # One synthetic trace as a CSV, for the worked example of docs/telemetry.md.
