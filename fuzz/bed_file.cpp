@@ -26,22 +26,27 @@ std::string with_matching_checksum(std::string text) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace regolith;
-  try {
-    const dem::Bed b = dem::parse_bed(with_matching_checksum(fuzz::text_of(data, size)));
-    const dem::Beads& q = b.beads;
+  const std::string text = with_matching_checksum(fuzz::text_of(data, size));
+  if (dem::bed_file_version(text) < 0) fuzz::finding("a negative bed file version");
+  auto check_beads = [](const dem::Beads& q) {
     for (const auto* v : {&q.x, &q.y, &q.z, &q.r, &q.vx, &q.vy, &q.vz, &q.wx, &q.wy, &q.wz})
       fuzz::require_finite(*v, "a bead column");
     for (double r : q.r)
       if (!(r > 0.0)) fuzz::finding("a bead radius that is not positive");
-    if (b.projectile) {
-      fuzz::require_finite(b.projectile->pos.z, "the projectile");
-      fuzz::require_finite(b.projectile->vel.z, "the projectile");
-    }
-    if (b.contacts && b.contacts->force.size() != q.size()) fuzz::finding("forces not one a bead");
-    if (b.impact)
-      for (const auto& row : b.impact->trace) fuzz::require_finite(row.a, "the trace");
+  };
+  try {
+    check_beads(dem::parse_bed(text).beads);
+  } catch (const std::runtime_error&) {
+  }
+  try {
+    const dem::ImpactCheckpoint c = dem::parse_checkpoint(text);
+    check_beads(c.bed.beads);
+    fuzz::require_finite(c.projectile.pos.z, "the projectile");
+    fuzz::require_finite(c.projectile.vel.z, "the projectile");
+    if (c.contacts.force.size() != c.bed.beads.size()) fuzz::finding("forces not one a bead");
+    for (const auto& row : c.impact.trace) fuzz::require_finite(row.a, "the trace");
     // The checkpoint state is what a resume hands the engine.
-    if (b.contacts && b.impact && b.projectile) dem::checkpoint_state(b);
+    dem::checkpoint_state(c);
   } catch (const std::runtime_error&) {
   }
   return 0;

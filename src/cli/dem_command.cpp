@@ -158,13 +158,27 @@ void print_report(const Json& j, Format fmt, const std::vector<std::string>& ski
   out << render_table({"quantity", "value"}, rows, fmt == Format::markdown);
 }
 
-dem::Bed load_bed(const std::string& path, const std::string& flag = "--bed") {
+// A bed file's text through one of its readers, its errors named by the flag that gave it.
+template <class Parse>
+auto parse_named(const std::string& text, const std::string& path, const std::string& flag, Parse parse) {
   try {
-    return dem::parse_bed(util::read_input_file(path, flag));
+    return parse(text);
   } catch (const std::runtime_error& e) {
-    if (dynamic_cast<const InputError*>(&e)) throw;
     throw InputError(flag + " = " + path + ": " + e.what());
   }
+}
+
+// --bed: a prepared bed, or an impact checkpoint whose beads, as they stand, start a new impact
+// (`note` says so).
+dem::Bed load_bed(const std::string& path, std::ostream& err, const std::string& flag = "--bed") {
+  const std::string text = util::read_input_file(path, flag);
+  const int version = dem::bed_file_version(text);
+  if (version == 2 || version == dem::Bed::kCheckpointVersion) {
+    err << "note: " << flag << " = " << path << " is an impact checkpoint: a new impact starts on its "
+        << "beads as they are (--resume continues the old one)\n";
+    return parse_named(text, path, flag, dem::parse_checkpoint).bed;
+  }
+  return parse_named(text, path, flag, dem::parse_bed);
 }
 
 // --- scenes ---------------------------------------------------------------------------------
@@ -551,18 +565,15 @@ int resume(const po::variables_map& vm, std::ostream& out, std::ostream& err) {
   util::OutputTransaction outputs;
   outputs.add_input("--resume", path);
   declare_impact_outputs(vm, outputs);
-  const dem::Bed cp = load_bed(path, "--resume");
-  if (!cp.impact || !cp.contacts)
-    throw InputError("--resume = " + path + " is not a resumable checkpoint: " +
-                     (cp.projectile ? "a version 1 checkpoint (no contact springs)" : "a prepared bed (no impact)") +
-                     "; resumable checkpoints are bed file v2 or v4, written by dem impact on SIGINT or --checkpoint");
+  const dem::ImpactCheckpoint cp =
+      parse_named(util::read_input_file(path, "--resume"), path, "--resume", dem::parse_checkpoint);
   dem::ImpactOptions o;
   o.threads = threads_flag(vm);
-  const dem::ImpactProgress& p = *cp.impact;
-  announce(err, cp.scene, cp.beads.size(), std::max(0.0, p.time_cap_s - cp.time_s), p.time_step_s,
+  const dem::ImpactProgress& p = cp.impact;
+  announce(err, cp.bed.scene, cp.bed.beads.size(), std::max(0.0, p.time_cap_s - cp.time_s), p.time_step_s,
            o.threads ? o.threads : 2, "impact resumed (at most)");
   err << "regolith dem impact: resuming " << path << " (" << dem::status_name(p.status) << ") at t = " << rounded_number(cp.time_s, 4)
-      << " s, step " << cp.contacts->steps << ", " << p.trace.size() << " samples\n";
+      << " s, step " << cp.contacts.steps << ", " << p.trace.size() << " samples\n";
   ProgressBar bar(err, show_progress(vm, err));
   o.progress = [&](double t, double cap, double z, double v) {
     bar.update(t / cap, "t " + rounded_number(t, 3) + " s, z " + rounded_number(z, 3) + " m, v " + rounded_number(v, 3) + " m/s");
@@ -576,7 +587,7 @@ int resume(const po::variables_map& vm, std::ostream& out, std::ostream& err) {
     throw InputError("--resume = " + path + ": " + e.what());
   }
   bar.finish();
-  return report_impact(vm, r, cp, false, path, outputs, out, err);
+  return report_impact(vm, r, cp.bed, false, path, outputs, out, err);
 }
 
 int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -602,6 +613,9 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
   }
   if (vm.count("resume")) return resume(vm, out, err);
   if (!vm.count("bed")) throw InputError("--bed is required (a bed file from regolith dem prepare)");
+  if (liggghts_engine(vm) && vm.count("checkpoint"))
+    throw InputError("--checkpoint cannot be given with --engine liggghts: a checkpoint is the embedded engine's "
+                     "state (beads, springs, forces), which a LIGGGHTS run does not give back");
   if (vm.count("velocity") == vm.count("froude"))
     throw InputError("give exactly one of --velocity [m/s] and --froude");
   format_flag(vm);   // rejected before the run, not after it
@@ -611,12 +625,7 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
   dem::ImpactOptions o;
   o.seed = seed_flag(vm);
   o.threads = threads_flag(vm);
-  dem::Bed bed = load_bed(vm["bed"].as<std::string>());
-  if (bed.impact) {
-    err << "note: --bed = " << vm["bed"].as<std::string>() << " is an impact checkpoint: a new impact starts on its "
-        << "beads as they are (--resume continues the old one)\n";
-    bed.contacts.reset(), bed.impact.reset();
-  }
+  const dem::Bed bed = load_bed(vm["bed"].as<std::string>(), err);
   const double g = bed.gravity_mps2, D = bed.scene.projectile_diameter_m;
   if (vm.count("velocity")) {
     o.velocity_mps = number(vm, "velocity");
@@ -675,7 +684,7 @@ int report_impact(const po::variables_map& vm, const dem::ImpactResult& r, const
     checkpoint = interrupt_checkpoint;
     outputs.declare("interrupt checkpoint", checkpoint, /*may_replace_input=*/true);
   }
-  if (!checkpoint.empty()) outputs.stage(checkpoint, dem::serialize_bed(r.checkpoint));
+  if (!checkpoint.empty() && r.checkpoint) outputs.stage(checkpoint, dem::serialize_checkpoint(*r.checkpoint));
   outputs.commit();
   const DemTraceMeasurement m =
       measure_dem_trace(r, trace_text, vm.count("trace") ? vm["trace"].as<std::string>() : "the impact's trace");
@@ -687,7 +696,7 @@ int report_impact(const po::variables_map& vm, const dem::ImpactResult& r, const
   print_report(j, fmt, {"messages"}, out);   // the messages go to stderr below
   for (const std::string& line : m.caveats.messages()) err << "warning: " << line << '\n';
   if (r.status == dem::ImpactStatus::interrupted) {
-    err << "regolith dem impact: interrupted at t = " << rounded_number(r.checkpoint.time_s, 4)
+    err << "regolith dem impact: interrupted at t = " << rounded_number(r.checkpoint ? r.checkpoint->time_s : r.trace.back().t, 4)
         << " s; trace and checkpoint " << checkpoint << " hold the state there"
         << (lig ? "" : "; regolith dem impact --resume " + checkpoint + " continues it") << "\n";
     return kExitInterrupted;

@@ -492,18 +492,20 @@ void check_no_overlaps(const Scene& s, const Beads& b) {
 
 }  // namespace
 
-SimulationState checkpoint_state(const Bed& b) {
-  if (!b.projectile || !b.contacts || !b.impact)
-    throw std::invalid_argument("not a resumable checkpoint: it carries no contact springs and impact state");
+SimulationState checkpoint_state(const ImpactCheckpoint& c) {
   SimulationState s;
-  s.beads = b.beads;
-  s.projectile = b.projectile;
-  s.time_s = b.time_s;
-  s.contacts = *b.contacts;
+  s.beads = c.bed.beads;
+  s.projectile = c.projectile;
+  s.time_s = c.time_s;
+  s.contacts = c.contacts;
   return s;
 }
 
-std::string serialize_bed(const Bed& b) {
+namespace {
+
+// One writer for both kinds of file: a checkpoint adds the projectile, the impact's keys and,
+// after the bead rows, its sections.
+std::string serialize(const Bed& b, const ImpactCheckpoint* cp) {
   std::string body;
   auto kv = [&](const std::string& k, const std::string& v) { body += k + " = " + v + "\n"; };
   Scene s = b.scene;
@@ -519,9 +521,10 @@ std::string serialize_bed(const Bed& b) {
   kv("packing_fraction", shortest_number(b.measures.packing_fraction));
   kv("mean_overlap_ratio", shortest_number(b.measures.mean_overlap_ratio));
   for (auto& [k, p] : scene_fields(s)) kv(k, shortest_number(*p));
-  if (b.projectile) {
-    const Body& p = *b.projectile;
-    kv("time_s", shortest_number(b.time_s));
+  const bool resumable = cp != nullptr;
+  if (resumable) {
+    const Body& p = cp->projectile;
+    kv("time_s", shortest_number(cp->time_s));
     kv("projectile", shortest_number(p.pos.x) + "," + shortest_number(p.pos.y) + "," +
                          shortest_number(p.pos.z) + "," + shortest_number(p.vel.x) + "," +
                          shortest_number(p.vel.y) + "," + shortest_number(p.vel.z) + "," +
@@ -529,14 +532,11 @@ std::string serialize_bed(const Bed& b) {
                          shortest_number(p.omega.z) + "," + shortest_number(p.radius_m) + "," +
                          shortest_number(p.mass_kg));
   }
-  const bool resumable = b.contacts || b.impact;
-  if (resumable && !(b.contacts && b.impact && b.projectile))
-    throw std::logic_error("serialize_bed: a resumable checkpoint needs the projectile, the contacts and the impact state");
-  if (resumable && (b.contacts->force.size() != b.beads.size() || b.contacts->torque.size() != b.beads.size()))
-    throw std::logic_error("serialize_bed: the checkpoint's forces are not one a bead");
+  if (resumable && (cp->contacts.force.size() != b.beads.size() || cp->contacts.torque.size() != b.beads.size()))
+    throw std::logic_error("serialize_checkpoint: the checkpoint's forces are not one a bead");
   if (resumable) {
-    const ContactState& c = *b.contacts;
-    const ImpactProgress& m = *b.impact;
+    const ContactState& c = cp->contacts;
+    const ImpactProgress& m = cp->impact;
     kv("simulated_steps", std::to_string(c.steps));
     kv("projectile_force", joined({c.projectile_force.x, c.projectile_force.y, c.projectile_force.z,
                                    c.projectile_torque.x, c.projectile_torque.y, c.projectile_torque.z}));
@@ -566,7 +566,7 @@ std::string serialize_bed(const Bed& b) {
     body += '\n';
   }
   if (resumable) {
-    const ContactState& c = *b.contacts;
+    const ContactState& c = cp->contacts;
     write_section(body, "bead_forces", "fx,fy,fz,tx,ty,tz", c.force.size(), [&](std::size_t k, std::string& out) {
       out += joined({c.force[k].x, c.force[k].y, c.force[k].z, c.torque[k].x, c.torque[k].y, c.torque[k].z});
     });
@@ -577,7 +577,7 @@ std::string serialize_bed(const Bed& b) {
     write_springs(body, "springs_bead_floor", c.bead_floor);
     write_springs(body, "springs_bead_wall", c.bead_wall);
     write_springs(body, "springs_projectile_bead", c.projectile_bead);
-    const std::vector<TraceRow>& tr = b.impact->trace;
+    const std::vector<TraceRow>& tr = cp->impact.trace;
     write_section(body, "trace", "t,z,v,a", tr.size(), [&](std::size_t k, std::string& out) {
       out += joined({tr[k].t, tr[k].z, tr[k].v, tr[k].a});
     });
@@ -588,7 +588,17 @@ std::string serialize_bed(const Bed& b) {
   return std::string(kMagic) + std::to_string(version) + "\n# checksum = fnv1a64:" + hex + "\n" + body;
 }
 
-Bed parse_bed(const std::string& file_text) {
+// What a bed file holds, of either kind.
+struct ParsedFile {
+  int version = 0;
+  Bed bed;
+  std::optional<Body> projectile;   // any checkpoint, version 1's included
+  double time_s = 0.0;
+  std::optional<ContactState> contacts;   // a resumable checkpoint (versions 2 and 4)
+  std::optional<ImpactProgress> impact;
+};
+
+ParsedFile parse_file(const std::string& file_text) {
   // A file that went through a tool writing CRLF line ends reads as the LF file it was written
   // as (the checksum is of that).
   const std::string text = file_text.find("\r\n") == std::string::npos ? file_text : without_cr(file_text);
@@ -614,7 +624,9 @@ Bed parse_bed(const std::string& file_text) {
   if (want != hex)
     throw std::runtime_error("bed file: checksum mismatch (file says " + printable(want) + ", content gives " + hex +
                              "): the file is damaged or was edited");
-  Bed b;
+  ParsedFile r;
+  r.version = version;
+  Bed& b = r.bed;
   std::map<std::string, std::string> kv;
   std::size_t count = 0;
   bool have_count = false;
@@ -661,12 +673,12 @@ Bed parse_bed(const std::string& file_text) {
     p.pos = {v[0], v[1], v[2]}, p.vel = {v[3], v[4], v[5]}, p.omega = {v[6], v[7], v[8]};
     p.radius_m = v[9], p.mass_kg = v[10];
     check_projectile(b.scene, p);
-    b.projectile = p;
-    b.time_s = parse_num("time_s", get("time_s"));
+    r.projectile = p;
+    r.time_s = parse_num("time_s", get("time_s"));
   }
   const bool resumable = version == Bed::kCheckpointVersion || version == 2;
   if (resumable) {
-    if (!b.projectile) throw std::runtime_error("bed file: a version " + std::to_string(version) + " checkpoint needs the key projectile");
+    if (!r.projectile) throw std::runtime_error("bed file: a version " + std::to_string(version) + " checkpoint needs the key projectile");
     ContactState c;
     ImpactProgress m;
     c.steps = parse_whole("simulated_steps", get("simulated_steps"), 0.0, 9e18);
@@ -693,8 +705,8 @@ Bed parse_bed(const std::string& file_text) {
     m.status = *st;
     if (!(m.sample_rate_hz > 0.0) || !(m.time_step_s > 0.0) || !std::isfinite(m.time_cap_s))
       throw std::runtime_error("bed file: impact_sample_rate_hz, impact_time_step_s must be > 0 and impact_time_cap_s finite");
-    b.contacts = std::move(c);
-    b.impact = std::move(m);
+    r.contacts = std::move(c);
+    r.impact = std::move(m);
   }
   if (!std::getline(in, line) || line != "x,y,z,r,vx,vy,vz,wx,wy,wz")
     throw std::runtime_error("bed file: bead header 'x,y,z,r,vx,vy,vz,wx,wy,wz' missing");
@@ -714,7 +726,7 @@ Bed parse_bed(const std::string& file_text) {
   }
   check_no_overlaps(b.scene, b.beads);
   if (resumable) {
-    ContactState& c = *b.contacts;
+    ContactState& c = *r.contacts;
     read_section(in, "bead_forces", "fx,fy,fz,tx,ty,tz", 6, [&](const std::vector<double>& x, const std::string&) {
       c.force.push_back({x[0], x[1], x[2]});
       c.torque.push_back({x[3], x[4], x[5]});
@@ -731,16 +743,58 @@ Bed parse_bed(const std::string& file_text) {
     read_springs(in, "springs_bead_wall", count, c.bead_wall);
     read_springs(in, "springs_projectile_bead", count, c.projectile_bead);
     read_section(in, "trace", "t,z,v,a", 4, [&](const std::vector<double>& x, const std::string&) {
-      b.impact->trace.push_back({x[0], x[1], x[2], x[3]});
+      r.impact->trace.push_back({x[0], x[1], x[2], x[3]});
     });
-    if (b.impact->trace.empty()) throw std::runtime_error("bed file: a version 2 checkpoint's trace has no rows");
+    if (r.impact->trace.empty()) throw std::runtime_error("bed file: a version 2 checkpoint's trace has no rows");
     if (std::getline(in, line)) throw std::runtime_error("bed file: unexpected line after the trace: '" + printable(line) + "'");
   } else if (std::getline(in, line)) {
     throw std::runtime_error("bed file: unexpected line after the " + std::to_string(count) +
                              " bead rows announced by 'beads = " + std::to_string(count) + "': '" +
                              printable(line) + "'");
   }
-  return b;
+  return r;
+}
+
+}  // namespace
+
+std::string serialize_bed(const Bed& b) { return serialize(b, nullptr); }
+
+std::string serialize_checkpoint(const ImpactCheckpoint& c) { return serialize(c.bed, &c); }
+
+int bed_file_version(std::string_view text) {
+  const std::string_view magic = kMagic;
+  if (text.substr(0, magic.size()) != magic) return 0;
+  const std::string_view rest = text.substr(magic.size());
+  const std::size_t end = std::min(rest.find('\n'), rest.find('\r'));
+  const std::string_view number = rest.substr(0, end);
+  for (int v = 1; v <= Bed::kCheckpointVersion; ++v)
+    if (number == std::to_string(v)) return v;
+  return 0;
+}
+
+Bed parse_bed(const std::string& text) {
+  ParsedFile f = parse_file(text);
+  // A version 1 impact checkpoint (the projectile only, no contact springs) cannot be resumed; its
+  // beads are a bed as they stand.
+  if (f.contacts)
+    throw std::runtime_error("a version " + std::to_string(f.version) +
+                             " bed file is an impact checkpoint, not a prepared bed: dem impact --resume continues it");
+  return std::move(f.bed);
+}
+
+ImpactCheckpoint parse_checkpoint(const std::string& text) {
+  ParsedFile f = parse_file(text);
+  if (!f.contacts || !f.impact || !f.projectile)
+    throw std::runtime_error(std::string("not a resumable checkpoint: ") +
+                             (f.projectile ? "a version 1 checkpoint (no contact springs)" : "a prepared bed (no impact)") +
+                             "; resumable checkpoints are bed file v2 or v4, written by dem impact on SIGINT or --checkpoint");
+  ImpactCheckpoint c;
+  c.bed = std::move(f.bed);
+  c.projectile = *f.projectile;
+  c.time_s = f.time_s;
+  c.contacts = std::move(*f.contacts);
+  c.impact = std::move(*f.impact);
+  return c;
 }
 
 }  // namespace regolith::dem

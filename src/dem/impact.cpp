@@ -101,16 +101,17 @@ ImpactResult sample_until_end(const Bed& bed, ImpactProgress m, Simulation& sim,
   r.particle_steps_per_s = r.wall_s > 0.0 ? static_cast<double>(r.steps) * r.particles / r.wall_s : 0.0;
   r.summary = summarize_trace(r.trace, g, D, m.vstar_stop);
   SimulationState st = sim.export_state();
-  r.checkpoint = bed;
-  r.checkpoint.beads = std::move(st.beads);
-  r.checkpoint.projectile = st.projectile;
-  r.checkpoint.time_s = st.time_s;
-  r.checkpoint.contacts = std::move(st.contacts);
+  ImpactCheckpoint& cp = r.checkpoint.emplace();
+  cp.bed = bed;
+  cp.bed.beads = std::move(st.beads);
+  cp.projectile = *st.projectile;
+  cp.time_s = st.time_s;
+  cp.contacts = std::move(st.contacts);
   m.v_peak_mps = v_peak;
   m.wall_s = r.wall_s;
   m.status = r.status;
   m.trace = r.trace;
-  r.checkpoint.impact = std::move(m);
+  cp.impact = std::move(m);
   return r;
 }
 
@@ -189,12 +190,12 @@ ImpactResult run_impact(const Bed& bed, const ImpactOptions& opt) {
   return sample_until_end(bed, std::move(m), sim, opt);
 }
 
-ImpactResult resume_impact(const Bed& checkpoint, const ImpactOptions& opt) {
+ImpactResult resume_impact(const ImpactCheckpoint& checkpoint, const ImpactOptions& opt) {
   if (const std::string bad = opt.check(); !bad.empty())
     throw std::invalid_argument("impact options: " + bad);
-  const SimulationState st = checkpoint_state(checkpoint);   // throws when there is nothing to resume
-  const ImpactProgress& m = *checkpoint.impact;
-  const Scene& s = checkpoint.scene;
+  const SimulationState st = checkpoint_state(checkpoint);
+  const ImpactProgress& m = checkpoint.impact;
+  const Scene& s = checkpoint.bed.scene;
   // The step is the scene's for v_c: a checkpoint whose step was changed would run another physics.
   const double dt = time_step_s(s, m.velocity_mps, m.sample_rate_hz);
   if (m.time_step_s != dt)
@@ -203,8 +204,8 @@ ImpactResult resume_impact(const Bed& checkpoint, const ImpactOptions& opt) {
                                 shortest_number(m.velocity_mps) + " m/s");
   if (m.trace.empty()) throw std::invalid_argument("checkpoint: the trace has no rows");
   Simulation sim(s.contact, Container{0.5 * s.container_diameter_m, true}, st,
-                 simulation_options(s, checkpoint.gravity_mps2, dt, opt));
-  return sample_until_end(checkpoint, m, sim, opt);
+                 simulation_options(s, checkpoint.bed.gravity_mps2, dt, opt));
+  return sample_until_end(checkpoint.bed, m, sim, opt);
 }
 
 std::string trace_csv(const ImpactResult& r) {

@@ -251,7 +251,6 @@ ImpactResult liggghts_impact(const Bed& bed, const ImpactOptions& opt, const Lig
   r.first_contact_z_m = u.centre_z_m - 0.5 * s.projectile_diameter_m;
   r.time_step_s = u.time_step_s, r.time_cap_s = u.time_cap_s;
   r.particles = bed.beads.size() + 1;
-  r.checkpoint = bed;
   if (lo.write_only) {
     r.status = ImpactStatus::written;
     return r;

@@ -163,7 +163,7 @@ std::string interrupted_checkpoint(const std::string& name, double velocity, std
   const dem::ImpactResult r = dem::run_impact(bed, o);
   EXPECT_EQ(r.status, dem::ImpactStatus::interrupted);
   const std::string p = temp_path(name);
-  std::ofstream(p) << dem::serialize_bed(r.checkpoint);
+  std::ofstream(p) << dem::serialize_checkpoint(*r.checkpoint);
   return p;
 }
 
@@ -197,7 +197,8 @@ TEST(DemCommand, ResumeRefusesWhatItsCheckpointCarriesAndWhatCannotBeResumed) {
   }
   Outcome o = dem({"impact", "--resume", quick_bed_path()});
   EXPECT_EQ(o.rc, kExitBadInput);
-  EXPECT_NE(o.err.find("is not a resumable checkpoint: a prepared bed"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("--resume = " + quick_bed_path() + ": not a resumable checkpoint: a prepared bed"), std::string::npos)
+      << o.err;
   // A damaged checkpoint: the checksum's reason, exit 2, and nothing written.
   const std::string cp = interrupted_checkpoint("damaged.checkpoint", 0.6, 1, 2);
   std::string text = slurp(cp);
@@ -208,6 +209,21 @@ TEST(DemCommand, ResumeRefusesWhatItsCheckpointCarriesAndWhatCannotBeResumed) {
   EXPECT_EQ(o.rc, kExitBadInput);
   EXPECT_NE(o.err.find("--resume = " + cp + ": bed file: checksum mismatch"), std::string::npos) << o.err;
   EXPECT_EQ(slurp(trace), "");
+  std::remove(cp.c_str());
+}
+
+TEST(DemCommand, ACheckpointGivenAsBedStartsANewImpactOnItsBeadsWithANote) {
+  const std::string cp = interrupted_checkpoint("as_bed.checkpoint", 0.6, 1, 5);
+  const Outcome o = dem({"impact", "--bed", cp, "--velocity", "0.3", "--time-cap", "0.002", "--format", "json", "--quiet"});
+  EXPECT_EQ(o.rc, 0) << o.err;
+  EXPECT_NE(o.err.find("is an impact checkpoint: a new impact starts on its beads as they are"), std::string::npos)
+      << o.err;
+  EXPECT_EQ(nlohmann::json::parse(o.out)["velocity_mps"], 0.3);
+  // A checkpoint is the embedded engine's state: LIGGGHTS gives none back, so none is written.
+  const Outcome lig = dem({"impact", "--bed", quick_bed_path(), "--velocity", "0.3", "--engine", "liggghts",
+                           "--checkpoint", temp_path("never.checkpoint")});
+  EXPECT_EQ(lig.rc, kExitBadInput);
+  EXPECT_NE(lig.err.find("--checkpoint cannot be given with --engine liggghts"), std::string::npos) << lig.err;
   std::remove(cp.c_str());
 }
 

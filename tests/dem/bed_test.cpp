@@ -106,6 +106,9 @@ TEST(BedFile, DamageAndWrongVersionAreRejected) {
   // A prepared bed relabelled a resumable checkpoint lacks what a checkpoint carries.
   EXPECT_NE(reason(with_checksum(4, body_of(text))).find("needs the key projectile"), std::string::npos);
   EXPECT_NE(reason(with_checksum(2, body_of(text))).find("needs the key projectile"), std::string::npos);
+  EXPECT_EQ(bed_file_version(with_checksum(2, body_of(text))), 2);
+  EXPECT_EQ(bed_file_version("# regolith dem bed v7\n"), 0);
+  EXPECT_EQ(bed_file_version("hello"), 0);
   EXPECT_THROW(parse_bed("hello"), std::runtime_error);
   // A consistent file (checksum recomputed) with a seed that is not a number: named, not a crash.
   std::string body = body_of(text);
@@ -145,29 +148,43 @@ TEST(BedFile, OlderVersionsStillReadWithTheirOwnChecksum) {
   EXPECT_NE(reason(mixed).find("checksum mismatch"), std::string::npos) << reason(mixed);
 
   // A resumable checkpoint, written as version 4, read as an older build's version 2.
-  Bed cp = quick;
+  ImpactCheckpoint cp;
+  cp.bed = quick;
   Body p;
-  p.pos = {0.0, 0.0, 0.05}, p.vel = {0.0, 0.0, -0.5}, p.radius_m = 0.02, p.mass_kg = cp.scene.projectile_mass_kg;
-  cp.scene.projectile_diameter_m = 0.04;
+  p.pos = {0.0, 0.0, 0.05}, p.vel = {0.0, 0.0, -0.5}, p.radius_m = 0.02, p.mass_kg = cp.bed.scene.projectile_mass_kg;
+  cp.bed.scene.projectile_diameter_m = 0.04;
   cp.projectile = p;
   cp.time_s = 1e-3;
   ContactState c;
   c.steps = 120;
-  c.force.assign(cp.beads.size(), Vec3{0.0, 0.0, -1e-3});
-  c.torque.assign(cp.beads.size(), Vec3{});
+  c.force.assign(cp.bed.beads.size(), Vec3{0.0, 0.0, -1e-3});
+  c.torque.assign(cp.bed.beads.size(), Vec3{});
   c.bead_floor.push_back({2, {1e-7, 0.0, 0.0}});
   cp.contacts = c;
   ImpactProgress m;
   m.velocity_mps = 0.5, m.time_cap_s = 1.0, m.time_step_s = 1e-5, m.status = ImpactStatus::interrupted;
   m.trace = {{0.0, 0.0, 0.5, 9.81}, {1e-4, 5e-5, 0.5, 9.0}};
   cp.impact = m;
-  const std::string v4 = serialize_bed(cp);
+  const std::string v4 = serialize_checkpoint(cp);
   EXPECT_EQ(v4.rfind("# regolith dem bed v4\n", 0), 0u);
-  const Bed v2 = parse_bed(with_checksum(2, body_of(v4)));
-  ASSERT_TRUE(v2.contacts && v2.impact && v2.projectile);
-  EXPECT_EQ(v2.contacts->bead_floor.size(), 1u);
-  EXPECT_EQ(v2.impact->trace.size(), 2u);
-  EXPECT_EQ(serialize_bed(v2), v4);
+  const ImpactCheckpoint v2 = parse_checkpoint(with_checksum(2, body_of(v4)));
+  EXPECT_EQ(v2.contacts.bead_floor.size(), 1u);
+  EXPECT_EQ(v2.impact.trace.size(), 2u);
+  EXPECT_EQ(serialize_checkpoint(v2), v4);
+
+  // A version 1 impact checkpoint (the projectile only, before contact springs were kept) reads as
+  // the bed it holds, and is refused as a checkpoint with the reason.
+  std::string v1_checkpoint = body_of(v4);
+  v1_checkpoint = v1_checkpoint.substr(0, v1_checkpoint.find("simulated_steps = ")) +
+                  v1_checkpoint.substr(v1_checkpoint.find("beads = "));
+  v1_checkpoint = v1_checkpoint.substr(0, v1_checkpoint.find("bead_forces = "));
+  EXPECT_EQ(parse_bed(with_checksum(1, v1_checkpoint)).beads.x, quick.beads.x);
+  try {
+    parse_checkpoint(with_checksum(1, v1_checkpoint));
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("a version 1 checkpoint (no contact springs)"), std::string::npos) << e.what();
+  }
 }
 
 TEST(BedFile, CrlfLineEndsReadAsTheFileWritten) {

@@ -134,12 +134,12 @@ TEST(Impact, InterruptStopsAtASampleWithAConsistentCheckpoint) {
   const ImpactResult r = run_impact(quick, o);
   EXPECT_EQ(r.status, ImpactStatus::interrupted);
   EXPECT_EQ(r.trace.size(), 2u);   // t = 0 and the first sample
-  ASSERT_TRUE(r.checkpoint.projectile.has_value());
+  ASSERT_TRUE(r.checkpoint.has_value());
   // The checkpoint is a bed file that reads back to the same state.
-  const Bed back = parse_bed(serialize_bed(r.checkpoint));
-  EXPECT_EQ(back.projectile->pos.z, r.checkpoint.projectile->pos.z);
-  EXPECT_EQ(back.beads.z, r.checkpoint.beads.z);
-  EXPECT_EQ(back.time_s, r.checkpoint.time_s);
+  const ImpactCheckpoint back = parse_checkpoint(serialize_checkpoint(*r.checkpoint));
+  EXPECT_EQ(back.projectile.pos.z, r.checkpoint->projectile.pos.z);
+  EXPECT_EQ(back.bed.beads.z, r.checkpoint->bed.beads.z);
+  EXPECT_EQ(back.time_s, r.checkpoint->time_s);
 }
 
 // An impact (new or resumed by `run`) interrupted after `samples` more samples, as SIGINT does it.
@@ -173,8 +173,9 @@ void expect_same_impact(const ImpactResult& a, const ImpactResult& b) {
   EXPECT_EQ(a.impact_x_m, b.impact_x_m);
   EXPECT_EQ(a.time_cap_s, b.time_cap_s);
   EXPECT_EQ(trace_csv(a), trace_csv(b));   // the written text too (signs of zeros included)
-  EXPECT_EQ(a.checkpoint.beads.z, b.checkpoint.beads.z);
-  EXPECT_EQ(a.checkpoint.beads.wx, b.checkpoint.beads.wx);
+  ASSERT_TRUE(a.checkpoint && b.checkpoint);
+  EXPECT_EQ(a.checkpoint->bed.beads.z, b.checkpoint->bed.beads.z);
+  EXPECT_EQ(a.checkpoint->bed.beads.wx, b.checkpoint->bed.beads.wx);
 }
 
 TEST(Resume, AnImpactInterruptedTwiceEndsBitwiseAsTheUninterruptedOne) {
@@ -192,31 +193,39 @@ TEST(Resume, AnImpactInterruptedTwiceEndsBitwiseAsTheUninterruptedOne) {
     ASSERT_EQ(first.status, ImpactStatus::interrupted);
     ASSERT_EQ(first.trace.size(), 21u);   // t = 0 and 20 samples
     // Through the file text, as the command does it.
-    const Bed cp1 = parse_bed(serialize_bed(first.checkpoint));
-    ASSERT_TRUE(cp1.contacts && cp1.impact);
-    EXPECT_FALSE(cp1.contacts->bead_bead.empty());
-    EXPECT_FALSE(cp1.contacts->projectile_bead.empty());   // the sphere is in the bed
+    const ImpactCheckpoint cp1 = parse_checkpoint(serialize_checkpoint(*first.checkpoint));
+    EXPECT_FALSE(cp1.contacts.bead_bead.empty());
+    EXPECT_FALSE(cp1.contacts.projectile_bead.empty());   // the sphere is in the bed
     const ImpactResult second = interrupted_after(20, o, [&](const ImpactOptions& q) { return resume_impact(cp1, q); });
     ASSERT_EQ(second.status, ImpactStatus::interrupted);
     EXPECT_EQ(second.trace.size(), 41u);   // the whole trace so far, from t = 0
     // The last segment at the other thread count: the bits do not depend on it.
     ImpactOptions other = o;
     other.threads = 3 - threads;
-    const ImpactResult last = resume_impact(parse_bed(serialize_bed(second.checkpoint)), other);
+    const ImpactResult last = resume_impact(parse_checkpoint(serialize_checkpoint(*second.checkpoint)), other);
     expect_same_impact(last, full);
     // A finished impact's checkpoint resumes to its own result, without a step.
-    expect_same_impact(resume_impact(parse_bed(serialize_bed(full.checkpoint)), o), full);
+    expect_same_impact(resume_impact(parse_checkpoint(serialize_checkpoint(*full.checkpoint)), o), full);
   }
 }
 
 TEST(Resume, WhatCannotBeResumedIsRefused) {
-  EXPECT_THROW(resume_impact(tiny_bed(), {}), std::invalid_argument);   // a prepared bed
+  // A prepared bed is not a checkpoint: its file says so, and why.
+  try {
+    parse_checkpoint(serialize_bed(tiny_bed()));
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a resumable checkpoint: a prepared bed"), std::string::npos) << e.what();
+  }
   ImpactOptions o;
   o.velocity_mps = 0.6;
   ImpactResult r = interrupted_after(3, o, [](const ImpactOptions& q) { return run_impact(tiny_bed(), q); });
-  Bed edited = r.checkpoint;
-  ASSERT_TRUE(edited.impact.has_value());
-  edited.impact->time_step_s *= 2.0;   // another step is another physics
+  ASSERT_TRUE(r.checkpoint.has_value());
+  ImpactCheckpoint edited = *r.checkpoint;
+  edited.impact.time_step_s *= 2.0;   // another step is another physics
+  EXPECT_THROW(resume_impact(edited, {}), std::invalid_argument);
+  edited = *r.checkpoint;
+  edited.impact.trace.clear();
   EXPECT_THROW(resume_impact(edited, {}), std::invalid_argument);
 }
 
@@ -232,13 +241,15 @@ TEST(Checkpoint, CarriesVelocitiesSpringsForcesAndTraceAndRoundTripsBitwise) {
   ImpactOptions o;
   o.velocity_mps = 0.6;
   const ImpactResult r = interrupted_after(30, o, [](const ImpactOptions& q) { return run_impact(tiny_bed(), q); });
-  const std::string text = serialize_bed(r.checkpoint);
+  ASSERT_TRUE(r.checkpoint.has_value());
+  const std::string text = serialize_checkpoint(*r.checkpoint);
   EXPECT_EQ(text.rfind("# regolith dem bed v4\n", 0), 0u);
-  const Bed back = parse_bed(text);
+  EXPECT_EQ(bed_file_version(text), 4);
+  const ImpactCheckpoint back = parse_checkpoint(text);
   // Every number is written in shortest round-trip form: writing the parsed file again gives the
   // same text, so every bit came back.
-  EXPECT_EQ(serialize_bed(back), text);
-  const ContactState &c = *r.checkpoint.contacts, &d = *back.contacts;
+  EXPECT_EQ(serialize_checkpoint(back), text);
+  const ContactState &c = r.checkpoint->contacts, &d = back.contacts;
   EXPECT_EQ(d.steps, c.steps);
   ASSERT_EQ(d.bead_bead.size(), c.bead_bead.size());
   ASSERT_FALSE(c.bead_bead.empty());
@@ -250,31 +261,41 @@ TEST(Checkpoint, CarriesVelocitiesSpringsForcesAndTraceAndRoundTripsBitwise) {
   EXPECT_EQ(d.projectile_bead.size(), c.projectile_bead.size());
   EXPECT_EQ(d.force[7].z, c.force[7].z);
   EXPECT_EQ(d.projectile_force.z, c.projectile_force.z);
-  EXPECT_EQ(back.impact->trace.size(), 31u);
-  EXPECT_EQ(back.impact->trace.back().a, r.trace.back().a);
-  EXPECT_EQ(back.impact->v_peak_mps, r.checkpoint.impact->v_peak_mps);
-  EXPECT_EQ(back.impact->release_z_m, r.checkpoint.impact->release_z_m);
-  EXPECT_EQ(back.impact->status, ImpactStatus::interrupted);
+  EXPECT_EQ(back.impact.trace.size(), 31u);
+  EXPECT_EQ(back.impact.trace.back().a, r.trace.back().a);
+  EXPECT_EQ(back.impact.v_peak_mps, r.checkpoint->impact.v_peak_mps);
+  EXPECT_EQ(back.impact.release_z_m, r.checkpoint->impact.release_z_m);
+  EXPECT_EQ(back.impact.status, ImpactStatus::interrupted);
   // A checkpoint keeps the bead velocities (a prepared bed has them zeroed).
   double v2 = 0.0;
-  for (std::size_t i = 0; i < back.beads.size(); ++i) v2 = std::max(v2, back.beads.vz[i] * back.beads.vz[i]);
+  for (std::size_t i = 0; i < back.bed.beads.size(); ++i)
+    v2 = std::max(v2, back.bed.beads.vz[i] * back.bed.beads.vz[i]);
   EXPECT_GT(v2, 0.0);
-  EXPECT_EQ(back.beads.vz, r.checkpoint.beads.vz);
+  EXPECT_EQ(back.bed.beads.vz, r.checkpoint->bed.beads.vz);
   // A prepared bed is written as before (version 3: 1 with the corrected checksum), no resume sections.
   const std::string bed_text = serialize_bed(tiny_bed());
   EXPECT_EQ(bed_text.rfind("# regolith dem bed v3\n", 0), 0u);
   EXPECT_EQ(bed_text.find("springs_"), std::string::npos);
-  EXPECT_FALSE(parse_bed(bed_text).contacts.has_value());
+  EXPECT_EQ(bed_file_version(bed_text), 3);
+  EXPECT_EQ(parse_bed(bed_text).beads.z, tiny_bed().beads.z);
+  // And the checkpoint is not a prepared bed: parse_bed says what it is.
+  try {
+    parse_bed(text);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("is an impact checkpoint, not a prepared bed"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Checkpoint, DamagedIncompleteOrNewerIsRejectedWithTheReason) {
   ImpactOptions o;
   o.velocity_mps = 0.6;
   const ImpactResult r = interrupted_after(5, o, [](const ImpactOptions& q) { return run_impact(tiny_bed(), q); });
-  const std::string text = serialize_bed(r.checkpoint);
+  ASSERT_TRUE(r.checkpoint.has_value());
+  const std::string text = serialize_checkpoint(*r.checkpoint);
   auto reason = [](const std::string& t) {
     try {
-      parse_bed(t);
+      parse_checkpoint(t);
     } catch (const std::runtime_error& e) {
       return std::string(e.what());
     }

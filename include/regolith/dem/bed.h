@@ -90,12 +90,12 @@ struct ImpactProgress {
   std::vector<TraceRow> trace;      // every sample from t = 0
 };
 
+// A prepared bed: the scene, the gravity it was relaxed to and the beads at rest.
 struct Bed {
-  // Version 1: a prepared bed (and, before version 2, an impact checkpoint with the projectile
-  // only). Version 2: an impact checkpoint that can be resumed (contact springs, forces and the
-  // impact's progress added). Versions 3 and 4 are 1 and 2 with the checksum's FNV-1a offset
-  // basis corrected (bed_checksum). serialize_bed writes version 3 whenever there is nothing to
-  // resume, else 4; parse_bed reads all four.
+  // Version 1: a prepared bed (before version 2, an impact checkpoint with the projectile only,
+  // which still reads as the bed it holds). Version 2: an impact checkpoint that can be resumed
+  // (ImpactCheckpoint). Versions 3 and 4 are 1 and 2 with the checksum's FNV-1a offset basis
+  // corrected (bed_checksum). serialize_bed writes version 3, serialize_checkpoint version 4.
   static constexpr int kBedVersion = 3;
   static constexpr int kCheckpointVersion = 4;
   Scene scene;
@@ -108,16 +108,21 @@ struct Bed {
   bool settled = true;             // every stage met the kinetic threshold within its time cap
   bool interrupted = false;
   std::string method;              // how it was made
-  // A checkpoint of an impact carries the projectile too.
-  std::optional<Body> projectile;
-  double time_s = 0.0;             // simulated time of the checkpoint
-  // A resumable checkpoint (version 2) carries both, with the projectile.
-  std::optional<ContactState> contacts;
-  std::optional<ImpactProgress> impact;
 };
 
-// The simulation state a resumable checkpoint holds (beads, projectile, clock, contacts).
-SimulationState checkpoint_state(const Bed& checkpoint);
+// An impact's resumable state, beside the bed it runs on: the bed (its scene, gravity and
+// measures, with the beads as they stand at the checkpoint, velocities kept), the projectile, the
+// simulated clock, the contact springs and forces, and the impact's own progress and trace.
+struct ImpactCheckpoint {
+  Bed bed;
+  Body projectile;
+  double time_s = 0.0;             // simulated time of the checkpoint
+  ContactState contacts;
+  ImpactProgress impact;
+};
+
+// The simulation state a checkpoint holds (beads, projectile, clock, contacts).
+SimulationState checkpoint_state(const ImpactCheckpoint& checkpoint);
 
 Bed prepare_bed(const Scene& s, const PrepareOptions& opt);
 
@@ -130,8 +135,16 @@ Bed prepare_bed(const Scene& s, const PrepareOptions& opt);
 // inside the container and slower than 1e3 m/s; no two beads overlapping by more than a fifth of
 // a radius; exactly `beads = N` rows), throws std::runtime_error naming what is wrong (version,
 // checksum, a key, a row, a section) and never returns a partial bed.
+//
+// parse_bed reads a prepared bed (versions 1 and 3) and names a checkpoint file (2 and 4) as one;
+// parse_checkpoint reads a checkpoint and says why a bed file is not one (a prepared bed, or a
+// version 1 checkpoint without contact springs). bed_file_version gives the version line's number
+// (0 when the text is not a bed file), so that a client can pick the reader.
 std::string serialize_bed(const Bed& b);
+std::string serialize_checkpoint(const ImpactCheckpoint& c);
 Bed parse_bed(const std::string& text);
+ImpactCheckpoint parse_checkpoint(const std::string& text);
+int bed_file_version(std::string_view text);
 
 std::uint64_t fnv1a64(std::string_view s);   // FNV-1a 64, offset basis 14695981039346656037
 // The checksum of a bed file's body for its version: FNV-1a 64 from version 3 on; versions 1 and

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,9 +54,10 @@ struct ImpactResult {
   std::size_t particles = 0;          // beads + projectile
   std::int64_t steps = 0;
   double wall_s = 0.0, particle_steps_per_s = 0.0;
-  // The state at the end: beads (velocities kept), projectile, clock, contact springs, forces and
-  // the impact's progress; serialize_bed writes it as a version 2 bed file.
-  Bed checkpoint;
+  // The embedded engine's state at the end (beads with their velocities, projectile, clock,
+  // contact springs, forces and the impact's progress), which serialize_checkpoint writes and
+  // resume_impact continues; none from LIGGGHTS (its run cannot be resumed by this engine).
+  std::optional<ImpactCheckpoint> checkpoint;
 };
 
 // The impact's set-up: the impact point drawn (seeded) within two bead diameters of the axis, the
@@ -73,14 +75,14 @@ ImpactSetup impact_setup(const Bed& bed, const ImpactOptions& opt);
 
 ImpactResult run_impact(const Bed& bed, const ImpactOptions& opt);
 
-// Continues an impact from its checkpoint (ImpactResult::checkpoint, or a version 2 bed file read
-// back): result, trace (every row from t = 0) and checkpoint are bitwise those of the run that was
+// Continues an impact from its checkpoint (ImpactResult::checkpoint, or a checkpoint file read
+// back by parse_checkpoint): result, trace (every row from t = 0) and checkpoint are bitwise those of the run that was
 // never interrupted. Velocity, seed, sample rate, v* and time cap are the checkpoint's; of `opt`
 // only threads, parallel_min_beads, progress and interrupt are used (the thread count does not
 // change the bits). wall_s sums the segments. A checkpoint of a finished impact gives that result
-// without stepping. Throws std::invalid_argument on a checkpoint that carries nothing to resume
-// (a prepared bed, a version 1 checkpoint) or an inconsistent one.
-ImpactResult resume_impact(const Bed& checkpoint, const ImpactOptions& opt);
+// without stepping. Throws std::invalid_argument on an inconsistent checkpoint (a time step that
+// is not the scene's for its speed, no trace rows).
+ImpactResult resume_impact(const ImpactCheckpoint& checkpoint, const ImpactOptions& opt);
 
 // The trace v1 text (docs/cli.md): "# regolith trace v1", metadata lines, "t,z,v,a", rows.
 std::string trace_csv(const ImpactResult& r);
