@@ -213,16 +213,12 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
     // Gravity, diameter and mass: from the trace v1 metadata or the flags, never both disagreeing.
     auto pick = [&](const std::string& flag, const std::optional<double>& meta, const std::string& unit,
                     bool required) -> std::optional<double> {
-      if (has(flag)) {
-        const double x = positive(flag, unit);
-        if (meta && std::abs(x - *meta) > 1e-12 * std::abs(*meta))
-          throw InputError("--" + flag + " = " + vm[flag].as<std::string>() + " disagrees with the trace's " +
-                           flag + " = " + exact_number(*meta) + " " + unit + " (leave the flag out)");
-        return x;
+      try {
+        return telemetry::given_or_stated("--" + flag, has(flag) ? std::optional<double>(v[flag]) : std::nullopt,
+                                          meta, unit, required);
+      } catch (const telemetry::TraceError& e) {
+        throw InputError(e.what());
       }
-      if (meta) return meta;
-      if (required) throw InputError("--" + flag + " is required (" + unit + "): the trace does not give it");
-      return std::nullopt;
     };
     const double g = *pick("gravity", tr.gravity_mps2, "m/s^2", true);
     const double D = *pick("diameter", tr.diameter_m, "m", true);

@@ -443,6 +443,30 @@ Trace trace_from_samples(const std::vector<double>& t, const std::vector<std::ve
 // A time column in ms read as s leaves about a thousandth of the samples per scaled time
 // sqrt(D/g) a trace can have; an acceleration column in g read as m/s^2 puts the free fall or the
 // rest a factor 9.81 off the levels the gravity sets, which the g reading would meet.
+std::optional<double> given_or_stated(const std::string& field, std::optional<double> given,
+                                      std::optional<double> stated, const std::string& unit, bool required) {
+  if (given) {
+    if (auto e = model::check_positive_finite(field, *given, unit)) throw TraceError(*e);
+    if (stated && std::abs(*given - *stated) > 1e-12 * std::abs(*stated)) {
+      // The metadata key: the field without its dashes or '='.
+      std::string key = field;
+      key.erase(0, key.find_first_not_of('-'));
+      if (!key.empty() && key.back() == '=') key.pop_back();
+      auto shortest = [](double x) {   // the shortest text that reads back as x
+        char buf[32];
+        return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
+      };
+      throw TraceError(field + (field.back() == '=' ? "" : " = ") + shortest(*given) + " disagrees with the trace's " +
+                       key + " = " + shortest(*stated) + " " + unit +
+                       " (leave it out: the trace v1 file states it)");
+    }
+    return given;
+  }
+  if (stated) return stated;
+  if (required) throw TraceError(field + " is required (" + unit + "): the trace does not give it");
+  return std::nullopt;
+}
+
 void check_unit_slips(const Trace& tr, const ReadOptions& ro, double g, double D) {
   if (tr.own_format || tr.t_s.size() < 16) return;
   const double tau = std::sqrt(D / g);

@@ -76,6 +76,15 @@ TEST(TelemetryCommand, ReadsPredictTrajectoryWithNoFlags) {
   const Outcome r1 = telemetry({path, "--format", "json"});
   ASSERT_EQ(r1.rc, 0) << r1.err;
   EXPECT_TRUE(nlohmann::json::parse(r1.out)["flags"].empty()) << r1.out;
+  // The file states gravity, diameter and mass: flags that agree change nothing, one that
+  // disagrees is refused, naming both values.
+  const Outcome same = telemetry({path, "--gravity", "9.81", "--diameter", "0.1", "--mass", "1", "--format", "json"});
+  ASSERT_EQ(same.rc, 0) << same.err;
+  EXPECT_EQ(same.out, r1.out);
+  const Outcome other = telemetry({path, "--gravity", "9.8"});
+  EXPECT_EQ(other.rc, 2);
+  EXPECT_NE(other.err.find("--gravity = 9.8 disagrees with the trace's gravity = 9.81 m/s^2"), std::string::npos)
+      << other.err;
   std::remove(path.c_str());
 }
 

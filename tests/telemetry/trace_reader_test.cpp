@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 #include "regolith/telemetry/butterworth.h"
@@ -297,6 +298,28 @@ TEST(TraceFromSamples, BadSamplesAreNamedByElement) {
   ReadOptions no_signal = foreign();
   no_signal.signal.reset();
   EXPECT_NE(error(t20, {a20}, no_signal).find("--signal is required"), std::string::npos);
+}
+
+TEST(GivenOrStated, TakesEitherAloneAndRefusesADisagreement) {
+  EXPECT_EQ(given_or_stated("--gravity", 9.81, std::nullopt, "m/s^2", true), 9.81);
+  EXPECT_EQ(given_or_stated("--gravity", std::nullopt, 0.1, "m/s^2", true), 0.1);
+  EXPECT_EQ(given_or_stated("--gravity", 0.1 * (1 + 1e-13), 0.1, "m/s^2", true), 0.1 * (1 + 1e-13));   // agrees
+  EXPECT_FALSE(given_or_stated("--mass", std::nullopt, std::nullopt, "kg", false));
+  auto message = [](const std::string& field, std::optional<double> given, std::optional<double> stated) {
+    try {
+      given_or_stated(field, given, stated, "m", true);
+    } catch (const TraceError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message("--diameter", 0.1, 0.04),
+            "--diameter = 0.1 disagrees with the trace's diameter = 0.04 m (leave it out: the trace v1 file states it)");
+  EXPECT_EQ(message("diameter=", 0.1, 0.04),
+            "diameter=0.1 disagrees with the trace's diameter = 0.04 m (leave it out: the trace v1 file states it)");
+  EXPECT_EQ(message("--diameter", std::nullopt, std::nullopt), "--diameter is required (m): the trace does not give it");
+  EXPECT_NE(message("--diameter", -1.0, std::nullopt).find("--diameter = -1 is out of range"), std::string::npos);
+  EXPECT_NE(message("--diameter", std::numeric_limits<double>::infinity(), 0.1).find("out of range"), std::string::npos);
 }
 
 }  // namespace

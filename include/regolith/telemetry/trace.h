@@ -72,6 +72,14 @@ Trace read_trace_file(const std::string& path, const ReadOptions& opt);
 // likely unit. Nothing to check for a trace v1 file (it states its units).
 void check_unit_slips(const Trace& tr, const ReadOptions& opt, double g, double D);
 
+// Gravity, diameter or mass for a trace: `given` by the caller (a flag, a keyword) or `stated` by
+// a trace v1 file's metadata. Either alone is taken; given both, they must agree to 1e-12
+// relative (the file states its numbers exactly). Throws TraceError naming `field` (as the
+// caller spells it: "--gravity", "gravity=") for a given value that is not > 0 and finite, one
+// that disagrees with the file's, or neither when `required`; else nothing when neither.
+std::optional<double> given_or_stated(const std::string& field, std::optional<double> given,
+                                      std::optional<double> stated, const std::string& unit, bool required);
+
 // A trace from samples already in memory (a notebook's arrays): time `t` in the time unit and
 // one acceleration column, or the three axes x, y, z, in the acceleration unit, read with a
 // foreign CSV's options (opt.columns unused; opt.axis picks among three axes) and the same
