@@ -95,17 +95,17 @@ target_include_directories(regolith_cases PUBLIC include)
 target_link_libraries(regolith_cases PUBLIC regolith_model regolith_util PRIVATE toml11::toml11)
 
 # The embedded DEM (docs/dem.md): uses the model only to size its scenes.
-find_package(OpenMP REQUIRED)
 add_library(regolith_dem
   src/dem/contact.cpp
   src/dem/simulation.cpp
+  src/dem/worker_pool.cpp
   src/dem/scene.cpp
   src/dem/bed.cpp
   src/dem/impact.cpp
   src/dem/liggghts_deck.cpp
   src/dem/liggghts_run.cpp)
 target_include_directories(regolith_dem PUBLIC include)
-target_link_libraries(regolith_dem PUBLIC regolith_model regolith_util PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(regolith_dem PUBLIC regolith_model regolith_util PRIVATE Threads::Threads)
 # The contact kernel takes five square roots a contact: without errno the compiler emits the
 # hardware instruction alone, not a call guarded by a branch (results are unchanged: sqrt of a
 # negative number never occurs, and would give NaN either way).

@@ -6,8 +6,8 @@
 #
 # Shared libraries with a SONAME, not static archives: the executable, the Python module and a
 # user's program then share one copy of each layer, and a consumer links only what the public
-# headers need (Boost headers). Ceres, NLopt, Eigen, toml11 and OpenMP stay private to the layer
-# that uses them: with static archives the package would have to find_dependency every one of
+# headers need (Boost headers). Ceres, NLopt, Eigen, toml11 and the threads library stay private
+# to the layer that uses them: with static archives the package would have to find_dependency every one of
 # them and a C++ user would need their development packages installed to link. The Python module
 # needs position-independent code whichever way. The cost of PIC is semantic interposition (a
 # call to an exported function may not be inlined or bound directly); -fno-semantic-interposition

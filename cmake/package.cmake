@@ -2,7 +2,7 @@
 # the executable, the layer libraries, headers, the CMake package, the mission cases and
 # constants (/usr/share/regolith) and the Python module (/usr/lib/python3/dist-packages). Its
 # dependencies are Debian's runtime packages, computed by dpkg-shlibdeps from what the binaries
-# link (libceres3, libnlopt0, libboost-program-options1.74.0, libgomp1, ...), and the Python
+# link (libceres3, libnlopt0, libboost-program-options1.74.0, ...), and the Python
 # module's, which no binary links: python3 of the version it was built for, and NumPy.
 set(CPACK_PACKAGE_NAME regolith)
 set(CPACK_PACKAGE_VENDOR regolith)

@@ -58,7 +58,10 @@ regolith_test(dem_tests regolith_dem
   dem/simulation_test.cpp
   dem/bed_test.cpp
   dem/impact_test.cpp
-  dem/liggghts_test.cpp)
+  dem/liggghts_test.cpp
+  dem/worker_pool_test.cpp)
+# The pool's private header (src/dem/worker_pool.h).
+target_include_directories(dem_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # dem's command, and dem impact and sweep measured through the telemetry layer
 # (src/cli/dem_telemetry.cpp).
 regolith_test(dem_cli_tests regolith_cli

@@ -6,7 +6,7 @@
 # The scene: the small scene's 4 cm sphere in a 14 cm container with 7 cm of beads (1,232 beads),
 # beds prepared by the embedded DEM (seed 5); throughput of both engines at 1 and 2 threads/ranks
 # measured in the same run, one after the other. On a shared machine a spinning waiter starves
-# the other worker: OpenMP threads wait passively and Open MPI ranks yield when idle.
+# the other worker: Open MPI ranks yield when idle (the embedded engine's threads do by default).
 #
 #   tools/liggghts-compare.sh [WORK_DIR]   (default /tmp/regolith-liggghts)
 #
@@ -23,7 +23,6 @@ for t in liggghts mpirun gnuplot python3; do
 done
 scene=(--scene small --container-diameter 0.14 --bed-depth 0.07 --seed 5 --quiet)
 csv="$fig/dem-liggghts.csv"
-export OMP_WAIT_POLICY=passive
 echo "rolling_friction,engine,workers,z_stop_m,t_stop_s,particles,steps,wall_s,particle_steps_per_s" > "$csv"
 field() { python3 -c "import json,sys; j=json.load(open('$1')); print(','.join(str(j[k]) for k in '$2'.split()))"; }
 for mu in 0 0.1; do

@@ -378,7 +378,7 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       ("gravity", po::value<std::string>(), "target gravity g [m/s^2]")
       ("out", po::value<std::string>(), "bed file to write")
       ("seed", po::value<std::string>()->default_value("1"), "insertion seed")
-      ("threads", po::value<std::string>()->default_value("0"), "OpenMP threads (0: all cores)")
+      ("threads", po::value<std::string>()->default_value("0"), "worker threads (0: every core this process may use)")
       ("kinetic-threshold", po::value<std::string>()->default_value("1e-4"),
        "settling at 1 g ends when the mean bead kinetic energy < this x m_bead g d_bead")
       ("max-stage-time", po::value<std::string>()->default_value("5"),
@@ -598,7 +598,7 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
       ("froude", po::value<std::string>(), "instead: Froude number v_c / sqrt(g D)")
       ("trace", po::value<std::string>(), "write the trace t,z,v,a (trace v1) to FILE.csv")
       ("seed", po::value<std::string>()->default_value("1"), "impact-point seed (within 2 bead diameters)")
-      ("threads", po::value<std::string>()->default_value("0"), "OpenMP threads (0: all cores)")
+      ("threads", po::value<std::string>()->default_value("0"), "worker threads (0: every core this process may use)")
       ("time-cap", po::value<std::string>(), "simulated time cap [s] (default max(10 sqrt(D/g), 3x predicted))")
       ("checkpoint", po::value<std::string>(), "write the final state (a resumable bed file v4) here")
       ("resume", po::value<std::string>(), "continue the impact of this checkpoint (instead of --bed ...)")
@@ -736,7 +736,7 @@ int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
       ("out", po::value<std::string>(), "CSV file to write (default: stdout)")
       ("bed-dir", po::value<std::string>(), "keep each gravity's bed file in this folder")
       ("seed", po::value<std::string>()->default_value("1"), "bed seed; impact i uses seed + i")
-      ("threads", po::value<std::string>()->default_value("0"), "OpenMP threads (0: all cores)")
+      ("threads", po::value<std::string>()->default_value("0"), "worker threads (0: every core this process may use)")
       ("max-stage-time", po::value<std::string>()->default_value("5"),
        "simulated time cap of each bed's settling or relaxation stage [s] (as in dem prepare)")
       ("quiet", "no progress bar");

@@ -3,18 +3,29 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+#include <sched.h>
+
+#include "worker_pool.h"
 
 namespace regolith::dem {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The cores this process may run on (its affinity mask: a batch scheduler's share, not the
+// machine's count).
+int available_cores() {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
 
 // One sphere-sphere contact (bead-bead, or projectile-bead with the projectile as i): the force on
 // i and the torques on i and j. d = x_i - x_j, dist = |d| < r_i + r_j. Lever arms go to the contact
@@ -34,7 +45,6 @@ inline SphereContact sphere_contact(const PairCoefficients& pc, Vec3 d, double d
   const Vec3 roll = rolling_torque(pc, r_eff, cf.elastic, wi - wj, nrm);
   return {cf.force, (-cri) * c + roll, (-crj) * c - roll};
 }
-
 
 }  // namespace
 
@@ -59,6 +69,16 @@ Simulation::Simulation(const ContactParameters& params, const Container& contain
   load_state(state);
 }
 
+Simulation::Pool::Pool(int threads) : p(std::make_unique<WorkerPool>(threads)) {}
+Simulation::Pool::Pool(const Pool& o) : p(o.p ? std::make_unique<WorkerPool>(o.p->threads()) : nullptr) {}
+Simulation::Pool::Pool(Pool&&) noexcept = default;
+Simulation::Pool& Simulation::Pool::operator=(const Pool& o) {
+  if (this != &o) p = o.p ? std::make_unique<WorkerPool>(o.p->threads()) : nullptr;
+  return *this;
+}
+Simulation::Pool& Simulation::Pool::operator=(Pool&&) noexcept = default;
+Simulation::Pool::~Pool() = default;
+
 void Simulation::init(const ContactParameters& params) {
   if (auto e = params.check(); !e.empty()) throw std::invalid_argument(e);
   bb_ = pair_coefficients(params.bead, params.bead, params.bead_bead);
@@ -66,13 +86,8 @@ void Simulation::init(const ContactParameters& params) {
   bp_ = pair_coefficients(params.bead, params.projectile, params.bead_projectile);
   pw_ = pair_coefficients(params.projectile, params.wall, params.bead_wall);
   bead_density_ = params.bead.density_kgpm3;
-  if (opt_.threads <= 0) {
-#ifdef _OPENMP
-    opt_.threads = omp_get_max_threads();
-#else
-    opt_.threads = 1;
-#endif
-  }
+  if (opt_.threads <= 0) opt_.threads = available_cores();
+  pool_ = Pool(opt_.threads);
 }
 
 void Simulation::set_projectile(std::optional<Body> p) {
@@ -258,32 +273,33 @@ void Simulation::rebuild_bead_lists() {
           }
         }
   };
-  const int nt = opt_.threads;
   const std::size_t par_min = opt_.parallel_min_beads;
-#pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = 0;
-    scan(i, [&](std::uint32_t) { ++k; });
-    count[i + 1] = k;
-  }
+  pool_->run(n, n > par_min, [&](std::size_t lo, std::size_t hi, int) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      std::uint32_t k = 0;
+      scan(i, [&](std::uint32_t) { ++k; });
+      count[i + 1] = k;
+    }
+  });
   std::vector<std::uint32_t> start(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) start[i + 1] = start[i] + count[i + 1];
   std::vector<std::uint32_t> nbr(start[n]);
   std::vector<ContactHistory> hist(start[n]);
   const bool have_old = start_.size() == n + 1;
-#pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = start[i];
-    scan(i, [&](std::uint32_t j) { nbr[k++] = j; });
-    std::sort(nbr.begin() + start[i], nbr.begin() + start[i + 1]);
-    if (!have_old) continue;
-    // Carry each surviving contact's spring over (both rows sorted by j: a merge).
-    std::uint32_t o = start_[i];
-    for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
-      while (o < start_[i + 1] && nbr_[o] < nbr[q]) ++o;
-      if (o < start_[i + 1] && nbr_[o] == nbr[q]) hist[q] = hist_[o];
+  pool_->run(n, n > par_min, [&](std::size_t lo, std::size_t hi, int) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      std::uint32_t k = start[i];
+      scan(i, [&](std::uint32_t j) { nbr[k++] = j; });
+      std::sort(nbr.begin() + start[i], nbr.begin() + start[i + 1]);
+      if (!have_old) continue;
+      // Carry each surviving contact's spring over (both rows sorted by j: a merge).
+      std::uint32_t o = start_[i];
+      for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
+        while (o < start_[i + 1] && nbr_[o] < nbr[q]) ++o;
+        if (o < start_[i + 1] && nbr_[o] == nbr[q]) hist[q] = hist_[o];
+      }
     }
-  }
+  });
   start_ = std::move(start);
   nbr_ = std::move(nbr);
   hist_ = std::move(hist);
@@ -292,13 +308,14 @@ void Simulation::rebuild_bead_lists() {
   // Effective radius and mass of each listed pair, once a build: two divisions fewer a contact
   // and step in a kernel bound by its divider (square roots and divisions share one unit).
   pair_r_eff_.resize(np), pair_m_eff_.resize(np);
-#pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
-      const std::uint32_t j = nbr_[k];
-      pair_r_eff_[k] = b_.r[i] * b_.r[j] / (b_.r[i] + b_.r[j]);
-      pair_m_eff_[k] = m_[i] * m_[j] / (m_[i] + m_[j]);
-    }
+  pool_->run(n, n > par_min, [&](std::size_t lo, std::size_t hi, int) {
+    for (std::size_t i = lo; i < hi; ++i)
+      for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
+        const std::uint32_t j = nbr_[k];
+        pair_r_eff_[k] = b_.r[i] * b_.r[j] / (b_.r[i] + b_.r[j]);
+        pair_m_eff_[k] = m_[i] * m_[j] / (m_[i] + m_[j]);
+      }
+  });
 
   // Reverse incidence, in ascending pair order.
   rstart_.assign(n + 1, 0);
@@ -363,18 +380,22 @@ void Simulation::compute_forces() {
   const std::size_t n = b_.size();
   const double dt = opt_.time_step_s;
   const double skin = opt_.skin_m;
-  const int nt = opt_.threads;
   const std::size_t par_min = opt_.parallel_min_beads;
   if (!built_ || n != synced_size_) {
     rebuild_bead_lists();
   } else {
     double d2max = drift2_max_;   // from the drift loop of step(), when it ran
     if (d2max < 0.0) {
-#pragma omp parallel for schedule(static) num_threads(nt) reduction(max : d2max) if (n > par_min)
-      for (std::size_t i = 0; i < n; ++i) {
-        const double dx = b_.x[i] - x0_[i], dy = b_.y[i] - y0_[i], dz = b_.z[i] - z0_[i];
-        d2max = std::max(d2max, dx * dx + dy * dy + dz * dz);
-      }
+      std::vector<double> d2max_part(static_cast<std::size_t>(pool_->chunks()), -kInf);
+      pool_->run(n, n > par_min, [&](std::size_t lo, std::size_t hi, int chunk) {
+        double most = -kInf;
+        for (std::size_t i = lo; i < hi; ++i) {
+          const double dx = b_.x[i] - x0_[i], dy = b_.y[i] - y0_[i], dz = b_.z[i] - z0_[i];
+          most = std::max(most, dx * dx + dy * dy + dz * dz);
+        }
+        d2max_part[static_cast<std::size_t>(chunk)] = most;
+      });
+      for (double part : d2max_part) d2max = std::max(d2max, part);
     }
     if (4.0 * d2max > skin * skin) {
       rebuild_bead_lists();
@@ -384,90 +405,93 @@ void Simulation::compute_forces() {
   }
 
   // Bead-bead pairs.
-#pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 xi{b_.x[i], b_.y[i], b_.z[i]}, vi{b_.vx[i], b_.vy[i], b_.vz[i]},
-        wi{b_.wx[i], b_.wy[i], b_.wz[i]};
-    const double ri = b_.r[i];
-    for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
-      const std::uint32_t j = nbr_[k];
-      const Vec3 d = xi - Vec3{b_.x[j], b_.y[j], b_.z[j]};
-      const double rs = ri + b_.r[j];
-      const double d2 = dot(d, d);
-      if (d2 >= rs * rs) {
-        hist_[k] = {};
-        pair_f_[k] = {}, pair_ti_[k] = {}, pair_tj_[k] = {};
-        continue;
+  pool_->run(n, n > par_min, [&](std::size_t lo, std::size_t hi, int) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      const Vec3 xi{b_.x[i], b_.y[i], b_.z[i]}, vi{b_.vx[i], b_.vy[i], b_.vz[i]},
+          wi{b_.wx[i], b_.wy[i], b_.wz[i]};
+      const double ri = b_.r[i];
+      for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
+        const std::uint32_t j = nbr_[k];
+        const Vec3 d = xi - Vec3{b_.x[j], b_.y[j], b_.z[j]};
+        const double rs = ri + b_.r[j];
+        const double d2 = dot(d, d);
+        if (d2 >= rs * rs) {
+          hist_[k] = {};
+          pair_f_[k] = {}, pair_ti_[k] = {}, pair_tj_[k] = {};
+          continue;
+        }
+        const SphereContact sc = sphere_contact(bb_, d, std::sqrt(d2), ri, b_.r[j], pair_r_eff_[k], pair_m_eff_[k], vi,
+                                                Vec3{b_.vx[j], b_.vy[j], b_.vz[j]}, wi,
+                                                Vec3{b_.wx[j], b_.wy[j], b_.wz[j]}, hist_[k], dt);
+        pair_f_[k] = sc.force, pair_ti_[k] = sc.torque_i, pair_tj_[k] = sc.torque_j;
       }
-      const SphereContact sc = sphere_contact(bb_, d, std::sqrt(d2), ri, b_.r[j], pair_r_eff_[k], pair_m_eff_[k], vi,
-                                              Vec3{b_.vx[j], b_.vy[j], b_.vz[j]}, wi,
-                                              Vec3{b_.wx[j], b_.wy[j], b_.wz[j]}, hist_[k], dt);
-      pair_f_[k] = sc.force, pair_ti_[k] = sc.torque_i, pair_tj_[k] = sc.torque_j;
     }
-  }
+  });
 
   // Projectile-bead contacts (projectile is i, the bead j).
   const std::size_t npc = pnbr_.size();
   if (p_) {
     const Body& p = *p_;
-#pragma omp parallel for schedule(static) num_threads(nt) if (npc > par_min)
-    for (std::size_t q = 0; q < npc; ++q) {
-      const std::uint32_t j = pnbr_[q];
-      const Vec3 d = p.pos - Vec3{b_.x[j], b_.y[j], b_.z[j]};
-      const double rs = p.radius_m + b_.r[j];
-      const double d2 = dot(d, d);
-      if (d2 >= rs * rs) {
-        phist_[q] = {};
-        p_f_[q] = {}, p_tp_[q] = {}, p_tb_[q] = {};
-        continue;
+    pool_->run(npc, npc > par_min, [&](std::size_t lo, std::size_t hi, int) {
+      for (std::size_t q = lo; q < hi; ++q) {
+        const std::uint32_t j = pnbr_[q];
+        const Vec3 d = p.pos - Vec3{b_.x[j], b_.y[j], b_.z[j]};
+        const double rs = p.radius_m + b_.r[j];
+        const double d2 = dot(d, d);
+        if (d2 >= rs * rs) {
+          phist_[q] = {};
+          p_f_[q] = {}, p_tp_[q] = {}, p_tb_[q] = {};
+          continue;
+        }
+        const double rj = b_.r[j];
+        const SphereContact sc = sphere_contact(bp_, d, std::sqrt(d2), p.radius_m, rj, p.radius_m * rj / rs,
+                                                p.mass_kg * m_[j] / (p.mass_kg + m_[j]), p.vel,
+                                                Vec3{b_.vx[j], b_.vy[j], b_.vz[j]}, p.omega,
+                                                Vec3{b_.wx[j], b_.wy[j], b_.wz[j]}, phist_[q], dt);
+        p_f_[q] = sc.force, p_tp_[q] = sc.torque_i, p_tb_[q] = sc.torque_j;
       }
-      const double rj = b_.r[j];
-      const SphereContact sc = sphere_contact(bp_, d, std::sqrt(d2), p.radius_m, rj, p.radius_m * rj / rs,
-                                              p.mass_kg * m_[j] / (p.mass_kg + m_[j]), p.vel,
-                                              Vec3{b_.vx[j], b_.vy[j], b_.vz[j]}, p.omega,
-                                              Vec3{b_.wx[j], b_.wy[j], b_.wz[j]}, phist_[q], dt);
-      p_f_[q] = sc.force, p_tp_[q] = sc.torque_i, p_tb_[q] = sc.torque_j;
-    }
+    });
   }
 
   // Per-bead sums in a fixed order, with gravity and walls.
   const double g = opt_.gravity_mps2;
   const double rc = c_.radius_m;
   const bool floor = c_.floor;
-#pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double ri = b_.r[i];
-    Vec3 f{0.0, 0.0, -m_[i] * g}, t{};
-    for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
-      f = f + pair_f_[k];
-      t = t + pair_ti_[k];
+  pool_->run(n, n > par_min, [&](std::size_t lo, std::size_t hi, int) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      const double ri = b_.r[i];
+      Vec3 f{0.0, 0.0, -m_[i] * g}, t{};
+      for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
+        f = f + pair_f_[k];
+        t = t + pair_ti_[k];
+      }
+      for (std::uint32_t q = rstart_[i]; q < rstart_[i + 1]; ++q) {
+        const std::uint32_t k = rpair_[q];
+        f = f - pair_f_[k];
+        t = t + pair_tj_[k];
+      }
+      if (pslot_[i] >= 0) {
+        const std::size_t q = static_cast<std::size_t>(pslot_[i]);
+        f = f - p_f_[q];
+        t = t + p_tb_[q];
+      }
+      const Vec3 vi{b_.vx[i], b_.vy[i], b_.vz[i]}, wi{b_.wx[i], b_.wy[i], b_.wz[i]};
+      auto wall = [&](Vec3 nrm, double delta, ContactHistory& h) {
+        const double cri = ri - 0.5 * delta;
+        const Vec3 v_rel = vi - cross(cri * wi, nrm);
+        const ContactForce cf = hertz_mindlin_force(bw_, delta, ri, m_[i], nrm, v_rel, h, dt);
+        f = f + cf.force;
+        t = t + (-cri) * cross(nrm, cf.force - cf.normal * nrm) + rolling_torque(bw_, ri, cf.elastic, wi, nrm);
+      };
+      if (floor && b_.z[i] < ri) wall({0.0, 0.0, 1.0}, ri - b_.z[i], floor_hist_[i]);
+      else floor_hist_[i] = {};
+      const double rho = std::sqrt(b_.x[i] * b_.x[i] + b_.y[i] * b_.y[i]);
+      if (rho + ri > rc && rho > 0.0) wall({-b_.x[i] / rho, -b_.y[i] / rho, 0.0}, rho + ri - rc, wall_hist_[i]);
+      else wall_hist_[i] = {};
+      fx_[i] = f.x, fy_[i] = f.y, fz_[i] = f.z;
+      tx_[i] = t.x, ty_[i] = t.y, tz_[i] = t.z;
     }
-    for (std::uint32_t q = rstart_[i]; q < rstart_[i + 1]; ++q) {
-      const std::uint32_t k = rpair_[q];
-      f = f - pair_f_[k];
-      t = t + pair_tj_[k];
-    }
-    if (pslot_[i] >= 0) {
-      const std::size_t q = static_cast<std::size_t>(pslot_[i]);
-      f = f - p_f_[q];
-      t = t + p_tb_[q];
-    }
-    const Vec3 vi{b_.vx[i], b_.vy[i], b_.vz[i]}, wi{b_.wx[i], b_.wy[i], b_.wz[i]};
-    auto wall = [&](Vec3 nrm, double delta, ContactHistory& h) {
-      const double cri = ri - 0.5 * delta;
-      const Vec3 v_rel = vi - cross(cri * wi, nrm);
-      const ContactForce cf = hertz_mindlin_force(bw_, delta, ri, m_[i], nrm, v_rel, h, dt);
-      f = f + cf.force;
-      t = t + (-cri) * cross(nrm, cf.force - cf.normal * nrm) + rolling_torque(bw_, ri, cf.elastic, wi, nrm);
-    };
-    if (floor && b_.z[i] < ri) wall({0.0, 0.0, 1.0}, ri - b_.z[i], floor_hist_[i]);
-    else floor_hist_[i] = {};
-    const double rho = std::sqrt(b_.x[i] * b_.x[i] + b_.y[i] * b_.y[i]);
-    if (rho + ri > rc && rho > 0.0) wall({-b_.x[i] / rho, -b_.y[i] / rho, 0.0}, rho + ri - rc, wall_hist_[i]);
-    else wall_hist_[i] = {};
-    fx_[i] = f.x, fy_[i] = f.y, fz_[i] = f.z;
-    tx_[i] = t.x, ty_[i] = t.y, tz_[i] = t.z;
-  }
+  });
 
   if (p_) {
     Vec3 f{0.0, 0.0, -p_->mass_kg * g}, t{};
@@ -507,22 +531,26 @@ void Simulation::projectile_wall_forces(Vec3& f, Vec3& t) {
 void Simulation::step() {
   const std::size_t n = b_.size();
   const double dt = opt_.time_step_s, h = 0.5 * dt;
-  const int nt = opt_.threads;
   const std::size_t par_min = opt_.parallel_min_beads;
   // Half kick and drift in one pass, which also finds the largest move since the last list
   // build (one parallel region fewer a step: on two cores each costs a thread wake-up).
   double d2max = 0.0;
   const bool lists_valid = built_ && n == synced_size_;
-#pragma omp parallel for schedule(static) num_threads(nt) reduction(max : d2max) if (n > par_min)
-  for (std::size_t i = 0; i < n; ++i) {
-    b_.vx[i] += h * fx_[i] * inv_m_[i], b_.vy[i] += h * fy_[i] * inv_m_[i], b_.vz[i] += h * fz_[i] * inv_m_[i];
-    b_.wx[i] += h * tx_[i] * inv_i_[i], b_.wy[i] += h * ty_[i] * inv_i_[i], b_.wz[i] += h * tz_[i] * inv_i_[i];
-    b_.x[i] += dt * b_.vx[i], b_.y[i] += dt * b_.vy[i], b_.z[i] += dt * b_.vz[i];
-    if (lists_valid) {
-      const double dx = b_.x[i] - x0_[i], dy = b_.y[i] - y0_[i], dz = b_.z[i] - z0_[i];
-      d2max = std::max(d2max, dx * dx + dy * dy + dz * dz);
+  std::vector<double> d2max_part(static_cast<std::size_t>(pool_->chunks()), -kInf);
+  pool_->run(n, n > par_min, [&](std::size_t lo, std::size_t hi, int chunk) {
+    double most = -kInf;
+    for (std::size_t i = lo; i < hi; ++i) {
+      b_.vx[i] += h * fx_[i] * inv_m_[i], b_.vy[i] += h * fy_[i] * inv_m_[i], b_.vz[i] += h * fz_[i] * inv_m_[i];
+      b_.wx[i] += h * tx_[i] * inv_i_[i], b_.wy[i] += h * ty_[i] * inv_i_[i], b_.wz[i] += h * tz_[i] * inv_i_[i];
+      b_.x[i] += dt * b_.vx[i], b_.y[i] += dt * b_.vy[i], b_.z[i] += dt * b_.vz[i];
+      if (lists_valid) {
+        const double dx = b_.x[i] - x0_[i], dy = b_.y[i] - y0_[i], dz = b_.z[i] - z0_[i];
+        most = std::max(most, dx * dx + dy * dy + dz * dz);
+      }
     }
-  }
+    d2max_part[static_cast<std::size_t>(chunk)] = most;
+  });
+  for (double part : d2max_part) d2max = std::max(d2max, part);
   drift2_max_ = lists_valid ? d2max : -1.0;
   auto kick_projectile = [&]() {
     if (!p_) return;
@@ -534,11 +562,12 @@ void Simulation::step() {
   t_ += dt;
   compute_forces();
   drift2_max_ = -1.0;
-#pragma omp parallel for schedule(static) num_threads(nt) if (n > par_min)
-  for (std::size_t i = 0; i < n; ++i) {
-    b_.vx[i] += h * fx_[i] * inv_m_[i], b_.vy[i] += h * fy_[i] * inv_m_[i], b_.vz[i] += h * fz_[i] * inv_m_[i];
-    b_.wx[i] += h * tx_[i] * inv_i_[i], b_.wy[i] += h * ty_[i] * inv_i_[i], b_.wz[i] += h * tz_[i] * inv_i_[i];
-  }
+  pool_->run(n, n > par_min, [&](std::size_t lo, std::size_t hi, int) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      b_.vx[i] += h * fx_[i] * inv_m_[i], b_.vy[i] += h * fy_[i] * inv_m_[i], b_.vz[i] += h * fz_[i] * inv_m_[i];
+      b_.wx[i] += h * tx_[i] * inv_i_[i], b_.wy[i] += h * ty_[i] * inv_i_[i], b_.wz[i] += h * tz_[i] * inv_i_[i];
+    }
+  });
   kick_projectile();
   ++steps_;
 }

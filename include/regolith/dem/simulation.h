@@ -6,19 +6,22 @@
 // diameters wide, is not binned: its candidate beads come from a direct scan of the cells its
 // sphere (plus a larger skin) overlaps, redone when it has moved more than one bead skin.
 //
-// Determinism: every pair force is computed on its own (OpenMP over pairs) into a pair array, then
-// each bead sums its pairs in a fixed order (OpenMP over beads, no atomics), so a run is bitwise
-// the same for the same input whatever the thread count.
+// Determinism: every pair force is computed on its own (threads over pairs) into a pair array,
+// then each bead sums its pairs in a fixed order (threads over beads, no atomics), so a run is
+// bitwise the same for the same input whatever the thread count.
 #pragma once
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "regolith/dem/contact.h"
 
 namespace regolith::dem {
+
+class WorkerPool;
 
 struct Beads {
   std::vector<double> x, y, z, vx, vy, vz, wx, wy, wz;   // [m], [m/s], [rad/s]
@@ -71,7 +74,8 @@ struct SimulationOptions {
   double gravity_mps2 = 9.81;      // along -z
   double time_step_s = 1e-5;
   double skin_m = 1e-3;            // Verlet skin of the bead lists
-  int threads = 0;                 // OpenMP threads; 0: the OpenMP default
+  int threads = 0;                 // worker threads, the caller's included; 0: every core this
+                                   // process may use (its affinity mask)
   // Below a few thousand beads a parallel region costs more than it saves (on a shared 2-core
   // machine a barrier can wait for a descheduled thread): smaller loops run on one thread.
   std::size_t parallel_min_beads = 2000;
@@ -134,6 +138,18 @@ class Simulation {
   Beads b_;
   std::optional<Body> p_;
   SimulationOptions opt_;
+  // The threads of the parallel loops (src/dem/worker_pool.h); a copy starts threads of its own.
+  struct Pool {
+    std::unique_ptr<WorkerPool> p;
+    Pool() = default;
+    explicit Pool(int threads);
+    Pool(const Pool& o);
+    Pool(Pool&&) noexcept;
+    Pool& operator=(const Pool& o);
+    Pool& operator=(Pool&&) noexcept;
+    ~Pool();
+    WorkerPool* operator->() const { return p.get(); }
+  } pool_;
   double t_ = 0.0;
   std::int64_t steps_ = 0, builds_ = 0;
   bool built_ = false;
