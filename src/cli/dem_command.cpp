@@ -291,7 +291,8 @@ void announce(std::ostream& err, const dem::Scene& s, std::size_t beads, double 
       << rounded_number(s.container_diameter_m, 3) << " m, bed " << rounded_number(s.bed_depth_m, 3)
       << " m, memory ~" << mb(dem::memory_estimate_bytes(beads)) << ", dt " << rounded_number(dt, 3)
       << " s; ~" << rounded_number(sim_s, 3) << " s simulated, estimate ~"
-      << rounded_number(dem::run_time_estimate_s(ps, threads), 2) << " s of run time\n";
+      << rounded_number(dem::run_time_estimate_s(ps, threads), 2) << " s of run time on " << threads
+      << (threads == 1 ? " thread\n" : " threads\n");
 }
 
 // --- LIGGGHTS engine (docs/dem.md "LIGGGHTS bridge") ----------------------------------------
@@ -378,7 +379,7 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       ("gravity", po::value<std::string>(), "target gravity g [m/s^2]")
       ("out", po::value<std::string>(), "bed file to write")
       ("seed", po::value<std::string>()->default_value("1"), "insertion seed")
-      ("threads", po::value<std::string>()->default_value("0"), "worker threads (0: every core this process may use)")
+      ("threads", po::value<std::string>()->default_value("0"), "worker threads (0: the cores not busy with other tasks when the run starts)")
       ("kinetic-threshold", po::value<std::string>()->default_value("1e-4"),
        "settling at 1 g ends when the mean bead kinetic energy < this x m_bead g d_bead")
       ("max-stage-time", po::value<std::string>()->default_value("5"),
@@ -416,7 +417,7 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     throw InputError("--relax-threshold = " + vm["relax-threshold"].as<std::string>() + " is out of range: [1e-12, 1]");
   const dem::Scene& s = sc.scene;
   const double dt = dem::time_step_s(s, 1.0);
-  announce(err, s, s.bead_count(), prepare_time_estimate_s(s, o), dt, o.threads ? o.threads : 2, "prepare");
+  announce(err, s, s.bead_count(), prepare_time_estimate_s(s, o), dt, o.threads ? o.threads : dem::default_threads(), "prepare");
   ProgressBar bar(err, show_progress(vm, err));
   o.progress = [&](const std::string& phase, double f) { bar.update(f, phase); };
   InterruptGuard guard;
@@ -571,7 +572,7 @@ int resume(const po::variables_map& vm, std::ostream& out, std::ostream& err) {
   o.threads = threads_flag(vm);
   const dem::ImpactProgress& p = cp.impact;
   announce(err, cp.bed.scene, cp.bed.beads.size(), std::max(0.0, p.time_cap_s - cp.time_s), p.time_step_s,
-           o.threads ? o.threads : 2, "impact resumed (at most)");
+           o.threads ? o.threads : dem::default_threads(), "impact resumed (at most)");
   err << "regolith dem impact: resuming " << path << " (" << dem::status_name(p.status) << ") at t = " << rounded_number(cp.time_s, 4)
       << " s, step " << cp.contacts.steps << ", " << p.trace.size() << " samples\n";
   ProgressBar bar(err, show_progress(vm, err));
@@ -598,7 +599,7 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
       ("froude", po::value<std::string>(), "instead: Froude number v_c / sqrt(g D)")
       ("trace", po::value<std::string>(), "write the trace t,z,v,a (trace v1) to FILE.csv")
       ("seed", po::value<std::string>()->default_value("1"), "impact-point seed (within 2 bead diameters)")
-      ("threads", po::value<std::string>()->default_value("0"), "worker threads (0: every core this process may use)")
+      ("threads", po::value<std::string>()->default_value("0"), "worker threads (0: the cores not busy with other tasks when the run starts)")
       ("time-cap", po::value<std::string>(), "simulated time cap [s] (default max(10 sqrt(D/g), 3x predicted))")
       ("checkpoint", po::value<std::string>(), "write the final state (a resumable bed file v4) here")
       ("resume", po::value<std::string>(), "continue the impact of this checkpoint (instead of --bed ...)")
@@ -639,7 +640,7 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
   if (vm.count("time-cap")) o.time_cap_s = positive(vm, "time-cap", "s");
   const double dt = dem::time_step_s(bed.scene, o.velocity_mps);
   const double cap_guess = o.time_cap_s > 0 ? o.time_cap_s : 10.0 * std::sqrt(D / g);
-  announce(err, bed.scene, bed.beads.size(), cap_guess, dt, o.threads ? o.threads : 2, "impact (at most)");
+  announce(err, bed.scene, bed.beads.size(), cap_guess, dt, o.threads ? o.threads : dem::default_threads(), "impact (at most)");
   ProgressBar bar(err, show_progress(vm, err));
   o.progress = [&](double t, double cap, double z, double v) {
     bar.update(t / cap, "t " + rounded_number(t, 3) + " s, z " + rounded_number(z, 3) + " m, v " + rounded_number(v, 3) + " m/s");
@@ -736,7 +737,7 @@ int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
       ("out", po::value<std::string>(), "CSV file to write (default: stdout)")
       ("bed-dir", po::value<std::string>(), "keep each gravity's bed file in this folder")
       ("seed", po::value<std::string>()->default_value("1"), "bed seed; impact i uses seed + i")
-      ("threads", po::value<std::string>()->default_value("0"), "worker threads (0: every core this process may use)")
+      ("threads", po::value<std::string>()->default_value("0"), "worker threads (0: the cores not busy with other tasks when the run starts)")
       ("max-stage-time", po::value<std::string>()->default_value("5"),
        "simulated time cap of each bed's settling or relaxation stage [s] (as in dem prepare)")
       ("quiet", "no progress bar");
@@ -788,7 +789,7 @@ int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     po_.interrupt = &g_interrupt;
     po_.progress = [&](const std::string& phase, double f) { bar.update(f, "bed g " + rounded_number(g, 3) + ": " + phase); };
     announce(err, sc.scene, sc.scene.bead_count(), prepare_time_estimate_s(sc.scene, po_), dem::time_step_s(sc.scene, 1.0),
-             threads ? threads : 2, "sweep bed");
+             threads ? threads : dem::default_threads(), "sweep bed");
     const dem::Bed bed = dem::prepare_bed(sc.scene, po_);
     bar.finish();
     if (bed.interrupted) break;

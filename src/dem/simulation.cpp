@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -27,6 +28,18 @@ int available_cores() {
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
+// Tasks running or ready to run on the whole machine, this thread included; 0 when unknown.
+int running_tasks() {
+  std::ifstream in("/proc/stat");
+  std::string key;
+  long value = 0;
+  while (in >> key) {
+    if (key == "procs_running" && in >> value) return static_cast<int>(value);
+    in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return 0;
+}
+
 // One sphere-sphere contact (bead-bead, or projectile-bead with the projectile as i): the force on
 // i and the torques on i and j. d = x_i - x_j, dist = |d| < r_i + r_j. Lever arms go to the contact
 // point, the middle of the overlap (as LIGGGHTS). Inline: it is the engine's inner loop.
@@ -47,6 +60,11 @@ inline SphereContact sphere_contact(const PairCoefficients& pc, Vec3 d, double d
 }
 
 }  // namespace
+
+int default_threads() {
+  const int others = std::max(0, running_tasks() - 1);
+  return std::max(1, available_cores() - others);
+}
 
 void Beads::add(Vec3 p, double radius, Vec3 v, Vec3 w) {
   x.push_back(p.x), y.push_back(p.y), z.push_back(p.z);
@@ -86,7 +104,7 @@ void Simulation::init(const ContactParameters& params) {
   bp_ = pair_coefficients(params.bead, params.projectile, params.bead_projectile);
   pw_ = pair_coefficients(params.projectile, params.wall, params.bead_wall);
   bead_density_ = params.bead.density_kgpm3;
-  if (opt_.threads <= 0) opt_.threads = available_cores();
+  if (opt_.threads <= 0) opt_.threads = default_threads();
   pool_ = Pool(opt_.threads);
 }
 

@@ -1,11 +1,13 @@
 // The embedded DEM's thread pool (src/dem/worker_pool.h): every item of every loop once, each
 // chunk once, with each wait path (spin, yield, sleep) taken.
 #include "dem/worker_pool.h"
+#include "regolith/dem/simulation.h"
 
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
+#include <sched.h>
 #include <thread>
 #include <vector>
 
@@ -96,6 +98,25 @@ TEST(WorkerPool, AWorkerThatSleptIsWokenForTheNextLoop) {
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   pool.run(100, true, count);
   EXPECT_EQ(items.load(), 200);
+}
+
+TEST(DefaultThreads, LeavesOutACoreThatAnotherTaskIsBusyOn) {
+  cpu_set_t set;
+  ASSERT_EQ(sched_getaffinity(0, sizeof set, &set), 0);
+  const int cores = CPU_COUNT(&set);
+  EXPECT_GE(default_threads(), 1);
+  EXPECT_LE(default_threads(), cores);
+  // A spinning thread is a running task beside this one: one core fewer (at least one thread).
+  std::atomic<bool> stop{false};
+  std::thread spinner([&] {
+    while (!stop.load()) {
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const int with_spinner = default_threads();
+  stop.store(true);
+  spinner.join();
+  EXPECT_LE(with_spinner, std::max(1, cores - 1));
 }
 
 }  // namespace

@@ -74,12 +74,17 @@ struct SimulationOptions {
   double gravity_mps2 = 9.81;      // along -z
   double time_step_s = 1e-5;
   double skin_m = 1e-3;            // Verlet skin of the bead lists
-  int threads = 0;                 // worker threads, the caller's included; 0: every core this
-                                   // process may use (its affinity mask)
+  int threads = 0;                 // worker threads, the caller's included; 0: default_threads()
   // Below a few thousand beads a parallel region costs more than it saves (on a shared 2-core
   // machine a barrier can wait for a descheduled thread): smaller loops run on one thread.
   std::size_t parallel_min_beads = 2000;
 };
+
+// What threads = 0 stands for: the cores this process may use (its affinity mask) less the other
+// tasks running on the machine when it is asked (/proc/stat's procs_running), at least one.
+// Beside a busy process, two threads of a loop that waits for both at every step ran no faster
+// than one (docs/dem.md, "Threads and a shared machine").
+int default_threads();
 
 class Simulation {
  public:
