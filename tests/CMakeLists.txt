@@ -26,6 +26,7 @@ regolith_test(cli_tests regolith_cli
   cli/sbc_command_test.cpp
   cli/progress_test.cpp
   cli/cases_command_test.cpp
+  cli/row_writer_test.cpp
   cli/predict_constants_test.cpp
   cli/calibrate_command_test.cpp
   cli/csv_test.cpp

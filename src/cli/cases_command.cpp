@@ -15,6 +15,7 @@
 #include "regolith/cli/case_forecast.h"
 #include "regolith/cli/errors.h"
 #include "regolith/cli/output.h"
+#include "regolith/cli/row_writer.h"
 
 namespace regolith::cli {
 
@@ -103,48 +104,6 @@ ForecastCell forecast_cell(const cases::MissionCase& c, int draws) {
   if (const std::string w = coverage_warning(r); !w.empty()) f.note += (f.note.empty() ? "" : "; ") + w;
   return f;
 }
-
-// The last guard before a number is printed: no NaN reaches any format (every accepted case has
-// a finite or unbounded result; a NaN would be a defect, reported naming the key).
-double printable(const char* key, double x) {
-  if (std::isnan(x)) throw std::runtime_error(std::string("result ") + key + " is not a number (NaN)");
-  return x;
-}
-
-struct JsonRow {
-  Json& j;
-  void num(const char* k, double x) { j[k] = std::isinf(printable(k, x)) ? Json(nullptr) : Json(x); }
-  void opt(const char* k, std::optional<double> x) {
-    j[k] = x && !std::isinf(printable(k, *x)) ? Json(*x) : Json(nullptr);
-  }
-  void str(const char* k, const std::string& s) { j[k] = s; }
-  void flag(const char* k, bool b) { j[k] = b; }
-};
-
-struct CsvRow {
-  std::string& out;
-  bool first = true;
-  void sep() {
-    if (!first) out += ',';
-    first = false;
-  }
-  void num(const char* k, double x) {
-    sep();
-    append_exact_number(out, printable(k, x));
-  }
-  void opt(const char* k, std::optional<double> x) {
-    sep();
-    if (x) append_exact_number(out, printable(k, *x));   // empty: no forecast (forecast_note)
-  }
-  void str(const char*, const std::string& s) {
-    sep();
-    append_csv_field(out, s);
-  }
-  void flag(const char*, bool b) {
-    sep();
-    out += b ? "true" : "false";
-  }
-};
 
 std::string band(double lo, double hi, const char* unit) {
   printable("band", lo);

@@ -16,6 +16,7 @@
 #include "regolith/cli/errors.h"
 #include "regolith/cli/forecast_plots.h"
 #include "regolith/cli/output.h"
+#include "regolith/cli/row_writer.h"
 #include "regolith/cli/progress.h"
 #include "regolith/cli/sweep_range.h"
 #include "regolith/util/output_transaction.h"
@@ -142,51 +143,51 @@ void visit(const Item& it, std::size_t k, double target_width, V&& v) {
   v.str("solve_for", s ? inversion::free_set_name(s->solve_for) : "");
   v.str("parameter", p ? p->name : "");
   v.str("unit", p ? p->unit : "");
-  v.num("prior_lo", opt(p, p ? p->prior.lo : 0.0));
-  v.num("prior_hi", opt(p, p ? p->prior.hi : 0.0));
-  v.num("froude", it.table.froude);
+  v.opt("prior_lo", opt(p, p ? p->prior.lo : 0.0));
+  v.opt("prior_hi", opt(p, p ? p->prior.hi : 0.0));
+  v.opt("froude", it.table.froude);
   v.str("validity", it.table.validity);
-  v.num("depth_sigma", opt(s.has_value(), s ? s->depth_sigma.value : 0.0));
+  v.opt("depth_sigma", opt(s.has_value(), s ? s->depth_sigma.value : 0.0));
   v.str("depth_sigma_unit", s ? (s->depth_sigma.relative ? "relative" : "m") : "");
   const bool dur = s && s->duration_sigma;
-  v.num("duration_sigma", opt(dur, dur ? s->duration_sigma->value : 0.0));
+  v.opt("duration_sigma", opt(dur, dur ? s->duration_sigma->value : 0.0));
   v.str("duration_sigma_unit", dur ? (s->duration_sigma->relative ? "relative" : "s") : "");
-  v.num("velocity_sigma", opt(s.has_value(), s ? s->speed_mps.sigma : 0.0));
+  v.opt("velocity_sigma", opt(s.has_value(), s ? s->speed_mps.sigma : 0.0));
   v.count("draws", r ? std::optional<long>(r->draws) : std::nullopt);
   v.count("used_draws", r ? std::optional<long>(r->used) : std::nullopt);
-  v.num("width68_mean", opt(widths, widths ? p->width68_mean : 0.0));
-  v.num("width95_mean", opt(widths, widths ? p->width95_mean : 0.0));
-  v.num("width68_q10", opt(widths, widths ? p->width68_q10 : 0.0));
-  v.num("width68_q50", opt(widths, widths ? p->width68_q50 : 0.0));
-  v.num("width68_q90", opt(widths, widths ? p->width68_q90 : 0.0));
-  v.num("width95_q10", opt(widths, widths ? p->width95_q10 : 0.0));
-  v.num("width95_q50", opt(widths, widths ? p->width95_q50 : 0.0));
-  v.num("width95_q90", opt(widths, widths ? p->width95_q90 : 0.0));
-  v.num("coverage68", opt(widths, widths ? p->coverage68 : 0.0));
-  v.num("coverage95", opt(widths, widths ? p->coverage95 : 0.0));
+  v.opt("width68_mean", opt(widths, widths ? p->width68_mean : 0.0));
+  v.opt("width95_mean", opt(widths, widths ? p->width95_mean : 0.0));
+  v.opt("width68_q10", opt(widths, widths ? p->width68_q10 : 0.0));
+  v.opt("width68_q50", opt(widths, widths ? p->width68_q50 : 0.0));
+  v.opt("width68_q90", opt(widths, widths ? p->width68_q90 : 0.0));
+  v.opt("width95_q10", opt(widths, widths ? p->width95_q10 : 0.0));
+  v.opt("width95_q50", opt(widths, widths ? p->width95_q50 : 0.0));
+  v.opt("width95_q90", opt(widths, widths ? p->width95_q90 : 0.0));
+  v.opt("coverage68", opt(widths, widths ? p->coverage68 : 0.0));
+  v.opt("coverage95", opt(widths, widths ? p->coverage95 : 0.0));
   const double band = r ? coverage_band(r->used) : 0.0;
-  v.num("coverage95_band", opt(widths, band));
+  v.opt("coverage95_band", opt(widths, band));
   v.str("coverage95_check", !widths ? ""
                             : std::abs(p->coverage95 - 0.95) <= band ? "pass"
                             : p->coverage95 < 0.95                   ? "low"
                                                                      : "high");
   auto share = [&](int count) { return opt(r, r && r->draws ? double(count) / r->draws : 0.0); };
-  v.num("flagged_fraction", share(r ? r->flagged : 0));
-  v.num("no_arrest_fraction", share(r ? r->no_arrest : 0));
-  v.num("no_posterior_fraction", share(r ? r->no_posterior : 0));
-  v.num("no_arrest_region_fraction", share(r ? r->no_arrest_region : 0));
-  v.num("degenerate_fraction", share(r ? r->degenerate : 0));
-  v.num("observation_outside_model_range_fraction", share(r ? r->observation_outside_model_range : 0));
-  v.num("at_prior_bound_fraction", share(r ? r->at_prior_bound : 0));
-  v.num("info_bits", opt(r && has_widths(*r), r ? r->info_bits : 0.0));
+  v.opt("flagged_fraction", share(r ? r->flagged : 0));
+  v.opt("no_arrest_fraction", share(r ? r->no_arrest : 0));
+  v.opt("no_posterior_fraction", share(r ? r->no_posterior : 0));
+  v.opt("no_arrest_region_fraction", share(r ? r->no_arrest_region : 0));
+  v.opt("degenerate_fraction", share(r ? r->degenerate : 0));
+  v.opt("observation_outside_model_range_fraction", share(r ? r->observation_outside_model_range : 0));
+  v.opt("at_prior_bound_fraction", share(r ? r->at_prior_bound : 0));
+  v.opt("info_bits", opt(r && has_widths(*r), r ? r->info_bits : 0.0));
   const auto* q = it.search ? &*it.search : nullptr;
-  v.num("target_width", opt(q, target_width));
-  v.num("depth_sigma_needed",
+  v.opt("target_width", opt(q, target_width));
+  v.opt("depth_sigma_needed",
         opt(q && q->outcome == inversion::SigmaSearch::Outcome::found, q ? q->depth_sigma : 0.0));
   v.str("target_outcome", q ? outcome_name(q->outcome) : "");
   // Where the search stopped short (floor_above_target, prior_suffices): the mean width at the
   // end of the range it tried, the best (or the worst) a depth sigma gives.
-  v.num("target_limit_width",
+  v.opt("target_limit_width",
         opt(q && q->outcome != inversion::SigmaSearch::Outcome::found &&
                 q->outcome != inversion::SigmaSearch::Outcome::no_draws,
             q ? q->width68_mean : 0.0));
@@ -194,34 +195,6 @@ void visit(const Item& it, std::size_t k, double target_width, V&& v) {
   v.str("note", it.note);
   v.str("file", it.c->file);
 }
-
-struct JsonRow {
-  Json& j;
-  void num(const char* k, std::optional<double> x) { j[k] = x && std::isfinite(*x) ? Json(*x) : Json(nullptr); }
-  void count(const char* k, std::optional<long> n) { j[k] = n ? Json(*n) : Json(nullptr); }
-  void str(const char* k, const std::string& s) { j[k] = s; }
-};
-
-struct CsvRow {
-  std::string& out;
-  bool first = true;
-  void sep() {
-    if (!first) out += ',';
-    first = false;
-  }
-  void num(const char*, std::optional<double> x) {
-    sep();
-    if (x) append_exact_number(out, *x);   // empty cell: not applicable (JSON null)
-  }
-  void count(const char*, std::optional<long> n) {
-    sep();
-    if (n) out += std::to_string(*n);
-  }
-  void str(const char*, const std::string& s) {
-    sep();
-    append_csv_field(out, s);
-  }
-};
 
 std::size_t row_count(const Item& it) {
   return it.result && !it.result->parameters.empty() ? it.result->parameters.size() : 1;
