@@ -15,25 +15,9 @@ namespace regolith::telemetry {
 namespace {
 
 using test::SyntheticSpec;
+using test::foreign;
+using test::options;
 using test::synthesize;
-
-ReadOptions foreign(const SyntheticSpec& sp) {
-  ReadOptions o;
-  o.columns = {"time", "acc"};
-  o.time_scale_s = 1.0;
-  o.accel_scale_mps2 = 1.0;
-  o.signal = sp.signal;
-  o.positive = sp.positive;
-  o.gravity_mps2 = sp.gravity_mps2;
-  return o;
-}
-
-MeasureOptions options(const SyntheticSpec& sp) {
-  MeasureOptions o;
-  o.gravity_mps2 = sp.gravity_mps2;
-  o.diameter_m = sp.diameter_m;
-  return o;
-}
 
 TEST(Synthetic, NoiseFreeGeneratorMatchesTheClosedForms) {
   for (double g : {9.81, 0.001}) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "regolith/model/synthetic_trace.h"
+#include "regolith/telemetry/measure.h"
 #include "regolith/telemetry/trace.h"
 
 namespace regolith::telemetry::test {
@@ -48,6 +49,26 @@ inline Synthetic synthesize(const SyntheticSpec& sp) {
   Synthetic out;
   static_cast<model::SyntheticTrace&>(out) = model::synthesize_trace(m);
   return out;
+}
+
+// How the tests read a synthetic trace's CSV: a foreign file of time (s) and the column in m/s^2,
+// with the spec's signal and sign; and the measurement options for its scene.
+inline ReadOptions foreign(const SyntheticSpec& sp) {
+  ReadOptions o;
+  o.columns = {"time", "acc"};
+  o.time_scale_s = 1.0;
+  o.accel_scale_mps2 = 1.0;
+  o.signal = sp.signal;
+  o.positive = sp.positive;
+  o.gravity_mps2 = sp.gravity_mps2;
+  return o;
+}
+
+inline MeasureOptions options(const SyntheticSpec& sp) {
+  MeasureOptions o;
+  o.gravity_mps2 = sp.gravity_mps2;
+  o.diameter_m = sp.diameter_m;
+  return o;
 }
 
 }  // namespace regolith::telemetry::test
