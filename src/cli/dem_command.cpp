@@ -174,9 +174,10 @@ dem::Bed load_bed(const std::string& path, std::ostream& err, const std::string&
   const std::string text = util::read_input_file(path, flag);
   const int version = dem::bed_file_version(text);
   if (version == 2 || version == dem::Bed::kCheckpointVersion) {
+    dem::Bed bed = parse_named(text, path, flag, dem::parse_checkpoint).bed;
     err << "note: " << flag << " = " << path << " is an impact checkpoint: a new impact starts on its "
         << "beads as they are (--resume continues the old one)\n";
-    return parse_named(text, path, flag, dem::parse_checkpoint).bed;
+    return bed;
   }
   return parse_named(text, path, flag, dem::parse_bed);
 }

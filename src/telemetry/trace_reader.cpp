@@ -440,9 +440,6 @@ Trace trace_from_samples(const std::vector<double>& t, const std::vector<std::ve
   return tr;
 }
 
-// A time column in ms read as s leaves about a thousandth of the samples per scaled time
-// sqrt(D/g) a trace can have; an acceleration column in g read as m/s^2 puts the free fall or the
-// rest a factor 9.81 off the levels the gravity sets, which the g reading would meet.
 std::optional<double> given_or_stated(const std::string& field, std::optional<double> given,
                                       std::optional<double> stated, const std::string& unit, bool required) {
   if (given) {
@@ -467,6 +464,9 @@ std::optional<double> given_or_stated(const std::string& field, std::optional<do
   return std::nullopt;
 }
 
+// A time column in ms read as s leaves about a thousandth of the samples per scaled time
+// sqrt(D/g) a trace can have; an acceleration column in g read as m/s^2 puts the free fall or the
+// rest a factor 9.81 off the levels the gravity sets, which the g reading would meet.
 void check_unit_slips(const Trace& tr, const ReadOptions& ro, double g, double D) {
   if (tr.own_format || tr.t_s.size() < 16) return;
   const double tau = std::sqrt(D / g);
