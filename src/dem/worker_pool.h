@@ -1,11 +1,12 @@
 // The embedded DEM's threads: a fixed pool that runs one loop at a time over contiguous chunks,
-// several a thread, which the caller and the workers take in turn. Written by hand rather than left to OpenMP because the wait
-// between loops decides the speed on a shared machine and OpenMP gives a program no say in it:
-// libgomp reads its wait policy (OMP_WAIT_POLICY, GOMP_SPINCOUNT) from the environment once, as it
-// loads, and by default spins for about 300,000 rounds, so that with another process busy two
-// threads ran slower than one. Here a waiter spins briefly (a partner that is running arrives
-// within it), then sleeps until woken: on an idle machine it costs what spinning costs; on a busy
-// one the core goes to whoever has work (docs/dem.md, "Threads and a shared machine").
+// several a thread, which the caller and the workers take in turn. Written by hand rather than
+// left to OpenMP because the wait between loops decides the speed on a shared machine and OpenMP
+// gives a program no say in it: libgomp reads its wait policy (OMP_WAIT_POLICY, GOMP_SPINCOUNT)
+// from the environment once, as it loads, and by default spins for about 300,000 rounds, so that
+// with another process busy two threads ran slower than one. Here a waiter spins briefly (a
+// partner that is running arrives within it), then sleeps until woken: on an idle machine it
+// costs what spinning costs; on a busy one the core goes to whoever has work (docs/dem.md,
+// "Threads and a shared machine").
 #pragma once
 
 #include <atomic>
