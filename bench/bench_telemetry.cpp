@@ -42,15 +42,9 @@ struct Fixture {
     csv = synthetic.csv();
     path = "/tmp/regolith_bench_trace_" + std::to_string(::getpid()) + ".csv";
     std::ofstream(path) << csv;
-    read.columns = {"time", "acc"};
-    read.time_scale_s = 1.0;
-    read.accel_scale_mps2 = 1.0;
-    read.signal = spec.signal;
-    read.positive = spec.positive;
-    read.gravity_mps2 = spec.gravity_mps2;
+    read = test::foreign(spec);
     trace = parse_trace(csv, "bench", read);
-    measure.gravity_mps2 = spec.gravity_mps2;
-    measure.diameter_m = spec.diameter_m;
+    measure = test::options(spec);
   }
   ~Fixture() { std::remove(path.c_str()); }
 };

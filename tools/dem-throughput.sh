@@ -16,7 +16,7 @@
 #   tools/dem-throughput.sh [WORK_DIR]   (default /tmp/regolith-throughput)
 #
 # Writes docs/figures/dem-throughput.csv. Needs build/regolith (Release), liggghts and mpirun.
-# About twenty minutes on two cores (two of them the beds).
+# About twenty minutes on two cores (two of them preparing the beds, once).
 set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

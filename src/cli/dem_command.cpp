@@ -95,11 +95,14 @@ double positive(const po::variables_map& vm, const std::string& flag, const std:
   return v;
 }
 
+// The thread count a run uses, resolved once: 0 is dem::default_threads() (the cores not busy with
+// other tasks now), so that the estimate printed and the run agree.
 int threads_flag(const po::variables_map& vm) {
   const double t = number(vm, "threads");
   if (!(t >= 0 && t <= 256 && t == std::floor(t)))
-    throw InputError("--threads = " + vm["threads"].as<std::string>() + " is out of range: an integer in [0, 256] (0: all cores)");
-  return static_cast<int>(t);
+    throw InputError("--threads = " + vm["threads"].as<std::string>() +
+                     " is out of range: an integer in [0, 256] (0: the cores not busy with other tasks)");
+  return t == 0 ? dem::default_threads() : static_cast<int>(t);
 }
 
 std::uint64_t seed_flag(const po::variables_map& vm) {
@@ -418,7 +421,7 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     throw InputError("--relax-threshold = " + vm["relax-threshold"].as<std::string>() + " is out of range: [1e-12, 1]");
   const dem::Scene& s = sc.scene;
   const double dt = dem::time_step_s(s, 1.0);
-  announce(err, s, s.bead_count(), prepare_time_estimate_s(s, o), dt, o.threads ? o.threads : dem::default_threads(), "prepare");
+  announce(err, s, s.bead_count(), prepare_time_estimate_s(s, o), dt, o.threads, "prepare");
   ProgressBar bar(err, show_progress(vm, err));
   o.progress = [&](const std::string& phase, double f) { bar.update(f, phase); };
   InterruptGuard guard;
@@ -573,7 +576,7 @@ int resume(const po::variables_map& vm, std::ostream& out, std::ostream& err) {
   o.threads = threads_flag(vm);
   const dem::ImpactProgress& p = cp.impact;
   announce(err, cp.bed.scene, cp.bed.beads.size(), std::max(0.0, p.time_cap_s - cp.time_s), p.time_step_s,
-           o.threads ? o.threads : dem::default_threads(), "impact resumed (at most)");
+           o.threads, "impact resumed (at most)");
   err << "regolith dem impact: resuming " << path << " (" << dem::status_name(p.status) << ") at t = " << rounded_number(cp.time_s, 4)
       << " s, step " << cp.contacts.steps << ", " << p.trace.size() << " samples\n";
   ProgressBar bar(err, show_progress(vm, err));
@@ -641,7 +644,7 @@ int impact(const std::vector<std::string>& args, std::ostream& out, std::ostream
   if (vm.count("time-cap")) o.time_cap_s = positive(vm, "time-cap", "s");
   const double dt = dem::time_step_s(bed.scene, o.velocity_mps);
   const double cap_guess = o.time_cap_s > 0 ? o.time_cap_s : 10.0 * std::sqrt(D / g);
-  announce(err, bed.scene, bed.beads.size(), cap_guess, dt, o.threads ? o.threads : dem::default_threads(), "impact (at most)");
+  announce(err, bed.scene, bed.beads.size(), cap_guess, dt, o.threads, "impact (at most)");
   ProgressBar bar(err, show_progress(vm, err));
   o.progress = [&](double t, double cap, double z, double v) {
     bar.update(t / cap, "t " + rounded_number(t, 3) + " s, z " + rounded_number(z, 3) + " m, v " + rounded_number(v, 3) + " m/s");
@@ -790,7 +793,7 @@ int sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     po_.interrupt = &g_interrupt;
     po_.progress = [&](const std::string& phase, double f) { bar.update(f, "bed g " + rounded_number(g, 3) + ": " + phase); };
     announce(err, sc.scene, sc.scene.bead_count(), prepare_time_estimate_s(sc.scene, po_), dem::time_step_s(sc.scene, 1.0),
-             threads ? threads : dem::default_threads(), "sweep bed");
+             threads, "sweep bed");
     const dem::Bed bed = dem::prepare_bed(sc.scene, po_);
     bar.finish();
     if (bed.interrupted) break;

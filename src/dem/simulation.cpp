@@ -97,6 +97,11 @@ Simulation::Pool& Simulation::Pool::operator=(const Pool& o) {
 Simulation::Pool& Simulation::Pool::operator=(Pool&&) noexcept = default;
 Simulation::Pool::~Pool() = default;
 
+std::vector<double>& Simulation::chunk_max() {
+  chunk_max_.assign(static_cast<std::size_t>(pool_->chunks()), -kInf);
+  return chunk_max_;
+}
+
 void Simulation::init(const ContactParameters& params) {
   if (auto e = params.check(); !e.empty()) throw std::invalid_argument(e);
   bb_ = pair_coefficients(params.bead, params.bead, params.bead_bead);
@@ -404,7 +409,7 @@ void Simulation::compute_forces() {
   } else {
     double d2max = drift2_max_;   // from the drift loop of step(), when it ran
     if (d2max < 0.0) {
-      std::vector<double> d2max_part(static_cast<std::size_t>(pool_->chunks()), -kInf);
+      std::vector<double>& d2max_part = chunk_max();
       pool_->run(n, n > par_min, [&](std::size_t lo, std::size_t hi, int chunk) {
         double most = -kInf;
         for (std::size_t i = lo; i < hi; ++i) {
@@ -554,7 +559,7 @@ void Simulation::step() {
   // build (one parallel region fewer a step: on two cores each costs a thread wake-up).
   double d2max = 0.0;
   const bool lists_valid = built_ && n == synced_size_;
-  std::vector<double> d2max_part(static_cast<std::size_t>(pool_->chunks()), -kInf);
+  std::vector<double>& d2max_part = chunk_max();
   pool_->run(n, n > par_min, [&](std::size_t lo, std::size_t hi, int chunk) {
     double most = -kInf;
     for (std::size_t i = lo; i < hi; ++i) {

@@ -59,6 +59,7 @@ FilteredTrace filter_trace(const Trace& tr, const MeasureOptions& opt) {
   }
   f.noise_mps2 = noise_rms(a);
   f.noise_filtered_mps2 = f.noise_mps2 * gain;
+  f.walk_rate_m2ps3 = f.noise_mps2 * f.noise_mps2 * f.sample_interval_s;
   f.level_tolerance_mps2 = 0.25 * g + 5.0 * f.noise_filtered_mps2;
   f.level_samples = std::min(n / 4, std::max<std::size_t>(16, 2 * f.step_halfwidth));
   return f;

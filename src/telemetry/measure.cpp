@@ -46,7 +46,7 @@ void read_own_columns(const Trace& tr, const Onset& onset, const MeasureOptions&
   const std::vector<double>& t = tr.t_s;
   const std::size_t n = t.size(), i0 = onset.index;
   const double t0 = onset.t_s, sigma_t0 = onset.sigma_s;
-  const double thr_v = opt.vstar_threshold * std::sqrt(opt.gravity_mps2 * opt.diameter_m);
+  const double thr_v = opt.stop_speed_mps();
   if (!(tr.own_format && tr.v_mps.size() == n && tr.z_m.size() == n && !m.caveats.has(util::Flag::rebound)))
     return;
   std::size_t ip = i0;

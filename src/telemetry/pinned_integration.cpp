@@ -228,8 +228,8 @@ void integrate_pinned(const Trace& tr, const FilteredTrace& f, const Onset& onse
   const double v0 = prior.v_mps, u_prior = prior.variance_m2ps2, B = prior.bias_lever_s;
   const bool onset_in_prior = prior.at_contact;
   const double u = offset_variance(prior, onset);
-  const double q = f.noise_mps2 * f.noise_mps2 * f.sample_interval_s;   // the velocity walk's variance rate
-  const double thr_v = opt.vstar_threshold * std::sqrt(g * opt.diameter_m);
+  const double q = f.walk_rate_m2ps3;
+  const double thr_v = opt.stop_speed_mps();
   std::vector<double>& v = m.v_mps;
   std::vector<double>& z = m.z_m;
   integrate_raw(tr, onset, b, v0, v, z);
@@ -397,8 +397,8 @@ void integrate_unpinned(const Trace& tr, const FilteredTrace& f, const Onset& on
   const double b = bias.mps2, sb2 = bias.sigma_mps2 * bias.sigma_mps2;
   const double v0 = prior.v_mps, B = prior.bias_lever_s;
   const double u = offset_variance(prior, onset);
-  const double q = f.noise_mps2 * f.noise_mps2 * dt;   // the velocity walk's variance rate
-  const double thr_v = opt.vstar_threshold * std::sqrt(opt.gravity_mps2 * opt.diameter_m);
+  const double q = f.walk_rate_m2ps3;
+  const double thr_v = opt.stop_speed_mps();
   const double tail = arrest.tail_mps2;
   std::vector<double>& v = m.v_mps;
   std::vector<double>& z = m.z_m;

@@ -453,7 +453,7 @@ std::optional<double> given_or_stated(const std::string& field, std::optional<do
         char buf[32];
         return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
       };
-      throw TraceError(field + (field.back() == '=' ? "" : " = ") + shortest(*given) + " disagrees with the trace's " +
+      throw TraceError(field + (!field.empty() && field.back() == '=' ? "" : " = ") + shortest(*given) + " disagrees with the trace's " +
                        key + " = " + shortest(*stated) + " " + unit +
                        " (leave it out: the trace v1 file states it)");
     }

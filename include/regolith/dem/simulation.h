@@ -155,6 +155,9 @@ class Simulation {
     ~Pool();
     WorkerPool* operator->() const { return p.get(); }
   } pool_;
+  // One slot a chunk for a loop's largest drift, kept between steps (no allocation a step).
+  std::vector<double> chunk_max_;
+  std::vector<double>& chunk_max();
   double t_ = 0.0;
   std::int64_t steps_ = 0, builds_ = 0;
   bool built_ = false;

@@ -36,6 +36,8 @@ struct MeasureOptions {
 
   // Empty when valid, else a message naming the field, its value and the accepted range.
   std::string check() const;
+  // The end-of-collision threshold as a speed [m/s]: vstar_threshold sqrt(g D).
+  double stop_speed_mps() const { return vstar_threshold * std::sqrt(gravity_mps2 * diameter_m); }
 };
 
 struct Measurement {

@@ -1,4 +1,4 @@
-// The stages of telemetry::measure (docs/telemetry.md, "How a trace is read"), each callable on
+// The stages of telemetry::measure (docs/telemetry.md, "Pipeline"), each callable on
 // its own: filter and noise, onset, end and arrest, bias, speed prior, integration (pinned at
 // the arrest, or forward when there is none), a trace v1 file's own columns, and the flags.
 // measure() runs them in this order; each takes the trace and what the stages before it found.
@@ -23,6 +23,7 @@ struct FilteredTrace {
   double cutoff_hz = 0.0;              // 0 without the filter
   double noise_mps2 = 0.0;             // white-noise rms of the raw samples
   double noise_filtered_mps2 = 0.0;    // after the filter
+  double walk_rate_m2ps3 = 0.0;        // variance rate of the velocity's walk: noise^2 dt
   std::size_t step_halfwidth = 3;      // samples over which the filter smears a step
   std::size_t level_samples = 16;      // samples that read a free-fall or rest level
   double level_tolerance_mps2 = 0.0;   // how far such a level may lie from g or 0
