@@ -68,6 +68,7 @@ target_link_libraries(regolith_model PUBLIC regolith_integrate regolith_util Boo
 add_library(regolith_inversion
   src/inversion/grid_posterior.cpp
   src/inversion/joint_model.cpp
+  src/inversion/uniform_errors.cpp
   src/inversion/adaptive_grid.cpp
   src/inversion/posterior_1d.cpp
   src/inversion/site_grid.cpp

@@ -39,6 +39,7 @@ regolith_test(inversion_tests regolith_inversion
   inversion/posterior_1d_test.cpp
   inversion/calibration_test.cpp
   inversion/joint_model_test.cpp
+  inversion/uniform_errors_test.cpp
   inversion/site_grid_test.cpp
   inversion/ensemble_sampler_test.cpp
   inversion/laplace_fit_test.cpp

@@ -101,10 +101,10 @@ class AdaptiveMarginal {
     chi2(u);
     least_chi2_ = std::min(least_chi2_, c);
     // Scale: H^-1 = C C^T with C = L^-T, H = L L^T (Gauss-Newton Hessian at the mode).
-    if (!have_j && !jacobian(u, J)) return -0.5 * c;   // no neighbourhood: the mode alone
+    if (!have_j && !jacobian(u, J)) return log_integrand(u);   // no neighbourhood: the mode alone
     const Eigen::MatrixXd H = J.transpose() * J;
     const Eigen::LLT<Eigen::MatrixXd> llt(H);
-    if (llt.info() != Eigen::Success) return -0.5 * c;
+    if (llt.info() != Eigen::Success) return log_integrand(u);
     const Eigen::MatrixXd L = llt.matrixL();
     const Eigen::MatrixXd C = L.transpose().triangularView<Eigen::Upper>().solve(
         Eigen::MatrixXd::Identity(d_, d_));
@@ -114,9 +114,9 @@ class AdaptiveMarginal {
     Eigen::VectorXd xj(d_);
     for (std::size_t n = 0; n < nodes_.size(); ++n) {
       for (int a = 0; a < d_; ++a) xj[a] = nodes_[n][a];
-      const double cj = chi2(u + std::sqrt(2.0) * C * xj);
-      if (cj == kInf) continue;
-      sum.add(logw_[n] - 0.5 * cj);
+      const double lj = log_integrand(u + std::sqrt(2.0) * C * xj);
+      if (lj == -kInf) continue;
+      sum.add(logw_[n] + lj);
     }
     if (sum.empty()) return -kInf;
     // int (2 pi)^(-d/2) exp(-|r|^2 / 2) du, with du = 2^(d/2) |det C| dx.
@@ -131,6 +131,17 @@ class AdaptiveMarginal {
     double s = 0.0;
     for (double v : r_) s += v * v;
     return std::isfinite(s) ? s : kInf;
+  }
+  // The log of the integrand itself: -|r|^2 / 2 and the exact likelihood's departure from the
+  // Gaussian of the residuals (uniform errors); the mode and the rule's shape come from |r|^2
+  // alone, a smooth approximation the rule then corrects.
+  double log_integrand(const Eigen::VectorXd& u) const {
+    for (int a = 0; a < d_; ++a) theta_[1 + a] = u[a];
+    double correction = 0.0;
+    if (!m_.residuals(theta_.data(), r_.data(), &correction)) return -kInf;
+    double s = 0.0;
+    for (double v : r_) s += v * v;
+    return std::isfinite(s) && std::isfinite(correction) ? -0.5 * s + correction : -kInf;
   }
   // dr/du by central differences (one-sided at the edge of the physical range).
   bool jacobian(const Eigen::VectorXd& u, Eigen::MatrixXd& J) const {

@@ -79,7 +79,42 @@ JointModel::JointModel(SiteProblem p) : p_(std::move(p)) {
     n_residuals_ += 1 + (im.obs.duration_s ? 1 : 0);
     slots_.push_back(s);
     whitening_.push_back(whitening_of(im, s.velocity.index >= 0));
+    uniform_.push_back(uniform_correction(im, s.velocity.index >= 0));
   }
+}
+
+UniformErrorCorrection JointModel::uniform_correction(const Impact& im, bool speed_nuisance) {
+  if (im.uniform_errors.empty()) return {};
+  // The observed components: the depth, the duration when observed, the speed when uncertain;
+  // their full covariance from the sigmas and correlations, as the whitening takes them.
+  const bool with_t = im.obs.duration_s.has_value();
+  std::vector<int> comp{0};
+  std::vector<double> sd{im.obs.depth_sigma_m};
+  if (with_t) {
+    comp.push_back(1);
+    sd.push_back(*im.obs.duration_sigma_s);
+  }
+  if (speed_nuisance) {
+    comp.push_back(2);
+    sd.push_back(im.velocity_mps.sigma);
+  }
+  const ErrorCorrelation& c = im.correlation;
+  const double rho[3][3] = {{1.0, c.depth_duration, c.depth_velocity},
+                            {c.depth_duration, 1.0, c.duration_velocity},
+                            {c.depth_velocity, c.duration_velocity, 1.0}};
+  const int k = static_cast<int>(comp.size());
+  std::vector<double> cov(static_cast<std::size_t>(k * k));
+  for (int a = 0; a < k; ++a)
+    for (int b = 0; b < k; ++b) cov[a * k + b] = rho[comp[a]][comp[b]] * sd[a] * sd[b];
+  std::vector<UniformError> terms;
+  for (const UniformError& u : im.uniform_errors) {
+    if (u.coefficients.size() != 3)
+      throw std::invalid_argument(im.label + ": a uniform error needs 3 coefficients (depth, duration, speed)");
+    UniformError t{u.half_width, {}};
+    for (int a : comp) t.coefficients.push_back(u.coefficients[a]);
+    terms.push_back(std::move(t));
+  }
+  return UniformErrorCorrection(cov, k, std::move(terms));
 }
 
 JointModel::Whitening JointModel::whitening_of(const Impact& im, bool speed_nuisance) {
@@ -189,7 +224,21 @@ JointModel::Forward JointModel::forward(const double* theta, std::size_t i) cons
   return {model::depth_scaled(d, fr) * D, model::duration_vstar_scaled(d, fr) * ts};
 }
 
-bool JointModel::impact_chi2(const double* theta, std::size_t i, double& chi2) const {
+double JointModel::uniform_term(const double* theta, std::size_t i, double z, double t) const {
+  if (!uniform_[i].active()) return 0.0;
+  const Impact& im = p_.impacts[i];
+  // The errors, observed less true, in the correction's order; the speed's is the measured speed
+  // less the coordinate's, -sigma u.
+  double e[3];
+  int k = 0;
+  e[k++] = im.obs.depth_m - z;
+  if (im.obs.duration_s) e[k++] = *im.obs.duration_s - t;
+  if (slots_[i].velocity.index >= 0) e[k++] = -im.velocity_mps.sigma * theta[slots_[i].velocity.index];
+  return uniform_[i](e);
+}
+
+bool JointModel::impact_chi2(const double* theta, std::size_t i, double& chi2,
+                             double* log_correction) const {
   ++evaluations_;
   for (int k = 0; k < n_free_; ++k)
     if (!(theta[k] >= coords_[k].lo && theta[k] <= coords_[k].hi)) return false;
@@ -208,6 +257,7 @@ bool JointModel::impact_chi2(const double* theta, std::size_t i, double& chi2) c
   double r[2] = {0.0, 0.0};
   observation_residuals(theta, i, z, t, r);
   chi2 = r[0] * r[0] + r[1] * r[1];
+  if (log_correction) *log_correction = uniform_term(theta, i, z, t);
   return true;
 }
 
@@ -227,7 +277,12 @@ std::vector<int> JointModel::impact_nuisances(std::size_t i) const {
 }
 
 bool JointModel::residuals(const double* theta, double* r) const {
+  return residuals(theta, r, nullptr);
+}
+
+bool JointModel::residuals(const double* theta, double* r, double* log_correction) const {
   ++evaluations_;
+  if (log_correction) *log_correction = 0.0;
   for (int k = 0; k < n_free_; ++k)
     if (!(theta[k] >= coords_[k].lo && theta[k] <= coords_[k].hi)) return false;
   int out = 0;
@@ -247,6 +302,7 @@ bool JointModel::residuals(const double* theta, double* r) const {
     }
     observation_residuals(theta, i, z, t, r + out);
     out += im.obs.duration_s ? 2 : 1;
+    if (log_correction) *log_correction += uniform_term(theta, i, z, t);
   }
   return true;
 }
@@ -259,10 +315,11 @@ double JointModel::log_density(const double* theta) const {
     big.resize(n_residuals_);
     rr = big.data();
   }
-  if (!residuals(theta, rr)) return -kInf;
+  double correction = 0.0;
+  if (!residuals(theta, rr, &correction)) return -kInf;
   double s = 0.0;
   for (int k = 0; k < n_residuals_; ++k) s += rr[k] * rr[k];
-  return -0.5 * s;
+  return -0.5 * s + correction;
 }
 
 double JointModel::log_likelihood(const double* theta) const {

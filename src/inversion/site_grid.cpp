@@ -228,8 +228,8 @@ class Marginal {
     LogSumExp inner;
     for (std::size_t n = 0; n < r.nodes.size(); ++n) {
       for (std::size_t a = 0; a < r.axes.size(); ++a) theta[r.axes[a]] = r.nodes[n][a];
-      double chi2;
-      if (m.impact_chi2(theta.data(), i, chi2)) inner.add(r.logw[n] - 0.5 * chi2);
+      double chi2, correction;
+      if (m.impact_chi2(theta.data(), i, chi2, &correction)) inner.add(r.logw[n] - 0.5 * chi2 + correction);
     }
     return inner.value();
   }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "regolith/inversion/grid_posterior.h"
+#include "regolith/inversion/uniform_errors.h"
 #include "regolith/model/parameters.h"
 
 namespace regolith::inversion {
@@ -51,6 +52,12 @@ struct Impact {
   Measured velocity_mps;
   Observation obs;
   ErrorCorrelation correlation;               // of the errors of obs and velocity_mps
+  // Errors of obs and velocity_mps that are uniform, not Gaussian (a trace's onset and arrest
+  // fall anywhere inside a sample interval), coefficients {depth, duration, speed}; their
+  // variances are inside the sigmas and correlations above. The posterior's density (the grids'
+  // quadrature, the sampler) takes them exactly; least squares and the consistency check keep
+  // the Gaussian of the sigmas (uniform_errors.h).
+  std::vector<UniformError> uniform_errors;
 };
 
 struct SiteProblem {
@@ -89,6 +96,9 @@ class JointModel {
   // physical range, or a parameter set that does not arrest the projectile.
   int residual_count() const { return n_residuals_; }
   bool residuals(const double* theta, double* r) const;
+  // The same, and the exact log-likelihood less the Gaussian one of the residuals (the impacts'
+  // uniform errors; 0 without any): log density = -|r|^2 / 2 + *log_correction.
+  bool residuals(const double* theta, double* r, double* log_correction) const;
 
   // log posterior up to a constant; -inf where residuals() is false.
   double log_density(const double* theta) const;
@@ -108,8 +118,10 @@ class JointModel {
   void material(const double* theta, double& friction_angle_deg, double& bulk_density_kgpm3) const;
 
   // Observation chi^2 of impact i alone (depth and duration terms, no prior terms); false where
-  // the posterior is zero as for residuals().
-  bool impact_chi2(const double* theta, std::size_t i, double& chi2) const;
+  // the posterior is zero as for residuals(). With log_correction, also the impact's exact
+  // log-likelihood less its Gaussian one (uniform errors; 0 without any).
+  bool impact_chi2(const double* theta, std::size_t i, double& chi2,
+                   double* log_correction = nullptr) const;
 
   // Coordinate indices of the nuisances every impact shares (known property, gravity,
   // constants), and of impact i's own (velocity, mass, diameter): given the shared ones, the
@@ -139,8 +151,11 @@ class JointModel {
                              double* r) const;
   // Throws std::invalid_argument for correlations that are not a valid correlation matrix.
   static Whitening whitening_of(const Impact& im, bool speed_nuisance);
+  static UniformErrorCorrection uniform_correction(const Impact& im, bool speed_nuisance);
   bool physical(const double* theta, std::size_t i, model::ScaledDrag& d, double& fr,
                 double& time_scale_s) const;
+  // Impact i's uniform-error correction at its model depth z and duration t.
+  double uniform_term(const double* theta, std::size_t i, double z, double t) const;
 
   SiteProblem p_;
   int n_free_ = 1;
@@ -153,6 +168,7 @@ class JointModel {
   double chol_[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};   // Cholesky factor of the covariance
   std::vector<ImpactSlots> slots_;
   std::vector<Whitening> whitening_;
+  std::vector<UniformErrorCorrection> uniform_;   // per impact; inactive without uniform errors
   mutable long evaluations_ = 0;
 };
 
