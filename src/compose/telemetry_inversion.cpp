@@ -65,6 +65,10 @@ inversion::SiteProblem telemetry_site(const telemetry::Measurement& m, const Tel
   const auto& c = m.covariance;
   const double sv = m.v_c_sigma_mps;
   im.correlation.depth_velocity = correlation(c[kDepth][kSpeed], sz, sv);
+  // The onset's and the arrest's uniform timing errors, for the posterior's exact likelihood.
+  for (const auto& u : m.uniform_timing)
+    im.uniform_errors.push_back({u.half_width_s, {u.coefficients[kDepth], u.coefficients[kDuration],
+                                                  u.coefficients[kSpeed]}});
   if (in.use_duration) {
     const double st = std::hypot(std::max(*m.t_stop_sigma_s, 0.1 / m.sample_rate_hz), rel * *m.t_stop_s);
     im.obs.duration_s = *m.t_stop_s;

@@ -167,6 +167,7 @@ Measurement measure(const Trace& tr, const MeasureOptions& opt) {
   // file's own columns, a rebound, a truncated trace), the errors are taken as independent.
   if (tr.own_format || !m.t_arrest_s) {
     m.covariance = {};
+    m.uniform_timing.clear();
     m.covariance[kDepth][kDepth] = std::pow(m.z_stop_sigma_m.value_or(0.0), 2);
     m.covariance[kDuration][kDuration] = std::pow(m.t_stop_sigma_s.value_or(0.0), 2);
     m.covariance[kSpeed][kSpeed] = m.v_c_sigma_mps * m.v_c_sigma_mps;

@@ -2,6 +2,7 @@
 // samples as a step and ramp of the deceleration (the arrest in reversed time).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "regolith/model/parameters.h"
 #include "regolith/telemetry/measure_stages.h"
@@ -102,6 +103,7 @@ Onset find_onset(const Trace& tr, const FilteredTrace& f, const MeasureOptions& 
   const double g = opt.gravity_mps2, sf = f.noise_filtered_mps2;
   Onset o;
   o.t_s = t.front();
+  double fitted_level = std::numeric_limits<double>::quiet_NaN();   // the free fall's, when fitted
   if (opt.impact_time_s) {
     o.t_s = *opt.impact_time_s;
     if (!(o.t_s >= t.front() && o.t_s < t.back()))
@@ -166,13 +168,19 @@ Onset find_onset(const Trace& tr, const FilteredTrace& f, const MeasureOptions& 
     const StepFit fit = fit_step_and_ramp(t, a, pre, fb, fe, cb, ce, f.noise_mps2);
     o.t_s = fit.t0_s;
     o.sigma_s = fit.sigma_s;
-    o.jump_mps2 = std::max(0.0, fit.step_mps2);
+    fitted_level = pre;
     o.method = "fit of a step and ramp of the raw deceleration to the free fall, every onset "
                "time weighed by its likelihood (near the first rise above " +
                message_number(opt.onset_noise_factor, 2) + " filtered-noise sigma)";
   }
   o.index = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), o.t_s) - t.begin());
   if (o.index + 2 >= n) throw TraceError(tr.source + ": the trace ends at the impact");
+  // What a misplaced onset moves the integral by, per second: the deceleration of the first
+  // contact sample, which the integral holds back to the onset (noise and all, as it is used).
+  // Not the fit's step at contact: on a stiff contact the deceleration falls from its first
+  // value, and a step and straight ramp fitted over the window put the step up to 16 % low,
+  // which understated the free-fall speed's onset error by 12 %.
+  if (!std::isnan(fitted_level)) o.jump_mps2 = fitted_level - a[o.index];
   return o;
 }
 

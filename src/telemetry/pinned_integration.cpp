@@ -378,6 +378,19 @@ void integrate_pinned(const Trace& tr, const FilteredTrace& f, const Onset& onse
   const ErrorTerms* e3[3] = {&err_z, &err_t, &err_v};
   for (int a = 0; a < 3; ++a)
     for (int c = 0; c < 3; ++c) m.covariance[a][c] = covariance(*e3[a], *e3[c], src);
+  // Of each timing's variance, the uniform spread within one sample interval (dt^2 / 12, or all
+  // of it where the fit placed the step more closely) is uniform; the rest, the noise's
+  // blurring of a soft step over several samples, Gaussian.
+  const double dt = f.sample_interval_s;
+  m.uniform_timing.clear();
+  for (const auto& [var, term] : {std::pair{src.onset, &ErrorTerms::onset}, std::pair{src.arrest, &ErrorTerms::arrest}}) {
+    const double var_u = std::min(var, dt * dt / 12.0);
+    if (!(var_u > 0.0)) continue;
+    Measurement::UniformTiming u;
+    u.half_width_s = std::sqrt(3.0 * var_u);
+    u.coefficients = {err_z.*term, err_t.*term, err_v.*term};
+    m.uniform_timing.push_back(u);
+  }
   m.z_stop_sigma_m = std::sqrt(std::max(0.0, m.covariance[kDepth][kDepth]));
   m.t_stop_sigma_s = std::sqrt(std::max(0.0, m.covariance[kDuration][kDuration]));
   m.v_c_sigma_mps = std::sqrt(std::max(0.0, m.covariance[kSpeed][kSpeed]));

@@ -3,6 +3,7 @@
 // covariance of depth, duration and speed (docs/telemetry.md, "Uncertainties").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -94,7 +95,14 @@ TEST(HonestOnset, SoftContactOfASteelBallInSand) {
 // by up to 1.6 samples there against a stated dt/sqrt(12) (rms 0.46 dt over 1 g draws).
 struct TimingTallies {
   OnsetTally onset, arrest;
+  // Errors beyond the stated uniform interval and 3 sigma of the Gaussian rest (onset, arrest).
+  int onset_outside = 0, arrest_outside = 0;
 };
+
+// Beyond the uniform half-width h and 3 sigma of the Gaussian rest (sigma^2 - h^2 / 3)?
+bool outside_uniform(double err, double sigma, double h) {
+  return std::abs(err) > h + 3.0 * std::sqrt(std::max(0.0, sigma * sigma - h * h / 3.0));
+}
 
 const TimingTallies& timing_over_stiffness() {
   static const TimingTallies tallies = [] {
@@ -121,8 +129,15 @@ const TimingTallies& timing_over_stiffness() {
               // the rate needed (tested elsewhere); they are not counted.
               try {
                 const Measurement m = measure(kinematic_trace(s), o);
-                out.onset.add(m.t_impact_s - s.t_impact_s, m.t_impact_sigma_s);
-                out.arrest.add(*m.t_arrest_s - (s.t_impact_s + s.t_stop_s), *m.t_arrest_sigma_s);
+                const double e_on = m.t_impact_s - s.t_impact_s;
+                const double e_ar = *m.t_arrest_s - (s.t_impact_s + s.t_stop_s);
+                out.onset.add(e_on, m.t_impact_sigma_s);
+                out.arrest.add(e_ar, *m.t_arrest_sigma_s);
+                EXPECT_EQ(m.uniform_timing.size(), 2u);
+                if (m.uniform_timing.size() == 2) {
+                  out.onset_outside += outside_uniform(e_on, m.t_impact_sigma_s, m.uniform_timing[0].half_width_s);
+                  out.arrest_outside += outside_uniform(e_ar, *m.t_arrest_sigma_s, m.uniform_timing[1].half_width_s);
+                }
               } catch (const TraceError& e) {
                 EXPECT_NE(std::string(e.what()).find("too low for this collision"), std::string::npos) << e.what();
               }
@@ -136,6 +151,19 @@ TEST(HonestOnset, OverStiffnessNoiseAndSampleRate) {
   const OnsetTally& tally = timing_over_stiffness().onset;
   EXPECT_GT(tally.n, 190);   // of 216
   tally.expect_honest("onset, Fr 0.3-6, 1000-8000 kg/m^3, 0.5-3 %, 2-20 kHz");
+}
+
+// The timing errors' stated shape: uniform within a sample interval plus a Gaussian rest, which
+// the inversion's likelihood takes exactly. A sharp step's error then never leaves its interval
+// (widened by 3 sigma of the rest: 0.27 % of draws at most), where a Gaussian of the same sigma
+// would put 8.3 % of them beyond it. Held to that 0.27 % plus 3.5 binomial standard errors.
+TEST(HonestOnset, TimingErrorsStayInsideTheirUniformInterval) {
+  const TimingTallies& t = timing_over_stiffness();
+  const double p = 0.0027;
+  std::printf("beyond the uniform interval and 3 sigma of the rest: onset %d, arrest %d of %d\n",
+              t.onset_outside, t.arrest_outside, t.onset.n);
+  EXPECT_LE(t.onset_outside, p * t.onset.n + 3.5 * std::sqrt(t.onset.n * p * (1 - p)));
+  EXPECT_LE(t.arrest_outside, p * t.arrest.n + 3.5 * std::sqrt(t.arrest.n * p * (1 - p)));
 }
 
 TEST(HonestArrest, OverStiffnessNoiseAndSampleRate) {
@@ -206,6 +234,46 @@ void expect_covariance(Speed speed) {
 TEST(HonestCovariance, StatedCovarianceMatchesTheErrorsSpeedFromTheTrace) { expect_covariance(Speed::from_trace); }
 TEST(HonestCovariance, StatedCovarianceMatchesTheErrorsSpeedGiven) { expect_covariance(Speed::given); }
 TEST(HonestCovariance, StatedCovarianceMatchesTheErrorsSpeedFromTheFreeFall) { expect_covariance(Speed::free_fall); }
+
+// The onset's share of the free-fall speed's error: a misplaced onset moves v_c by its stated
+// coefficient (uniform_timing) times the onset's error. Regressing the speed's error on that
+// product over stiff contacts (Fr 3-6, 40-55 deg, where the deceleration falls fastest from its
+// first value) must give a slope of 1 within 4 standard errors (about 0.035 here). With the
+// fit's step at contact as the coefficient it was 1.28 on these traces (1.12 over 1,500 draws of
+// the calibration's mix); with the first contact sample's deceleration 1.09.
+TEST(HonestOnset, ItsShareOfTheFreeFallSpeedIsAsStated) {
+  double sxx = 0.0, sxe = 0.0, see = 0.0;
+  int n = 0;
+  for (int k = 0; k < 300; ++k) {
+    model::SyntheticTraceSpec sp;
+    sp.grain_rel = 0.0;
+    sp.froude = 3.0 + 3.0 * (k % 13) / 12.0;
+    sp.seed = 9000 + k;
+    sp.from_rest = true;
+    const model::Projectile pr{1.0, 0.1, {}, {}};
+    const model::Material mat{(40.0 + (k % 7) * 2.5) * kPi / 180.0, 1400.0};
+    sp.drag = model::scaled(model::physical_drag(pr, mat, 9.81));
+    const auto s = model::synthesize_trace(sp);
+    MeasureOptions o;
+    o.gravity_mps2 = 9.81;
+    o.diameter_m = 0.1;
+    o.released_at_start = true;
+    const Measurement m = measure(kinematic_trace(s), o);
+    ASSERT_EQ(m.uniform_timing.size(), 2u);
+    const double sv = std::sqrt(m.covariance[kSpeed][kSpeed]);
+    const double x = m.uniform_timing[0].coefficients[kSpeed] * (m.t_impact_s - s.t_impact_s) / sv;
+    const double e = (m.v_c_mps - s.v_c_mps) / sv;
+    sxx += x * x;
+    sxe += x * e;
+    see += e * e;
+    ++n;
+  }
+  const double slope = sxe / sxx;
+  const double resid = std::sqrt(std::max(0.0, (see - slope * sxe) / (n - 1)));
+  const double se = resid / std::sqrt(sxx);
+  std::printf("free-fall speed's error on its stated onset part: slope %.3f (se %.3f) over %d traces\n", slope, se, n);
+  EXPECT_NEAR(slope, 1.0, 4.0 * se);
+}
 
 }  // namespace
 }  // namespace regolith::telemetry

@@ -69,6 +69,16 @@ struct Measurement {
   // Its diagonal is the square of the *_sigma fields. Off-diagonal zero where no joint error
   // model applies (a trace v1 file's own columns, a rebound, a truncated trace).
   std::array<std::array<double, 3>, 3> covariance{};
+  // The part of those errors that is uniform, not Gaussian: the onset and the arrest, each a
+  // step in the deceleration that may lie anywhere inside the sample interval it falls in. Each
+  // moves (z_stop, t_stop, v_c) by coefficients x d [m/s, s/s, m/s^2], d uniform on
+  // [-half_width_s, half_width_s]; its variance is inside `covariance`, whose rest is Gaussian.
+  // The onset's first, then the arrest's; empty where `covariance` is diagonal.
+  struct UniformTiming {
+    double half_width_s = 0.0;
+    std::array<double, 3> coefficients{};   // kDepth, kDuration, kSpeed
+  };
+  std::vector<UniformTiming> uniform_timing;
 };
 constexpr int kDepth = 0, kDuration = 1, kSpeed = 2;   // rows of Measurement::covariance
 

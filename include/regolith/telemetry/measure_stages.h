@@ -39,7 +39,7 @@ double noise_rms(const std::vector<double>& a_mps2);
 // raw samples near the first lasting rise of the deceleration above free fall.
 struct Onset {
   double t_s = 0.0, sigma_s = 0.0;
-  double jump_mps2 = 0.0;        // the fitted deceleration step at contact (0 when not fitted)
+  double jump_mps2 = 0.0;        // deceleration of the first contact sample (0 when not fitted)
   bool after_free_fall = false;  // the trace was found to begin in free fall
   std::size_t index = 0;         // first sample at or after t_s
   std::string method;
