@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 #include <utility>
 
 #include "regolith/model/parameters.h"
@@ -383,10 +384,13 @@ void integrate_pinned(const Trace& tr, const FilteredTrace& f, const Onset& onse
   // blurring of a soft step over several samples, Gaussian.
   const double dt = f.sample_interval_s;
   m.uniform_timing.clear();
-  for (const auto& [var, term] : {std::pair{src.onset, &ErrorTerms::onset}, std::pair{src.arrest, &ErrorTerms::arrest}}) {
+  const std::tuple<const char*, double, double ErrorTerms::*> timings[2] = {
+      {"onset", src.onset, &ErrorTerms::onset}, {"arrest", src.arrest, &ErrorTerms::arrest}};
+  for (const auto& [what, var, term] : timings) {
     const double var_u = std::min(var, dt * dt / 12.0);
     if (!(var_u > 0.0)) continue;
     Measurement::UniformTiming u;
+    u.what = what;
     u.half_width_s = std::sqrt(3.0 * var_u);
     u.coefficients = {err_z.*term, err_t.*term, err_v.*term};
     m.uniform_timing.push_back(u);

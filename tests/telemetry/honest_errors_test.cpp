@@ -135,6 +135,8 @@ const TimingTallies& timing_over_stiffness() {
                 out.arrest.add(e_ar, *m.t_arrest_sigma_s);
                 EXPECT_EQ(m.uniform_timing.size(), 2u);
                 if (m.uniform_timing.size() == 2) {
+                  EXPECT_EQ(m.uniform_timing[0].what, "onset");
+                  EXPECT_EQ(m.uniform_timing[1].what, "arrest");
                   out.onset_outside += outside_uniform(e_on, m.t_impact_sigma_s, m.uniform_timing[0].half_width_s);
                   out.arrest_outside += outside_uniform(e_ar, *m.t_arrest_sigma_s, m.uniform_timing[1].half_width_s);
                 }
@@ -166,6 +168,26 @@ TEST(HonestOnset, TimingErrorsStayInsideTheirUniformInterval) {
   EXPECT_LE(t.arrest_outside, p * t.arrest.n + 3.5 * std::sqrt(t.arrest.n * p * (1 - p)));
 }
 
+// An onset given as exact (--impact-time) has no timing error, uniform or not: only the arrest's
+// is stated, and its half-width is half a sample where the step is sharp.
+TEST(HonestOnset, AGivenImpactTimeLeavesOnlyTheArrestsUniformError) {
+  auto sp = sand_impact(0.1, 2000.0, 2.0, 9.81);
+  sp.seed = 4242;
+  const auto s = model::synthesize_trace(sp);
+  MeasureOptions o;
+  o.gravity_mps2 = 9.81;
+  o.diameter_m = 0.1;
+  const Measurement fitted = measure(kinematic_trace(s), o);
+  ASSERT_EQ(fitted.uniform_timing.size(), 2u);
+  o.impact_time_s = s.t_impact_s;
+  const Measurement m = measure(kinematic_trace(s), o);
+  ASSERT_EQ(m.uniform_timing.size(), 1u);
+  EXPECT_EQ(m.uniform_timing[0].what, "arrest");
+  // At most half the sample interval (dt^2 / 12 of uniform variance at most); 1e-12: rounding.
+  EXPECT_LE(m.uniform_timing[0].half_width_s, 0.5 / sp.sample_rate_hz + 1e-12);
+  EXPECT_GT(m.uniform_timing[0].half_width_s, 0.0);
+}
+
 TEST(HonestArrest, OverStiffnessNoiseAndSampleRate) {
   const OnsetTally& tally = timing_over_stiffness().arrest;
   EXPECT_GT(tally.n, 190);   // of 216
@@ -181,6 +203,28 @@ TEST(HonestArrest, OverStiffnessNoiseAndSampleRate) {
 // 0.67 measured before the speed's onset term was corrected (g d0, not -J d0).
 enum class Speed { from_trace, given, free_fall };
 
+// The paper's 1 kg, 10 cm sphere at 1 g into a 1400 kg/m^3 bed at angle phi, an exact Eq. 12
+// trace (the default noise and bias), released at its first sample or not; and its options.
+model::SyntheticTraceSpec paper_sphere(double froude, double phi_deg, unsigned seed, bool from_rest) {
+  model::SyntheticTraceSpec sp;
+  sp.grain_rel = 0.0;
+  sp.froude = froude;
+  sp.seed = seed;
+  sp.from_rest = from_rest;
+  const model::Projectile pr{1.0, 0.1, {}, {}};
+  const model::Material mat{phi_deg * kPi / 180.0, 1400.0};
+  sp.drag = model::scaled(model::physical_drag(pr, mat, 9.81));
+  return sp;
+}
+
+MeasureOptions at_1g(bool released_at_start) {
+  MeasureOptions o;
+  o.gravity_mps2 = 9.81;
+  o.diameter_m = 0.1;
+  o.released_at_start = released_at_start;
+  return o;
+}
+
 void expect_covariance(Speed speed) {
   const bool give_velocity = speed == Speed::given;
   std::mt19937_64 rng(11);
@@ -188,19 +232,9 @@ void expect_covariance(Speed speed) {
   double emp[3][3] = {}, stated[3][3] = {};
   int n = 0;
   for (int k = 0; k < 200; ++k) {
-    model::SyntheticTraceSpec sp;
-    sp.grain_rel = 0.0;
-    sp.froude = 0.5 + 5.5 * (k % 11) / 10.0;
-    sp.seed = 3000 + k;
-    sp.from_rest = speed == Speed::free_fall;
-    const model::Projectile pr{1.0, 0.1, {}, {}};
-    const model::Material mat{(15.0 + (k % 7) * 6.0) * kPi / 180.0, 1400.0};
-    sp.drag = model::scaled(model::physical_drag(pr, mat, 9.81));
-    const auto s = model::synthesize_trace(sp);
-    MeasureOptions o;
-    o.gravity_mps2 = 9.81;
-    o.diameter_m = 0.1;
-    o.released_at_start = speed == Speed::free_fall;
+    const auto s = model::synthesize_trace(paper_sphere(0.5 + 5.5 * (k % 11) / 10.0, 15.0 + (k % 7) * 6.0,
+                                                        3000 + k, speed == Speed::free_fall));
+    MeasureOptions o = at_1g(speed == Speed::free_fall);
     if (give_velocity) {
       o.velocity_mps = s.v_c_mps * (1.0 + 0.01 * normal(rng));
       o.velocity_sigma_mps = 0.01 * *o.velocity_mps;
@@ -245,20 +279,9 @@ TEST(HonestOnset, ItsShareOfTheFreeFallSpeedIsAsStated) {
   double sxx = 0.0, sxe = 0.0, see = 0.0;
   int n = 0;
   for (int k = 0; k < 300; ++k) {
-    model::SyntheticTraceSpec sp;
-    sp.grain_rel = 0.0;
-    sp.froude = 3.0 + 3.0 * (k % 13) / 12.0;
-    sp.seed = 9000 + k;
-    sp.from_rest = true;
-    const model::Projectile pr{1.0, 0.1, {}, {}};
-    const model::Material mat{(40.0 + (k % 7) * 2.5) * kPi / 180.0, 1400.0};
-    sp.drag = model::scaled(model::physical_drag(pr, mat, 9.81));
-    const auto s = model::synthesize_trace(sp);
-    MeasureOptions o;
-    o.gravity_mps2 = 9.81;
-    o.diameter_m = 0.1;
-    o.released_at_start = true;
-    const Measurement m = measure(kinematic_trace(s), o);
+    const auto s = model::synthesize_trace(paper_sphere(3.0 + 3.0 * (k % 13) / 12.0, 40.0 + (k % 7) * 2.5,
+                                                        9000 + k, /*from_rest=*/true));
+    const Measurement m = measure(kinematic_trace(s), at_1g(/*released_at_start=*/true));
     ASSERT_EQ(m.uniform_timing.size(), 2u);
     const double sv = std::sqrt(m.covariance[kSpeed][kSpeed]);
     const double x = m.uniform_timing[0].coefficients[kSpeed] * (m.t_impact_s - s.t_impact_s) / sv;

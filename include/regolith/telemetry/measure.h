@@ -73,8 +73,9 @@ struct Measurement {
   // step in the deceleration that may lie anywhere inside the sample interval it falls in. Each
   // moves (z_stop, t_stop, v_c) by coefficients x d [m/s, s/s, m/s^2], d uniform on
   // [-half_width_s, half_width_s]; its variance is inside `covariance`, whose rest is Gaussian.
-  // The onset's first, then the arrest's; empty where `covariance` is diagonal.
+  // Empty where `covariance` is diagonal; a timing taken as exact (`--impact-time`) has none.
   struct UniformTiming {
+    std::string what;                       // "onset" or "arrest"
     double half_width_s = 0.0;
     std::array<double, 3> coefficients{};   // kDepth, kDuration, kSpeed
   };
