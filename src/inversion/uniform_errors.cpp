@@ -147,6 +147,7 @@ double UniformErrorCorrection::log_box_mean(const double* b) const {
         ++n;
       }
   }
+  if (!(top > -std::numeric_limits<double>::infinity())) return top;   // no mass at all: not NaN
   double sum = 0.0;
   for (int i = 0; i < n; ++i) sum += std::exp(vals[i] + logw[i] - top);
   return top + std::log(sum) - std::log(2.0 * h1);
