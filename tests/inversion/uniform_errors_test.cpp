@@ -15,6 +15,9 @@
 
 #include "regolith/inversion/adaptive_grid.h"
 #include "regolith/inversion/joint_model.h"
+#include "regolith/model/eq12_closed_form.h"
+#include "regolith/model/eq12_duration.h"
+#include "regolith/model/parameters.h"
 
 namespace regolith::inversion {
 namespace {
@@ -186,8 +189,14 @@ TEST(UniformErrors, TheJointModelsDensityIsTheConvolution) {
   im.mass_kg = {1.0, 0.0};
   im.diameter_m = {0.1, 0.0};
   im.velocity_mps = {0.5, 0.005};
-  im.obs.depth_m = 0.03;   // placeholders: set near the model below
-  im.obs.duration_s = 0.06;
+  {
+    // Observations a sigma or so off the model at 30 deg and the nominal speed (its closed forms).
+    const model::Material mat{30.0 * kPi / 180.0, 1400.0};
+    const model::ScaledDrag d = model::scaled(model::physical_drag({1.0, 0.1, {}, {}}, mat, 9.81));
+    const double fr = model::froude_number(0.5, 9.81, 0.1);
+    im.obs.depth_m = model::depth_scaled(d, fr) * 0.1 + 1e-4;
+    im.obs.duration_s = model::duration_vstar_scaled(d, fr) * std::sqrt(0.1 / 9.81) - 1.5e-4;
+  }
   const Case k = trace_like(2.0);
   // The case's covariance scaled to this impact: depth 1e-4 m, duration 2e-4 s, speed 0.005.
   const double scale[3] = {1e-4 / std::sqrt(k.S(0, 0)), 2e-4 / std::sqrt(k.S(1, 1)), 0.005 / std::sqrt(k.S(2, 2))};
@@ -202,13 +211,6 @@ TEST(UniformErrors, TheJointModelsDensityIsTheConvolution) {
   im.correlation = {S(0, 1) / std::sqrt(S(0, 0) * S(1, 1)), S(0, 2) / std::sqrt(S(0, 0) * S(2, 2)),
                     S(1, 2) / std::sqrt(S(1, 1) * S(2, 2))};
   s.impacts.push_back(im);
-  {
-    // Observations a sigma or so off the model at 30 deg and the nominal speed.
-    const double th0[2] = {30.0, 0.0};
-    const auto f0 = JointModel(s).forward(th0, 0);
-    im.obs.depth_m = s.impacts[0].obs.depth_m = f0.depth_m + 1e-4;
-    im.obs.duration_s = s.impacts[0].obs.duration_s = f0.duration_s - 1.5e-4;
-  }
   const JointModel gauss(s);
   s.impacts[0].uniform_errors = {{k.h[0], {A(0, 0), A(1, 0), A(2, 0)}}, {k.h[1], {A(0, 1), A(1, 1), A(2, 1)}}};
   const JointModel exact(s);
