@@ -55,6 +55,8 @@ target_link_libraries(regolith_integrate PUBLIC Boost::headers)
 add_library(regolith_model
   src/model/parameters.cpp
   src/model/eq12_closed_form.cpp
+  src/model/eq12_depth_lanes.cpp
+  src/model/eq12_depth_block_base.cpp
   src/model/eq12_duration.cpp
   src/model/drag_law.cpp
   src/model/table1_laws.cpp
@@ -63,6 +65,21 @@ add_library(regolith_model
   src/model/synthetic_trace.cpp
   src/model/predict_inputs.cpp)
 target_include_directories(regolith_model PUBLIC include)
+# The depth's lane arithmetic (src/model/depth_lanes.h) rounds alike in every instruction set only
+# if no multiply and add are fused. Its column loop is compiled for the baseline and, with GCC on
+# x86-64, for the AVX2 and AVX-512 levels, one picked when the library loads (eq12_depth_lanes.cpp).
+set(REGOLITH_LANE_OPTIONS -ffp-contract=off -Wno-psabi)
+set_source_files_properties(src/model/eq12_depth_lanes.cpp src/model/eq12_depth_block_base.cpp
+  PROPERTIES COMPILE_OPTIONS "${REGOLITH_LANE_OPTIONS}")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_sources(regolith_model PRIVATE src/model/eq12_depth_block_v3.cpp src/model/eq12_depth_block_v4.cpp)
+  set_source_files_properties(src/model/eq12_depth_block_v3.cpp
+    PROPERTIES COMPILE_OPTIONS "${REGOLITH_LANE_OPTIONS};-march=x86-64-v3")
+  set_source_files_properties(src/model/eq12_depth_block_v4.cpp
+    PROPERTIES COMPILE_OPTIONS "${REGOLITH_LANE_OPTIONS};-march=x86-64-v4")
+  set_source_files_properties(src/model/eq12_depth_lanes.cpp
+    PROPERTIES COMPILE_DEFINITIONS REGOLITH_DEPTH_X86_LEVELS)
+endif()
 target_link_libraries(regolith_model PUBLIC regolith_integrate regolith_util Boost::headers)
 
 add_library(regolith_inversion

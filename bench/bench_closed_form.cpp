@@ -119,6 +119,35 @@ void BM_depth_scaled(benchmark::State& state) {
 }
 BENCHMARK(BM_depth_scaled)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
+// The same cases as columns through depth_scaled_lanes (vector lanes, the processor's best
+// instruction set), and one at a time through its single-case form.
+void BM_depth_scaled_lanes_columns(benchmark::State& state) {
+  const Pick pick = static_cast<Pick>(state.range(0));
+  const auto& b = batch(pick);
+  std::vector<double> F, H, Z1, fr, z(b.size());
+  for (const Case& c : b) F.push_back(c.s.F), H.push_back(c.s.H), Z1.push_back(c.s.Z1), fr.push_back(c.froude);
+  for (auto _ : state) {
+    regolith::model::depth_scaled_lanes(F.data(), H.data(), Z1.data(), fr.data(), z.data(), b.size());
+    benchmark::DoNotOptimize(z.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(b.size()));
+  state.SetLabel(pick_name(pick));
+  add_mix(state, b);
+}
+BENCHMARK(BM_depth_scaled_lanes_columns)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
+void BM_depth_scaled_lanes_one(benchmark::State& state) {
+  const Pick pick = static_cast<Pick>(state.range(0));
+  const auto& b = batch(pick);
+  for (auto _ : state) {
+    for (const Case& c : b) benchmark::DoNotOptimize(regolith::model::depth_scaled_lanes(c.s, c.froude));
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(b.size()));
+  state.SetLabel(pick_name(pick));
+  add_mix(state, b);
+}
+BENCHMARK(BM_depth_scaled_lanes_one)->Arg(0)->Unit(benchmark::kMillisecond);
+
 void BM_lambert_w0_peer(benchmark::State& state) {
   const Pick pick = static_cast<Pick>(state.range(0));
   const std::vector<double> x = lambert_arguments(batch(pick));

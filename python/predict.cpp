@@ -106,9 +106,47 @@ void note_warnings(Chunk& c, const std::vector<std::string>& w) {
   for (const auto& s : w) add_distinct(c.warnings, s);
 }
 
+// The fit path's depth alone takes whole columns (model::depth_fit_columns) when the inputs are
+// exactly the fit path's and only z_stop and froude are asked for: no warning is possible then,
+// and the numbers are the same doubles as case by case.
+bool fit_depth_by_columns(const std::vector<std::optional<double> PredictInput::*>& fields,
+                          const std::vector<std::string>& outputs, const model::PredictSetup& setup) {
+  if (setup.law != "sunday2022" || setup.options.method == model::Method::ode || setup.constants ||
+      outputs.empty())
+    return false;
+  for (const auto& o : outputs)
+    if (o != "z_stop" && o != "froude") return false;
+  std::optional<double> PredictInput::* const fit[] = {&PredictInput::mass, &PredictInput::diameter,
+                                                      &PredictInput::gravity, &PredictInput::f0_prime,
+                                                      &PredictInput::h_prime, &PredictInput::z1_ratio};
+  auto given = [&](std::optional<double> PredictInput::*f) {
+    return std::find(fields.begin(), fields.end(), f) != fields.end();
+  };
+  const bool speed = given(&PredictInput::velocity) != given(&PredictInput::froude);
+  return speed && fields.size() == std::size(fit) + 1 && std::all_of(std::begin(fit), std::end(fit), given);
+}
+
+// depth_fit_columns on a chunk; false (nothing written that counts) where an input is out of
+// range, for the case-by-case loop to name it.
+bool run_fit_columns(const Chunk& c, const std::vector<const double*>& inputs,
+                     const std::vector<std::optional<double> PredictInput::*>& fields, Columns& out) {
+  model::FitColumns cols;
+  const std::pair<std::optional<double> PredictInput::*, const double** > to[] = {
+      {&PredictInput::mass, &cols.mass},         {&PredictInput::diameter, &cols.diameter},
+      {&PredictInput::gravity, &cols.gravity},   {&PredictInput::velocity, &cols.velocity},
+      {&PredictInput::froude, &cols.froude},     {&PredictInput::f0_prime, &cols.f0_prime},
+      {&PredictInput::h_prime, &cols.h_prime},   {&PredictInput::z1_ratio, &cols.z1_ratio}};
+  for (std::size_t k = 0; k < fields.size(); ++k)
+    for (const auto& [field, column] : to)
+      if (fields[k] == field) *column = inputs[k] + c.begin;
+  double* froude = out.numbers[0] ? out.numbers[0] + c.begin : nullptr;   // kNumberKeys[0]
+  return model::depth_fit_columns(cols, c.end - c.begin, out.numbers[1] + c.begin, froude);
+}
+
 void run_chunk(Chunk& c, const std::vector<const double*>& inputs,
                const std::vector<std::optional<double> PredictInput::*>& fields,
-               const model::PredictSetup& setup, bool depth_only, Columns& out) {
+               const model::PredictSetup& setup, bool depth_only, bool by_columns, Columns& out) {
+  if (by_columns && run_fit_columns(c, inputs, fields, out)) return;
   const model::FieldNamer name{nullptr, 0, false};   // friction_angle, as the keyword
   const std::size_t n = c.end - c.begin;
   c.strings.assign(std::size(kStringKeys), StringColumn{});
@@ -201,6 +239,7 @@ py::dict predict(const py::kwargs& kw) {
   const bool depth_only =
       !outputs.empty() && std::all_of(outputs.begin(), outputs.end(),
                                       [](const std::string& o) { return contains(kDepthOnlyKeys, o); });
+  const bool by_columns = fit_depth_by_columns(fields, outputs, setup);
   auto wanted = [&](const char* k) {
     return outputs.empty() || std::find(outputs.begin(), outputs.end(), k) != outputs.end();
   };
@@ -251,8 +290,8 @@ py::dict predict(const py::kwargs& kw) {
     py::gil_scoped_release release;
     std::vector<std::thread> pool;
     for (std::size_t t = 1; t < threads; ++t)
-      pool.emplace_back([&, t] { run_chunk(chunks[t], inputs, fields, setup, depth_only, out); });
-    run_chunk(chunks[0], inputs, fields, setup, depth_only, out);
+      pool.emplace_back([&, t] { run_chunk(chunks[t], inputs, fields, setup, depth_only, by_columns, out); });
+    run_chunk(chunks[0], inputs, fields, setup, depth_only, by_columns, out);
     for (auto& th : pool) th.join();
   }
   for (const auto& c : chunks)   // the first bad element, whatever the threads

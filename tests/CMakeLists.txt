@@ -17,7 +17,16 @@ regolith_test(model_tests regolith_model
   model/eq12_accuracy_sweep_test.cpp
   model/eq12_robustness_test.cpp
   model/prediction_test.cpp
-  model/input_ranges_test.cpp)
+  model/input_ranges_test.cpp
+  model/eq12_depth_lanes_test.cpp
+  model/depth_fit_columns_test.cpp)
+# The lanes' functions and each instruction set's column loop are tested from their private
+# headers.
+target_include_directories(model_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/model)
+set_source_files_properties(model/eq12_depth_lanes_test.cpp PROPERTIES COMPILE_OPTIONS "${REGOLITH_LANE_OPTIONS}")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(model/eq12_depth_lanes_test.cpp PROPERTIES COMPILE_DEFINITIONS REGOLITH_DEPTH_X86_LEVELS)
+endif()
 regolith_test(integrate_tests regolith_integrate
   integrate/trajectory_test.cpp)
 regolith_test(cli_tests regolith_cli

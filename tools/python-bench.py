@@ -9,7 +9,8 @@
    g, Fr): regolith.predict(outputs=("z_stop",)) against the closed forms (MODEL-NOTES "Closed
    forms": Lambert W0 in regime I, the logarithm of Eq. 4 in regime II) written with NumPy and
    scipy.special.lambertw, with the largest relative difference between the two.
-Best of 3 wall-clock runs each, in one process.
+Best of 3 wall-clock runs each, in one process; the depth alone best of 7 (a run is 10 ms),
+and first.
 
     PYTHONPATH=build/python /usr/bin/python3 tools/python-bench.py [BUILD_DIR] [N]
 """
@@ -48,22 +49,6 @@ import warnings
 warnings.simplefilter("ignore")   # calibration warnings of the extrapolated cases
 print(f"{n} cases, {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}")
 
-t_py, _ = best(lambda: regolith.predict(mass=m, diameter=D, gravity=g, froude=fr,
-                                        friction_angle=phi, bulk_density=rho))
-with tempfile.TemporaryDirectory() as work:
-    csv = os.path.join(work, "cases.csv")
-    with open(csv, "w") as f:
-        f.write("mass,diameter,gravity,froude,friction_angle,bulk_density\n")
-        np.savetxt(f, np.column_stack([m, D, g, fr, phi, rho]), delimiter=",", fmt="%.17g")
-    binary = os.path.join(build, "regolith")
-
-    def cli():
-        subprocess.run([binary, "predict", "--batch", csv, "--format", "csv"], check=True,
-                       stdout=subprocess.DEVNULL)
-    t_cli, _ = best(cli)
-print(f"every key:  regolith.predict {t_py:.3f} s, regolith predict --batch (CSV to /dev/null) "
-      f"{t_cli:.3f} s, ratio {t_py / t_cli:.2f}")
-
 F = rng.uniform(1.2, 10, n)
 H = rng.uniform(0.3, 5, n)
 Z1 = rng.uniform(0.2, 1, n)
@@ -86,10 +71,29 @@ def numpy_depth():
     return z * D
 
 
+f0, hp = F * m, H * m   # the module's inputs, made before either is timed as NumPy's F, H are
 t_ours, ours = best(lambda: regolith.predict(mass=m, diameter=D, gravity=g, froude=fr,
-                                             f0_prime=F * m, h_prime=H * m, z1_ratio=Z1,
-                                             outputs=("z_stop",))["z_stop"])
-t_np, peer = best(numpy_depth)
+                                             f0_prime=f0, h_prime=hp, z1_ratio=Z1,
+                                             outputs=("z_stop",))["z_stop"], 7)
+t_np, peer = best(numpy_depth, 7)
 rel = np.max(np.abs(peer - ours) / ours)
-print(f"depth alone: regolith.predict {t_ours:.3f} s, NumPy + scipy.special.lambertw "
-      f"{t_np:.3f} s, ratio {t_np / t_ours:.1f}; largest relative difference {rel:.1e}")
+print(f"depth alone: regolith.predict {t_ours * 1e3:.1f} ms, NumPy + scipy.special.lambertw "
+      f"{t_np * 1e3:.1f} ms, ratio {t_np / t_ours:.1f}; largest relative difference {rel:.1e}")
+
+# Every key last: its CSV (about 100 MB) is written back to disk while later runs would share
+# the cores with the write-back.
+t_py, _ = best(lambda: regolith.predict(mass=m, diameter=D, gravity=g, froude=fr,
+                                        friction_angle=phi, bulk_density=rho))
+with tempfile.TemporaryDirectory() as work:
+    csv = os.path.join(work, "cases.csv")
+    with open(csv, "w") as f:
+        f.write("mass,diameter,gravity,froude,friction_angle,bulk_density\n")
+        np.savetxt(f, np.column_stack([m, D, g, fr, phi, rho]), delimiter=",", fmt="%.17g")
+    binary = os.path.join(build, "regolith")
+
+    def cli():
+        subprocess.run([binary, "predict", "--batch", csv, "--format", "csv"], check=True,
+                       stdout=subprocess.DEVNULL)
+    t_cli, _ = best(cli)
+print(f"every key:  regolith.predict {t_py:.3f} s, regolith predict --batch (CSV to /dev/null) "
+      f"{t_cli:.3f} s, ratio {t_py / t_cli:.2f}")

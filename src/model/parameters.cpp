@@ -40,30 +40,6 @@ Eq12Drag physical_drag(const Projectile& p, const Material& mat, double gravity_
   return d;
 }
 
-Eq12Drag fit_drag(const Projectile& p, double gravity_mps2, const FitConstants& c) {
-  Eq12Drag d;
-  d.mass_kg = p.mass_kg;
-  d.diameter_m = p.diameter_m;
-  d.gravity_mps2 = gravity_mps2;
-  d.z_1_m = c.z1_ratio * p.diameter_m;
-  d.f_o_N = c.f0_prime_kg * gravity_mps2;
-  d.h_kgpm = c.h_prime_kg / p.diameter_m;
-  return d;
-}
-
-ScaledDrag scaled(const Eq12Drag& d) {
-  // Ratios are formed so that g cancels exactly for the physical path's F (f_o carries one g).
-  ScaledDrag s;
-  s.F = d.f_o_N / (d.mass_kg * d.gravity_mps2);
-  s.H = d.h_kgpm * d.diameter_m / d.mass_kg;
-  s.Z1 = d.z_1_m / d.diameter_m;
-  return s;
-}
-
-double froude_number(double speed_mps, double gravity_mps2, double diameter_m) {
-  return speed_mps / std::sqrt(gravity_mps2 * diameter_m);
-}
-
 AlphaEta alpha_eta_from_drag(const Eq12Drag& d, const Projectile& p, const Material& mat) {
   const double mu = std::tan(mat.friction_angle_rad);
   const double area = p.area();

@@ -1,7 +1,9 @@
 // Validation of one predict case and the call into the closed forms or the ODE (the inputs of
 // model/predict_inputs.h).
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "regolith/model/predict_inputs.h"
 
@@ -230,8 +232,36 @@ Trajectory trajectory_prepared(const PreparedCase& c, const PredictSetup& setup,
 
 double depth_prepared(const PreparedCase& c, const PredictSetup& setup) {
   if (c.eq12 && setup.options.method != Method::ode)
-    return depth_scaled(scaled(*c.eq12), c.froude) * c.eq12->diameter_m;   // as predict_eq12
+    return depth_scaled_lanes(scaled(*c.eq12), c.froude) * c.eq12->diameter_m;   // as predict_eq12
   return predict_prepared(c, setup).z_stop_m;
+}
+
+bool depth_fit_columns(const FitColumns& in, std::size_t n, double* z_stop_m, double* froude_out) {
+  const Ranges& R = ranges();
+  auto ok = [](double v, const InputRange& r) { return v >= r.lo && v <= r.hi; };   // as in_range
+  constexpr std::size_t kChunk = 2048;   // the scaled columns of a chunk stay in L2
+  std::vector<double> F(kChunk), H(kChunk), Z1(kChunk), fr(kChunk), z(kChunk);
+  for (std::size_t at = 0; at < n; at += kChunk) {
+    const std::size_t m = std::min(kChunk, n - at);
+    bool good = true;
+    for (std::size_t j = 0; j < m; ++j) {   // prepare_case's checks and derivations, fit path
+      const std::size_t i = at + j;
+      good &= ok(in.mass[i], R.mass) & ok(in.diameter[i], R.diameter) & ok(in.gravity[i], R.gravity) &
+              ok(in.f0_prime[i], R.f0_prime) & ok(in.h_prime[i], R.h_prime) & ok(in.z1_ratio[i], R.z1_ratio) &
+              (in.velocity ? ok(in.velocity[i], R.velocity) : ok(in.froude[i], R.froude));
+      Projectile proj;
+      proj.mass_kg = in.mass[i];
+      proj.diameter_m = in.diameter[i];
+      const ScaledDrag s = scaled(fit_drag(proj, in.gravity[i], {in.f0_prime[i], in.h_prime[i], in.z1_ratio[i]}));
+      F[j] = s.F, H[j] = s.H, Z1[j] = s.Z1;
+      fr[j] = in.velocity ? froude_number(in.velocity[i], in.gravity[i], in.diameter[i]) : in.froude[i];
+    }
+    if (!good) return false;
+    depth_scaled_lanes(F.data(), H.data(), Z1.data(), fr.data(), z.data(), m);
+    for (std::size_t j = 0; j < m; ++j) z_stop_m[at + j] = z[j] * in.diameter[at + j];
+    if (froude_out) std::copy(fr.begin(), fr.begin() + m, froude_out + at);
+  }
+  return true;
 }
 
 Prediction predict_case(const PredictInput& in, const PredictSetup& setup,

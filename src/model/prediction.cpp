@@ -176,7 +176,7 @@ Prediction predict_eq12(const Eq12Drag& d, double froude, const PredictOptions& 
     return p;
   }
   p.method = "closed";
-  p.z_stop_m = depth_scaled(s, froude) * u.length_m;
+  p.z_stop_m = depth_scaled_lanes(s, froude) * u.length_m;   // as a column of cases gives it
   const Durations t = durations_scaled(s, froude, opt.vstar_threshold);
   p.t_stop_s = t.t_stop * u.time_s;
   p.t_stop_vstar_s = t.t_vstar * u.time_s;

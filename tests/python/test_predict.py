@@ -104,6 +104,47 @@ def test_depth_alone_is_the_same_double():
     assert np.array_equal(depth["z_stop"], full["z_stop"])
 
 
+def fit_cases(n, seed):
+    rng = np.random.default_rng(seed)
+    m = 10 ** rng.uniform(-1, 2, n)
+    fr = rng.uniform(0, 15, n)
+    fr[::10] = 0.0
+    return dict(mass=m, diameter=10 ** rng.uniform(-1.7, 0, n), gravity=10 ** rng.uniform(-5, 1, n),
+                froude=fr, f0_prime=m * rng.uniform(0.8, 10, n), h_prime=m * rng.uniform(0.3, 5, n),
+                z1_ratio=rng.uniform(0.2, 1, n))
+
+
+@pytest.mark.parametrize("speed", ["froude", "velocity"])
+def test_fit_path_depth_alone_by_columns_is_the_cli_s(cli_json, tmp_path, speed):
+    # outputs=("z_stop",) on exactly the fit path's inputs takes whole columns (the depth by vector
+    # lanes, model::depth_fit_columns): still the CLI's doubles, case by case, in both regimes and
+    # no arrest, over more than one block and chunk of the columns.
+    case = fit_cases(2500, 7)
+    if speed == "velocity":
+        case["velocity"] = case.pop("froude") * np.sqrt(case["gravity"] * case["diameter"])
+    keys = list(case)
+    csv = tmp_path / "fit.csv"
+    csv.write_text(",".join(keys) + "\n" + "".join(
+        ",".join(repr(float(case[k][i])) for k in keys) + "\n" for i in range(2500)))
+    rows = cli_json("predict", "--batch", csv)
+    r = regolith.predict(**case, outputs=("z_stop", "froude"))
+    assert sorted(r) == ["froude", "z_stop"]
+    z = np.array([math.inf if row["z_stop"] is None else row["z_stop"] for row in rows])
+    assert np.array_equal(r["z_stop"], z)
+    assert np.array_equal(r["froude"], np.array([row["froude"] for row in rows]))
+    assert np.isinf(z).any() and np.isfinite(z).any()
+    with _quiet():   # every key: the same depth (no-arrest cases warn)
+        full = regolith.predict(**{k: v[:100] for k, v in case.items()})
+    assert np.array_equal(full["z_stop"], r["z_stop"][:100])
+
+
+def test_fit_path_columns_name_a_bad_element():
+    case = fit_cases(5000, 8)
+    case["froude"][4321] = -1.0
+    with pytest.raises(ValueError, match=r"^froude = -1 is out of range.*\(element 4321 of the broadcast"):
+        regolith.predict(**case, outputs=("z_stop",))
+
+
 def test_no_arrest_is_inf_with_its_regime():
     r = regolith.predict(**SPHERE, froude=2.0, f0_prime=0.9, h_prime=2.7, z1_ratio=0.4)
     assert str(r["regime"]) == "no_arrest"

@@ -3,6 +3,8 @@
 // outcome such as no arrest is a value (infinity), never NaN.
 #pragma once
 
+#include <cstddef>
+
 #include "regolith/model/parameters.h"
 
 namespace regolith::model {
@@ -15,6 +17,15 @@ Regime regime_of(const ScaledDrag& d, double froude);
 
 // Depth of arrest z_stop / D. Infinity for no_arrest.
 double depth_scaled(const ScaledDrag& d, double froude);
+
+// depth_scaled by lane arithmetic that runs several cases at once in vector registers: for
+// columns of cases (F, H, Z1 of ScaledDrag and the Froude number) into z_over_d, and for one case.
+// Both give the same double for a case, whatever the column around it and the processor, and
+// agree with depth_scaled to 5e-15 relative (tests/model/eq12_depth_lanes_test.cpp). predict's
+// z_stop is this one, so that a single case, a CLI batch and a NumPy array agree bit for bit.
+double depth_scaled_lanes(const ScaledDrag& d, double froude);
+void depth_scaled_lanes(const double* F, const double* H, const double* Z1, const double* froude,
+                        double* z_over_d, std::size_t n);
 
 // Regime I depth alone (caller guarantees regime I): Lambert W0 (paper Eq. 3 solved exactly),
 // with a safeguarded Newton polish on the cancellation-free form where the Lambert form cancels.

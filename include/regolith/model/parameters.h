@@ -2,6 +2,7 @@
 // three dimensionless numbers that, with the Froude number, fix every Eq. 12 result.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -70,10 +71,30 @@ struct ScaledDrag {
 
 Eq12Drag physical_drag(const Projectile& p, const Material& mat, double gravity_mps2,
                        const ScalingConstants& c = {});
-Eq12Drag fit_drag(const Projectile& p, double gravity_mps2, const FitConstants& c = {});
-ScaledDrag scaled(const Eq12Drag& d);
+// Inline, as scaled and froude_number: a column of fit-path cases derives them case by case
+// (model::depth_fit_columns).
+inline Eq12Drag fit_drag(const Projectile& p, double gravity_mps2, const FitConstants& c = {}) {
+  Eq12Drag d;
+  d.mass_kg = p.mass_kg;
+  d.diameter_m = p.diameter_m;
+  d.gravity_mps2 = gravity_mps2;
+  d.z_1_m = c.z1_ratio * p.diameter_m;
+  d.f_o_N = c.f0_prime_kg * gravity_mps2;
+  d.h_kgpm = c.h_prime_kg / p.diameter_m;
+  return d;
+}
+inline ScaledDrag scaled(const Eq12Drag& d) {
+  // Ratios are formed so that g cancels exactly for the physical path's F (f_o carries one g).
+  ScaledDrag s;
+  s.F = d.f_o_N / (d.mass_kg * d.gravity_mps2);
+  s.H = d.h_kgpm * d.diameter_m / d.mass_kg;
+  s.Z1 = d.z_1_m / d.diameter_m;
+  return s;
+}
 
-double froude_number(double speed_mps, double gravity_mps2, double diameter_m);
+inline double froude_number(double speed_mps, double gravity_mps2, double diameter_m) {
+  return speed_mps / std::sqrt(gravity_mps2 * diameter_m);
+}
 
 // alpha and eta that reproduce a given drag for a projectile and material (paper Sect. 4.1).
 struct AlphaEta {

@@ -75,6 +75,24 @@ Trajectory trajectory_prepared(const PreparedCase& c, const PredictSetup& setup,
 // same double as predict_prepared(c, setup).z_stop_m.
 double depth_prepared(const PreparedCase& c, const PredictSetup& setup);
 
+// The depth alone of many fit-path cases of law sunday2022 at once: columns of n values in SI units
+// (velocity or froude null, not both), the fit path's inputs and nothing else. Fills z_stop_m [m]
+// and, where not null, froude_out with the same doubles as prepare_case and depth_prepared give
+// case by case (method auto or closed), the depth by depth_scaled_lanes' columns. Returns false
+// at the first case with an input out of its range, having filled nothing reliable: the caller
+// then goes case by case for the message.
+struct FitColumns {
+  const double* mass = nullptr;
+  const double* diameter = nullptr;
+  const double* gravity = nullptr;
+  const double* velocity = nullptr;
+  const double* froude = nullptr;
+  const double* f0_prime = nullptr;
+  const double* h_prime = nullptr;
+  const double* z1_ratio = nullptr;
+};
+bool depth_fit_columns(const FitColumns& in, std::size_t n, double* z_stop_m, double* froude_out);
+
 // prepare_case, then predict_prepared.
 Prediction predict_case(const PredictInput& in, const PredictSetup& setup, const FieldNamer& name);
 

@@ -1,0 +1,3 @@
+// depth_block.h's column loop for the x86-64-v4 instruction set (CMakeLists.txt gives -march).
+#define REGOLITH_LANES lanes_v4
+#include "depth_block_impl.h"
