@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
@@ -128,7 +129,7 @@ bool fit_depth_by_columns(const std::vector<std::optional<double> PredictInput::
 
 // depth_fit_columns on a chunk; false (nothing written that counts) where an input is out of
 // range, for the case-by-case loop to name it.
-bool run_fit_columns(const Chunk& c, const std::vector<const double*>& inputs,
+bool run_fit_columns(Chunk& c, const std::vector<const double*>& inputs,
                      const std::vector<std::optional<double> PredictInput::*>& fields, Columns& out) {
   model::FitColumns cols;
   const std::pair<std::optional<double> PredictInput::*, const double** > to[] = {
@@ -140,7 +141,23 @@ bool run_fit_columns(const Chunk& c, const std::vector<const double*>& inputs,
     for (const auto& [field, column] : to)
       if (fields[k] == field) *column = inputs[k] + c.begin;
   double* froude = out.numbers[0] ? out.numbers[0] + c.begin : nullptr;   // kNumberKeys[0]
-  return model::depth_fit_columns(cols, c.end - c.begin, out.numbers[1] + c.begin, froude);
+  const std::size_t n = c.end - c.begin;
+  const std::unique_ptr<unsigned char[]> beyond(new unsigned char[n]);   // every one written
+  if (!model::depth_fit_columns(cols, n, out.numbers[1] + c.begin, froude, beyond.get())) return false;
+  // The calibration warnings predict gives (these cases have no others), built for the first
+  // distinct ones only: the rest are counted.
+  std::size_t i = 0;
+  for (; i < n && c.warnings.size() < kMaxWarnings; ++i) {
+    if (!beyond[i]) continue;
+    model::Projectile p;
+    p.mass_kg = cols.mass[i];
+    p.diameter_m = cols.diameter[i];
+    const double fr = cols.froude ? cols.froude[i]
+                                  : model::froude_number(cols.velocity[i], cols.gravity[i], p.diameter_m);
+    note_warnings(c, model::calibration_warnings(p, std::nullopt, fr));
+  }
+  for (; i < n; ++i) c.warned += beyond[i];   // what note_warnings would do: count them
+  return true;
 }
 
 void run_chunk(Chunk& c, const std::vector<const double*>& inputs,
@@ -163,7 +180,11 @@ void run_chunk(Chunk& c, const std::vector<const double*>& inputs,
         p.z_stop_m = model::depth_prepared(pc, setup);
         p.law = setup.law;
         p.path = pc.path;
-        note_warnings(c, pc.warnings);
+        // As predict_prepared's: the inputs' warnings, then the calibration's.
+        std::vector<std::string> w = pc.warnings;
+        for (auto& s : model::calibration_warnings(pc.context.projectile, pc.context.material, pc.froude))
+          w.push_back(std::move(s));
+        note_warnings(c, w);
       } else {
         p = model::predict_prepared(pc, setup);
         note_warnings(c, p.caveats.warnings);

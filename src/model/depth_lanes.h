@@ -1,6 +1,6 @@
 // The depth of arrest of the Eq. 12 law (MODEL-NOTES "Closed forms") as lane arithmetic: one
-// template written once and compiled for a double and for a vector of eight (GCC's vector
-// extensions), so that a batch of cases and a single case give the same bits.
+// template written once and compiled for a double and for vectors of doubles (GCC's vector
+// extensions), so that a column of cases and a single case give the same bits.
 //
 // Why by hand: no Debian-packaged library vectorizes Lambert W, and glibc's vector exp and log
 // (libmvec) round differently from its scalar ones, so a batch through libmvec and a single case
@@ -12,10 +12,10 @@
 // namespace is named after it (REGOLITH_LANES), so that no inline function compiled for one set
 // stands in for another's at link time.
 //
-// The lanes cover the common domain. A lane outside it (near the branch point of W, tiny or huge
-// exponents, the boundary between the regimes) is flagged `careful` and is computed by the scalar
-// closed form depth_scaled(), which guards those places; the single case and the column make the
-// same choice, so they agree there as well.
+// The lanes cover the common domain, W's branch point included. A lane outside it (exponents
+// beyond the double range, u1 within rounding of the regimes' boundary, no arrest) is flagged
+// `careful` and is computed by the scalar closed form depth_scaled(), which guards those places;
+// the single case and the column make the same choice, so they agree there as well.
 #pragma once
 
 #include <cstdint>

@@ -16,15 +16,6 @@ std::string message_number(double v, int digits) {
   return buf;
 }
 
-double Projectile::area() const {
-  return area_m2 ? *area_m2 : kPi * diameter_m * diameter_m / 4.0;
-}
-
-double Projectile::density() const {
-  return density_kgpm3 ? *density_kgpm3
-                       : mass_kg / (kPi * diameter_m * diameter_m * diameter_m / 6.0);
-}
-
 Eq12Drag physical_drag(const Projectile& p, const Material& mat, double gravity_mps2,
                        const ScalingConstants& c) {
   const double mu = std::tan(mat.friction_angle_rad);

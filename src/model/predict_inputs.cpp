@@ -236,7 +236,8 @@ double depth_prepared(const PreparedCase& c, const PredictSetup& setup) {
   return predict_prepared(c, setup).z_stop_m;
 }
 
-bool depth_fit_columns(const FitColumns& in, std::size_t n, double* z_stop_m, double* froude_out) {
+bool depth_fit_columns(const FitColumns& in, std::size_t n, double* z_stop_m, double* froude_out,
+                       unsigned char* beyond) {
   const Ranges& R = ranges();
   auto ok = [](double v, const InputRange& r) { return v >= r.lo && v <= r.hi; };   // as in_range
   constexpr std::size_t kChunk = 2048;   // the scaled columns of a chunk stay in L2
@@ -257,6 +258,13 @@ bool depth_fit_columns(const FitColumns& in, std::size_t n, double* z_stop_m, do
       fr[j] = in.velocity ? froude_number(in.velocity[i], in.gravity[i], in.diameter[i]) : in.froude[i];
     }
     if (!good) return false;
+    if (beyond)   // a pass of its own: in the loop above it cost six times as much
+      for (std::size_t j = 0; j < m; ++j) {
+        Projectile proj;
+        proj.mass_kg = in.mass[at + j];
+        proj.diameter_m = in.diameter[at + j];
+        beyond[at + j] = beyond_calibration(proj, std::nullopt, fr[j]);
+      }
     depth_scaled_lanes(F.data(), H.data(), Z1.data(), fr.data(), z.data(), m);
     for (std::size_t j = 0; j < m; ++j) z_stop_m[at + j] = z[j] * in.diameter[at + j];
     if (froude_out) std::copy(fr.begin(), fr.begin() + m, froude_out + at);

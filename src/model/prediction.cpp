@@ -124,10 +124,10 @@ std::vector<std::string> calibration_warnings(const Projectile& proj,
     w.push_back("Fr = " + num(froude) +
                 " > 10: beyond the range the model was tested on (paper Sect. 4.3); extrapolated");
   const double rho_p = proj.density();
-  if (rho_p < 100.0 || rho_p > 23000.0)
+  if (rho_p < kSolidDensityMin || rho_p > kSolidDensityMax)
     w.push_back("projectile density " + num(rho_p) +
                 " kg/m^3 is far from any solid material (tested: 1910 kg/m^3)");
-  if (mat && (mat->bulk_density_kgpm3 < 300.0 || mat->bulk_density_kgpm3 > 3500.0))
+  if (mat && (mat->bulk_density_kgpm3 < kRegolithDensityMin || mat->bulk_density_kgpm3 > kRegolithDensityMax))
     w.push_back("bulk density " + num(mat->bulk_density_kgpm3) +
                 " kg/m^3 is outside 300-3500 kg/m^3, the range of planetary regoliths");
   return w;

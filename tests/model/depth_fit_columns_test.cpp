@@ -59,15 +59,21 @@ TEST(DepthFitColumns, TheSameDoublesAsCaseByCase) {
   const FitCases c(5000);
   for (bool by_velocity : {false, true}) {
     std::vector<double> z(5000), fr(5000);
-    ASSERT_TRUE(depth_fit_columns(c.columns(by_velocity), 5000, z.data(), fr.data()));
-    std::size_t no_arrest = 0;
+    std::vector<unsigned char> beyond(5000);
+    ASSERT_TRUE(depth_fit_columns(c.columns(by_velocity), 5000, z.data(), fr.data(), beyond.data()));
+    std::size_t no_arrest = 0, warned = 0;
     for (std::size_t i = 0; i < 5000; ++i) {
       const auto [z1, fr1] = c.one(i, by_velocity);
       ASSERT_EQ(bits(z[i]), bits(z1)) << i;
       ASSERT_EQ(bits(fr[i]), bits(fr1)) << i;
       no_arrest += std::isinf(z[i]);
+      const Projectile p{c.m[i], c.D[i], {}, {}};
+      ASSERT_EQ(beyond[i] != 0, !calibration_warnings(p, std::nullopt, fr1).empty()) << i;
+      warned += beyond[i];
     }
     EXPECT_GT(no_arrest, 0u);   // the cases reach no arrest too
+    EXPECT_GT(warned, 0u);      // and the calibration's warnings (Fr > 10, the density)
+    EXPECT_LT(warned, 5000u);
   }
 }
 

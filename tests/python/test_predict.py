@@ -138,6 +138,32 @@ def test_fit_path_depth_alone_by_columns_is_the_cli_s(cli_json, tmp_path, speed)
     assert np.array_equal(full["z_stop"], r["z_stop"][:100])
 
 
+@pytest.mark.parametrize("path", [dict(f0_prime=6.2, h_prime=2.7, z1_ratio=0.4),      # by columns
+                                  dict(friction_angle=30.0, bulk_density=1600.0)])    # case by case
+def test_depth_alone_keeps_the_calibration_warnings(path):
+    # The calibration warnings (Fr > 10, an implausible projectile density) are not lost when only
+    # the depth is asked for: those of the CLI's predict, in element order, with their count.
+    # (Every key adds the warnings of keys the depth alone does not compute, here the transition
+    # Froude number beyond the double range.)
+    import warnings
+    case = dict(mass=[1.0, 1.0, 1.0, 0.001], diameter=0.1, gravity=9.81,   # the last far too light
+                froude=[2.0, 12.0, 14.0, 3.0], **path)
+
+    def messages(**extra):
+        with warnings.catch_warnings(record=True) as w:
+            warnings.simplefilter("always")
+            regolith.predict(**case, **extra)
+        return [str(x.message) for x in w]
+
+    count = " (3 of 4 elements warned)"
+    depth = messages(outputs=("z_stop",))
+    assert depth == [
+        "Fr = 12 > 10: beyond the range the model was tested on (paper Sect. 4.3); extrapolated" + count,
+        "Fr = 14 > 10: beyond the range the model was tested on (paper Sect. 4.3); extrapolated" + count,
+        "projectile density 1.91 kg/m^3 is far from any solid material (tested: 1910 kg/m^3)" + count]
+    assert messages()[:2] == depth[:2]
+
+
 def test_fit_path_columns_name_a_bad_element():
     case = fit_cases(5000, 8)
     case["froude"][4321] = -1.0

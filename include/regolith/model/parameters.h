@@ -17,8 +17,13 @@ struct Projectile {
   std::optional<double> area_m2;               // cross-section facing the surface
   std::optional<double> density_kgpm3;         // projectile bulk density rho_p
 
-  double area() const;                          // [m^2]
-  double density() const;                       // [kg/m^3]
+  double area() const {                         // [m^2]
+    return area_m2 ? *area_m2 : 3.14159265358979323846 * diameter_m * diameter_m / 4.0;
+  }
+  double density() const {                      // [kg/m^3]
+    return density_kgpm3 ? *density_kgpm3
+                         : mass_kg / (3.14159265358979323846 * diameter_m * diameter_m * diameter_m / 6.0);
+  }
 };
 
 struct Material {

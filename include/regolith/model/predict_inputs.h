@@ -78,9 +78,10 @@ double depth_prepared(const PreparedCase& c, const PredictSetup& setup);
 // The depth alone of many fit-path cases of law sunday2022 at once: columns of n values in SI units
 // (velocity or froude null, not both), the fit path's inputs and nothing else. Fills z_stop_m [m]
 // and, where not null, froude_out with the same doubles as prepare_case and depth_prepared give
-// case by case (method auto or closed), the depth by depth_scaled_lanes' columns. Returns false
-// at the first case with an input out of its range, having filled nothing reliable: the caller
-// then goes case by case for the message.
+// case by case (method auto or closed), the depth by depth_scaled_lanes' columns, and, where not
+// null, beyond with 1 for the cases that have calibration_warnings (0 else). Returns false at the
+// first chunk with an input out of its range, having filled nothing reliable: the caller then
+// goes case by case for the message.
 struct FitColumns {
   const double* mass = nullptr;
   const double* diameter = nullptr;
@@ -91,7 +92,8 @@ struct FitColumns {
   const double* h_prime = nullptr;
   const double* z1_ratio = nullptr;
 };
-bool depth_fit_columns(const FitColumns& in, std::size_t n, double* z_stop_m, double* froude_out);
+bool depth_fit_columns(const FitColumns& in, std::size_t n, double* z_stop_m, double* froude_out,
+                       unsigned char* beyond = nullptr);
 
 // prepare_case, then predict_prepared.
 Prediction predict_case(const PredictInput& in, const PredictSetup& setup, const FieldNamer& name);

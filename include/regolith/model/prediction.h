@@ -100,5 +100,15 @@ Trajectory trajectory_law(const DragLaw& law, const LawContext& ctx, double frou
 // glass beads'. Never errors.
 std::vector<std::string> calibration_warnings(const Projectile& p, const std::optional<Material>& m,
                                               double froude);
+// The densities calibration_warnings accepts silently [kg/m^3].
+constexpr double kSolidDensityMin = 100.0, kSolidDensityMax = 23000.0;       // projectile
+constexpr double kRegolithDensityMin = 300.0, kRegolithDensityMax = 3500.0;  // bulk
+// Whether calibration_warnings has any, without building them (a column of cases asks first;
+// | and not ||: no branch to mispredict where the answer varies from case to case).
+inline bool beyond_calibration(const Projectile& p, const std::optional<Material>& m, double froude) {
+  const double rho_p = p.density();
+  const bool bulk = m && (m->bulk_density_kgpm3 < kRegolithDensityMin || m->bulk_density_kgpm3 > kRegolithDensityMax);
+  return (froude > kTestedFroudeMax) | (rho_p < kSolidDensityMin) | (rho_p > kSolidDensityMax) | bulk;
+}
 
 }  // namespace regolith::model
