@@ -2,6 +2,7 @@
 // telemetry::trace_from_samples (the conversion and checks of a foreign CSV), the unit-slip
 // guards and telemetry::measure are the CLI's own, so that a notebook and `regolith telemetry
 // FILE.csv` measure the same samples to the same numbers.
+#include <cmath>
 #include <optional>
 #include <regex>
 #include <string>
@@ -187,6 +188,24 @@ py::dict measure(const py::object& t, const py::object& a, const py::object& ax,
   r["froude"] = m.v_c_mps / std::sqrt(gravity * diameter);
   r["t_arrest"] = number_or_none(m.t_arrest_s);
   r["t_arrest_sigma"] = number_or_none(m.t_arrest_sigma_s);
+  // As the JSON: nested lists (rows and columns z_stop, t_stop, v_c), and a list of dicts.
+  auto finite_or_none = [](double x) { return std::isfinite(x) ? py::cast(x) : py::none(); };
+  py::list covariance;
+  for (const auto& row : m.covariance) {
+    py::list l;
+    for (double c : row) l.append(finite_or_none(c));
+    covariance.append(l);
+  }
+  r["covariance"] = covariance;
+  py::list uniform;
+  for (const auto& u : m.uniform_timing) {
+    py::dict d;
+    d["what"] = u.what;
+    d["half_width_s"] = finite_or_none(u.half_width_s);
+    for (int k = 0; k < 3; ++k) d[telemetry::kErrorKeys[k]] = finite_or_none(u.coefficients[k]);
+    uniform.append(d);
+  }
+  r["uniform_timing"] = uniform;
   r["sample_rate_hz"] = m.sample_rate_hz;
   r["cutoff_hz"] = m.cutoff_hz;
   r["noise_mps2"] = m.noise_mps2;
@@ -237,8 +256,11 @@ as regolith.invert returns it.
 
 Returns a dict keyed as `regolith telemetry --format json`: v_c, a_peak, z_stop, t_stop,
 t_impact, each with its _sigma (None where the trace does not reach it, e.g. truncated),
-flags, messages, warnings, method, froude, t_arrest, sample_rate_hz, cutoff_hz, noise_mps2,
-bias_mps2, and trace (arrays t, a filtered, v, z). Bad input raises ValueError with the CLI's
+flags, messages, warnings, method, froude, t_arrest, covariance (the errors' covariance, nested
+lists, rows and columns z_stop, t_stop, v_c, SI units), uniform_timing (dicts of what,
+half_width_s [s] and the coefficients z_stop [m/s], t_stop [s/s], v_c [m/s^2] of each timing's
+uniform error), sample_rate_hz, cutoff_hz, noise_mps2, bias_mps2, and trace (arrays t, a
+filtered, v, z). Bad input raises ValueError with the CLI's
 message, naming the keyword.)doc");
 }
 

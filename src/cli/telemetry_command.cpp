@@ -74,6 +74,74 @@ std::vector<std::string> split_commas(const std::string& s) {
 
 Json number_or_null(const std::optional<double>& x) { return x ? Json(*x) : Json(nullptr); }
 
+// A number, or null where it is not finite (no NaN in any output).
+Json finite_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
+
+// The errors' covariance, rows and columns z_stop, t_stop, v_c (SI units: m^2, m s, m^2/s, ...).
+Json covariance_json(const telemetry::Measurement& m) {
+  Json rows = Json::array();
+  for (const auto& r : m.covariance) {
+    Json row = Json::array();
+    for (double c : r) row.push_back(finite_or_null(c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The uniform part of the timing errors: each timing's half-width [s] and its coefficients in
+// z_stop [m/s], t_stop [s/s] and v_c [m/s^2].
+Json uniform_timing_json(const telemetry::Measurement& m) {
+  Json list = Json::array();
+  for (const auto& u : m.uniform_timing) {
+    Json o;
+    o["what"] = u.what;
+    o["half_width_s"] = finite_or_null(u.half_width_s);
+    for (int k = 0; k < 3; ++k) o[telemetry::kErrorKeys[k]] = finite_or_null(u.coefficients[k]);
+    list.push_back(o);
+  }
+  return list;
+}
+
+// The same as CSV cells: the covariance's rows "; "-joined, entries space-separated; each uniform
+// timing as "onset half_width_s=H z_stop=A t_stop=B v_c=C", "; "-joined.
+std::string covariance_cell(const telemetry::Measurement& m) {
+  std::string s;
+  for (const auto& r : m.covariance) {
+    if (!s.empty()) s += "; ";
+    for (std::size_t c = 0; c < r.size(); ++c)
+      s += (c ? " " : "") + (std::isfinite(r[c]) ? exact_number(r[c]) : std::string("null"));
+  }
+  return s;
+}
+std::string uniform_timing_cell(const telemetry::Measurement& m) {
+  std::string s;
+  for (const auto& u : m.uniform_timing) {
+    s += (s.empty() ? "" : "; ") + u.what + " half_width_s=" + exact_number(u.half_width_s);
+    for (int k = 0; k < 3; ++k) s += std::string(" ") + telemetry::kErrorKeys[k] + "=" + exact_number(u.coefficients[k]);
+  }
+  return s;
+}
+
+// Table and markdown: the correlations the covariance implies, and the uniform part, in words.
+std::string error_shape_notes(const telemetry::Measurement& m) {
+  const auto& c = m.covariance;
+  std::string s;
+  const int pairs[3][2] = {{telemetry::kDepth, telemetry::kDuration}, {telemetry::kDepth, telemetry::kSpeed},
+                           {telemetry::kDuration, telemetry::kSpeed}};
+  std::string corr;
+  for (const auto& [a, b] : pairs) {
+    if (c[a][b] == 0.0 || !(c[a][a] > 0.0) || !(c[b][b] > 0.0)) continue;
+    corr += std::string(corr.empty() ? "" : ", ") + telemetry::kErrorKeys[a] + "-" + telemetry::kErrorKeys[b] +
+            " " + rounded_number(c[a][b] / std::sqrt(c[a][a] * c[b][b]), 2);
+  }
+  if (!corr.empty()) s += "error correlations: " + corr + " (the covariance: --format json)\n";
+  std::string uni;
+  for (const auto& u : m.uniform_timing)
+    uni += (uni.empty() ? "" : ", ") + u.what + " within +-" + rounded_number(u.half_width_s * 1e3, 3) + " ms";
+  if (!uni.empty()) s += "uniform timing errors: " + uni + " (a step inside its sample interval)\n";
+  return s;
+}
+
 Json method_json(const telemetry::Measurement& m) {
   Json j;
   for (const auto& [key, sentence] : telemetry::method_sentences(m)) j[key] = sentence;
@@ -313,6 +381,8 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         j["froude"] = froude;
         j["t_arrest"] = number_or_null(m.t_arrest_s);
         j["t_arrest_sigma"] = number_or_null(m.t_arrest_sigma_s);
+        j["covariance"] = covariance_json(m);
+        j["uniform_timing"] = uniform_timing_json(m);
         j["sample_rate_hz"] = m.sample_rate_hz;
         j["cutoff_hz"] = m.cutoff_hz;
         j["noise_mps2"] = m.noise_mps2;
@@ -346,6 +416,8 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         cell("froude", exact_number(froude));
         cell("t_arrest", m.t_arrest_s ? exact_number(*m.t_arrest_s) : "");
         cell("t_arrest_sigma", m.t_arrest_sigma_s ? exact_number(*m.t_arrest_sigma_s) : "");
+        cell("covariance", csv_field(covariance_cell(m)));
+        cell("uniform_timing", csv_field(uniform_timing_cell(m)));
         cell("sample_rate_hz", exact_number(m.sample_rate_hz));
         cell("cutoff_hz", exact_number(m.cutoff_hz));
         cell("noise_mps2", exact_number(m.noise_mps2));
@@ -384,6 +456,7 @@ int telemetry_command(const std::vector<std::string>& args_in, std::ostream& out
         os << "method: filter " << m.filter_method << "; onset " << m.onset_method << "; v_c "
            << m.v_c_method << "; end " << m.end_method << "; bias " << m.bias_method << "\n";
         os << "sigma: " << m.sigma_method << "\n";
+        os << error_shape_notes(m);
         os << caveat_notes(m.caveats);
         out << os.str();
         if (invert) {

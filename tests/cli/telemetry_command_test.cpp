@@ -10,6 +10,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "regolith/cli/output.h"
 #include "regolith/cli/predict_command.h"
 #include "regolith/model/parameters.h"
 #include "telemetry/synthetic_trace.h"
@@ -324,6 +325,63 @@ TEST(TelemetryCommand, TheReadersWarningReachesEveryFormat) {
 }
 
 // CSV carries every key of the JSON report, in its order (the inversion's as prefixed columns).
+// The errors' covariance and the uniform part of the timing errors reach JSON and CSV (a client
+// inverting the output itself needs both: the depth-speed correlation is about 0.9).
+TEST(TelemetryCommand, TheErrorsCovarianceAndUniformTimingAreInTheOutput) {
+  const std::string path = temp_path("cov.csv");
+  write(path, telemetry::test::synthesize(ryugu_like(0.0)).csv());
+  const std::vector<std::string> flags{"--signal", "specific-force", "--positive", "up", "--format"};
+  auto run = [&](std::vector<std::string> extra, const char* fmt) {
+    std::vector<std::string> a = flags;
+    a.push_back(fmt);
+    a.insert(a.end(), extra.begin(), extra.end());
+    return telemetry(with(path, kForeign, a));
+  };
+  const Outcome r = run({}, "json");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const char* keys[] = {"z_stop", "t_stop", "v_c"};
+  const auto& cov = j["covariance"];
+  ASSERT_EQ(cov.size(), 3u);
+  for (int a = 0; a < 3; ++a) {
+    // The diagonal is each sigma squared (the sigmas are its square roots: 1e-12 for rounding).
+    const double sigma = j[std::string(keys[a]) + "_sigma"].get<double>();
+    EXPECT_NEAR(cov[a][a].get<double>(), sigma * sigma, 1e-12 * sigma * sigma) << keys[a];
+    for (int b = 0; b < 3; ++b) EXPECT_EQ(cov[a][b], cov[b][a]);
+  }
+  const double rho = cov[0][2].get<double>() / std::sqrt(cov[0][0].get<double>() * cov[2][2].get<double>());
+  EXPECT_GT(rho, 0.5);   // depth and speed from one integral: strongly correlated
+  // Both timings, each within half a sample interval; a late onset shortens the duration by as
+  // much, a late arrest lengthens it.
+  const auto& u = j["uniform_timing"];
+  ASSERT_EQ(u.size(), 2u);
+  EXPECT_EQ(u[0]["what"], "onset");
+  EXPECT_EQ(u[1]["what"], "arrest");
+  const double half_dt = 0.5 / j["sample_rate_hz"].get<double>();
+  for (int k = 0; k < 2; ++k) EXPECT_NEAR(u[k]["half_width_s"].get<double>(), half_dt, 1e-9 * half_dt);
+  EXPECT_EQ(u[0]["t_stop"].get<double>(), -1.0);
+  EXPECT_EQ(u[1]["t_stop"].get<double>(), 1.0);
+  // CSV: the same numbers (exact decimal), rows "; "-joined.
+  const Outcome c = run({}, "csv");
+  ASSERT_EQ(c.rc, 0) << c.err;
+  std::ostringstream cells;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) cells << (b ? " " : a ? "; " : "") << exact_number(cov[a][b].get<double>());
+  EXPECT_NE(c.out.find(cells.str()), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("onset half_width_s=" + exact_number(u[0]["half_width_s"].get<double>())),
+            std::string::npos) << c.out;
+  // A given impact time leaves the arrest's uniform error only; the table names what is there.
+  const Outcome given = run({"--impact-time", exact_number(j["t_impact"].get<double>())}, "json");
+  ASSERT_EQ(given.rc, 0) << given.err;
+  const auto g = nlohmann::json::parse(given.out)["uniform_timing"];
+  ASSERT_EQ(g.size(), 1u);
+  EXPECT_EQ(g[0]["what"], "arrest");
+  const Outcome table = run({}, "table");
+  EXPECT_NE(table.out.find("error correlations: z_stop-t_stop "), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("uniform timing errors: onset within +-"), std::string::npos) << table.out;
+  std::remove(path.c_str());
+}
+
 TEST(TelemetryCommand, CsvHasTheJsonKeys) {
   const std::string path = temp_path("keys.csv");
   write(path, telemetry::test::synthesize(ryugu_like(0.0)).csv());

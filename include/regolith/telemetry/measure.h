@@ -82,6 +82,9 @@ struct Measurement {
   std::vector<UniformTiming> uniform_timing;
 };
 constexpr int kDepth = 0, kDuration = 1, kSpeed = 2;   // rows of Measurement::covariance
+// Their output keys, in that order: the rows and columns of the `covariance` key and the
+// coefficients of each `uniform_timing` entry, as every client writes them.
+constexpr const char* kErrorKeys[3] = {"z_stop", "t_stop", "v_c"};
 
 // Throws TraceError for input that cannot be measured: no detectable impact, a trace that does
 // not begin in free fall when the onset must be detected, a sample rate too low for the filter or
