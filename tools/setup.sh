@@ -4,7 +4,7 @@
 set -euo pipefail
 build_dir=${1:-build}
 packages=(
-  cmake g++ make dpkg-dev                     # dpkg-dev: dpkg-shlibdeps for cpack -G DEB
+  cmake g++ make dpkg-dev file                # dpkg-dev, file: cpack -G DEB's dpkg-shlibdeps
   libboost-dev libboost-program-options-dev   # Odeint, Math, Multiprecision; the CLI
   libeigen3-dev libceres-dev libnlopt-dev libnlopt-cxx-dev
   nlohmann-json3-dev

@@ -38,7 +38,7 @@ const BlockFn depth_block = pick_block();
 void depth_scaled_lanes(const double* F, const double* H, const double* Z1, const double* froude,
                         double* z_over_d, std::size_t n) {
   if (n == 0) return;
-  const std::unique_ptr<DepthColumns[]> work(new DepthColumns[3]);   // 63 kB: off the stack
+  const std::unique_ptr<DepthColumns[]> work(new DepthColumns[3]);   // 78 kB: off the stack
   unsigned short scalar[kDepthBlock + kDepthPad];
   for (std::size_t at = 0; at < n; at += kDepthBlock) {
     const std::size_t m = std::min(kDepthBlock, n - at);
