@@ -65,21 +65,28 @@ add_library(regolith_model
   src/model/synthetic_trace.cpp
   src/model/predict_inputs.cpp)
 target_include_directories(regolith_model PUBLIC include)
-# The depth's lane arithmetic (src/model/depth_lanes.h) rounds alike in every instruction set only
-# if no multiply and add are fused. Its column loop is compiled for the baseline and, with GCC on
-# x86-64, for the AVX2 and AVX-512 levels, one picked when the library loads (eq12_depth_lanes.cpp).
+# Lane arithmetic (src/model/depth_lanes.h, src/dem/pair_block_impl.h) rounds alike in every
+# instruction set only if no multiply and add are fused. Its loops are compiled for the baseline
+# and, with GCC on x86-64, for the AVX2 and AVX-512 levels; the file that picks one when the
+# library loads is told, by LEVELS_DEFINE, that the wider two are there.
 set(REGOLITH_LANE_OPTIONS -ffp-contract=off -Wno-psabi)
-set_source_files_properties(src/model/eq12_depth_lanes.cpp src/model/eq12_depth_block_base.cpp
-  PROPERTIES COMPILE_OPTIONS "${REGOLITH_LANE_OPTIONS}")
+set(REGOLITH_X86_LEVELS OFF)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  target_sources(regolith_model PRIVATE src/model/eq12_depth_block_v3.cpp src/model/eq12_depth_block_v4.cpp)
-  set_source_files_properties(src/model/eq12_depth_block_v3.cpp
-    PROPERTIES COMPILE_OPTIONS "${REGOLITH_LANE_OPTIONS};-march=x86-64-v3")
-  set_source_files_properties(src/model/eq12_depth_block_v4.cpp
-    PROPERTIES COMPILE_OPTIONS "${REGOLITH_LANE_OPTIONS};-march=x86-64-v4")
-  set_source_files_properties(src/model/eq12_depth_lanes.cpp
-    PROPERTIES COMPILE_DEFINITIONS REGOLITH_DEPTH_X86_LEVELS)
+  set(REGOLITH_X86_LEVELS ON)
 endif()
+function(regolith_lane_levels target base_files v3_file v4_file chooser_file levels_define)
+  set_source_files_properties(${base_files} PROPERTIES COMPILE_OPTIONS "${REGOLITH_LANE_OPTIONS}")
+  if(REGOLITH_X86_LEVELS)
+    target_sources(${target} PRIVATE ${v3_file} ${v4_file})
+    set_source_files_properties(${v3_file} PROPERTIES COMPILE_OPTIONS "${REGOLITH_LANE_OPTIONS};-march=x86-64-v3")
+    set_source_files_properties(${v4_file} PROPERTIES COMPILE_OPTIONS "${REGOLITH_LANE_OPTIONS};-march=x86-64-v4")
+    set_source_files_properties(${chooser_file} PROPERTIES COMPILE_DEFINITIONS ${levels_define})
+  endif()
+endfunction()
+# The depth's column loop (eq12_depth_lanes.cpp picks it, and computes single cases by lanes too).
+regolith_lane_levels(regolith_model "src/model/eq12_depth_lanes.cpp;src/model/eq12_depth_block_base.cpp"
+  src/model/eq12_depth_block_v3.cpp src/model/eq12_depth_block_v4.cpp src/model/eq12_depth_lanes.cpp
+  REGOLITH_DEPTH_X86_LEVELS)
 target_link_libraries(regolith_model PUBLIC regolith_integrate regolith_util Boost::headers)
 
 add_library(regolith_inversion
@@ -117,11 +124,16 @@ add_library(regolith_dem
   src/dem/contact.cpp
   src/dem/simulation.cpp
   src/dem/worker_pool.cpp
+  src/dem/pair_block.cpp
+  src/dem/pair_block_base.cpp
   src/dem/scene.cpp
   src/dem/bed.cpp
   src/dem/impact.cpp
   src/dem/liggghts_deck.cpp
   src/dem/liggghts_run.cpp)
+# The bead-bead contact kernel (src/dem/pair_block.h), picked by pair_block.cpp.
+regolith_lane_levels(regolith_dem src/dem/pair_block_base.cpp src/dem/pair_block_v3.cpp
+  src/dem/pair_block_v4.cpp src/dem/pair_block.cpp REGOLITH_PAIR_X86_LEVELS)
 target_include_directories(regolith_dem PUBLIC include)
 target_link_libraries(regolith_dem PUBLIC regolith_model regolith_util PRIVATE Threads::Threads)
 # The contact kernel takes five square roots a contact: without errno the compiler emits the

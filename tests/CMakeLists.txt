@@ -24,7 +24,7 @@ regolith_test(model_tests regolith_model
 # headers.
 target_include_directories(model_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/model)
 set_source_files_properties(model/eq12_depth_lanes_test.cpp PROPERTIES COMPILE_OPTIONS "${REGOLITH_LANE_OPTIONS}")
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+if(REGOLITH_X86_LEVELS)
   set_source_files_properties(model/eq12_depth_lanes_test.cpp PROPERTIES COMPILE_DEFINITIONS REGOLITH_DEPTH_X86_LEVELS)
 endif()
 regolith_test(integrate_tests regolith_integrate
@@ -70,9 +70,16 @@ regolith_test(dem_tests regolith_dem
   dem/bed_test.cpp
   dem/impact_test.cpp
   dem/liggghts_test.cpp
-  dem/worker_pool_test.cpp)
-# The pool's private header (src/dem/worker_pool.h).
+  dem/worker_pool_test.cpp
+  dem/pair_block_test.cpp)
+# The pool's and the contact kernel's private headers (src/dem/worker_pool.h, pair_block.h).
 target_include_directories(dem_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# The kernel's test computes the scalar law without fused multiply-adds, as the kernel does, and
+# calls each instruction set's loop.
+set_source_files_properties(dem/pair_block_test.cpp PROPERTIES COMPILE_OPTIONS "${REGOLITH_LANE_OPTIONS}")
+if(REGOLITH_X86_LEVELS)
+  set_source_files_properties(dem/pair_block_test.cpp PROPERTIES COMPILE_DEFINITIONS REGOLITH_PAIR_X86_LEVELS)
+endif()
 # dem's command, and dem impact and sweep measured through the telemetry layer
 # (src/cli/dem_telemetry.cpp).
 regolith_test(dem_cli_tests regolith_cli

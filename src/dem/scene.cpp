@@ -141,11 +141,11 @@ std::size_t memory_estimate_bytes(std::size_t beads) {
 }
 
 double run_time_estimate_s(double particle_steps, int threads) {
-  // Wall-clock throughput measured on the shared 2-core machine of docs/dem.md ("Speed"): about
-  // 5e6 particle-steps/s on one thread (2e7 per CPU second when the machine is idle); two threads
-  // gain little there. An estimate, not a promise.
-  (void)threads;
-  return particle_steps / 5e6;
+  // Wall-clock throughput of impacts on the 2-core machine of docs/performance.md (section 7),
+  // the slower of its two scenes, rounded down: 1.26e7 particle-steps/s on one thread and 1.99e7
+  // on two. More threads are not measured there, so they get the two-thread figure. An estimate,
+  // not a promise: a busy machine or another processor can be slower.
+  return particle_steps / (threads >= 2 ? 1.9e7 : 1.2e7);
 }
 
 }  // namespace regolith::dem

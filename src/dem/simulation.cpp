@@ -12,6 +12,8 @@
 
 #include <sched.h>
 
+#include "pair_block.h"
+#include "sphere_contact.h"
 #include "worker_pool.h"
 
 namespace regolith::dem {
@@ -39,25 +41,6 @@ int running_tasks() {
     in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
   }
   return 0;
-}
-
-// One sphere-sphere contact (bead-bead, or projectile-bead with the projectile as i): the force on
-// i and the torques on i and j. d = x_i - x_j, dist = |d| < r_i + r_j. Lever arms go to the contact
-// point, the middle of the overlap (as LIGGGHTS). Inline: it is the engine's inner loop.
-struct SphereContact {
-  Vec3 force, torque_i, torque_j;
-};
-inline SphereContact sphere_contact(const PairCoefficients& pc, Vec3 d, double dist, double ri, double rj,
-                                    double r_eff, double m_eff, Vec3 vi, Vec3 vj, Vec3 wi, Vec3 wj,
-                                    ContactHistory& h, double dt) {
-  const Vec3 nrm = (1.0 / dist) * d;
-  const double delta = ri + rj - dist;
-  const double cri = ri - 0.5 * delta, crj = rj - 0.5 * delta;
-  const Vec3 v_rel = vi - vj - cross(cri * wi + crj * wj, nrm);
-  const ContactForce cf = hertz_mindlin_force(pc, delta, r_eff, m_eff, nrm, v_rel, h, dt);
-  const Vec3 c = cross(nrm, cf.force - cf.normal * nrm);
-  const Vec3 roll = rolling_torque(pc, r_eff, cf.elastic, wi - wj, nrm);
-  return {cf.force, (-cri) * c + roll, (-crj) * c - roll};
 }
 
 }  // namespace
@@ -336,13 +319,14 @@ void Simulation::rebuild_bead_lists() {
   hist_ = std::move(hist);
   const std::size_t np = nbr_.size();
   pair_f_.assign(np, {}), pair_ti_.assign(np, {}), pair_tj_.assign(np, {});
-  // Effective radius and mass of each listed pair, once a build: two divisions fewer a contact
+  // Effective radius and mass of each listed pair, and its i, once a build: two divisions fewer a contact
   // and step in a kernel bound by its divider (square roots and divisions share one unit).
-  pair_r_eff_.resize(np), pair_m_eff_.resize(np);
+  pair_r_eff_.resize(np), pair_m_eff_.resize(np), pair_i_.resize(np);
   pool_->run(n, n > par_min, [&](std::size_t lo, std::size_t hi, int) {
     for (std::size_t i = lo; i < hi; ++i)
       for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
         const std::uint32_t j = nbr_[k];
+        pair_i_[k] = static_cast<std::uint32_t>(i);
         pair_r_eff_[k] = b_.r[i] * b_.r[j] / (b_.r[i] + b_.r[j]);
         pair_m_eff_[k] = m_[i] * m_[j] / (m_[i] + m_[j]);
       }
@@ -435,28 +419,18 @@ void Simulation::compute_forces() {
     }
   }
 
-  // Bead-bead pairs.
+  // Bead-bead pairs, by the contact kernel (pair_block.h): each touching pair gets the bits
+  // sphere_contact gives it, each pair apart zeros.
+  const PairKernelLaw law{(4.0 / 3.0) * bb_.e_eff_Pa, bb_.damping, bb_.friction, bb_.kt_over_kn,
+                          bb_.tangential_damping, bb_.rolling_friction, dt};
+  static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(ContactHistory) == sizeof(Vec3));
+  const PairArrays arrays{b_.x.data(), b_.y.data(), b_.z.data(), b_.vx.data(), b_.vy.data(), b_.vz.data(),
+                          b_.wx.data(), b_.wy.data(), b_.wz.data(), b_.r.data(), pair_i_.data(), nbr_.data(),
+                          pair_r_eff_.data(), pair_m_eff_.data(), reinterpret_cast<double*>(hist_.data()),
+                          reinterpret_cast<double*>(pair_f_.data()), reinterpret_cast<double*>(pair_ti_.data()),
+                          reinterpret_cast<double*>(pair_tj_.data())};
   pool_->run(n, n > par_min, [&](std::size_t lo, std::size_t hi, int) {
-    for (std::size_t i = lo; i < hi; ++i) {
-      const Vec3 xi{b_.x[i], b_.y[i], b_.z[i]}, vi{b_.vx[i], b_.vy[i], b_.vz[i]},
-          wi{b_.wx[i], b_.wy[i], b_.wz[i]};
-      const double ri = b_.r[i];
-      for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
-        const std::uint32_t j = nbr_[k];
-        const Vec3 d = xi - Vec3{b_.x[j], b_.y[j], b_.z[j]};
-        const double rs = ri + b_.r[j];
-        const double d2 = dot(d, d);
-        if (d2 >= rs * rs) {
-          hist_[k] = {};
-          pair_f_[k] = {}, pair_ti_[k] = {}, pair_tj_[k] = {};
-          continue;
-        }
-        const SphereContact sc = sphere_contact(bb_, d, std::sqrt(d2), ri, b_.r[j], pair_r_eff_[k], pair_m_eff_[k], vi,
-                                                Vec3{b_.vx[j], b_.vy[j], b_.vz[j]}, wi,
-                                                Vec3{b_.wx[j], b_.wy[j], b_.wz[j]}, hist_[k], dt);
-        pair_f_[k] = sc.force, pair_ti_[k] = sc.torque_i, pair_tj_[k] = sc.torque_j;
-      }
-    }
+    pair_block(arrays, law, start_[lo], start_[hi]);
   });
 
   // Projectile-bead contacts (projectile is i, the bead j).

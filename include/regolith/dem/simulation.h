@@ -171,6 +171,7 @@ class Simulation {
   // Per pair results of the last force pass: force on i, torques on i and on j.
   std::vector<Vec3> pair_f_, pair_ti_, pair_tj_;
   std::vector<double> pair_r_eff_, pair_m_eff_;         // per listed pair, from the last build
+  std::vector<std::uint32_t> pair_i_;                   // i of each listed pair (the contact kernel's)
   // Reverse incidence: pairs where a bead is the j, in ascending pair order.
   std::vector<std::uint32_t> rstart_, rpair_;
   std::vector<double> x0_, y0_, z0_;                   // positions at the last build
