@@ -137,14 +137,14 @@ void pair_block(const PairArrays& a, const PairKernelLaw& law, std::size_t begin
     const L3 force = add(scale(f_n, nrm), f_t);
 
     // The torques, rolling_torque's included (none where the relative spin is zero).
+    const L3 zero{splat(0.0), splat(0.0), splat(0.0)};
     const L3 c = cross(nrm, sub(force, scale(f_n, nrm)));
     const L3 w_rel = sub(wi, wj);
     const V w2 = dot(w_rel, w_rel);
     const L3 t = scale(-law.rolling_friction * r_eff * f_el / sqrt_lanes(w2), w_rel);
-    const L3 roll = select(w2 > 0.0, sub(t, scale(dot(t, nrm), nrm)), L3{splat(0.0), splat(0.0), splat(0.0)});
+    const L3 roll = select(w2 > 0.0, sub(t, scale(dot(t, nrm), nrm)), zero);
     const L3 torque_i = add(scale(-cri, c), roll), torque_j = sub(scale(-crj, c), roll);
 
-    const L3 zero{splat(0.0), splat(0.0), splat(0.0)};
     scatter3(a.spring, k, lanes, select(apart, zero, xi));
     scatter3(a.force, k, lanes, select(apart, zero, force));
     scatter3(a.torque_i, k, lanes, select(apart, zero, torque_i));

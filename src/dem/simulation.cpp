@@ -319,8 +319,9 @@ void Simulation::rebuild_bead_lists() {
   hist_ = std::move(hist);
   const std::size_t np = nbr_.size();
   pair_f_.assign(np, {}), pair_ti_.assign(np, {}), pair_tj_.assign(np, {});
-  // Effective radius and mass of each listed pair, and its i, once a build: two divisions fewer a contact
-  // and step in a kernel bound by its divider (square roots and divisions share one unit).
+  // Effective radius and mass of each listed pair, once a build: two divisions fewer a contact
+  // and step in a kernel bound by its divider (square roots and divisions share one unit). And
+  // each pair's i, for the kernel's lanes.
   pair_r_eff_.resize(np), pair_m_eff_.resize(np), pair_i_.resize(np);
   pool_->run(n, n > par_min, [&](std::size_t lo, std::size_t hi, int) {
     for (std::size_t i = lo; i < hi; ++i)

@@ -1,0 +1,145 @@
+#!/usr/bin/env bash
+# The paper's Froude collapse with the embedded DEM (docs/dem.md, "The paper's scene at 1 g and
+# 0.1 m/s^2"): the paper's 1 kg, 10 cm sphere on 39,995 1 cm glass beads (the `paper` scene), one
+# gravity a work directory.
+#
+#   tools/paper-collapse.sh run G [WORK]     the bed at G m/s^2, then Fr 1, 0.5 and 3 at impact
+#                                            points 1-3 (one point of every Fr first); default
+#                                            WORK ./paper-gG. A step whose JSON is there is
+#                                            skipped; an impact interrupted with Ctrl-C (it writes
+#                                            a checkpoint) is resumed from it. Every step's wall
+#                                            time goes to WORK/wall_s.csv.
+#   tools/paper-collapse.sh table WORK...    every finished impact of these directories into
+#                                            docs/figures/dem-paper-collapse.csv, with the model's
+#                                            curve, and the figure docs/figures/dem-paper-collapse.png
+#   tools/paper-collapse.sh figure           the figure again from the committed CSV files
+#
+# Settings (environment): THREADS (default 0: the idle cores), REGOLITH (default build/regolith),
+# STAGE_TIME (each relaxation stage's cap in simulated seconds, default 5; 60 at 0.001 m/s^2).
+# On the 2-core machine of docs/performance.md the bed takes about 4 minutes at 9.81 m/s^2 and an
+# impact about a minute; at 0.1 m/s^2 both take about ten times longer (docs/dem.md has the
+# figures). Needs gnuplot for the figure.
+set -euo pipefail
+
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+R=${REGOLITH:-"$root/build/regolith"}
+fig="$root/docs/figures"
+csv="$fig/dem-paper-collapse.csv"
+model_csv="$fig/dem-paper-collapse-model.csv"
+
+run() {
+  local g=$1 w=${2:-$PWD/paper-g$1}
+  local threads=${THREADS:-0} stage=${STAGE_TIME:-5}
+  mkdir -p "$w"
+  timed() {   # name, command...: runs it, records its wall time (also when it fails)
+    local t0 rc=0
+    t0=$(date +%s.%N)
+    "${@:2}" || rc=$?
+    echo "$1,$(python3 -c "import sys; print(round($(date +%s.%N) - $t0, 1))"),$rc" >> "$w/wall_s.csv"
+    return $rc
+  }
+  if [[ ! -s $w/prepare.json ]]; then
+    timed prepare "$R" dem prepare --gravity "$g" --scene paper --seed 1 --threads "$threads" \
+      --max-stage-time "$stage" --out "$w/paper.bed" --quiet --format json > "$w/prepare.json.tmp" 2> "$w/prepare.err"
+    mv "$w/prepare.json.tmp" "$w/prepare.json"
+  fi
+  for seed in 1 2 3; do
+    for fr in 1 0.5 3; do
+      local tag=fr${fr}_s$seed
+      [[ -s $w/imp_$tag.json ]] && continue
+      if [[ -s $w/imp_$tag.checkpoint && -e $w/imp_$tag.json.tmp ]]; then   # interrupted: resume
+        timed "impact $tag (resumed)" "$R" dem impact --resume "$w/imp_$tag.checkpoint" --threads "$threads" \
+          --trace "$w/imp_$tag.csv" --quiet --format json > "$w/imp_$tag.json.tmp" 2>> "$w/imp_$tag.err"
+      else
+        timed "impact $tag" "$R" dem impact --bed "$w/paper.bed" --froude "$fr" --seed "$seed" \
+          --threads "$threads" --trace "$w/imp_$tag.csv" --checkpoint "$w/imp_$tag.checkpoint" --quiet \
+          --format json > "$w/imp_$tag.json.tmp" 2> "$w/imp_$tag.err"
+      fi
+      mv "$w/imp_$tag.json.tmp" "$w/imp_$tag.json"
+    done
+  done
+}
+
+table() {
+  mkdir -p "$fig"
+  python3 - "$csv" "$@" <<'PY'
+import glob, json, os, sys
+out, dirs = sys.argv[1], sys.argv[2:]
+rows = []
+for d in dirs:
+    prep = json.load(open(os.path.join(d, "prepare.json")))
+    for f in sorted(glob.glob(os.path.join(d, "imp_fr*_s*.json"))):
+        j = json.load(open(f))
+        seed = int(os.path.basename(f)[:-5].split("_s")[1])
+        rows.append((j["gravity_mps2"], j["froude"], seed, j["z_stop_over_d"], j["t_stop_scaled"], j["status"],
+                     j["steps"], j["wall_s"], prep["beads"], prep["packing_fraction"], prep["settle_time_s"],
+                     prep["wall_s"]))
+with open(out, "w") as o:
+    o.write("gravity_mps2,froude,impact_seed,z_stop_over_d,t_stop_scaled,status,steps,wall_s,"
+            "bed_beads,bed_packing_fraction,bed_simulated_s,bed_wall_s\n")
+    for r in sorted(rows, key=lambda r: (-r[0], r[1], r[2])):
+        o.write(",".join("" if v is None else str(v) for v in r) + "\n")
+PY
+  # The model for the same sphere on the scene's glass beads (phi 22 deg, rho_g 1500 kg/m^3, the
+  # sizing's material) and with the paper's fit (f'_o 4.07 kg, h' 1.66 kg, z_1 0.4 D); in scaled
+  # form it is one curve for every gravity.
+  {
+    echo "froude,z_stop_over_d,t_stop_vstar_scaled,z_stop_over_d_paper_fit"
+    for fr in $(seq 0.1 0.1 3.5); do
+      a=$("$R" predict --mass 1 --diameter 0.1 --gravity 9.81 --froude "$fr" --friction-angle 22 \
+        --bulk-density 1500 --format json)
+      b=$("$R" predict --mass 1 --diameter 0.1 --gravity 9.81 --froude "$fr" --f0-prime 4.07 --h-prime 1.66 \
+        --z1-ratio 0.4 --format json)
+      # The duration to v* < 1e-2, as the DEM's, scaled by sqrt(D / g).
+      python3 -c 'import json,sys; a=json.loads(sys.argv[1]); b=json.loads(sys.argv[2]); print(a["froude"], a["z_stop_over_d"], a["t_stop_vstar"] / (0.1 / 9.81) ** 0.5, b["z_stop_over_d"], sep=",")' "$a" "$b"
+    done
+  } > "$model_csv"
+  figure
+  cat "$csv"
+}
+
+figure() {
+  command -v gnuplot >/dev/null || { echo "paper-collapse.sh: gnuplot not found (apt-get install gnuplot-nox)" >&2; exit 1; }
+  # One set of points a gravity present in the table.
+  local points
+  points() {   # column
+    python3 - "$csv" "$1" <<'PY'
+import csv, sys
+style = {9.81: ("7", "1.2", "#1f77b4"), 0.1: ("5", "1.0", "#d62728"), 0.001: ("9", "1.2", "#2ca02c")}
+gs = sorted({float(r["gravity_mps2"]) for r in csv.DictReader(open(sys.argv[1]))}, reverse=True)
+parts = []
+for g in gs:
+    pt, ps, lc = style.get(g, ("6", "1.0", "#7f7f7f"))
+    parts.append(f'"{sys.argv[1]}" skip 1 using ($1 == {g!r} ? $2 : 1/0):{sys.argv[2]} with points pt {pt} ps {ps} '
+                 f'lc rgb "{lc}" title "DEM, g = {g:g} m/s^2"')
+print(", ".join(parts))
+PY
+  }
+  gnuplot <<GP
+set terminal pngcairo size 1100,480 font ",11" noenhanced
+set datafile separator ","
+set output "$fig/dem-paper-collapse.png"
+set multiplot layout 1,2 title "Embedded DEM, the paper's 1 kg, 10 cm sphere on 1 cm glass beads (39,995 beads), three impact points each"
+set xlabel "Fr = v_c / sqrt(g D)"
+set xrange [0:3.5]
+set yrange [0:*]
+set key top left
+set ylabel "z_stop / D"
+plot "$model_csv" skip 1 using 1:2 with lines lw 2 lc rgb "black" title "model, phi 22 deg, rho_g 1500", \
+     "$model_csv" skip 1 using 1:4 with lines lw 1 dt 2 lc rgb "black" title "model, paper's fit", \
+     $(points 4)
+set key bottom right
+set ylabel "t_stop / sqrt(D/g)  (to v* < 1e-2)"
+plot "$model_csv" skip 1 using 1:3 with lines lw 2 lc rgb "black" title "model, phi 22 deg, rho_g 1500", \
+     $(points 5)
+unset multiplot
+GP
+  echo "wrote $fig/dem-paper-collapse.png"
+}
+
+case ${1:-} in
+  run) shift; [[ $# -ge 1 ]] || { echo "usage: tools/paper-collapse.sh run G [WORK]" >&2; exit 2; }; run "$@" ;;
+  table) shift; [[ $# -ge 1 ]] || { echo "usage: tools/paper-collapse.sh table WORK..." >&2; exit 2; }; table "$@" ;;
+  figure) figure ;;
+  *) sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2 ;;
+esac
