@@ -68,7 +68,7 @@ target_include_directories(regolith_model PUBLIC include)
 # Lane arithmetic (src/model/depth_lanes.h, src/dem/pair_block_impl.h) rounds alike in every
 # instruction set only if no multiply and add are fused. Its loops are compiled for the baseline
 # and, with GCC on x86-64, for the AVX2 and AVX-512 levels; the file that picks one when the
-# library loads is told, by LEVELS_DEFINE, that the wider two are there.
+# library loads is told, by the levels_define definition, that the wider two are there.
 set(REGOLITH_LANE_OPTIONS -ffp-contract=off -Wno-psabi)
 set(REGOLITH_X86_LEVELS OFF)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The paper's Froude collapse with the embedded DEM (docs/dem.md, "The paper's scene at 1 g and
-# 0.1 m/s^2"): the paper's 1 kg, 10 cm sphere on 39,995 1 cm glass beads (the `paper` scene), one
-# gravity a work directory.
+# The paper's Froude collapse with the embedded DEM (docs/dem.md, "The paper's scene at 1 g"): the
+# paper's 1 kg, 10 cm sphere on 39,995 1 cm glass beads (the `paper` scene), one gravity a work
+# directory.
 #
 #   tools/paper-collapse.sh run G [WORK]     the bed at G m/s^2, then Fr 1, 0.5 and 3 at impact
 #                                            points 1-3 (one point of every Fr first); default
@@ -16,9 +16,10 @@
 #
 # Settings (environment): THREADS (default 0: the idle cores), REGOLITH (default build/regolith),
 # STAGE_TIME (each relaxation stage's cap in simulated seconds, default 5; 60 at 0.001 m/s^2).
-# On the 2-core machine of docs/performance.md the bed takes about 4 minutes at 9.81 m/s^2 and an
-# impact about a minute; at 0.1 m/s^2 both take about ten times longer (docs/dem.md has the
-# figures). Needs gnuplot for the figure.
+# On the 2-core machine of docs/performance.md, at 9.81 m/s^2, the bed took 4 minutes and an impact
+# 30-60 s before the contact kernel (about half that now); at 0.1 m/s^2 an impact lasts ten times
+# longer and the bed's relaxation stages up to 1.7 h, in one uninterrupted run (docs/dem.md).
+# Needs gnuplot for the figure.
 set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

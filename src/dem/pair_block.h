@@ -1,4 +1,4 @@
-// The bead-bead contact kernel over a list of touching pairs, several pairs a vector
+// The bead-bead contact kernel over a range of listed pairs, several pairs a vector
 // (pair_block_impl.h, included by pair_block_*.cpp): compiled for the baseline and, with GCC on
 // x86-64, for the AVX2 (x86-64-v3) and AVX-512 (x86-64-v4) levels, one picked when the library
 // loads. Every pair gets the bits the scalar law of contact.h gives it (hertz_mindlin_force and

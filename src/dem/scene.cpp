@@ -136,8 +136,8 @@ double time_step_s(const Scene& s, double speed, double rate) {
 
 std::size_t memory_estimate_bytes(std::size_t beads) {
   // ~26 doubles of per-bead state and ~10 list entries of 124 bytes (neighbour and i 8, spring 24,
-  // pair results 72, pair radius and mass 16, reverse index 4), with vector slack: 59 MB for the
-  // paper scene's 39,995 beads, whose preparation peaked at 60 MB resident.
+  // pair results 72, pair radius and mass 16, reverse index 4), with vector slack: 56 MiB for the
+  // paper scene's 39,995 beads, whose preparation peaked at 59 MiB resident.
   return beads * (26 * 8 + 10 * 124) + (1u << 20);
 }
 
