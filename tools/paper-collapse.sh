@@ -62,8 +62,17 @@ run() {
 }
 
 table() {
+  local d
+  for d in "$@"; do
+    [[ -s $d/prepare.json ]] && compgen -G "$d/imp_fr*_s*.json" >/dev/null || {
+      echo "paper-collapse.sh: WORK = $d holds no finished run (prepare.json and imp_fr*_s*.json of 'run')" >&2
+      exit 2
+    }
+  done
   mkdir -p "$fig"
-  python3 - "$csv" "$@" <<'PY'
+  # Written beside and moved into place: a failure leaves the committed tables as they were.
+  trap 'rm -f "$csv.tmp" "$model_csv.tmp"' EXIT
+  python3 - "$csv.tmp" "$@" <<'PY'
 import glob, json, os, sys
 out, dirs = sys.argv[1], sys.argv[2:]
 rows = []
@@ -94,7 +103,9 @@ PY
       # The duration to v* < 1e-2, as the DEM's, scaled by sqrt(D / g).
       python3 -c 'import json,sys; a=json.loads(sys.argv[1]); b=json.loads(sys.argv[2]); print(a["froude"], a["z_stop_over_d"], a["t_stop_vstar"] / (0.1 / 9.81) ** 0.5, b["z_stop_over_d"], sep=",")' "$a" "$b"
     done
-  } > "$model_csv"
+  } > "$model_csv.tmp"
+  mv "$csv.tmp" "$csv"
+  mv "$model_csv.tmp" "$model_csv"
   figure
   cat "$csv"
 }
