@@ -1,4 +1,4 @@
-// `regolith dem impact --bed FILE` and `--resume CHECKPOINT`: a bed file. Most mutations would
+// `regolith dem impact --bed FILE`, `--resume CHECKPOINT` and `dem prepare --resume`: a bed file. Most mutations would
 // only meet the checksum: when the text has a checksum line, it is made to match the rest (as a
 // deliberate edit would leave it), so that the rows behind it are reached.
 #include <cinttypes>
@@ -47,6 +47,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto& row : c.impact.trace) fuzz::require_finite(row.a, "the trace");
     // The checkpoint state is what a resume hands the engine.
     dem::checkpoint_state(c);
+  } catch (const std::runtime_error&) {
+  }
+  try {
+    const dem::PrepareCheckpoint c = dem::parse_prepare_checkpoint(text);
+    check_beads(c.bed.beads);
+    if (c.contacts.force.size() != c.bed.beads.size()) fuzz::finding("forces not one a bead");
+    // What the reader accepts, resume_preparation's checks of the settings accept too.
+    if (!(c.prepare.stage_factor > 1.0 && c.prepare.stage_min_s > 0.0 && c.prepare.max_settle_time_s > 0.0 &&
+          c.prepare.stage_start_s <= c.time_s && c.prepare.segments >= 1))
+      fuzz::finding("a preparation checkpoint's settings out of range");
+    fuzz::require_finite(c.prepare.wall_s, "the preparation's wall time");
+    // The stages a resume recomputes from them (bounded, however many the settings ask for).
+    if (dem::preparation_stages(c.prepare.settle_gravity_mps2, c.bed.gravity_mps2, c.prepare.stage_factor).empty())
+      fuzz::finding("no preparation stage");
   } catch (const std::runtime_error&) {
   }
   return 0;

@@ -68,6 +68,7 @@ regolith_test(dem_tests regolith_dem
   dem/contact_test.cpp
   dem/simulation_test.cpp
   dem/bed_test.cpp
+  dem/prepare_checkpoint_test.cpp
   dem/impact_test.cpp
   dem/liggghts_test.cpp
   dem/worker_pool_test.cpp

@@ -6,9 +6,10 @@
 #   tools/paper-collapse.sh run G [WORK]     the bed at G m/s^2, then Fr 1, 0.5 and 3 at impact
 #                                            points 1-3 (one point of every Fr first); default
 #                                            WORK ./paper-gG. A step whose JSON is there is
-#                                            skipped; an impact interrupted with Ctrl-C (it writes
-#                                            a checkpoint) is resumed from it. Every step's wall
-#                                            time goes to WORK/wall_s.csv.
+#                                            skipped; a bed or an impact interrupted with Ctrl-C
+#                                            (each writes a checkpoint; the bed also every 10
+#                                            minutes) is resumed from it. Every step's wall time
+#                                            goes to WORK/wall_s.csv, a row a run.
 #   tools/paper-collapse.sh table WORK...    every finished impact of these directories into
 #                                            docs/figures/dem-paper-collapse.csv, with the model's
 #                                            curve, and the figure docs/figures/dem-paper-collapse.png
@@ -18,7 +19,7 @@
 # STAGE_TIME (each relaxation stage's cap in simulated seconds, default 5; 60 at 0.001 m/s^2).
 # On the 2-core machine of docs/performance.md, at 9.81 m/s^2, the bed took 4 minutes and an impact
 # 30-60 s before the contact kernel (about half that now); at 0.1 m/s^2 an impact lasts ten times
-# longer and the bed's relaxation stages up to 1.7 h, in one uninterrupted run (docs/dem.md).
+# longer and the bed's relaxation stages up to 1.7 h, over as many runs as it takes (docs/dem.md).
 # Needs gnuplot for the figure.
 set -euo pipefail
 
@@ -40,8 +41,15 @@ run() {
     return $rc
   }
   if [[ ! -s $w/prepare.json ]]; then
-    timed prepare "$R" dem prepare --gravity "$g" --scene paper --seed 1 --threads "$threads" \
-      --max-stage-time "$stage" --out "$w/paper.bed" --quiet --format json > "$w/prepare.json.tmp" 2> "$w/prepare.err"
+    # The bed is checkpointed every 10 minutes and on Ctrl-C (WORK/paper.bed.checkpoint): a run
+    # interrupted, or killed, resumes from it.
+    if [[ -s $w/paper.bed.checkpoint ]]; then
+      timed "prepare (resumed)" "$R" dem prepare --resume "$w/paper.bed.checkpoint" --out "$w/paper.bed" \
+        --threads "$threads" --quiet --format json > "$w/prepare.json.tmp" 2>> "$w/prepare.err"
+    else
+      timed prepare "$R" dem prepare --gravity "$g" --scene paper --seed 1 --threads "$threads" \
+        --max-stage-time "$stage" --out "$w/paper.bed" --quiet --format json > "$w/prepare.json.tmp" 2> "$w/prepare.err"
+    fi
     mv "$w/prepare.json.tmp" "$w/prepare.json"
   fi
   for seed in 1 2 3; do

@@ -276,13 +276,9 @@ SceneChoice scene_from_flags(const po::variables_map& vm, double gravity) {
 double prepare_time_estimate_s(const dem::Scene& s, const dem::PrepareOptions& o) {
   const double column = dem::insertion_region(s).z_hi_m;   // the inserted cloud's top
   double t = std::sqrt(2.0 * column / o.settle_gravity_mps2) + 0.15;
-  const double ratio = o.settle_gravity_mps2 / o.gravity_mps2;
-  if (std::abs(std::log(ratio)) > 1e-12) {
-    const int k = std::max(1, static_cast<int>(std::ceil(std::abs(std::log(ratio)) / std::log(o.stage_factor))));
-    for (int i = 1; i <= k; ++i)
-      // Measured: a stage to the 1e-6 threshold lasts about 5 grain free-fall times.
-      t += 5.0 * std::sqrt(s.bead_diameter_m / (o.settle_gravity_mps2 * std::pow(ratio, -double(i) / k)));
-  }
+  const std::vector<double> stages = dem::preparation_stages(o.settle_gravity_mps2, o.gravity_mps2, o.stage_factor);
+  // Measured: a stage to the 1e-6 threshold lasts about 5 grain free-fall times.
+  for (std::size_t i = 1; i < stages.size(); ++i) t += 5.0 * std::sqrt(s.bead_diameter_m / stages[i]);
   return t;
 }
 
@@ -375,7 +371,10 @@ std::string prepare_usage() {
   return "Usage: regolith dem prepare --gravity M/S2 [--scene auto|small|paper] --out BED\n"
          "         [--froude-max FR] [--container-diameter M] [--bed-depth M] [--projectile-diameter M]\n"
          "         [--projectile-mass KG] [--youngs-modulus PA | --contact-time S] [--restitution E]\n"
-         "         [--friction MU] [--rolling-friction MU_R] [--seed N] [--threads N] [--format table|json]\n\n"
+         "         [--friction MU] [--rolling-friction MU_R] [--seed N] [--threads N]\n"
+         "         [--checkpoint FILE] [--checkpoint-every MIN] [--format table|json]\n"
+         "       regolith dem prepare --resume CHECKPOINT --out BED [--threads N] [--checkpoint FILE]\n"
+         "         [--checkpoint-every MIN] [--format table|json]\n\n"
          "Prepares a bed of 1 cm +/- 5 % glass beads (embedded DEM, docs/dem.md): random insertion\n"
          "(seeded), settling at 9.81 m/s^2 until the kinetic energy is below 1e-4 m g d a bead, then\n"
          "relaxation to the target gravity in stages of at most a factor 3 (each to 1e-6 m g d a\n"
@@ -385,8 +384,65 @@ std::string prepare_usage() {
          "--froude-max: container 3 D in regime I, 4.5 D in regime II; bed depth = predicted\n"
          "z_stop + max(D/2, 5 d) + d. Writes a versioned,\n"
          "checksummed bed file. Bead count, memory and a run-time estimate go to stderr first.\n\n"
-         "Example:\n"
-         "  regolith dem prepare --gravity 9.81 --scene small --out small.bed\n\n";
+         "A preparation of hours (low gravity, large scenes) is checkpointed: every --checkpoint-every\n"
+         "minutes of wall time (default 10; 0: never) and on Ctrl-C (SIGINT) the state is written to\n"
+         "--checkpoint FILE (default BED.checkpoint; with --resume, the file resumed): bed file v5,\n"
+         "the beads with their velocities, the contact springs and forces, the stage and the settings.\n"
+         "Ctrl-C writes no bed and exits 130. --resume CHECKPOINT finishes the preparation: the bed\n"
+         "is bitwise that of the run never interrupted, at any --threads; the scene, gravity, seed,\n"
+         "thresholds and stage cap are the checkpoint's (refused with --resume); wall_s sums the\n"
+         "runs, segments counts them. A finished run removes the checkpoint it wrote itself.\n\n"
+         "Examples:\n"
+         "  regolith dem prepare --gravity 9.81 --scene small --out small.bed\n"
+         "  regolith dem prepare --gravity 0.1 --scene paper --out paper.bed     (Ctrl-C after an hour)\n"
+         "  regolith dem prepare --resume paper.bed.checkpoint --out paper.bed\n\n";
+}
+
+// The flags of a new preparation that a checkpoint carries: refused with --resume.
+std::vector<std::string> preparation_flags() {
+  po::options_description scene;
+  add_scene_options(scene);
+  std::vector<std::string> flags{"gravity", "seed", "kinetic-threshold", "max-stage-time", "relax-threshold"};
+  for (const auto& o : scene.options()) flags.push_back(o->long_name());
+  return flags;
+}
+
+// The preparation's report, of a finished bed or of the checkpoint an interruption left.
+Json prepare_report(const po::variables_map& vm, const dem::Scene& s, const dem::Bed& bed, bool lig, double wall,
+                    const std::optional<SceneChoice>& sc, const std::string& checkpoint, int checkpoints) {
+  Json j;
+  // An interrupted run writes no bed: the checkpoint holds its state.
+  j["out"] = bed.interrupted ? Json(nullptr) : Json(vm["out"].as<std::string>());
+  j["scene"] = s.name;
+  j["gravity_mps2"] = bed.gravity_mps2;
+  j["beads"] = bed.beads.size();
+  j["container_diameter_m"] = s.container_diameter_m;
+  j["bed_depth_m"] = s.bed_depth_m;
+  j["surface_mean_m"] = bed.measures.surface_mean_m;
+  j["surface_top_m"] = bed.measures.surface_top_m;
+  // 0 when the bed is too small for an inner region two beads clear of every boundary.
+  j["packing_fraction"] = bed.measures.packing_fraction > 0 ? Json(bed.measures.packing_fraction) : Json(nullptr);
+  // Measured by the embedded engine's contact list; a LIGGGHTS bed carries none (null).
+  j["mean_overlap_ratio"] = lig ? Json(nullptr) : Json(bed.measures.mean_overlap_ratio);
+  j["settled"] = bed.settled;
+  j["interrupted"] = bed.interrupted;
+  j["settle_time_s"] = bed.settle_time_s;
+  j["steps"] = bed.steps;
+  j["wall_s"] = wall;
+  j["particle_steps_per_s"] = wall > 0 ? static_cast<double>(bed.steps) * bed.beads.size() / wall : 0.0;
+  // Runs of the embedded engine's preparation (1, plus one a resume), checkpoints this run wrote,
+  // and the checkpoint that holds an interrupted run's state (null when none remains).
+  j["segments"] = bed.segments;
+  j["checkpoints_written"] = checkpoints;
+  j["checkpoint"] = bed.interrupted && checkpoints > 0 ? Json(checkpoint) : Json(nullptr);
+  if (sc && sc->sizing) {
+    j["sizing"] = {{"regime", sc->sizing->regime},
+                   {"z_stop_pred", std::isfinite(sc->sizing->z_stop_pred_m) ? Json(sc->sizing->z_stop_pred_m) : Json(nullptr)},
+                   {"froude_max", number(vm, "froude-max")},
+                   {"method", sc->sizing->method}};
+  }
+  j["method"] = (lig ? "LIGGGHTS bed: " : "embedded DEM bed: ") + bed.method;
+  return j;
 }
 
 int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -402,6 +458,12 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
        "simulated time cap of each settling or relaxation stage [s] (low gravity needs more: docs/dem.md)")
       ("relax-threshold", po::value<std::string>()->default_value("1e-6"),
        "the same for each relaxation stage at its own gravity")
+      ("checkpoint", po::value<std::string>(),
+       "preparation checkpoint (bed file v5) written on Ctrl-C and every --checkpoint-every minutes "
+       "(default BED.checkpoint; with --resume, the file resumed)")
+      ("checkpoint-every", po::value<std::string>()->default_value("10"),
+       "wall-clock minutes between checkpoints (0: only on Ctrl-C)")
+      ("resume", po::value<std::string>(), "finish the preparation of this checkpoint (instead of --gravity and the scene)")
       ("quiet", "no progress bar")
       ("format", po::value<std::string>()->default_value("table"), "table, markdown, json or csv");
   add_scene_options(desc);
@@ -412,33 +474,91 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     out << prepare_usage() << desc << "\n";
     return kExitOk;
   }
-  if (!vm.count("gravity")) throw InputError("--gravity is required (target gravity [m/s^2], > 0)");
+  const bool resuming = vm.count("resume") > 0;
+  if (resuming) {
+    for (const std::string& f : preparation_flags())
+      if (vm.count(f) && !vm[f].defaulted())
+        throw InputError("--" + f + " cannot be given with --resume: the checkpoint carries the scene, gravity, seed, "
+                         "thresholds and stage cap of the preparation it continues");
+  } else if (!vm.count("gravity")) {
+    throw InputError("--gravity is required (target gravity [m/s^2], > 0)");
+  }
   if (!vm.count("out")) throw InputError("--out is required (the bed file to write)");
-  util::OutputTransaction outputs;
-  outputs.declare("--out", vm["out"].as<std::string>());
-  const double g = positive(vm, "gravity", "m/s^2");
-  if (g > 100.0) throw InputError("--gravity = " + vm["gravity"].as<std::string>() + " is out of range: (0, 100] m/s^2");
-  const Format fmt = format_flag(vm);
-  const SceneChoice sc = scene_from_flags(vm, g);
-  dem::PrepareOptions o;
-  o.gravity_mps2 = g;
-  o.seed = seed_flag(vm);
-  o.threads = threads_flag(vm);
-  o.kinetic_threshold = number(vm, "kinetic-threshold");
-  if (!(o.kinetic_threshold >= 1e-12 && o.kinetic_threshold <= 1.0))
-    throw InputError("--kinetic-threshold = " + vm["kinetic-threshold"].as<std::string>() + " is out of range: [1e-12, 1]");
-  o.max_settle_time_s = positive(vm, "max-stage-time", "s");
-  o.relax_kinetic_threshold = number(vm, "relax-threshold");
-  if (!(o.relax_kinetic_threshold >= 1e-12 && o.relax_kinetic_threshold <= 1.0))
-    throw InputError("--relax-threshold = " + vm["relax-threshold"].as<std::string>() + " is out of range: [1e-12, 1]");
-  const dem::Scene& s = sc.scene;
-  const double dt = dem::time_step_s(s, 1.0);
   const bool lig = liggghts_engine(vm);
+  if (lig)
+    for (const char* f : {"resume", "checkpoint"})
+      if (vm.count(f))
+        throw InputError(std::string("--") + f + " cannot be given with --engine liggghts: a preparation checkpoint "
+                         "is the embedded engine's");
+  const std::string out_path = vm["out"].as<std::string>();
+  const double every_min = number(vm, "checkpoint-every");
+  if (!(every_min >= 0.0 && every_min <= 1e4))
+    throw InputError("--checkpoint-every = " + vm["checkpoint-every"].as<std::string>() +
+                     " is out of range: [0, 1e4] minutes (0: only on Ctrl-C)");
+  const Format fmt = format_flag(vm);
+  util::OutputTransaction outputs;
+  const std::string resume_path = resuming ? vm["resume"].as<std::string>() : "";
+  if (resuming) outputs.add_input("--resume", resume_path);
+  outputs.declare("--out", out_path);
+  const std::string checkpoint_path =
+      vm.count("checkpoint") ? vm["checkpoint"].as<std::string>() : resuming ? resume_path : out_path + ".checkpoint";
+  // Checked with the other outputs before the run; written by its own transactions (below).
+  if (!lig) outputs.declare("--checkpoint", checkpoint_path, /*may_replace_input=*/checkpoint_path == resume_path);
+
+  dem::PrepareOptions o;
+  std::optional<SceneChoice> sc;
+  std::optional<dem::PrepareCheckpoint> from;
+  if (resuming) {
+    from = parse_named(util::read_input_file(resume_path, "--resume"), resume_path, "--resume",
+                       dem::parse_prepare_checkpoint);
+  } else {
+    const double g = positive(vm, "gravity", "m/s^2");
+    if (g > 100.0) throw InputError("--gravity = " + vm["gravity"].as<std::string>() + " is out of range: (0, 100] m/s^2");
+    sc = scene_from_flags(vm, g);
+    o.gravity_mps2 = g;
+    o.seed = seed_flag(vm);
+    o.kinetic_threshold = number(vm, "kinetic-threshold");
+    if (!(o.kinetic_threshold >= 1e-12 && o.kinetic_threshold <= 1.0))
+      throw InputError("--kinetic-threshold = " + vm["kinetic-threshold"].as<std::string>() + " is out of range: [1e-12, 1]");
+    o.max_settle_time_s = positive(vm, "max-stage-time", "s");
+    o.relax_kinetic_threshold = number(vm, "relax-threshold");
+    if (!(o.relax_kinetic_threshold >= 1e-12 && o.relax_kinetic_threshold <= 1.0))
+      throw InputError("--relax-threshold = " + vm["relax-threshold"].as<std::string>() + " is out of range: [1e-12, 1]");
+  }
+  o.threads = threads_flag(vm);
+  const dem::Scene& s = resuming ? from->bed.scene : sc->scene;
+  const double dt = dem::time_step_s(s, 1.0);
   const std::optional<dem::LiggghtsOptions> lig_opt =
-      lig ? std::optional(liggghts_options(vm, vm["out"].as<std::string>() + ".liggghts")) : std::nullopt;
-  announce(err, s, s.bead_count(), prepare_time_estimate_s(s, o), dt, o.threads, "prepare", lig_opt);
+      lig ? std::optional(liggghts_options(vm, out_path + ".liggghts")) : std::nullopt;
+  if (resuming) {
+    // At most: the stage in progress to its cap, and every stage after it to its cap.
+    const dem::PrepareProgress& p = from->prepare;
+    const std::size_t stages =
+        dem::preparation_stages(p.settle_gravity_mps2, from->bed.gravity_mps2, p.stage_factor).size();
+    const double at_most = std::max(0.0, p.max_settle_time_s - (from->time_s - p.stage_start_s)) +
+                           static_cast<double>(stages - 1 - static_cast<std::size_t>(p.stage)) * p.max_settle_time_s;
+    announce(err, s, from->bed.beads.size(), at_most, dt, o.threads, "prepare resumed (at most)");
+    err << "regolith dem prepare: resuming " << resume_path << " in stage " << p.stage + 1 << " of " << stages << " at t = "
+        << rounded_number(from->time_s, 4) << " s, step " << from->contacts.steps << ", after "
+        << p.segments << (p.segments == 1 ? " run\n" : " runs\n");
+  } else {
+    announce(err, s, s.bead_count(), prepare_time_estimate_s(s, o), dt, o.threads, "prepare", lig_opt);
+  }
   ProgressBar bar(err, show_progress(vm, err));
   o.progress = [&](const std::string& phase, double f) { bar.update(f, phase); };
+  int checkpoints = 0;
+  if (!lig) {
+    o.checkpoint = [&](const dem::PrepareCheckpoint& c) {
+      // Replaced whole (a staged file renamed over the last): a crash while writing leaves the
+      // previous checkpoint.
+      util::OutputTransaction t;
+      t.declare("--checkpoint", checkpoint_path, /*may_replace_input=*/true);
+      t.stage(checkpoint_path, dem::serialize_prepare_checkpoint(c));
+      t.commit();
+      ++checkpoints;
+    };
+    o.checkpoint_interval_s = 60.0 * every_min;
+  }
   InterruptGuard guard;
   o.interrupt = &g_interrupt;
   const auto t0 = std::chrono::steady_clock::now();
@@ -455,43 +575,30 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       announce_written(out, lo, "prepare.in", "regolith dem prepare" + without_write_only(args));
       return kExitOk;
     }
+  } else if (resuming) {
+    try {
+      bed = dem::resume_preparation(*from, o);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("--resume = " + resume_path + ": " + e.what());
+    }
   } else {
     bed = dem::prepare_bed(s, o);
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = lig ? std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() : bed.wall_s;
   bar.finish();
-  outputs.stage(vm["out"].as<std::string>(), dem::serialize_bed(bed));
-  outputs.commit();
-
-  Json j;
-  j["out"] = vm["out"].as<std::string>();
-  j["scene"] = s.name;
-  j["gravity_mps2"] = g;
-  j["beads"] = bed.beads.size();
-  j["container_diameter_m"] = s.container_diameter_m;
-  j["bed_depth_m"] = s.bed_depth_m;
-  j["surface_mean_m"] = bed.measures.surface_mean_m;
-  j["surface_top_m"] = bed.measures.surface_top_m;
-  // 0 when the bed is too small for an inner region two beads clear of every boundary.
-  j["packing_fraction"] = bed.measures.packing_fraction > 0 ? Json(bed.measures.packing_fraction) : Json(nullptr);
-  // Measured by the embedded engine's contact list; a LIGGGHTS bed carries none (null).
-  j["mean_overlap_ratio"] = lig ? Json(nullptr) : Json(bed.measures.mean_overlap_ratio);
-  j["settled"] = bed.settled;
-  j["interrupted"] = bed.interrupted;
-  j["settle_time_s"] = bed.settle_time_s;
-  j["steps"] = bed.steps;
-  j["wall_s"] = wall;
-  j["particle_steps_per_s"] = wall > 0 ? static_cast<double>(bed.steps) * bed.beads.size() / wall : 0.0;
-  if (sc.sizing) {
-    j["sizing"] = {{"regime", sc.sizing->regime},
-                   {"z_stop_pred", std::isfinite(sc.sizing->z_stop_pred_m) ? Json(sc.sizing->z_stop_pred_m) : Json(nullptr)},
-                   {"froude_max", number(vm, "froude-max")},
-                   {"method", sc.sizing->method}};
+  if (!bed.interrupted) {
+    outputs.stage(out_path, dem::serialize_bed(bed));
+    outputs.commit();
+    // The bed supersedes the checkpoints this run wrote.
+    if (checkpoints > 0) std::remove(checkpoint_path.c_str());
   }
-  j["method"] = (lig ? "LIGGGHTS bed: " : "embedded DEM bed: ") + bed.method;
-  print_report(j, fmt, {}, out);
+  print_report(prepare_report(vm, s, bed, lig, wall, sc, checkpoint_path, checkpoints), fmt, {}, out);
   if (bed.interrupted) {
-    err << "regolith dem prepare: interrupted; the bed written is the consistent state at the interruption (settled = false)\n";
+    err << "regolith dem prepare: interrupted at t = " << rounded_number(bed.settle_time_s, 4) << " s; no bed written";
+    if (checkpoints > 0)
+      err << "; checkpoint " << checkpoint_path << " holds the state; regolith dem prepare --resume "
+          << checkpoint_path << " --out " << out_path << " finishes it";
+    err << "\n";
     return kExitInterrupted;
   }
   if (!bed.settled) err << "warning: a stage reached its time cap before the kinetic-energy threshold\n";

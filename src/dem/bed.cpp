@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <istream>
@@ -153,64 +154,101 @@ std::string PrepareOptions::check() const {
   if (!(kinetic_threshold > 0.0) || !(relax_kinetic_threshold > 0.0))
     return "kinetic_threshold and relax_kinetic_threshold must be > 0";
   if (!(stage_factor > 1.0)) return "stage_factor must be > 1";
+  // A bound far above any preparation (9.81 to 1e-6 m/s^2 by a factor 3 is 15 stages), so that a
+  // stage factor a hair above 1 cannot ask for billions of stages.
+  if (!(std::abs(std::log(settle_gravity_mps2 / gravity_mps2)) / std::log(stage_factor) <= 1000.0))
+    return "stage_factor must take settle_gravity_mps2 to gravity_mps2 in at most 1000 stages";
   if (!(max_settle_time_s > 0.0)) return "max_settle_time_s must be > 0";
   if (threads < 0) return "threads must be >= 0";
   return "";
 }
 
-Bed prepare_bed(const Scene& s, const PrepareOptions& opt) {
-  if (auto e = s.check(); !e.empty()) throw std::invalid_argument(e);
-  if (auto e = opt.check(); !e.empty()) throw std::invalid_argument("prepare options: " + e);
-  Bed bed;
-  bed.scene = s;
-  bed.gravity_mps2 = opt.gravity_mps2;
-  bed.seed = opt.seed;
+namespace {
+
+SimulationOptions preparation_options(const Scene& s, double gravity_mps2, int threads) {
   SimulationOptions so;
-  so.gravity_mps2 = opt.settle_gravity_mps2;
+  so.gravity_mps2 = gravity_mps2;
   so.time_step_s = time_step_s(s, 1.0);
   so.skin_m = s.skin_ratio * s.bead_diameter_m;
-  so.threads = opt.threads;
-  Simulation sim(s.contact, Container{0.5 * s.container_diameter_m, true}, insert_beads(s, opt.seed),
-                 {}, so);
+  so.threads = threads;
+  return so;
+}
+
+// The stages from where `p` stands to the end. A stage's state is only looked at between two
+// chunks: there it ends (settled, or at its time cap), or is checkpointed, or runs one more chunk.
+// A checkpoint taken there holds everything the next decision depends on, so that a resumed run
+// takes every decision, and so every step, of the run never interrupted.
+Bed run_stages(const Scene& s, Bed bed, Simulation& sim, PrepareProgress p, bool stage_begun,
+               const PrepareOptions& opt) {
+  using clock = std::chrono::steady_clock;
+  const auto started = clock::now();
+  auto last_checkpoint = started;
+  const double wall_before = p.wall_s;
+  const std::vector<double> stages = preparation_stages(p.settle_gravity_mps2, bed.gravity_mps2, p.stage_factor);
   const double m_bead = mean_bead_mass(s);
   const std::size_t n = sim.beads().size();
-  // Gravity stages: 1 g, then down by at most stage_factor a stage to the target.
-  std::vector<double> stages{opt.settle_gravity_mps2};
-  const double ratio = opt.settle_gravity_mps2 / opt.gravity_mps2;
-  if (std::abs(std::log(ratio)) > 1e-12) {
-    const int k = std::max(1, static_cast<int>(std::ceil(std::abs(std::log(ratio)) / std::log(opt.stage_factor))));
-    for (int i = 1; i <= k; ++i) stages.push_back(opt.settle_gravity_mps2 * std::pow(ratio, -static_cast<double>(i) / k));
-  }
   const std::int64_t chunk = 200;
-  for (std::size_t st = 0; st < stages.size(); ++st) {
-    const double g = stages[st];
+  auto checkpoint = [&] {
+    const SimulationState st = sim.export_state();
+    PrepareCheckpoint c;
+    c.bed = bed;
+    c.bed.method = "preparation in progress: stage " + std::to_string(p.stage + 1) + " of " +
+                   std::to_string(stages.size());
+    c.bed.beads = st.beads;
+    c.bed.settled = p.settled;
+    c.bed.settle_time_s = st.time_s;
+    c.bed.steps = sim.steps();
+    c.bed.measures = measure_bed(s, st.beads);
+    c.bed.measures.mean_overlap_ratio = sim.mean_overlap_ratio();
+    c.time_s = st.time_s;
+    c.contacts = st.contacts;
+    c.prepare = p;
+    c.prepare.wall_s = wall_before + std::chrono::duration<double>(clock::now() - started).count();
+    opt.checkpoint(c);
+  };
+  for (; p.stage < static_cast<int>(stages.size()); ++p.stage, stage_begun = false) {
+    const int st = p.stage;
+    const double g = stages[static_cast<std::size_t>(st)];
     sim.set_gravity(g);
-    const double threshold = (st == 0 ? opt.kinetic_threshold : opt.relax_kinetic_threshold) *
+    const double threshold = (st == 0 ? p.kinetic_threshold : p.relax_kinetic_threshold) *
                              static_cast<double>(n) * m_bead * g * s.bead_diameter_m;
-    // At least the time to fall the inserted column's height (first stage) or a few grain
-    // free-fall times (relaxation stages), so that a momentarily still bed is not taken as settled.
-    const double top = measure_bed(s, sim.beads()).surface_top_m;
-    const double t_min = st == 0 ? std::sqrt(2.0 * top / g) : 3.0 * std::sqrt(s.bead_diameter_m / g);
-    const double t0 = sim.time_s();
+    if (!stage_begun) {
+      // At least the time to fall the inserted column's height (first stage) or a few grain
+      // free-fall times (relaxation stages), so that a momentarily still bed is not taken as settled.
+      const double top = measure_bed(s, sim.beads()).surface_top_m;
+      p.stage_min_s = st == 0 ? std::sqrt(2.0 * top / g) : 3.0 * std::sqrt(s.bead_diameter_m / g);
+      p.stage_start_s = sim.time_s();
+    }
     bool ok = false;
-    while (sim.time_s() - t0 < opt.max_settle_time_s) {
+    while (true) {
+      const double elapsed = sim.time_s() - p.stage_start_s;
+      // stage_min_s > 0: a stage runs at least one chunk before its first test.
+      if (elapsed >= p.stage_min_s && sim.bead_kinetic_energy_J() < threshold) {
+        ok = true;
+        break;
+      }
+      if (!(elapsed < p.max_settle_time_s)) break;
+      if (opt.interrupt && opt.interrupt->load()) {
+        bed.interrupted = true;
+        if (opt.checkpoint) checkpoint();
+        break;
+      }
+      if (opt.checkpoint && opt.checkpoint_interval_s > 0.0 &&
+          std::chrono::duration<double>(clock::now() - last_checkpoint).count() >= opt.checkpoint_interval_s) {
+        checkpoint();
+        last_checkpoint = clock::now();
+      }
       sim.run(chunk);
       if (opt.progress)
         opt.progress("stage " + std::to_string(st + 1) + "/" + std::to_string(stages.size()) + " g " +
                          shortest_number(g),
-                     std::min(1.0, (sim.time_s() - t0) / std::max(t_min, 1e-9)));
-      if (opt.interrupt && opt.interrupt->load()) {
-        bed.interrupted = true;
-        break;
-      }
-      if (sim.time_s() - t0 >= t_min && sim.bead_kinetic_energy_J() < threshold) {
-        ok = true;
-        break;
-      }
+                     std::min(1.0, (sim.time_s() - p.stage_start_s) / std::max(p.stage_min_s, 1e-9)));
     }
-    bed.settled = bed.settled && ok;
     if (bed.interrupted) break;
+    p.settled = p.settled && ok;
   }
+  // An interrupted bed is the consistent state at the interruption, never settled.
+  bed.settled = p.settled && !bed.interrupted;
   bed.beads = sim.beads();
   // Velocities of a settled bed are noise at the threshold: start impacts from rest.
   std::fill(bed.beads.vx.begin(), bed.beads.vx.end(), 0.0);
@@ -224,11 +262,87 @@ Bed prepare_bed(const Scene& s, const PrepareOptions& opt) {
   bed.measures = measure_bed(s, bed.beads);
   bed.measures.mean_overlap_ratio = sim.mean_overlap_ratio();
   std::ostringstream m;
-  m << "random insertion (seed " << opt.seed << "), settled at "
-    << shortest_number(opt.settle_gravity_mps2) << " m/s^2, relaxed in " << stages.size() - 1
-    << " stage(s) to " << shortest_number(opt.gravity_mps2) << " m/s^2";
+  m << "random insertion (seed " << bed.seed << "), settled at " << shortest_number(p.settle_gravity_mps2)
+    << " m/s^2, relaxed in " << stages.size() - 1 << " stage(s) to " << shortest_number(bed.gravity_mps2) << " m/s^2";
+  if (bed.interrupted) m << " (interrupted in stage " << p.stage + 1 << " of " << stages.size() << ")";
   bed.method = m.str();
+  bed.wall_s = wall_before + std::chrono::duration<double>(clock::now() - started).count();
+  bed.segments = p.segments;
   return bed;
+}
+
+PrepareOptions physics_of(const PrepareProgress& p, double gravity_mps2) {
+  PrepareOptions o;
+  o.gravity_mps2 = gravity_mps2;
+  o.settle_gravity_mps2 = p.settle_gravity_mps2;
+  o.kinetic_threshold = p.kinetic_threshold;
+  o.relax_kinetic_threshold = p.relax_kinetic_threshold;
+  o.stage_factor = p.stage_factor;
+  o.max_settle_time_s = p.max_settle_time_s;
+  return o;
+}
+
+}  // namespace
+
+std::vector<double> preparation_stages(double settle_g, double target_g, double factor) {
+  std::vector<double> stages{settle_g};
+  const double ratio = settle_g / target_g;
+  if (std::abs(std::log(ratio)) > 1e-12) {
+    const int k = std::max(1, static_cast<int>(std::ceil(std::abs(std::log(ratio)) / std::log(factor))));
+    for (int i = 1; i <= k; ++i) stages.push_back(settle_g * std::pow(ratio, -static_cast<double>(i) / k));
+  }
+  return stages;
+}
+
+Bed prepare_bed(const Scene& s, const PrepareOptions& opt) {
+  if (auto e = s.check(); !e.empty()) throw std::invalid_argument(e);
+  if (auto e = opt.check(); !e.empty()) throw std::invalid_argument("prepare options: " + e);
+  Bed bed;
+  bed.scene = s;
+  bed.gravity_mps2 = opt.gravity_mps2;
+  bed.seed = opt.seed;
+  Simulation sim(s.contact, Container{0.5 * s.container_diameter_m, true}, insert_beads(s, opt.seed), {},
+                 preparation_options(s, opt.settle_gravity_mps2, opt.threads));
+  PrepareProgress p;
+  p.settle_gravity_mps2 = opt.settle_gravity_mps2;
+  p.kinetic_threshold = opt.kinetic_threshold;
+  p.relax_kinetic_threshold = opt.relax_kinetic_threshold;
+  p.stage_factor = opt.stage_factor;
+  p.max_settle_time_s = opt.max_settle_time_s;
+  return run_stages(s, std::move(bed), sim, p, /*stage_begun=*/false, opt);
+}
+
+Bed resume_preparation(const PrepareCheckpoint& c, const PrepareOptions& opt) {
+  const Scene& s = c.bed.scene;
+  const PrepareProgress& p = c.prepare;
+  if (auto e = s.check(); !e.empty()) throw std::invalid_argument(e);
+  const PrepareOptions physics = physics_of(p, c.bed.gravity_mps2);
+  if (auto e = physics.check(); !e.empty()) throw std::invalid_argument("preparation checkpoint: " + e);
+  if (opt.threads < 0) throw std::invalid_argument("prepare options: threads must be >= 0");
+  const std::size_t stages = preparation_stages(p.settle_gravity_mps2, c.bed.gravity_mps2, p.stage_factor).size();
+  if (!(p.stage >= 0 && static_cast<std::size_t>(p.stage) < stages))
+    throw std::invalid_argument("preparation checkpoint: stage " + std::to_string(p.stage) + " is not in [0, " +
+                                std::to_string(stages) + ")");
+  if (!(p.stage_start_s >= 0.0 && p.stage_start_s <= c.time_s && p.stage_min_s > 0.0 && p.segments >= 1 &&
+        p.wall_s >= 0.0))
+    throw std::invalid_argument("preparation checkpoint: the stage's start must lie in [0, time_s], its minimum "
+                                "time be > 0, segments >= 1 and wall_s >= 0");
+  if (c.bed.beads.size() != c.bed.scene.bead_count())
+    throw std::invalid_argument("preparation checkpoint: " + std::to_string(c.bed.beads.size()) +
+                                " beads, the scene has " + std::to_string(c.bed.scene.bead_count()));
+  SimulationState state;
+  state.beads = c.bed.beads;
+  state.time_s = c.time_s;
+  state.contacts = c.contacts;
+  // The gravity of the stage in progress; run_stages sets it again.
+  const double g = preparation_stages(p.settle_gravity_mps2, c.bed.gravity_mps2, p.stage_factor)[static_cast<std::size_t>(p.stage)];
+  Simulation sim(s.contact, Container{0.5 * s.container_diameter_m, true}, state,
+                 preparation_options(s, g, opt.threads));
+  Bed bed = c.bed;
+  bed.interrupted = false;
+  PrepareProgress next = p;
+  next.segments = p.segments + 1;
+  return run_stages(s, std::move(bed), sim, next, /*stage_begun=*/true, opt);
 }
 
 std::string shortest_number(double v) {
@@ -503,9 +617,39 @@ SimulationState checkpoint_state(const ImpactCheckpoint& c) {
 
 namespace {
 
-// One writer for both kinds of file: a checkpoint adds the projectile, the impact's keys and,
-// after the bead rows, its sections.
-std::string serialize(const Bed& b, const ImpactCheckpoint* cp) {
+// The contact sections after the bead rows: forces, then the springs (the projectile's only in
+// an impact checkpoint).
+void write_contacts(std::string& body, const ContactState& c, bool projectile) {
+  write_section(body, "bead_forces", "fx,fy,fz,tx,ty,tz", c.force.size(), [&](std::size_t k, std::string& out) {
+    out += joined({c.force[k].x, c.force[k].y, c.force[k].z, c.torque[k].x, c.torque[k].y, c.torque[k].z});
+  });
+  write_section(body, "springs_bead_bead", "i,j,xi_x,xi_y,xi_z", c.bead_bead.size(), [&](std::size_t k, std::string& out) {
+    const PairSpring& p = c.bead_bead[k];
+    out += std::to_string(p.i) + "," + std::to_string(p.j) + "," + joined({p.xi.x, p.xi.y, p.xi.z});
+  });
+  write_springs(body, "springs_bead_floor", c.bead_floor);
+  write_springs(body, "springs_bead_wall", c.bead_wall);
+  if (projectile) write_springs(body, "springs_projectile_bead", c.projectile_bead);
+}
+
+// The preparation's keys of a version 5 file, in the order written.
+struct PrepareKeys {
+  static constexpr const char* settle_gravity = "prepare_settle_gravity_mps2";
+  static constexpr const char* kinetic = "prepare_kinetic_threshold";
+  static constexpr const char* relax = "prepare_relax_kinetic_threshold";
+  static constexpr const char* factor = "prepare_stage_factor";
+  static constexpr const char* max_time = "prepare_max_stage_time_s";
+  static constexpr const char* stage = "prepare_stage";
+  static constexpr const char* stage_start = "prepare_stage_start_s";
+  static constexpr const char* stage_min = "prepare_stage_min_s";
+  static constexpr const char* settled = "prepare_settled";
+  static constexpr const char* wall = "prepare_wall_s";
+  static constexpr const char* segments = "prepare_segments";
+};
+
+// One writer for every kind of file: an impact checkpoint adds the projectile, the impact's keys
+// and, after the bead rows, its sections; a preparation checkpoint its keys and the bead sections.
+std::string serialize(const Bed& b, const ImpactCheckpoint* cp, const PrepareCheckpoint* pc = nullptr) {
   std::string body;
   auto kv = [&](const std::string& k, const std::string& v) { body += k + " = " + v + "\n"; };
   Scene s = b.scene;
@@ -521,6 +665,24 @@ std::string serialize(const Bed& b, const ImpactCheckpoint* cp) {
   kv("packing_fraction", shortest_number(b.measures.packing_fraction));
   kv("mean_overlap_ratio", shortest_number(b.measures.mean_overlap_ratio));
   for (auto& [k, p] : scene_fields(s)) kv(k, shortest_number(*p));
+  if (pc) {
+    const PrepareProgress& p = pc->prepare;
+    if (pc->contacts.force.size() != b.beads.size() || pc->contacts.torque.size() != b.beads.size())
+      throw std::logic_error("serialize_prepare_checkpoint: the checkpoint's forces are not one a bead");
+    kv("time_s", shortest_number(pc->time_s));
+    kv("simulated_steps", std::to_string(pc->contacts.steps));
+    kv(PrepareKeys::settle_gravity, shortest_number(p.settle_gravity_mps2));
+    kv(PrepareKeys::kinetic, shortest_number(p.kinetic_threshold));
+    kv(PrepareKeys::relax, shortest_number(p.relax_kinetic_threshold));
+    kv(PrepareKeys::factor, shortest_number(p.stage_factor));
+    kv(PrepareKeys::max_time, shortest_number(p.max_settle_time_s));
+    kv(PrepareKeys::stage, std::to_string(p.stage));
+    kv(PrepareKeys::stage_start, shortest_number(p.stage_start_s));
+    kv(PrepareKeys::stage_min, shortest_number(p.stage_min_s));
+    kv(PrepareKeys::settled, p.settled ? "true" : "false");
+    kv(PrepareKeys::wall, shortest_number(p.wall_s));
+    kv(PrepareKeys::segments, std::to_string(p.segments));
+  }
   const bool resumable = cp != nullptr;
   if (resumable) {
     const Body& p = cp->projectile;
@@ -565,38 +727,49 @@ std::string serialize(const Bed& b, const ImpactCheckpoint* cp) {
     body += shortest_number(q.wz[i]);
     body += '\n';
   }
+  if (pc) write_contacts(body, pc->contacts, /*projectile=*/false);
   if (resumable) {
-    const ContactState& c = cp->contacts;
-    write_section(body, "bead_forces", "fx,fy,fz,tx,ty,tz", c.force.size(), [&](std::size_t k, std::string& out) {
-      out += joined({c.force[k].x, c.force[k].y, c.force[k].z, c.torque[k].x, c.torque[k].y, c.torque[k].z});
-    });
-    write_section(body, "springs_bead_bead", "i,j,xi_x,xi_y,xi_z", c.bead_bead.size(), [&](std::size_t k, std::string& out) {
-      const PairSpring& p = c.bead_bead[k];
-      out += std::to_string(p.i) + "," + std::to_string(p.j) + "," + joined({p.xi.x, p.xi.y, p.xi.z});
-    });
-    write_springs(body, "springs_bead_floor", c.bead_floor);
-    write_springs(body, "springs_bead_wall", c.bead_wall);
-    write_springs(body, "springs_projectile_bead", c.projectile_bead);
+    write_contacts(body, cp->contacts, /*projectile=*/true);
     const std::vector<TraceRow>& tr = cp->impact.trace;
     write_section(body, "trace", "t,z,v,a", tr.size(), [&](std::size_t k, std::string& out) {
       out += joined({tr[k].t, tr[k].z, tr[k].v, tr[k].a});
     });
   }
-  const int version = resumable ? Bed::kCheckpointVersion : Bed::kBedVersion;
+  const int version = pc ? Bed::kPrepareCheckpointVersion : resumable ? Bed::kCheckpointVersion : Bed::kBedVersion;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(bed_checksum(body, version)));
   return std::string(kMagic) + std::to_string(version) + "\n# checksum = fnv1a64:" + hex + "\n" + body;
 }
 
-// What a bed file holds, of either kind.
+// What a bed file holds, of any kind.
 struct ParsedFile {
   int version = 0;
   Bed bed;
   std::optional<Body> projectile;   // any checkpoint, version 1's included
   double time_s = 0.0;
-  std::optional<ContactState> contacts;   // a resumable checkpoint (versions 2 and 4)
-  std::optional<ImpactProgress> impact;
+  std::optional<ContactState> contacts;   // a resumable checkpoint (versions 2, 4 and 5)
+  std::optional<ImpactProgress> impact;   // an impact checkpoint (2 and 4)
+  std::optional<PrepareProgress> prepare;   // a preparation checkpoint (5)
 };
+
+// The contact sections that write_contacts writes, for `beads` beads.
+void read_contacts(std::istream& in, std::size_t count, ContactState& c, bool projectile) {
+  read_section(in, "bead_forces", "fx,fy,fz,tx,ty,tz", 6, [&](const std::vector<double>& x, const std::string&) {
+    c.force.push_back({x[0], x[1], x[2]});
+    c.torque.push_back({x[3], x[4], x[5]});
+  });
+  if (c.force.size() != count)
+    throw std::runtime_error("bed file: bead_forces has " + std::to_string(c.force.size()) + " rows for " +
+                             std::to_string(count) + " beads");
+  read_section(in, "springs_bead_bead", "i,j,xi_x,xi_y,xi_z", 5, [&](const std::vector<double>& x, const std::string& what) {
+    const std::uint32_t i = bead_index(what, x[0], count), j = bead_index(what, x[1], count);
+    if (!(i < j)) throw std::runtime_error("bed file: " + what + ": a pair must be listed as i < j");
+    c.bead_bead.push_back({i, j, {x[2], x[3], x[4]}});
+  });
+  read_springs(in, "springs_bead_floor", count, c.bead_floor);
+  read_springs(in, "springs_bead_wall", count, c.bead_wall);
+  if (projectile) read_springs(in, "springs_projectile_bead", count, c.projectile_bead);
+}
 
 ParsedFile parse_file(const std::string& file_text) {
   // A file that went through a tool writing CRLF line ends reads as the LF file it was written
@@ -608,12 +781,12 @@ ParsedFile parse_file(const std::string& file_text) {
     throw std::runtime_error("not a regolith dem bed file (first line must be '" + std::string(kMagic) + "N')");
   const std::string version_text = line.substr(std::string(kMagic).size());
   int version = 0;
-  for (int v = 1; v <= Bed::kCheckpointVersion; ++v)
+  for (int v = 1; v <= Bed::kPrepareCheckpointVersion; ++v)
     if (version_text == std::to_string(v)) version = v;
   if (version == 0)
     throw std::runtime_error("bed file version " + printable(version_text) +
                              " is not supported; this build reads versions 1 to " +
-                             std::to_string(Bed::kCheckpointVersion));
+                             std::to_string(Bed::kPrepareCheckpointVersion));
   if (!std::getline(in, line) || line.rfind("# checksum = fnv1a64:", 0) != 0)
     throw std::runtime_error("bed file: checksum line missing");
   const std::string want = line.substr(std::string("# checksum = fnv1a64:").size());
@@ -708,6 +881,43 @@ ParsedFile parse_file(const std::string& file_text) {
     r.contacts = std::move(c);
     r.impact = std::move(m);
   }
+  const bool preparing = version == Bed::kPrepareCheckpointVersion;
+  if (preparing) {
+    if (r.projectile) throw std::runtime_error("bed file: a version 5 file (a bed being prepared) has no projectile");
+    ContactState c;
+    c.steps = parse_whole("simulated_steps", get("simulated_steps"), 0.0, 9e18);
+    r.time_s = parse_num("time_s", get("time_s"));
+    PrepareProgress p;
+    p.settle_gravity_mps2 = parse_num(PrepareKeys::settle_gravity, get(PrepareKeys::settle_gravity));
+    p.kinetic_threshold = parse_num(PrepareKeys::kinetic, get(PrepareKeys::kinetic));
+    p.relax_kinetic_threshold = parse_num(PrepareKeys::relax, get(PrepareKeys::relax));
+    p.stage_factor = parse_num(PrepareKeys::factor, get(PrepareKeys::factor));
+    p.max_settle_time_s = parse_num(PrepareKeys::max_time, get(PrepareKeys::max_time));
+    p.stage = static_cast<int>(parse_whole(PrepareKeys::stage, get(PrepareKeys::stage), 0.0, 1e4));
+    p.stage_start_s = parse_num(PrepareKeys::stage_start, get(PrepareKeys::stage_start));
+    p.stage_min_s = parse_num(PrepareKeys::stage_min, get(PrepareKeys::stage_min));
+    const std::string settled = get(PrepareKeys::settled);
+    if (settled != "true" && settled != "false")
+      throw std::runtime_error(std::string("bed file: ") + PrepareKeys::settled + " = " + printable(settled) +
+                               " is not true or false");
+    p.settled = settled == "true";
+    p.wall_s = parse_num(PrepareKeys::wall, get(PrepareKeys::wall));
+    p.segments = static_cast<int>(parse_whole(PrepareKeys::segments, get(PrepareKeys::segments), 1.0, 1e6));
+    // The settings as prepare_bed checks them (a stage factor of 1 would never reach the target).
+    PrepareOptions o;
+    o.gravity_mps2 = b.gravity_mps2;
+    o.settle_gravity_mps2 = p.settle_gravity_mps2;
+    o.kinetic_threshold = p.kinetic_threshold;
+    o.relax_kinetic_threshold = p.relax_kinetic_threshold;
+    o.stage_factor = p.stage_factor;
+    o.max_settle_time_s = p.max_settle_time_s;
+    if (auto e = o.check(); !e.empty()) throw std::runtime_error("bed file: the preparation's settings: " + e);
+    if (!(p.stage_start_s >= 0.0 && p.stage_start_s <= r.time_s && p.stage_min_s > 0.0 && p.wall_s >= 0.0))
+      throw std::runtime_error("bed file: prepare_stage_start_s must lie in [0, time_s], prepare_stage_min_s be > 0 "
+                               "and prepare_wall_s >= 0");
+    r.contacts = std::move(c);
+    r.prepare = p;
+  }
   if (!std::getline(in, line) || line != "x,y,z,r,vx,vy,vz,wx,wy,wz")
     throw std::runtime_error("bed file: bead header 'x,y,z,r,vx,vy,vz,wx,wy,wz' missing");
   for (std::size_t i = 0; i < count; ++i) {
@@ -725,23 +935,12 @@ ParsedFile parse_file(const std::string& file_text) {
     check_bead(b.scene, b.beads, i);
   }
   check_no_overlaps(b.scene, b.beads);
-  if (resumable) {
-    ContactState& c = *r.contacts;
-    read_section(in, "bead_forces", "fx,fy,fz,tx,ty,tz", 6, [&](const std::vector<double>& x, const std::string&) {
-      c.force.push_back({x[0], x[1], x[2]});
-      c.torque.push_back({x[3], x[4], x[5]});
-    });
-    if (c.force.size() != count)
-      throw std::runtime_error("bed file: bead_forces has " + std::to_string(c.force.size()) + " rows for " +
-                               std::to_string(count) + " beads");
-    read_section(in, "springs_bead_bead", "i,j,xi_x,xi_y,xi_z", 5, [&](const std::vector<double>& x, const std::string& what) {
-      const std::uint32_t i = bead_index(what, x[0], count), j = bead_index(what, x[1], count);
-      if (!(i < j)) throw std::runtime_error("bed file: " + what + ": a pair must be listed as i < j");
-      c.bead_bead.push_back({i, j, {x[2], x[3], x[4]}});
-    });
-    read_springs(in, "springs_bead_floor", count, c.bead_floor);
-    read_springs(in, "springs_bead_wall", count, c.bead_wall);
-    read_springs(in, "springs_projectile_bead", count, c.projectile_bead);
+  if (preparing) {
+    read_contacts(in, count, *r.contacts, /*projectile=*/false);
+    if (std::getline(in, line))
+      throw std::runtime_error("bed file: unexpected line after the springs: '" + printable(line) + "'");
+  } else if (resumable) {
+    read_contacts(in, count, *r.contacts, /*projectile=*/true);
     read_section(in, "trace", "t,z,v,a", 4, [&](const std::vector<double>& x, const std::string&) {
       r.impact->trace.push_back({x[0], x[1], x[2], x[3]});
     });
@@ -761,19 +960,24 @@ std::string serialize_bed(const Bed& b) { return serialize(b, nullptr); }
 
 std::string serialize_checkpoint(const ImpactCheckpoint& c) { return serialize(c.bed, &c); }
 
+std::string serialize_prepare_checkpoint(const PrepareCheckpoint& c) { return serialize(c.bed, nullptr, &c); }
+
 int bed_file_version(std::string_view text) {
   const std::string_view magic = kMagic;
   if (text.substr(0, magic.size()) != magic) return 0;
   const std::string_view rest = text.substr(magic.size());
   const std::size_t end = std::min(rest.find('\n'), rest.find('\r'));
   const std::string_view number = rest.substr(0, end);
-  for (int v = 1; v <= Bed::kCheckpointVersion; ++v)
+  for (int v = 1; v <= Bed::kPrepareCheckpointVersion; ++v)
     if (number == std::to_string(v)) return v;
   return 0;
 }
 
 Bed parse_bed(const std::string& text) {
   ParsedFile f = parse_file(text);
+  if (f.prepare)
+    throw std::runtime_error("a version 5 bed file is a bed being prepared, not a prepared bed: dem prepare "
+                             "--resume finishes it");
   // A version 1 impact checkpoint (the projectile only, no contact springs) cannot be resumed; its
   // beads are a bed as they stand.
   if (f.contacts)
@@ -784,6 +988,9 @@ Bed parse_bed(const std::string& text) {
 
 ImpactCheckpoint parse_checkpoint(const std::string& text) {
   ParsedFile f = parse_file(text);
+  if (f.prepare)
+    throw std::runtime_error("not a resumable impact checkpoint: a bed being prepared (bed file v5); dem prepare "
+                             "--resume finishes it");
   if (!f.contacts || !f.impact || !f.projectile)
     throw std::runtime_error(std::string("not a resumable checkpoint: ") +
                              (f.projectile ? "a version 1 checkpoint (no contact springs)" : "a prepared bed (no impact)") +
@@ -794,6 +1001,20 @@ ImpactCheckpoint parse_checkpoint(const std::string& text) {
   c.time_s = f.time_s;
   c.contacts = std::move(*f.contacts);
   c.impact = std::move(*f.impact);
+  return c;
+}
+
+PrepareCheckpoint parse_prepare_checkpoint(const std::string& text) {
+  ParsedFile f = parse_file(text);
+  if (!f.prepare)
+    throw std::runtime_error(std::string("not a preparation checkpoint (bed file v5): ") +
+                             (f.impact ? "an impact checkpoint; dem impact --resume continues it"
+                                       : "a prepared bed; dem impact --bed runs on it"));
+  PrepareCheckpoint c;
+  c.bed = std::move(f.bed);
+  c.time_s = f.time_s;
+  c.contacts = std::move(*f.contacts);
+  c.prepare = *f.prepare;
   return c;
 }
 

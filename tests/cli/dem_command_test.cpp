@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
 
@@ -210,6 +211,102 @@ TEST(DemCommand, ResumeRefusesWhatItsCheckpointCarriesAndWhatCannotBeResumed) {
   EXPECT_NE(o.err.find("--resume = " + cp + ": bed file: checksum mismatch"), std::string::npos) << o.err;
   EXPECT_EQ(slurp(trace), "");
   std::remove(cp.c_str());
+}
+
+// The tiny scene relaxed to 3 m/s^2 by the command (two stages below 1 g), and a checkpoint of the
+// same preparation interrupted after 150 chunks of steps as SIGINT leaves it (the run's interrupt
+// flag, set from its progress callback), on the scene the bed file names.
+struct Preparation {
+  std::string bed, checkpoint;
+};
+const Preparation& relaxed_preparation() {
+  static const Preparation p = [] {
+    Preparation r{temp_path("relaxed.bed"), temp_path("relaxed.checkpoint")};
+    // Relaxed to 1e-4 m g d: at 1e-6 a bed this small rattles on to the stage's 5 s cap.
+    const Outcome o = dem(with({"prepare", "--gravity", "3", "--relax-threshold", "1e-4", "--out", r.bed, "--threads", "1"},
+                               kTinyScene));
+    EXPECT_EQ(o.rc, 0) << o.err;
+    dem::PrepareOptions po;
+    po.gravity_mps2 = 3.0;
+    po.relax_kinetic_threshold = 1e-4;
+    po.threads = 1;
+    std::atomic<bool> stop{false};
+    int seen = 0;
+    po.interrupt = &stop;
+    po.progress = [&](const std::string&, double) {
+      if (++seen == 150) stop.store(true);
+    };
+    std::optional<dem::PrepareCheckpoint> cp;
+    po.checkpoint = [&](const dem::PrepareCheckpoint& c) { cp = c; };
+    EXPECT_TRUE(dem::prepare_bed(dem::parse_bed(slurp(r.bed)).scene, po).interrupted);
+    EXPECT_TRUE(cp.has_value());
+    if (cp) std::ofstream(r.checkpoint) << dem::serialize_prepare_checkpoint(*cp);
+    return r;
+  }();
+  return p;
+}
+
+TEST(DemCommand, AResumedPreparationWritesTheBedOfTheUninterruptedRunByteForByte) {
+  const Preparation& p = relaxed_preparation();
+  const std::string bed = temp_path("resumed.bed");
+  const Outcome o = dem({"prepare", "--resume", p.checkpoint, "--out", bed, "--threads", "2", "--format", "json", "--quiet"});
+  ASSERT_EQ(o.rc, 0) << o.err;
+  EXPECT_EQ(slurp(bed), slurp(p.bed));   // at another thread count, too
+  EXPECT_NE(o.err.find("resuming " + p.checkpoint + " in stage 1 of 3 at t = "), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("prepare resumed (at most)"), std::string::npos) << o.err;
+  const auto j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j["out"], bed);
+  EXPECT_EQ(j["segments"], 2);
+  EXPECT_EQ(j["checkpoints_written"], 0);   // none due within 10 minutes
+  EXPECT_TRUE(j["checkpoint"].is_null());
+  EXPECT_TRUE(j["settled"].get<bool>());
+  EXPECT_GT(j["wall_s"].get<double>(), 0.0);
+  EXPECT_FALSE(slurp(p.checkpoint).empty());   // the file resumed, not rewritten, stays
+  std::remove(bed.c_str());
+}
+
+TEST(DemCommand, APreparationRemovesItsPeriodicCheckpointsOnceTheBedIsWritten) {
+  const std::string bed = temp_path("periodic.bed");
+  // 1e-5 minutes: one at every decision between two chunks of steps.
+  const Outcome o = dem(with({"prepare", "--gravity", "9.81", "--out", bed, "--checkpoint-every", "1e-5", "--format",
+                              "json"}, kTinyScene));
+  ASSERT_EQ(o.rc, 0) << o.err;
+  EXPECT_GT(nlohmann::json::parse(o.out)["checkpoints_written"].get<int>(), 10);
+  EXPECT_EQ(slurp(bed), slurp(tiny_bed_path()));   // checkpoints leave the run as it was
+  EXPECT_FALSE(std::ifstream(bed + ".checkpoint").good());
+  std::remove(bed.c_str());
+}
+
+TEST(DemCommand, PrepareResumeRefusesWhatItsCheckpointCarriesAndWhatIsNotOne) {
+  const std::string bed = temp_path("refused.bed");
+  for (const std::vector<std::string>& flag : std::vector<std::vector<std::string>>{
+           {"--gravity", "1"}, {"--seed", "2"}, {"--scene", "paper"}, {"--container-diameter", "0.1"},
+           {"--relax-threshold", "1e-5"}, {"--max-stage-time", "9"}}) {
+    const Outcome o = dem({"prepare", "--resume", "x.checkpoint", "--out", bed, flag[0], flag[1]});
+    EXPECT_EQ(o.rc, kExitBadInput);
+    EXPECT_NE(o.err.find(flag[0] + " cannot be given with --resume"), std::string::npos) << o.err;
+  }
+  Outcome o = dem({"prepare", "--resume", quick_bed_path(), "--out", bed});
+  EXPECT_EQ(o.rc, kExitBadInput);
+  EXPECT_NE(o.err.find("--resume = " + quick_bed_path() + ": not a preparation checkpoint (bed file v5): a prepared bed"),
+            std::string::npos) << o.err;
+  o = dem({"prepare", "--resume", relaxed_preparation().checkpoint});
+  EXPECT_NE(o.err.find("--out is required"), std::string::npos) << o.err;
+  o = dem(with({"prepare", "--gravity", "1", "--out", bed, "--checkpoint-every", "-1"}, kTinyScene));
+  EXPECT_EQ(o.rc, kExitBadInput);
+  EXPECT_NE(o.err.find("--checkpoint-every = -1 is out of range: [0, 1e4] minutes"), std::string::npos) << o.err;
+  o = dem(with({"prepare", "--gravity", "1", "--out", bed, "--engine", "liggghts", "--checkpoint", "x"}, kTinyScene));
+  EXPECT_EQ(o.rc, kExitBadInput);
+  EXPECT_NE(o.err.find("--checkpoint cannot be given with --engine liggghts"), std::string::npos) << o.err;
+  // The checkpoint may not be the bed.
+  o = dem(with({"prepare", "--gravity", "1", "--out", bed, "--checkpoint", bed}, kTinyScene));
+  EXPECT_EQ(o.rc, kExitBadInput);
+  // A bed being prepared is not a bed to run on.
+  o = dem({"impact", "--bed", relaxed_preparation().checkpoint, "--velocity", "0.5"});
+  EXPECT_EQ(o.rc, kExitBadInput);
+  EXPECT_NE(o.err.find("a bed being prepared, not a prepared bed: dem prepare --resume finishes it"), std::string::npos)
+      << o.err;
+  EXPECT_FALSE(std::ifstream(bed).good());   // nothing written by any of them
 }
 
 TEST(DemCommand, ACheckpointGivenAsBedStartsANewImpactOnItsBeadsWithANote) {

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "bed_file_text.h"
+
 namespace regolith::dem {
 namespace {
 
@@ -61,18 +63,8 @@ Bed quick_bed() {
   return quick;
 }
 
-// The body of a bed file (everything after the checksum line).
-std::string body_of(const std::string& text) {
-  return text.substr(text.find('\n', text.find("# checksum")) + 1);
-}
-
-// A file of the given version around `body`, its checksum made to match (as a deliberate edit
-// would leave it).
-std::string with_checksum(int version, const std::string& body) {
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(bed_checksum(body, version)));
-  return "# regolith dem bed v" + std::to_string(version) + "\n# checksum = fnv1a64:" + hex + "\n" + body;
-}
+using testing::body_of;
+using testing::with_checksum;
 
 std::string reason(const std::string& text) {
   try {
@@ -99,12 +91,14 @@ TEST(BedFile, DamageAndWrongVersionAreRejected) {
   std::string damaged = text;
   damaged[damaged.size() - 3] = damaged[damaged.size() - 3] == '1' ? '2' : '1';
   EXPECT_NE(reason(damaged).find("checksum mismatch"), std::string::npos) << reason(damaged);
-  std::string v5 = text;
-  v5.replace(v5.find("bed v3"), 6, "bed v5");
-  EXPECT_NE(reason(v5).find("version 5 is not supported; this build reads versions 1 to 4"), std::string::npos)
-      << reason(v5);
+  std::string v6 = text;
+  v6.replace(v6.find("bed v3"), 6, "bed v6");
+  EXPECT_NE(reason(v6).find("version 6 is not supported; this build reads versions 1 to 5"), std::string::npos)
+      << reason(v6);
   // A prepared bed relabelled a resumable checkpoint lacks what a checkpoint carries.
   EXPECT_NE(reason(with_checksum(4, body_of(text))).find("needs the key projectile"), std::string::npos);
+  EXPECT_NE(reason(with_checksum(5, body_of(text))).find("key simulated_steps missing"), std::string::npos)
+      << reason(with_checksum(5, body_of(text)));
   EXPECT_NE(reason(with_checksum(2, body_of(text))).find("needs the key projectile"), std::string::npos);
   EXPECT_EQ(bed_file_version(with_checksum(2, body_of(text))), 2);
   EXPECT_EQ(bed_file_version("# regolith dem bed v7\n"), 0);

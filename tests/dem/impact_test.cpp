@@ -311,9 +311,13 @@ TEST(Checkpoint, DamagedIncompleteOrNewerIsRejectedWithTheReason) {
   EXPECT_NE(reason(cut).find("springs_bead_wall = N' missing"), std::string::npos) << reason(cut);
   // A row too many in the trace.
   EXPECT_NE(reason(rechecksummed(text + "1,2,3,4\n")).find("unexpected line after the trace"), std::string::npos);
+  std::string v6 = text;
+  v6.replace(v6.find("bed v4"), 6, "bed v6");
+  EXPECT_NE(reason(v6).find("version 6 is not supported"), std::string::npos) << reason(v6);
+  // Relabelled a preparation checkpoint (version 5), an impact's file is named by what it has.
   std::string v5 = text;
   v5.replace(v5.find("bed v4"), 6, "bed v5");
-  EXPECT_NE(reason(v5).find("version 5 is not supported"), std::string::npos) << reason(v5);
+  EXPECT_NE(reason(v5).find("a version 5 file (a bed being prepared) has no projectile"), std::string::npos) << reason(v5);
   // What a build that reads older versions only says: the version line stops it.
   EXPECT_EQ(text.substr(0, text.find('\n')), "# regolith dem bed v4");
 }

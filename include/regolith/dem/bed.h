@@ -15,6 +15,8 @@
 
 namespace regolith::dem {
 
+struct PrepareCheckpoint;
+
 struct PrepareOptions {
   double gravity_mps2 = 9.81;          // target gravity
   double settle_gravity_mps2 = 9.81;   // the bed is settled at 1 g first
@@ -30,6 +32,11 @@ struct PrepareOptions {
   int threads = 0;
   std::function<void(const std::string& phase, double fraction)> progress;
   const std::atomic<bool>* interrupt = nullptr;
+  // Called with the preparation's resumable state between two chunks of steps: once when the
+  // interrupt is seen (the run then returns, interrupted), and every checkpoint_interval_s of
+  // wall time (0: never), so that a preparation of hours loses at most that much to a crash.
+  std::function<void(const PrepareCheckpoint&)> checkpoint;
+  double checkpoint_interval_s = 0.0;
 
   std::string check() const;   // "" when valid, else a line naming the field
 };
@@ -96,8 +103,10 @@ struct Bed {
   // which still reads as the bed it holds). Version 2: an impact checkpoint that can be resumed
   // (ImpactCheckpoint). Versions 3 and 4 are 1 and 2 with the checksum's FNV-1a offset basis
   // corrected (bed_checksum). serialize_bed writes version 3, serialize_checkpoint version 4.
+  // Version 5: a preparation checkpoint (PrepareCheckpoint).
   static constexpr int kBedVersion = 3;
   static constexpr int kCheckpointVersion = 4;
+  static constexpr int kPrepareCheckpointVersion = 5;   // a bed being prepared (PrepareCheckpoint)
   Scene scene;
   double gravity_mps2 = 9.81;
   std::uint64_t seed = 1;
@@ -108,6 +117,35 @@ struct Bed {
   bool settled = true;             // every stage met the kinetic threshold within its time cap
   bool interrupted = false;
   std::string method;              // how it was made
+  // Of the preparation that made it, not in the file: its wall time [s] and the runs it took
+  // (1, plus one a resume). 0 and 1 for a bed read from a file or made by LIGGGHTS.
+  double wall_s = 0.0;
+  int segments = 1;
+};
+
+// Where a preparation stands between two chunks of steps, and the settings that fix its bits
+// (PrepareOptions' physics): what a preparation checkpoint carries beside the beads and springs.
+struct PrepareProgress {
+  double settle_gravity_mps2 = 9.81;
+  double kinetic_threshold = 1e-4, relax_kinetic_threshold = 1e-6;
+  double stage_factor = 3.0;
+  double max_settle_time_s = 5.0;
+  int stage = 0;                 // the stage in progress, 0-based (0: settling at settle gravity)
+  double stage_start_s = 0.0;    // simulated time at which it began
+  double stage_min_s = 0.0;      // its minimum simulated duration
+  bool settled = true;           // every stage before it met its threshold
+  double wall_s = 0.0;           // wall time so far, all segments
+  int segments = 1;              // runs so far, the one that wrote the checkpoint included
+};
+
+// A preparation's resumable state: the bed as it stands (scene, target gravity, seed; beads with
+// their velocities, the simulated time and steps so far), the contact springs and forces, and the
+// progress. The stages are recomputed from the settings, as prepare_bed makes them.
+struct PrepareCheckpoint {
+  Bed bed;
+  double time_s = 0.0;
+  ContactState contacts;         // no projectile: its fields are zero
+  PrepareProgress prepare;
 };
 
 // An impact's resumable state, beside the bed it runs on: the bed (its scene, gravity and
@@ -124,26 +162,41 @@ struct ImpactCheckpoint {
 // The simulation state a checkpoint holds (beads, projectile, clock, contacts).
 SimulationState checkpoint_state(const ImpactCheckpoint& checkpoint);
 
+// The gravity of each stage: the settling gravity, then towards the target by at most `factor`
+// a stage.
+std::vector<double> preparation_stages(double settle_gravity_mps2, double gravity_mps2, double factor);
+
 Bed prepare_bed(const Scene& s, const PrepareOptions& opt);
+// Continues a preparation from its checkpoint: the bed is bitwise the one of the run never
+// interrupted (at any thread count). Of `opt`, only threads, progress, interrupt and checkpoint
+// are used; the physics is the checkpoint's. wall_s and segments sum the runs. Throws
+// std::invalid_argument on an inconsistent checkpoint (a stage out of range, springs on beads
+// apart, settings out of range).
+Bed resume_preparation(const PrepareCheckpoint& checkpoint, const PrepareOptions& opt);
 
 // Text file: "# regolith dem bed v3", a checksum line (FNV-1a 64 of everything after it), key =
 // value lines, then one bead a row. Version 4 (a resumable checkpoint) adds the impact's keys and,
 // after the bead rows, sections of spring, force and trace rows (docs/dem.md "Impact"); a build
-// that reads older versions only rejects it by its version line. parse_bed reads versions 1 to 4
+// that reads older versions only rejects it by its version line. parse_bed reads versions 1 to 5
 // (LF or CRLF line ends), validates every row as any other input (numbers finite; the scene's
 // sizes within the engine's range; bead radii within the scene's spread; beads and projectile
 // inside the container and slower than 1e3 m/s; no two beads overlapping by more than a fifth of
 // a radius; exactly `beads = N` rows), throws std::runtime_error naming what is wrong (version,
 // checksum, a key, a row, a section) and never returns a partial bed.
 //
-// parse_bed reads a prepared bed (versions 1 and 3) and names a checkpoint file (2 and 4) as one;
+// parse_bed reads a prepared bed (versions 1 and 3) and names a checkpoint file (2, 4, 5) as one;
 // parse_checkpoint reads a checkpoint and says why a bed file is not one (a prepared bed, or a
-// version 1 checkpoint without contact springs). bed_file_version gives the version line's number
-// (0 when the text is not a bed file), so that a client can pick the reader.
+// version 1 checkpoint without contact springs). Version 5 is a preparation checkpoint: the bed
+// keys, the preparation's (prepare_*), time_s and simulated_steps, the bead rows with their
+// velocities, then the bead_forces and the bead springs' sections (no projectile, no trace);
+// parse_prepare_checkpoint reads it, the other two readers name it. bed_file_version gives the
+// version line's number (0 when the text is not a bed file), so that a client can pick the reader.
 std::string serialize_bed(const Bed& b);
 std::string serialize_checkpoint(const ImpactCheckpoint& c);
+std::string serialize_prepare_checkpoint(const PrepareCheckpoint& c);
 Bed parse_bed(const std::string& text);
 ImpactCheckpoint parse_checkpoint(const std::string& text);
+PrepareCheckpoint parse_prepare_checkpoint(const std::string& text);
 int bed_file_version(std::string_view text);
 
 std::uint64_t fnv1a64(std::string_view s);   // FNV-1a 64, offset basis 14695981039346656037

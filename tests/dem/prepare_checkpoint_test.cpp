@@ -1,0 +1,189 @@
+// A bed preparation interrupted and resumed (bed file v5): the bed is the one of the run never
+// interrupted, bit for bit, wherever the interruptions fall; what cannot be resumed is refused.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bed_file_text.h"
+#include "regolith/dem/bed.h"
+
+namespace regolith::dem {
+namespace {
+
+// 97 beads relaxed in two stages to 2 m/s^2: 0.7 s of simulated time, half a second of CPU.
+Scene few_beads() {
+  Scene s = small_scene();
+  s.container_diameter_m = 0.06;
+  s.bed_depth_m = 0.03;
+  return s;
+}
+
+PrepareOptions options() {
+  PrepareOptions o;
+  o.gravity_mps2 = 2.0;
+  o.seed = 5;
+  o.threads = 1;
+  // The bits are what is tested, not the relaxation: stages that end at 1e-4 m g d (at 1e-6 a
+  // bed this small rattles on to the stage's time cap) keep each run below a second.
+  o.relax_kinetic_threshold = 1e-4;
+  return o;
+}
+
+// The phase of every chunk of the uninterrupted run, and its bed.
+struct FullRun {
+  Bed bed;
+  std::vector<std::string> phases;
+};
+const FullRun& full_run() {
+  static const FullRun run = [] {
+    FullRun r;
+    PrepareOptions o = options();
+    o.progress = [&](const std::string& phase, double) { r.phases.push_back(phase); };
+    r.bed = prepare_bed(few_beads(), o);
+    return r;
+  }();
+  return run;
+}
+
+// The first chunk (0-based) of the uninterrupted run whose phase starts with `prefix`.
+std::size_t first_chunk_of(const std::string& prefix) {
+  const auto& p = full_run().phases;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (p[k].rfind(prefix, 0) == 0) return k;
+  ADD_FAILURE() << "no chunk of " << prefix;
+  return 0;
+}
+
+// A run (new or resumed) interrupted as SIGINT does it, after `chunks` more chunks; its checkpoint
+// through the file text, as the command writes and reads it.
+std::optional<PrepareCheckpoint> interrupted_after(std::size_t chunks, PrepareOptions o,
+                                                   const std::optional<PrepareCheckpoint>& from) {
+  std::atomic<bool> stop{false};
+  std::size_t seen = 0;
+  std::optional<PrepareCheckpoint> cp;
+  o.interrupt = &stop;
+  o.progress = [&](const std::string&, double) {
+    if (++seen == chunks) stop.store(true);
+  };
+  o.checkpoint = [&](const PrepareCheckpoint& c) { cp = parse_prepare_checkpoint(serialize_prepare_checkpoint(c)); };
+  const Bed b = from ? resume_preparation(*from, o) : prepare_bed(few_beads(), o);
+  EXPECT_TRUE(b.interrupted);
+  EXPECT_FALSE(b.settled);   // an interrupted bed is never called settled
+  return cp;
+}
+
+void expect_same_bed(const Bed& a, const Bed& b) {
+  EXPECT_EQ(a.beads.x, b.beads.x);
+  EXPECT_EQ(a.beads.z, b.beads.z);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.settle_time_s, b.settle_time_s);
+  EXPECT_EQ(a.settled, b.settled);
+  EXPECT_EQ(serialize_bed(a), serialize_bed(b));   // every key and row, measures and method included
+}
+
+TEST(PrepareCheckpoint, APreparationInterruptedThriceEndsBitwiseAsTheUninterruptedOne) {
+  const FullRun& full = full_run();
+  ASSERT_TRUE(full.bed.settled);
+  ASSERT_NE(full.bed.method.find("relaxed in 2 stage(s)"), std::string::npos) << full.bed.method;
+  // In the settling stage; at the very end of the first relaxation stage (the interrupt is seen
+  // at the second's first decision, before its first chunk); inside the second.
+  const std::size_t stage2 = first_chunk_of("stage 2/3"), stage3 = first_chunk_of("stage 3/3");
+  ASSERT_GT(stage2, 20u);
+  ASSERT_LT(stage3 + 3, full.phases.size());
+  const auto cp1 = interrupted_after(20, options(), std::nullopt);
+  ASSERT_TRUE(cp1);
+  EXPECT_EQ(cp1->prepare.stage, 0);
+  EXPECT_EQ(cp1->prepare.segments, 1);
+  EXPECT_EQ(cp1->contacts.steps, 20 * 200);
+  const auto cp2 = interrupted_after(stage3 - 20, options(), cp1);
+  ASSERT_TRUE(cp2);
+  EXPECT_EQ(cp2->prepare.stage, 2);
+  EXPECT_EQ(cp2->prepare.stage_start_s, cp2->time_s);   // the stage had begun, no chunk run
+  EXPECT_EQ(cp2->prepare.segments, 2);
+  EXPECT_FALSE(cp2->contacts.bead_bead.empty());   // the springs of a bed at rest, carried
+  const auto cp3 = interrupted_after(3, options(), cp2);
+  ASSERT_TRUE(cp3);
+  EXPECT_EQ(cp3->prepare.stage, 2);
+  EXPECT_EQ(cp3->contacts.steps, cp2->contacts.steps + 3 * 200);
+  // The last segment at another thread count: the bits do not depend on it.
+  PrepareOptions two = options();
+  two.threads = 2;
+  const Bed last = resume_preparation(*cp3, two);
+  EXPECT_FALSE(last.interrupted);
+  expect_same_bed(last, full.bed);
+  EXPECT_EQ(last.segments, 4);
+  EXPECT_GE(last.wall_s, cp3->prepare.wall_s);   // the segments' wall times add up
+}
+
+TEST(PrepareCheckpoint, PeriodicCheckpointsLeaveTheRunAsItWasAndEachResumesIt) {
+  PrepareOptions o = options();
+  o.checkpoint_interval_s = 1e-12;   // one at every decision between two chunks
+  int seen = 0;
+  std::optional<PrepareCheckpoint> kept;
+  o.checkpoint = [&](const PrepareCheckpoint& c) {
+    if (++seen == 60) kept = c;
+  };
+  const Bed b = prepare_bed(few_beads(), o);
+  expect_same_bed(b, full_run().bed);
+  EXPECT_GT(seen, 60);
+  ASSERT_TRUE(kept);
+  const std::string text = serialize_prepare_checkpoint(*kept);
+  EXPECT_EQ(bed_file_version(text), Bed::kPrepareCheckpointVersion);
+  EXPECT_EQ(serialize_prepare_checkpoint(parse_prepare_checkpoint(text)), text);   // round trip, bitwise
+  expect_same_bed(resume_preparation(parse_prepare_checkpoint(text), options()), full_run().bed);
+}
+
+TEST(PrepareCheckpoint, WhatCannotBeResumedIsRefusedByName) {
+  const auto cp = interrupted_after(first_chunk_of("stage 2/3") + 2, options(), std::nullopt);
+  ASSERT_TRUE(cp);
+  const std::string text = serialize_prepare_checkpoint(*cp);
+  auto reason = [](auto parse, const std::string& t) -> std::string {
+    try {
+      parse(t);
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  // Each reader names the kind of file it was given.
+  EXPECT_NE(reason(parse_bed, text).find("a bed being prepared, not a prepared bed: dem prepare --resume"),
+            std::string::npos);
+  EXPECT_NE(reason(parse_checkpoint, text).find("not a resumable impact checkpoint: a bed being prepared"),
+            std::string::npos);
+  EXPECT_NE(reason(parse_prepare_checkpoint, serialize_bed(full_run().bed)).find("not a preparation checkpoint"),
+            std::string::npos);
+  // Edited keys, the checksum made to match: named.
+  using testing::with_key;
+  EXPECT_NE(reason(parse_prepare_checkpoint, with_key(text, "prepare_settled", "maybe")).find("prepare_settled = maybe"),
+            std::string::npos);
+  EXPECT_NE(reason(parse_prepare_checkpoint, with_key(text, "prepare_stage_factor", "1")).find("stage_factor must be > 1"),
+            std::string::npos);
+  // A factor a hair above 1 would ask for billions of stages.
+  EXPECT_NE(reason(parse_prepare_checkpoint, with_key(text, "prepare_stage_factor", "1.0000000001")).find("at most 1000 stages"),
+            std::string::npos);
+  EXPECT_NE(reason(parse_prepare_checkpoint, with_key(text, "prepare_stage_start_s", "1e3")).find("prepare_stage_start_s"),
+            std::string::npos);
+  EXPECT_NE(reason(parse_prepare_checkpoint, with_key(text, "prepare_segments", "0")).find("prepare_segments = 0"),
+            std::string::npos);
+  // A file cut after its bead rows lacks the contact sections.
+  const std::string cut = testing::with_checksum(
+      5, testing::body_of(text).substr(0, testing::body_of(text).find("bead_forces = ")));
+  EXPECT_NE(reason(parse_prepare_checkpoint, cut).find("section 'bead_forces = N' missing"), std::string::npos);
+  // A consistent file whose state is not a run's.
+  PrepareCheckpoint edited = *cp;
+  edited.prepare.stage = 3;   // two relaxation stages: 0 to 2
+  EXPECT_THROW(resume_preparation(edited, {}), std::invalid_argument);
+  edited = *cp;
+  ASSERT_FALSE(cp->contacts.bead_bead.empty());
+  edited.bed.beads.z[cp->contacts.bead_bead[0].i] += 0.05;   // a spring now joins beads apart
+  EXPECT_THROW(resume_preparation(edited, {}), std::invalid_argument);
+  edited = *cp;
+  edited.prepare.max_settle_time_s = 0.0;
+  EXPECT_THROW(resume_preparation(edited, {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace regolith::dem
