@@ -385,7 +385,7 @@ std::string prepare_usage() {
          "z_stop + max(D/2, 5 d) + d. Writes a versioned,\n"
          "checksummed bed file. Bead count, memory and a run-time estimate go to stderr first.\n\n"
          "A preparation of hours (low gravity, large scenes) is checkpointed: every --checkpoint-every\n"
-         "minutes of wall time (default 10; 0: never) and on Ctrl-C (SIGINT) the state is written to\n"
+         "minutes of wall time (default 10; 0: only Ctrl-C) and on Ctrl-C (SIGINT) the state goes to\n"
          "--checkpoint FILE (default BED.checkpoint; with --resume, the file resumed): bed file v5,\n"
          "the beads with their velocities, the contact springs and forces, the stage and the settings.\n"
          "Ctrl-C writes no bed and exits 130. --resume CHECKPOINT finishes the preparation: the bed\n"
