@@ -285,10 +285,13 @@ PrepareOptions physics_of(const PrepareProgress& p, double gravity_mps2) {
 }  // namespace
 
 std::vector<double> preparation_stages(double settle_g, double target_g, double factor) {
-  std::vector<double> stages{settle_g};
   const double ratio = settle_g / target_g;
+  const double count = std::ceil(std::abs(std::log(ratio)) / std::log(factor));
+  if (!(settle_g > 0.0 && target_g > 0.0 && factor > 1.0 && count <= 1000.0))
+    throw std::invalid_argument("preparation stages: gravities must be > 0 and the factor > 1, at most 1000 stages");
+  std::vector<double> stages{settle_g};
   if (std::abs(std::log(ratio)) > 1e-12) {
-    const int k = std::max(1, static_cast<int>(std::ceil(std::abs(std::log(ratio)) / std::log(factor))));
+    const int k = std::max(1, static_cast<int>(count));
     for (int i = 1; i <= k; ++i) stages.push_back(settle_g * std::pow(ratio, -static_cast<double>(i) / k));
   }
   return stages;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -82,6 +83,21 @@ void expect_same_bed(const Bed& a, const Bed& b) {
   EXPECT_EQ(a.settle_time_s, b.settle_time_s);
   EXPECT_EQ(a.settled, b.settled);
   EXPECT_EQ(serialize_bed(a), serialize_bed(b));   // every key and row, measures and method included
+}
+
+TEST(PrepareStages, EqualRatiosOfAtMostTheFactorFromTheSettlingGravityToTheTarget) {
+  // 9.81 to 0.1 m/s^2: a ratio of 98.1 needs ceil(log 98.1 / log 3) = 5 stages of 98.1^(1/5) = 2.50.
+  const std::vector<double> g = preparation_stages(9.81, 0.1, 3.0);
+  ASSERT_EQ(g.size(), 6u);
+  EXPECT_EQ(g.front(), 9.81);
+  for (std::size_t i = 1; i < g.size(); ++i)
+    EXPECT_NEAR(g[i - 1] / g[i], std::pow(98.1, 0.2), 1e-12);   // rounding of pow only
+  EXPECT_NEAR(g.back(), 0.1, 1e-15);
+  EXPECT_EQ(preparation_stages(9.81, 9.81, 3.0).size(), 1u);   // no relaxation at 1 g
+  EXPECT_EQ(preparation_stages(9.81, 3.27, 3.0).size(), 2u);   // a ratio of exactly 3: one stage
+  EXPECT_THROW(preparation_stages(9.81, 0.1, 1.0), std::invalid_argument);
+  EXPECT_THROW(preparation_stages(9.81, 1e-300, 1.0001), std::invalid_argument);   // over 1000 stages
+  EXPECT_THROW(preparation_stages(9.81, -1.0, 3.0), std::invalid_argument);
 }
 
 TEST(PrepareCheckpoint, APreparationInterruptedThriceEndsBitwiseAsTheUninterruptedOne) {

@@ -163,7 +163,8 @@ struct ImpactCheckpoint {
 SimulationState checkpoint_state(const ImpactCheckpoint& checkpoint);
 
 // The gravity of each stage: the settling gravity, then towards the target by at most `factor`
-// a stage.
+// a stage. Throws std::invalid_argument unless both gravities are > 0, the factor > 1 and the
+// stages at most 1000 (PrepareOptions::check).
 std::vector<double> preparation_stages(double settle_gravity_mps2, double gravity_mps2, double factor);
 
 Bed prepare_bed(const Scene& s, const PrepareOptions& opt);
