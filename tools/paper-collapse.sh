@@ -86,15 +86,23 @@ out, dirs = sys.argv[1], sys.argv[2:]
 rows = []
 for d in dirs:
     prep = json.load(open(os.path.join(d, "prepare.json")))
+    # Runs of each step (a resumed run is a row of its own); one each where no log was kept.
+    runs = {}
+    log = os.path.join(d, "wall_s.csv")
+    if os.path.exists(log):
+        for line in open(log):
+            name = line.rsplit(",", 2)[0].replace(" (resumed)", "")
+            runs[name] = runs.get(name, 0) + 1
     for f in sorted(glob.glob(os.path.join(d, "imp_fr*_s*.json"))):
         j = json.load(open(f))
-        seed = int(os.path.basename(f)[:-5].split("_s")[1])
+        tag = os.path.basename(f)[4:-5]
+        seed = int(tag.split("_s")[1])
         rows.append((j["gravity_mps2"], j["froude"], seed, j["z_stop_over_d"], j["t_stop_scaled"], j["status"],
-                     j["steps"], j["wall_s"], prep["beads"], prep["packing_fraction"], prep["settle_time_s"],
-                     prep["wall_s"]))
+                     j["steps"], j["wall_s"], runs.get("impact " + tag, 1), prep["beads"], prep["packing_fraction"],
+                     prep["settle_time_s"], prep["wall_s"], prep.get("segments", 1)))
 with open(out, "w") as o:
-    o.write("gravity_mps2,froude,impact_seed,z_stop_over_d,t_stop_scaled,status,steps,wall_s,"
-            "bed_beads,bed_packing_fraction,bed_simulated_s,bed_wall_s\n")
+    o.write("gravity_mps2,froude,impact_seed,z_stop_over_d,t_stop_scaled,status,steps,wall_s,runs,"
+            "bed_beads,bed_packing_fraction,bed_simulated_s,bed_wall_s,bed_runs\n")
     for r in sorted(rows, key=lambda r: (-r[0], r[1], r[2])):
         o.write(",".join("" if v is None else str(v) for v in r) + "\n")
 PY
@@ -161,5 +169,5 @@ case ${1:-} in
   run) shift; [[ $# -ge 1 ]] || { echo "usage: tools/paper-collapse.sh run G [WORK]" >&2; exit 2; }; run "$@" ;;
   table) shift; [[ $# -ge 1 ]] || { echo "usage: tools/paper-collapse.sh table WORK..." >&2; exit 2; }; table "$@" ;;
   figure) figure ;;
-  *) sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2 ;;
+  *) sed -n '2,/^set -euo/{/^set -euo/!p}' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2 ;;
 esac
