@@ -269,6 +269,9 @@ std::vector<CommandSpec> build_table() {
                                             {"kinetic-threshold", K::number, "-"},
                                             {"max-stage-time", K::number, "s"},
                                             {"relax-threshold", K::number, "-"},
+                                            {"checkpoint", K::output_file, ""},
+                                            {"checkpoint-every", K::number, "min"},
+                                            {"resume", K::input_file, ""},
                                             {"quiet", K::flag, ""},
                                             {"format", K::format, ""}},
                     dem_scene_options(), dem_material_options(), liggghts_options())});

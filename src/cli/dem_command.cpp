@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -589,8 +590,11 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   if (!bed.interrupted) {
     outputs.stage(out_path, dem::serialize_bed(bed));
     outputs.commit();
-    // The bed supersedes the checkpoints this run wrote.
-    if (checkpoints > 0) std::remove(checkpoint_path.c_str());
+    // The bed supersedes the checkpoints this run wrote: removed when they are a plain file (a
+    // device or a link given as --checkpoint stays what it was).
+    std::error_code ec;
+    if (checkpoints > 0 && std::filesystem::is_regular_file(std::filesystem::symlink_status(checkpoint_path, ec)))
+      std::filesystem::remove(checkpoint_path, ec);
   }
   print_report(prepare_report(vm, s, bed, lig, wall, sc, checkpoint_path, checkpoints), fmt, {}, out);
   if (bed.interrupted) {

@@ -432,8 +432,10 @@ std::vector<std::string> with_option(const CommandSpec& c, const std::vector<std
     }
   }
   if (!replaced) {
-    // dem impact --resume replaces the bed and the impact's settings (the checkpoint has them).
+    // dem impact --resume replaces the bed and the impact's settings, dem prepare --resume the
+    // scene and the preparation's (the checkpoint has them).
     if (c.name == "dem impact" && name == "resume") args = {"--quiet"};
+    if (c.name == "dem prepare" && name == "resume") args = {"--out", "{out}/new.bed", "--quiet"};
     args.push_back("--" + name);
     args.push_back(value);
   }

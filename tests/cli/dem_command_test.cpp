@@ -8,6 +8,7 @@
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "regolith/cli/errors.h"
@@ -275,6 +276,19 @@ TEST(DemCommand, APreparationRemovesItsPeriodicCheckpointsOnceTheBedIsWritten) {
   EXPECT_EQ(slurp(bed), slurp(tiny_bed_path()));   // checkpoints leave the run as it was
   EXPECT_FALSE(std::ifstream(bed + ".checkpoint").good());
   std::remove(bed.c_str());
+  // A link given as the checkpoint is written through and stays a link (only a plain file is
+  // removed).
+  const std::string target = temp_path("periodic.target"), link = temp_path("periodic.link");
+  std::ofstream(target) << "x";
+  ASSERT_EQ(::symlink(target.c_str(), link.c_str()), 0);
+  const Outcome l = dem(with({"prepare", "--gravity", "9.81", "--out", bed, "--checkpoint", link, "--checkpoint-every",
+                              "1e-5"}, kTinyScene));
+  ASSERT_EQ(l.rc, 0) << l.err;
+  struct stat st {};
+  EXPECT_EQ(::lstat(link.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISLNK(st.st_mode));
+  EXPECT_EQ(dem::bed_file_version(slurp(target)), dem::Bed::kPrepareCheckpointVersion);   // the last one
+  for (const std::string& f : {bed, target, link}) std::remove(f.c_str());
 }
 
 TEST(DemCommand, PrepareResumeRefusesWhatItsCheckpointCarriesAndWhatIsNotOne) {
