@@ -544,6 +544,16 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         << p.segments << (p.segments == 1 ? " run\n" : " runs\n");
   } else {
     announce(err, s, s.bead_count(), prepare_time_estimate_s(s, o), dt, o.threads, "prepare", lig_opt);
+    // The estimate assumes stages that meet their thresholds; at low gravity they may all run to
+    // their caps (docs/dem.md, "Relaxation matters at low gravity"): say how long that would be.
+    const std::size_t stages = dem::preparation_stages(o.settle_gravity_mps2, o.gravity_mps2, o.stage_factor).size();
+    if (!lig && stages > 1) {
+      const double at_most = static_cast<double>(stages) * o.max_settle_time_s;
+      err << "regolith dem prepare: at most " << rounded_number(at_most, 3) << " s simulated with every one of the "
+          << stages << " stages at its " << rounded_number(o.max_settle_time_s, 3) << " s cap (--max-stage-time), ~"
+          << rounded_number(dem::run_time_estimate_s(static_cast<double>(s.bead_count()) * at_most / dt, o.threads), 2)
+          << " s of run time\n";
+    }
   }
   ProgressBar bar(err, show_progress(vm, err));
   o.progress = [&](const std::string& phase, double f) { bar.update(f, phase); };

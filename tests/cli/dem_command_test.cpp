@@ -227,6 +227,9 @@ const Preparation& relaxed_preparation() {
     const Outcome o = dem(with({"prepare", "--gravity", "3", "--relax-threshold", "1e-4", "--out", r.bed, "--threads", "1"},
                                kTinyScene));
     EXPECT_EQ(o.rc, 0) << o.err;
+    // Beside the estimate, the bound: every stage at its cap.
+    EXPECT_NE(o.err.find("at most 15 s simulated with every one of the 3 stages at its 5 s cap"), std::string::npos)
+        << o.err;
     dem::PrepareOptions po;
     po.gravity_mps2 = 3.0;
     po.relax_kinetic_threshold = 1e-4;
