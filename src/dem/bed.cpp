@@ -322,10 +322,10 @@ Bed resume_preparation(const PrepareCheckpoint& c, const PrepareOptions& opt) {
   const PrepareOptions physics = physics_of(p, c.bed.gravity_mps2);
   if (auto e = physics.check(); !e.empty()) throw std::invalid_argument("preparation checkpoint: " + e);
   if (opt.threads < 0) throw std::invalid_argument("prepare options: threads must be >= 0");
-  const std::size_t stages = preparation_stages(p.settle_gravity_mps2, c.bed.gravity_mps2, p.stage_factor).size();
-  if (!(p.stage >= 0 && static_cast<std::size_t>(p.stage) < stages))
+  const std::vector<double> stages = preparation_stages(p.settle_gravity_mps2, c.bed.gravity_mps2, p.stage_factor);
+  if (!(p.stage >= 0 && static_cast<std::size_t>(p.stage) < stages.size()))
     throw std::invalid_argument("preparation checkpoint: stage " + std::to_string(p.stage) + " is not in [0, " +
-                                std::to_string(stages) + ")");
+                                std::to_string(stages.size()) + ")");
   if (!(p.stage_start_s >= 0.0 && p.stage_start_s <= c.time_s && p.stage_min_s > 0.0 && p.segments >= 1 &&
         p.wall_s >= 0.0))
     throw std::invalid_argument("preparation checkpoint: the stage's start must lie in [0, time_s], its minimum "
@@ -338,7 +338,7 @@ Bed resume_preparation(const PrepareCheckpoint& c, const PrepareOptions& opt) {
   state.time_s = c.time_s;
   state.contacts = c.contacts;
   // The gravity of the stage in progress; run_stages sets it again.
-  const double g = preparation_stages(p.settle_gravity_mps2, c.bed.gravity_mps2, p.stage_factor)[static_cast<std::size_t>(p.stage)];
+  const double g = stages[static_cast<std::size_t>(p.stage)];
   Simulation sim(s.contact, Container{0.5 * s.container_diameter_m, true}, state,
                  preparation_options(s, g, opt.threads));
   Bed bed = c.bed;
@@ -907,14 +907,7 @@ ParsedFile parse_file(const std::string& file_text) {
     p.wall_s = parse_num(PrepareKeys::wall, get(PrepareKeys::wall));
     p.segments = static_cast<int>(parse_whole(PrepareKeys::segments, get(PrepareKeys::segments), 1.0, 1e6));
     // The settings as prepare_bed checks them (a stage factor of 1 would never reach the target).
-    PrepareOptions o;
-    o.gravity_mps2 = b.gravity_mps2;
-    o.settle_gravity_mps2 = p.settle_gravity_mps2;
-    o.kinetic_threshold = p.kinetic_threshold;
-    o.relax_kinetic_threshold = p.relax_kinetic_threshold;
-    o.stage_factor = p.stage_factor;
-    o.max_settle_time_s = p.max_settle_time_s;
-    if (auto e = o.check(); !e.empty()) throw std::runtime_error("bed file: the preparation's settings: " + e);
+    if (auto e = physics_of(p, b.gravity_mps2).check(); !e.empty()) throw std::runtime_error("bed file: the preparation's settings: " + e);
     if (!(p.stage_start_s >= 0.0 && p.stage_start_s <= r.time_s && p.stage_min_s > 0.0 && p.wall_s >= 0.0))
       throw std::runtime_error("bed file: prepare_stage_start_s must lie in [0, time_s], prepare_stage_min_s be > 0 "
                                "and prepare_wall_s >= 0");
