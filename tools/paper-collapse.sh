@@ -11,8 +11,9 @@
 #                                            minutes) is resumed from it. Every step's wall time
 #                                            goes to WORK/wall_s.csv, a row a run.
 #   tools/paper-collapse.sh table WORK...    every finished impact of these directories into
-#                                            docs/figures/dem-paper-collapse.csv, with the model's
-#                                            curve, and the figure docs/figures/dem-paper-collapse.png
+#                                            docs/figures/dem-paper-collapse.csv (whose rows of the
+#                                            other gravities stay), with the model's curve, and the
+#                                            figure docs/figures/dem-paper-collapse.png
 #   tools/paper-collapse.sh figure           the figure again from the committed CSV files
 #
 # Settings (environment): THREADS (default 0: the idle cores), REGOLITH (default build/regolith),
@@ -80,9 +81,12 @@ table() {
   mkdir -p "$fig"
   # Written beside and moved into place: a failure leaves the committed tables as they were.
   trap 'rm -f "$csv.tmp" "$model_csv.tmp"' EXIT
-  python3 - "$csv.tmp" "$@" <<'PY'
-import glob, json, os, sys
-out, dirs = sys.argv[1], sys.argv[2:]
+  python3 - "$csv.tmp" "$csv" "$@" <<'PY'
+import csv, glob, json, os, sys
+out, committed, dirs = sys.argv[1], sys.argv[2], sys.argv[3:]
+columns = ("gravity_mps2,froude,impact_seed,z_stop_over_d,t_stop_scaled,status,steps,wall_s,runs,bed_beads,"
+           "bed_packing_fraction,bed_simulated_s,bed_wall_s,bed_runs,bed_max_stage_time_s,bed_stages,"
+           "bed_stages_at_cap,bed_last_stage_kinetic_ratio").split(",")
 rows = []
 for d in dirs:
     prep = json.load(open(os.path.join(d, "prepare.json")))
@@ -93,18 +97,30 @@ for d in dirs:
         for line in open(log):
             name = line.rsplit(",", 2)[0].replace(" (resumed)", "")
             runs[name] = runs.get(name, 0) + 1
+    # How the bed's stages ended (a report from before the record was kept leaves these empty).
+    stages = prep.get("stages") or []
+    capped = sum(st["ended_by"] == "time cap" for st in stages) if stages else None
+    last_ke = stages[-1]["kinetic_energy_over_threshold"] if stages else None
     for f in sorted(glob.glob(os.path.join(d, "imp_fr*_s*.json"))):
         j = json.load(open(f))
         tag = os.path.basename(f)[4:-5]
         seed = int(tag.split("_s")[1])
-        rows.append((j["gravity_mps2"], j["froude"], seed, j["z_stop_over_d"], j["t_stop_scaled"], j["status"],
-                     j["steps"], j["wall_s"], runs.get("impact " + tag, 1), prep["beads"], prep["packing_fraction"],
-                     prep["settle_time_s"], prep["wall_s"], prep.get("segments", 1)))
+        rows.append(dict(zip(columns, (
+            j["gravity_mps2"], j["froude"], seed, j["z_stop_over_d"], j["t_stop_scaled"], j["status"], j["steps"],
+            j["wall_s"], runs.get("impact " + tag, 1), prep["beads"], prep["packing_fraction"], prep["settle_time_s"],
+            prep["wall_s"], prep.get("segments", 1), prep.get("max_stage_time_s"), len(stages) or None, capped,
+            last_ke))))
+# The committed rows of every other gravity stay: one gravity a sitting, the table grows.
+given = {float(r["gravity_mps2"]) for r in rows}
+if os.path.exists(committed):
+    for r in csv.DictReader(open(committed)):
+        if float(r["gravity_mps2"]) not in given:
+            rows.append({c: r.get(c) or None for c in columns})
+key = lambda r: (-float(r["gravity_mps2"]), float(r["froude"]), int(r["impact_seed"]))
 with open(out, "w") as o:
-    o.write("gravity_mps2,froude,impact_seed,z_stop_over_d,t_stop_scaled,status,steps,wall_s,runs,"
-            "bed_beads,bed_packing_fraction,bed_simulated_s,bed_wall_s,bed_runs\n")
-    for r in sorted(rows, key=lambda r: (-r[0], r[1], r[2])):
-        o.write(",".join("" if v is None else str(v) for v in r) + "\n")
+    o.write(",".join(columns) + "\n")
+    for r in sorted(rows, key=key):
+        o.write(",".join("" if r[c] is None else str(r[c]) for c in columns) + "\n")
 PY
   # The model for the same sphere on the scene's glass beads (phi 22 deg, rho_g 1500 kg/m^3, the
   # sizing's material) and with the paper's fit (f'_o 4.07 kg, h' 1.66 kg, z_1 0.4 D); in scaled

@@ -121,6 +121,11 @@ std::string report_cell(const Json& v) {
   if (v.is_null()) return "";
   if (v.is_string()) return v.get<std::string>();
   if (v.is_number_float()) return exact_number(v.get<double>());
+  if (v.is_object()) {   // a record of a list (report_rows): "key=value ..."
+    std::string s;
+    for (const auto& [k, e] : v.items()) s += (s.empty() ? "" : " ") + k + "=" + report_cell(e);
+    return s;
+  }
   if (v.is_array()) {
     std::string s;
     for (const auto& x : v) s += (s.empty() ? "" : ";") + report_cell(x);
@@ -129,13 +134,19 @@ std::string report_cell(const Json& v) {
   return v.dump();
 }
 
-// The rows of a report, nested objects flattened as "sizing.regime"; `skip` keys left out.
+// The rows of a report, nested objects flattened as "sizing.regime" and a list of records as
+// "stages.1", "stages.2", ... (one row a record); `skip` keys left out.
 void report_rows(const Json& j, const std::string& prefix, const std::vector<std::string>& skip,
                  std::vector<std::pair<std::string, std::string>>& rows) {
   for (const auto& [k, v] : j.items()) {
     if (std::find(skip.begin(), skip.end(), k) != skip.end()) continue;
-    if (v.is_object()) report_rows(v, prefix + k + ".", skip, rows);
-    else rows.push_back({prefix + k, report_cell(v)});
+    if (v.is_object()) {
+      report_rows(v, prefix + k + ".", skip, rows);
+    } else if (v.is_array() && !v.empty() && v.front().is_object()) {
+      for (std::size_t i = 0; i < v.size(); ++i) rows.push_back({prefix + k + "." + std::to_string(i + 1), report_cell(v[i])});
+    } else {
+      rows.push_back({prefix + k, report_cell(v)});
+    }
   }
 }
 
@@ -373,9 +384,9 @@ std::string prepare_usage() {
          "         [--froude-max FR] [--container-diameter M] [--bed-depth M] [--projectile-diameter M]\n"
          "         [--projectile-mass KG] [--youngs-modulus PA | --contact-time S] [--restitution E]\n"
          "         [--friction MU] [--rolling-friction MU_R] [--seed N] [--threads N]\n"
-         "         [--checkpoint FILE] [--checkpoint-every MIN] [--format table|json]\n"
+         "         [--checkpoint FILE] [--checkpoint-every MIN] [--format table|markdown|json|csv]\n"
          "       regolith dem prepare --resume CHECKPOINT --out BED [--threads N] [--checkpoint FILE]\n"
-         "         [--checkpoint-every MIN] [--format table|json]\n\n"
+         "         [--checkpoint-every MIN] [--format table|markdown|json|csv]\n\n"
          "Prepares a bed of 1 cm +/- 5 % glass beads (embedded DEM, docs/dem.md): random insertion\n"
          "(seeded), settling at 9.81 m/s^2 until the kinetic energy is below 1e-4 m g d a bead, then\n"
          "relaxation to the target gravity in stages of at most a factor 3 (each to 1e-6 m g d a\n"
@@ -384,7 +395,10 @@ std::string prepare_usage() {
          "The auto scene is sized from the forward model's regime at\n"
          "--froude-max: container 3 D in regime I, 4.5 D in regime II; bed depth = predicted\n"
          "z_stop + max(D/2, 5 d) + d. Writes a versioned,\n"
-         "checksummed bed file. Bead count, memory and a run-time estimate go to stderr first.\n\n"
+         "checksummed bed file. Bead count, memory and a run-time estimate go to stderr first.\n"
+         "Each stage runs for at most --max-stage-time; the report's stages say how each ended\n"
+         "(ended_by threshold or time cap, with its kinetic energy over its threshold), and a bed\n"
+         "with a stage at its cap is not settled (a warning names them).\n\n"
          "A preparation of hours (low gravity, large scenes) is checkpointed: every --checkpoint-every\n"
          "minutes of wall time (default 10; 0: only Ctrl-C) and on Ctrl-C (SIGINT) the state goes to\n"
          "--checkpoint FILE (default BED.checkpoint; with --resume, the file resumed): bed file v5,\n"
@@ -410,7 +424,8 @@ std::vector<std::string> preparation_flags() {
 
 // The preparation's report, of a finished bed or of the checkpoint an interruption left.
 Json prepare_report(const po::variables_map& vm, const dem::Scene& s, const dem::Bed& bed, bool lig, double wall,
-                    const std::optional<SceneChoice>& sc, const std::string& checkpoint, int checkpoints) {
+                    double stage_cap_s, const std::optional<SceneChoice>& sc, const std::string& checkpoint,
+                    int checkpoints) {
   Json j;
   // An interrupted run writes no bed: the checkpoint holds its state.
   j["out"] = bed.interrupted ? Json(nullptr) : Json(vm["out"].as<std::string>());
@@ -436,6 +451,19 @@ Json prepare_report(const po::variables_map& vm, const dem::Scene& s, const dem:
   j["segments"] = bed.segments;
   j["checkpoints_written"] = checkpoints;
   j["checkpoint"] = bed.interrupted && checkpoints > 0 ? Json(checkpoint) : Json(nullptr);
+  // How each finished stage ended: what says how far a bed that is not settled stands from its
+  // thresholds. The LIGGGHTS engine keeps no such record (null).
+  j["max_stage_time_s"] = stage_cap_s;
+  if (lig) {
+    j["stages"] = nullptr;
+  } else {
+    j["stages"] = Json::array();
+    for (const dem::PrepareStage& st : bed.stages)
+      j["stages"].push_back({{"gravity_mps2", st.gravity_mps2},
+                             {"simulated_s", st.simulated_s},
+                             {"kinetic_energy_over_threshold", st.kinetic_ratio},
+                             {"ended_by", st.at_cap ? "time cap" : "threshold"}});
+  }
   if (sc && sc->sizing) {
     j["sizing"] = {{"regime", sc->sizing->regime},
                    {"z_stop_pred", std::isfinite(sc->sizing->z_stop_pred_m) ? Json(sc->sizing->z_stop_pred_m) : Json(nullptr)},
@@ -444,6 +472,24 @@ Json prepare_report(const po::variables_map& vm, const dem::Scene& s, const dem:
   }
   j["method"] = (lig ? "LIGGGHTS bed: " : "embedded DEM bed: ") + bed.method;
   return j;
+}
+
+// A bed that is not settled: which stages ran to their cap, and how far from its threshold the
+// last of them ended (the report's `stages` has every one).
+void warn_stages_at_cap(const dem::Bed& bed, double stage_cap_s, std::ostream& err) {
+  std::vector<const dem::PrepareStage*> capped;
+  for (const auto& st : bed.stages)
+    if (st.at_cap) capped.push_back(&st);
+  if (capped.empty()) {   // a bed resumed from a checkpoint that kept no record of its stages
+    err << "warning: a stage reached its time cap before the kinetic-energy threshold\n";
+    return;
+  }
+  std::string gs;
+  for (const auto* st : capped) gs += (gs.empty() ? "" : ", ") + rounded_number(st->gravity_mps2, 4);
+  err << "warning: " << capped.size() << " of " << bed.stages.size() << " stages ran to their "
+      << rounded_number(stage_cap_s, 4) << " s cap (--max-stage-time) before the kinetic-energy threshold (at "
+      << gs << " m/s^2); the last ended at " << rounded_number(capped.back()->kinetic_ratio, 3)
+      << " times its threshold (the report's stages)\n";
 }
 
 int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -606,7 +652,8 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     if (checkpoints > 0 && std::filesystem::is_regular_file(std::filesystem::symlink_status(checkpoint_path, ec)))
       std::filesystem::remove(checkpoint_path, ec);
   }
-  print_report(prepare_report(vm, s, bed, lig, wall, sc, checkpoint_path, checkpoints), fmt, {}, out);
+  const double stage_cap_s = resuming ? from->prepare.max_settle_time_s : o.max_settle_time_s;
+  print_report(prepare_report(vm, s, bed, lig, wall, stage_cap_s, sc, checkpoint_path, checkpoints), fmt, {}, out);
   if (bed.interrupted) {
     err << "regolith dem prepare: interrupted at t = " << rounded_number(bed.settle_time_s, 4) << " s; no bed written";
     if (checkpoints > 0)
@@ -615,7 +662,7 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     err << "\n";
     return kExitInterrupted;
   }
-  if (!bed.settled) err << "warning: a stage reached its time cap before the kinetic-energy threshold\n";
+  if (!bed.settled) warn_stages_at_cap(bed, stage_cap_s, err);
   return kExitOk;
 }
 
@@ -623,9 +670,10 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
 std::string impact_usage() {
   return "Usage: regolith dem impact --bed BED (--velocity M/S | --froude FR) [--trace FILE.csv]\n"
-         "         [--seed N] [--threads N] [--time-cap S] [--checkpoint FILE] [--format table|json]\n"
+         "         [--seed N] [--threads N] [--time-cap S] [--checkpoint FILE]\n"
+         "         [--format table|markdown|json|csv]\n"
          "       regolith dem impact --resume CHECKPOINT [--trace FILE.csv] [--threads N]\n"
-         "         [--checkpoint FILE] [--format table|json]\n\n"
+         "         [--checkpoint FILE] [--format table|markdown|json|csv]\n\n"
          "One impact on a prepared bed (embedded DEM): the projectile released at first contact\n"
          "with speed v_c, stopped when v* = v / sqrt(g D) < 1e-2 after the speed peak (paper\n"
          "Appendix B) or at the time cap. Depth z from first contact [m], t [s], a [m/s^2] kinematic,\n"

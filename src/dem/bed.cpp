@@ -245,6 +245,9 @@ Bed run_stages(const Scene& s, Bed bed, Simulation& sim, PrepareProgress p, bool
                      std::min(1.0, (sim.time_s() - p.stage_start_s) / std::max(p.stage_min_s, 1e-9)));
     }
     if (bed.interrupted) break;
+    // The energy is a sum over the beads; it changes no state, so the steps stay those of a run
+    // that never recorded it.
+    p.done.push_back({g, sim.time_s() - p.stage_start_s, sim.bead_kinetic_energy_J() / threshold, !ok});
     p.settled = p.settled && ok;
   }
   // An interrupted bed is the consistent state at the interruption, never settled.
@@ -268,6 +271,7 @@ Bed run_stages(const Scene& s, Bed bed, Simulation& sim, PrepareProgress p, bool
   bed.method = m.str();
   bed.wall_s = wall_before + std::chrono::duration<double>(clock::now() - started).count();
   bed.segments = p.segments;
+  bed.stages = p.done;
   return bed;
 }
 
@@ -330,6 +334,10 @@ Bed resume_preparation(const PrepareCheckpoint& c, const PrepareOptions& opt) {
         p.wall_s >= 0.0))
     throw std::invalid_argument("preparation checkpoint: the stage's start must lie in [0, time_s], its minimum "
                                 "time be > 0, segments >= 1 and wall_s >= 0");
+  // Fewer: a version 5 file written before the record was kept.
+  if (p.done.size() > static_cast<std::size_t>(p.stage))
+    throw std::invalid_argument("preparation checkpoint: " + std::to_string(p.done.size()) +
+                                " finished stages recorded in stage " + std::to_string(p.stage + 1));
   if (c.bed.beads.size() != c.bed.scene.bead_count())
     throw std::invalid_argument("preparation checkpoint: " + std::to_string(c.bed.beads.size()) +
                                 " beads, the scene has " + std::to_string(c.bed.scene.bead_count()));
@@ -730,7 +738,14 @@ std::string serialize(const Bed& b, const ImpactCheckpoint* cp, const PrepareChe
     body += shortest_number(q.wz[i]);
     body += '\n';
   }
-  if (pc) write_contacts(body, pc->contacts, /*projectile=*/false);
+  if (pc) {
+    write_contacts(body, pc->contacts, /*projectile=*/false);
+    const std::vector<PrepareStage>& d = pc->prepare.done;
+    write_section(body, "prepare_stages_done", "gravity_mps2,simulated_s,kinetic_ratio,at_cap", d.size(),
+                  [&](std::size_t k, std::string& out) {
+                    out += joined({d[k].gravity_mps2, d[k].simulated_s, d[k].kinetic_ratio}) + (d[k].at_cap ? ",1" : ",0");
+                  });
+  }
   if (resumable) {
     write_contacts(body, cp->contacts, /*projectile=*/true);
     const std::vector<TraceRow>& tr = cp->impact.trace;
@@ -933,8 +948,24 @@ ParsedFile parse_file(const std::string& file_text) {
   check_no_overlaps(b.scene, b.beads);
   if (preparing) {
     read_contacts(in, count, *r.contacts, /*projectile=*/false);
+    // The finished stages' record; a version 5 file written before it was kept ends at the springs.
+    if (in.peek() != std::char_traits<char>::eof()) {
+      std::vector<PrepareStage>& done = r.prepare->done;
+      read_section(in, "prepare_stages_done", "gravity_mps2,simulated_s,kinetic_ratio,at_cap", 4,
+                   [&](const std::vector<double>& x, const std::string& what) {
+                     if (!(x[0] > 0.0 && x[1] >= 0.0 && x[2] >= 0.0 && std::isfinite(x[0] + x[1] + x[2]) &&
+                           (x[3] == 0.0 || x[3] == 1.0)))
+                       throw std::runtime_error("bed file: " + what + " must have gravity_mps2 > 0, simulated_s and "
+                                                "kinetic_ratio finite and >= 0, and at_cap 0 or 1");
+                     done.push_back({x[0], x[1], x[2], x[3] == 1.0});
+                   });
+      if (done.size() != static_cast<std::size_t>(r.prepare->stage))
+        throw std::runtime_error("bed file: prepare_stages_done has " + std::to_string(done.size()) +
+                                 " rows, but the preparation is in stage " + std::to_string(r.prepare->stage + 1) +
+                                 " (one row a finished stage)");
+    }
     if (std::getline(in, line))
-      throw std::runtime_error("bed file: unexpected line after the springs: '" + printable(line) + "'");
+      throw std::runtime_error("bed file: unexpected line after the stages: '" + printable(line) + "'");
   } else if (resumable) {
     read_contacts(in, count, *r.contacts, /*projectile=*/true);
     read_section(in, "trace", "t,z,v,a", 4, [&](const std::vector<double>& x, const std::string&) {

@@ -269,6 +269,49 @@ TEST(DemCommand, AResumedPreparationWritesTheBedOfTheUninterruptedRunByteForByte
   std::remove(bed.c_str());
 }
 
+TEST(DemCommand, ABedNotSettledSaysWhichStagesRanToTheirCapAndHowFarFromTheThreshold) {
+  const std::string bed = temp_path("capped.bed");
+  // A cap far below every stage's minimum time: each stage runs to it.
+  const std::vector<std::string> capped = with({"prepare", "--gravity", "2", "--out", bed, "--max-stage-time", "0.02"},
+                                               kTinyScene);
+  const std::size_t n = dem::preparation_stages(9.81, 2.0, 3.0).size();
+  ASSERT_EQ(n, 3u);
+  const Outcome o = dem(with(capped, {"--format", "json"}));
+  ASSERT_EQ(o.rc, 0) << o.err;   // a bed at its caps is a result, with a warning
+  EXPECT_NE(o.err.find("warning: 3 of 3 stages ran to their 0.02 s cap (--max-stage-time) before the kinetic-energy "
+                       "threshold (at 9.81, 4.429, 2 m/s^2); the last ended at "),
+            std::string::npos)
+      << o.err;
+  const auto j = nlohmann::json::parse(o.out);
+  EXPECT_FALSE(j["settled"].get<bool>());
+  EXPECT_EQ(j["max_stage_time_s"], 0.02);
+  ASSERT_EQ(j["stages"].size(), n);
+  double total_s = 0.0;
+  for (const auto& st : j["stages"]) {
+    EXPECT_EQ(st["ended_by"], "time cap");
+    EXPECT_GE(st["simulated_s"].get<double>(), 0.02);
+    EXPECT_GT(st["kinetic_energy_over_threshold"].get<double>(), 0.0);
+    total_s += st["simulated_s"].get<double>();
+  }
+  EXPECT_NEAR(total_s, j["settle_time_s"].get<double>(), 1e-9);   // the clock's rounding only
+  // Table and CSV: one row (column) a stage, its record as key=value pairs.
+  const Outcome t = dem(capped);
+  ASSERT_EQ(t.rc, 0) << t.err;
+  EXPECT_NE(t.out.find("stages.3 "), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("gravity_mps2=2 "), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("ended_by=time cap"), std::string::npos) << t.out;
+  const Outcome c = dem(with(capped, {"--format", "csv"}));
+  ASSERT_EQ(c.rc, 0) << c.err;
+  EXPECT_NE(c.out.find(",stages.1,stages.2,stages.3,"), std::string::npos) << c.out;
+  // A settled bed: every stage by its threshold, below it.
+  const auto settled = nlohmann::json::parse(
+      dem(with({"prepare", "--gravity", "9.81", "--out", bed, "--format", "json"}, kTinyScene)).out);
+  ASSERT_EQ(settled["stages"].size(), 1u);
+  EXPECT_EQ(settled["stages"][0]["ended_by"], "threshold");
+  EXPECT_LT(settled["stages"][0]["kinetic_energy_over_threshold"].get<double>(), 1.0);
+  std::remove(bed.c_str());
+}
+
 TEST(DemCommand, APreparationRemovesItsPeriodicCheckpointsOnceTheBedIsWritten) {
   const std::string bed = temp_path("periodic.bed");
   // 1e-5 minutes: one at every decision between two chunks of steps.

@@ -83,6 +83,42 @@ void expect_same_bed(const Bed& a, const Bed& b) {
   EXPECT_EQ(a.settle_time_s, b.settle_time_s);
   EXPECT_EQ(a.settled, b.settled);
   EXPECT_EQ(serialize_bed(a), serialize_bed(b));   // every key and row, measures and method included
+  ASSERT_EQ(a.stages.size(), b.stages.size());   // the stages' record, not in the file
+  for (std::size_t k = 0; k < a.stages.size(); ++k) {
+    EXPECT_EQ(a.stages[k].gravity_mps2, b.stages[k].gravity_mps2);
+    EXPECT_EQ(a.stages[k].simulated_s, b.stages[k].simulated_s);
+    EXPECT_EQ(a.stages[k].kinetic_ratio, b.stages[k].kinetic_ratio);
+    EXPECT_EQ(a.stages[k].at_cap, b.stages[k].at_cap);
+  }
+}
+
+TEST(PrepareStages, EachStageSaysHowItEndedAndTheStagesMakeTheWholeRun) {
+  const Bed& b = full_run().bed;
+  const std::vector<double> g = preparation_stages(9.81, 2.0, 3.0);
+  ASSERT_EQ(b.stages.size(), g.size());
+  double total_s = 0.0;
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    EXPECT_EQ(b.stages[k].gravity_mps2, g[k]);
+    EXPECT_FALSE(b.stages[k].at_cap);   // a settled bed: every stage met its threshold
+    EXPECT_LT(b.stages[k].kinetic_ratio, 1.0);
+    EXPECT_GT(b.stages[k].kinetic_ratio, 0.0);
+    total_s += b.stages[k].simulated_s;
+  }
+  // The stages follow each other: their durations sum to the run's time, to the rounding of the
+  // differences of a clock of some 1e5 additions.
+  EXPECT_NEAR(total_s, b.settle_time_s, 1e-9);
+  // A cap below every stage's minimum time: each stage runs to it, to within one chunk.
+  PrepareOptions o = options();
+  o.max_settle_time_s = 0.02;
+  const Bed capped = prepare_bed(few_beads(), o);
+  EXPECT_FALSE(capped.settled);
+  ASSERT_EQ(capped.stages.size(), g.size());
+  const double chunk_s = 200 * time_step_s(few_beads(), 1.0);
+  for (const PrepareStage& st : capped.stages) {
+    EXPECT_TRUE(st.at_cap);
+    EXPECT_GE(st.simulated_s, o.max_settle_time_s);
+    EXPECT_LT(st.simulated_s, o.max_settle_time_s + chunk_s + 1e-12);   // the decision falls between chunks
+  }
 }
 
 TEST(PrepareStages, EqualRatiosOfAtMostTheFactorFromTheSettlingGravityToTheTarget) {
@@ -119,6 +155,9 @@ TEST(PrepareCheckpoint, APreparationInterruptedThriceEndsBitwiseAsTheUninterrupt
   EXPECT_EQ(cp2->prepare.stage, 2);
   EXPECT_EQ(cp2->prepare.stage_start_s, cp2->time_s);   // the stage had begun, no chunk run
   EXPECT_EQ(cp2->prepare.segments, 2);
+  EXPECT_TRUE(cp1->prepare.done.empty());
+  ASSERT_EQ(cp2->prepare.done.size(), 2u);   // settling and the first relaxation, as they ended
+  EXPECT_EQ(cp2->prepare.done[1].kinetic_ratio, full.bed.stages[1].kinetic_ratio);
   EXPECT_FALSE(cp2->contacts.bead_bead.empty());   // the springs of a bed at rest, carried
   const auto cp3 = interrupted_after(3, options(), cp2);
   ASSERT_TRUE(cp3);
@@ -188,8 +227,36 @@ TEST(PrepareCheckpoint, WhatCannotBeResumedIsRefusedByName) {
   const std::string cut = testing::with_checksum(
       5, testing::body_of(text).substr(0, testing::body_of(text).find("bead_forces = ")));
   EXPECT_NE(reason(parse_prepare_checkpoint, cut).find("section 'bead_forces = N' missing"), std::string::npos);
+  // The finished stages' record: one row a stage before the current, at_cap 0 or 1.
+  const std::string body = testing::body_of(text);
+  const std::size_t rows_at = body.find("prepare_stages_done = ");
+  ASSERT_NE(rows_at, std::string::npos);
+  ASSERT_EQ(cp->prepare.done.size(), 1u);   // in the second stage
+  const std::string one_row = body.substr(body.find('\n', body.find('\n', rows_at) + 1) + 1);
+  EXPECT_NE(reason(parse_prepare_checkpoint,
+                   testing::with_checksum(5, body.substr(0, rows_at) + "prepare_stages_done = 2\n" +
+                                                 "gravity_mps2,simulated_s,kinetic_ratio,at_cap\n" + one_row + one_row))
+                .find("prepare_stages_done has 2 rows, but the preparation is in stage 2"),
+            std::string::npos);
+  std::string two = one_row;
+  two.replace(two.rfind(','), std::string::npos, ",2\n");
+  EXPECT_NE(reason(parse_prepare_checkpoint,
+                   testing::with_checksum(5, body.substr(0, rows_at) + "prepare_stages_done = 1\n" +
+                                                 "gravity_mps2,simulated_s,kinetic_ratio,at_cap\n" + two))
+                .find("at_cap 0 or 1"),
+            std::string::npos);
+  // A version 5 file written before the record was kept ends at the springs: it resumes to the
+  // same bed, with the stages it ran itself recorded.
+  const PrepareCheckpoint legacy = parse_prepare_checkpoint(testing::with_checksum(5, body.substr(0, rows_at)));
+  EXPECT_TRUE(legacy.prepare.done.empty());
+  const Bed resumed = resume_preparation(legacy, options());
+  EXPECT_EQ(serialize_bed(resumed), serialize_bed(full_run().bed));
+  EXPECT_EQ(resumed.stages.size(), full_run().bed.stages.size() - 1);
   // A consistent file whose state is not a run's.
   PrepareCheckpoint edited = *cp;
+  edited.prepare.done.assign(2, cp->prepare.done[0]);   // more stages done than begun
+  EXPECT_THROW(resume_preparation(edited, {}), std::invalid_argument);
+  edited = *cp;
   edited.prepare.stage = 3;   // two relaxation stages: 0 to 2
   EXPECT_THROW(resume_preparation(edited, {}), std::invalid_argument);
   edited = *cp;

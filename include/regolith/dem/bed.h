@@ -97,6 +97,15 @@ struct ImpactProgress {
   std::vector<TraceRow> trace;      // every sample from t = 0
 };
 
+// How one finished stage of a preparation ended: what says how far a bed that is not `settled`
+// stands from its thresholds, stage by stage.
+struct PrepareStage {
+  double gravity_mps2 = 0.0;
+  double simulated_s = 0.0;     // simulated time the stage ran
+  double kinetic_ratio = 0.0;   // mean bead kinetic energy at its end / the stage's threshold
+  bool at_cap = false;          // ended by the time cap (max_settle_time_s), not by the threshold
+};
+
 // A prepared bed: the scene, the gravity it was relaxed to and the beads at rest.
 struct Bed {
   // Version 1: a prepared bed (before version 2, an impact checkpoint with the projectile only,
@@ -121,6 +130,10 @@ struct Bed {
   // (1, plus one a resume). 0 and 1 for a bed read from a file or made by LIGGGHTS.
   double wall_s = 0.0;
   int segments = 1;
+  // Its stages in order, also not in the file; empty for a bed read from a file or made by
+  // LIGGGHTS, and without the stages a version 5 checkpoint written before it carried them
+  // had finished.
+  std::vector<PrepareStage> stages;
 };
 
 // Where a preparation stands between two chunks of steps, and the settings that fix its bits
@@ -136,6 +149,7 @@ struct PrepareProgress {
   bool settled = true;           // every stage before it met its threshold
   double wall_s = 0.0;           // wall time so far, all segments
   int segments = 1;              // runs so far, the one that wrote the checkpoint included
+  std::vector<PrepareStage> done;   // the stages before `stage`, as they ended
 };
 
 // A preparation's resumable state: the bed as it stands (scene, target gravity, seed; beads with
