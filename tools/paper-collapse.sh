@@ -4,7 +4,8 @@
 # directory.
 #
 #   tools/paper-collapse.sh run G [WORK]     the bed at G m/s^2, then Fr 1, 0.5 and 3 at impact
-#                                            points 1-3 (one point of every Fr first); default
+#                                            points 1-3 (one point of every Fr first; POINTS and
+#                                            FROUDE below change them); default
 #                                            WORK ./paper-gG. A step whose JSON is there is
 #                                            skipped; a bed or an impact interrupted with Ctrl-C
 #                                            (each writes a checkpoint; the bed also every 10
@@ -15,12 +16,17 @@
 #                                            other gravities stay), with the model's curve, and the
 #                                            figure docs/figures/dem-paper-collapse.png
 #   tools/paper-collapse.sh figure           the figure again from the committed CSV files
+#   tools/paper-collapse.sh summary          the committed table's means at each Fr and gravity,
+#                                            against the highest gravity's (printed by table too)
 #
 # Settings (environment): THREADS (default 0: the idle cores), REGOLITH (default build/regolith),
-# STAGE_TIME (each relaxation stage's cap in simulated seconds, default 5; 60 at 0.001 m/s^2).
-# On the 2-core machine of docs/performance.md, at 9.81 m/s^2, the bed took 4 minutes and an impact
-# 30-60 s before the contact kernel (about half that now); at 0.1 m/s^2 an impact lasts ten times
-# longer and the bed's relaxation stages up to 1.7 h, over as many runs as it takes (docs/dem.md).
+# POINTS (impact points 1..POINTS, default 3), FROUDE (the list, default "1 0.5 3"),
+# STAGE_TIME (each stage's cap in simulated seconds; default 2 sqrt(0.1 / G), at least 1: 2 s at
+# 0.1 m/s^2, where the bed's kinetic energy is at its floor well before (docs/dem.md), scaled with
+# the grain free-fall time sqrt(d / g) to 20 s at 0.001 m/s^2; 1 s at 9.81, where settling ends by
+# its threshold at 0.6 s). On the 2-core machine of docs/performance.md, at 9.81 m/s^2, the bed
+# takes about 2 minutes and an impact 15-30 s; at 0.1 m/s^2 the bed 41 minutes and an impact 3-4
+# minutes; a run interrupted is resumed over as many sittings as it takes (docs/dem.md).
 # Needs gnuplot for the figure.
 set -euo pipefail
 
@@ -32,7 +38,8 @@ model_csv="$fig/dem-paper-collapse-model.csv"
 
 run() {
   local g=$1 w=${2:-$PWD/paper-g$1}
-  local threads=${THREADS:-0} stage=${STAGE_TIME:-5}
+  local threads=${THREADS:-0}
+  local stage=${STAGE_TIME:-$(python3 -c "import math, sys; print(max(1.0, round(2 * math.sqrt(0.1 / float(sys.argv[1])), 3)))" "$g")}
   mkdir -p "$w"
   timed() {   # name, command...: runs it, records its wall time (also when it fails)
     local t0 rc=0
@@ -53,8 +60,9 @@ run() {
     fi
     mv "$w/prepare.json.tmp" "$w/prepare.json"
   fi
-  for seed in 1 2 3; do
-    for fr in 1 0.5 3; do
+  local seed fr
+  for seed in $(seq 1 "${POINTS:-3}"); do
+    for fr in ${FROUDE:-1 0.5 3}; do
       local tag=fr${fr}_s$seed
       [[ -s $w/imp_$tag.json ]] && continue
       if [[ -s $w/imp_$tag.checkpoint && -e $w/imp_$tag.json.tmp ]]; then   # interrupted: resume
@@ -140,6 +148,36 @@ PY
   mv "$model_csv.tmp" "$model_csv"
   figure
   cat "$csv"
+  summary
+}
+
+# The collapse in numbers: at each Fr and gravity the mean (sd) of the impact points, and how far
+# each gravity's means stand from those at the highest gravity (the collapse is held to depth within
+# 10 %, duration within 15 %).
+summary() {
+  python3 - "$csv" <<'PY'
+import csv, statistics, sys
+every = list(csv.DictReader(open(sys.argv[1])))
+rows = [r for r in every if r["status"] == "stopped"]
+if len(rows) < len(every):
+    print(f"({len(every) - len(rows)} impacts that did not stop left out)")
+gs = sorted({float(r["gravity_mps2"]) for r in rows}, reverse=True)
+# Fr as the command was given it (v_c / sqrt(g D) comes back as 3.0000000000000004).
+fr_of = lambda r: round(float(r["froude"]), 9)
+frs = sorted({fr_of(r) for r in rows})
+def stats(g, fr, col):
+    v = [float(r[col]) for r in rows if float(r["gravity_mps2"]) == g and fr_of(r) == fr]
+    return (statistics.mean(v), statistics.stdev(v) if len(v) > 1 else float("nan"), len(v)) if v else None
+print("\n| Fr | g [m/s^2] | impacts | z_stop / D, mean (sd) | vs g = %g | t_stop / sqrt(D/g), mean (sd) | vs g = %g |" % (gs[0], gs[0]))
+print("|---|---|---|---|---|---|---|")
+for fr in frs:
+    ref_z, ref_t = stats(gs[0], fr, "z_stop_over_d"), stats(gs[0], fr, "t_stop_scaled")
+    for g in gs:
+        z, t = stats(g, fr, "z_stop_over_d"), stats(g, fr, "t_stop_scaled")
+        if not z: continue
+        rel = lambda a, b: "" if g == gs[0] or not b else "%+.1f %%" % (100 * (a[0] / b[0] - 1))
+        print("| %g | %g | %d | %.3f (%.3f) | %s | %.2f (%.2f) | %s |" % (fr, g, z[2], z[0], z[1], rel(z, ref_z), t[0], t[1], rel(t, ref_t)))
+PY
 }
 
 figure() {
@@ -149,13 +187,14 @@ figure() {
   points() {   # column
     python3 - "$csv" "$1" <<'PY'
 import csv, sys
-style = {9.81: ("7", "1.2", "#1f77b4"), 0.1: ("5", "1.0", "#d62728"), 0.001: ("9", "1.2", "#2ca02c")}
+# Point type, size, colour, and a shift in Fr that keeps the gravities' points apart.
+style = {9.81: ("7", "1.2", "#1f77b4", -0.05), 0.1: ("5", "1.0", "#d62728", 0.05), 0.001: ("9", "1.2", "#2ca02c", 0.0)}
 gs = sorted({float(r["gravity_mps2"]) for r in csv.DictReader(open(sys.argv[1]))}, reverse=True)
 parts = []
 for g in gs:
-    pt, ps, lc = style.get(g, ("6", "1.0", "#7f7f7f"))
-    parts.append(f'"{sys.argv[1]}" skip 1 using ($1 == {g!r} ? $2 : 1/0):{sys.argv[2]} with points pt {pt} ps {ps} '
-                 f'lc rgb "{lc}" title "DEM, g = {g:g} m/s^2"')
+    pt, ps, lc, dx = style.get(g, ("6", "1.0", "#7f7f7f", 0.0))
+    parts.append(f'"{sys.argv[1]}" skip 1 using ($1 == {g!r} ? $2 + ({dx}) : 1/0):{sys.argv[2]} with points pt {pt} '
+                 f'ps {ps} lc rgb "{lc}" title "DEM, g = {g:g} m/s^2"')
 print(", ".join(parts))
 PY
   }
@@ -163,7 +202,7 @@ PY
 set terminal pngcairo size 1100,480 font ",11" noenhanced
 set datafile separator ","
 set output "$fig/dem-paper-collapse.png"
-set multiplot layout 1,2 title "Embedded DEM, the paper's 1 kg, 10 cm sphere on 1 cm glass beads (39,995 beads), three impact points each"
+set multiplot layout 1,2 title "Embedded DEM, the paper's 1 kg, 10 cm sphere on 1 cm glass beads (39,995 beads), one point an impact, gravities shifted 0.05 in Fr"
 set xlabel "Fr = v_c / sqrt(g D)"
 set xrange [0:3.5]
 set yrange [0:*]
@@ -185,5 +224,6 @@ case ${1:-} in
   run) shift; [[ $# -ge 1 ]] || { echo "usage: tools/paper-collapse.sh run G [WORK]" >&2; exit 2; }; run "$@" ;;
   table) shift; [[ $# -ge 1 ]] || { echo "usage: tools/paper-collapse.sh table WORK..." >&2; exit 2; }; table "$@" ;;
   figure) figure ;;
+  summary) summary ;;
   *) sed -n '2,/^set -euo/{/^set -euo/!p}' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2 ;;
 esac

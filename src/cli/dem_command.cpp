@@ -599,6 +599,14 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
           << stages << " stages at its " << rounded_number(o.max_settle_time_s, 3) << " s cap (--max-stage-time), ~"
           << rounded_number(dem::run_time_estimate_s(static_cast<double>(s.bead_count()) * at_most / dt, o.threads), 2)
           << " s of run time\n";
+      // The last stage, at the lowest gravity, has the longest minimum: a cap below it ends
+      // stages before their energy is ever tested.
+      const double min_s = dem::relaxation_stage_min_s(s, o.gravity_mps2);
+      if (o.max_settle_time_s < min_s)
+        err << "warning: --max-stage-time = " << rounded_number(o.max_settle_time_s, 4)
+            << " s is below the last stage's minimum of three grain free-fall times (" << rounded_number(min_s, 3)
+            << " s at " << rounded_number(o.gravity_mps2, 4)
+            << " m/s^2): such stages end at the cap untested; give at least that (docs/dem.md)\n";
     }
   }
   ProgressBar bar(err, show_progress(vm, err));

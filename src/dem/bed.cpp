@@ -163,6 +163,10 @@ std::string PrepareOptions::check() const {
   return "";
 }
 
+double relaxation_stage_min_s(const Scene& s, double gravity_mps2) {
+  return 3.0 * std::sqrt(s.bead_diameter_m / gravity_mps2);
+}
+
 namespace {
 
 SimulationOptions preparation_options(const Scene& s, double gravity_mps2, int threads) {
@@ -216,7 +220,7 @@ Bed run_stages(const Scene& s, Bed bed, Simulation& sim, PrepareProgress p, bool
       // At least the time to fall the inserted column's height (first stage) or a few grain
       // free-fall times (relaxation stages), so that a momentarily still bed is not taken as settled.
       const double top = measure_bed(s, sim.beads()).surface_top_m;
-      p.stage_min_s = st == 0 ? std::sqrt(2.0 * top / g) : 3.0 * std::sqrt(s.bead_diameter_m / g);
+      p.stage_min_s = st == 0 ? std::sqrt(2.0 * top / g) : relaxation_stage_min_s(s, g);
       p.stage_start_s = sim.time_s();
     }
     bool ok = false;

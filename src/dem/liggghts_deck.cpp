@@ -199,7 +199,7 @@ std::string prepare_deck(const Scene& s, const PrepareOptions& o, const DeckFile
     const double g = gs[i];
     const double thr = (i == 0 ? o.kinetic_threshold : o.relax_kinetic_threshold) * m_bead * g * d;
     // At least the column's fall time (first stage) or three grain free-fall times.
-    const double t_min = i == 0 ? std::sqrt(2.0 * box_top / g) : 3.0 * std::sqrt(d / g);
+    const double t_min = i == 0 ? std::sqrt(2.0 * box_top / g) : relaxation_stage_min_s(s, g);
     const std::string name = "stage" + std::to_string(i);
     k << "# stage " << i << ": g = " << num(g) << " m/s^2 until ke_mean < " << num(thr) << " J\n";
     if (i > 0) k << "unfix gravity\n";

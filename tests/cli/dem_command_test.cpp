@@ -282,6 +282,11 @@ TEST(DemCommand, ABedNotSettledSaysWhichStagesRanToTheirCapAndHowFarFromTheThres
                        "threshold (at 9.81, 4.429, 2 m/s^2); the last ended at "),
             std::string::npos)
       << o.err;
+  // A cap below the last stage's three grain free-fall times, 3 sqrt(0.01 m / 2 m/s^2) = 0.212 s.
+  EXPECT_NE(o.err.find("warning: --max-stage-time = 0.02 s is below the last stage's minimum of three grain "
+                       "free-fall times (0.212 s at 2 m/s^2)"),
+            std::string::npos)
+      << o.err;
   const auto j = nlohmann::json::parse(o.out);
   EXPECT_FALSE(j["settled"].get<bool>());
   EXPECT_EQ(j["max_stage_time_s"], 0.02);
@@ -303,9 +308,10 @@ TEST(DemCommand, ABedNotSettledSaysWhichStagesRanToTheirCapAndHowFarFromTheThres
   const Outcome c = dem(with(capped, {"--format", "csv"}));
   ASSERT_EQ(c.rc, 0) << c.err;
   EXPECT_NE(c.out.find(",stages.1,stages.2,stages.3,"), std::string::npos) << c.out;
-  // A settled bed: every stage by its threshold, below it.
-  const auto settled = nlohmann::json::parse(
-      dem(with({"prepare", "--gravity", "9.81", "--out", bed, "--format", "json"}, kTinyScene)).out);
+  // A settled bed: every stage by its threshold, below it; no warning at the default cap.
+  const Outcome s = dem(with({"prepare", "--gravity", "9.81", "--out", bed, "--format", "json"}, kTinyScene));
+  EXPECT_EQ(s.err.find("warning"), std::string::npos) << s.err;
+  const auto settled = nlohmann::json::parse(s.out);
   ASSERT_EQ(settled["stages"].size(), 1u);
   EXPECT_EQ(settled["stages"][0]["ended_by"], "threshold");
   EXPECT_LT(settled["stages"][0]["kinetic_energy_over_threshold"].get<double>(), 1.0);

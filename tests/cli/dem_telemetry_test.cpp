@@ -244,7 +244,7 @@ const dem::Bed& tiny_dem_bed() {
 }
 
 TEST(DemTelemetry, AnImpactsTraceGoesThroughTheTelemetryLayerUnchanged) {
-  // The contract: a DEM trace is read by the telemetry layer with no flags, and gives the
+  // The contract: a DEM trace is read by the telemetry layer with no flags, and gives the
   // DEM's own depth and duration back.
   dem::ImpactOptions o;
   o.velocity_mps = 0.6;

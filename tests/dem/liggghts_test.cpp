@@ -239,7 +239,7 @@ TEST(LiggghtsBridge, SameSceneBothEnginesAgree) {
     z_e += e.summary.z_stop_m / n, z_l += l.summary.z_stop_m / n;
     t_e += e.summary.t_stop_s / n, t_l += l.summary.t_stop_s / n;
   }
-  // The acceptance bands (a bed of granular contacts is chaotic: the two engines' round-off
+  // The acceptance bands (a bed of granular contacts is chaotic: the two engines' round-off
   // makes each impact's later contacts differ; five are averaged).
   EXPECT_NEAR(z_e, z_l, 0.10 * z_l) << "z_stop embedded " << z_e << " m, LIGGGHTS " << z_l << " m";
   EXPECT_NEAR(t_e, t_l, 0.15 * t_l) << "t_stop embedded " << t_e << " s, LIGGGHTS " << t_l << " s";

@@ -18,7 +18,7 @@ TEST(LaplaceFit, NoiseFreeDepthComesBackAsTheMap) {
   for (double truth : {12.0, 25.0, 45.0, 58.0}) {
     const SiteProblem s = test::phobos_site(truth, 0.0, 0.0, 1e-9);
     const LaplaceFit f = laplace_fit(JointModel(s));
-    // The noise-free recovery bound; the posterior sd here is ~1e-8 deg.
+    // The noise-free recovery bound; the posterior sd here is ~1e-8 deg.
     EXPECT_NEAR(f.map[0], truth, 1e-6) << truth;
     EXPECT_LT(f.sd[0], 1e-6) << truth;
     EXPECT_LT(f.min_chi2, 1e-6) << truth;   // the observation is exactly reachable

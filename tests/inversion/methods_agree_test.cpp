@@ -1,4 +1,4 @@
-// The three methods on the same posterior (issue "Methods agree"): the grid's deterministic
+// The three methods on the same posterior ("Methods agree"): the grid's deterministic
 // quadrature as the reference, the ensemble sampler within its Monte Carlo error, the Laplace fit
 // within a stated tolerance where the posterior is near-Gaussian.
 #include <gtest/gtest.h>

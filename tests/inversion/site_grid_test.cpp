@@ -66,7 +66,7 @@ TEST(SiteGrid, OneImpactAgreesWithTheSingleImpactGrid) {
   p.prior = {10.0, 60.0};
   const Posterior ref = grid_posterior(p);
   ASSERT_EQ(site.parameters.size(), 1u);
-  // Both quadratures are converged to well below the 1e-3 deg the issue asks for.
+  // Both quadratures are converged to well below the 1e-3 deg the result is held to.
   EXPECT_NEAR(site.parameters[0].median, ref.median, 1e-3);
   EXPECT_NEAR(site.parameters[0].ci95_lo, ref.ci95_lo, 1e-3);
   EXPECT_NEAR(site.parameters[0].ci95_hi, ref.ci95_hi, 1e-3);

@@ -50,10 +50,10 @@ void expect_accurate(const Case& c, int i) {
     EXPECT_TRUE(std::isinf(z)) << i;
     return;
   }
-  EXPECT_NEAR(z / z_ref, 1.0, 1e-12)   // issue target for depth
+  EXPECT_NEAR(z / z_ref, 1.0, 1e-12)   // the design target for depth against an independent reference
       << "case " << i << " F " << c.d.F << " H " << c.d.H << " Z1 " << c.d.Z1 << " Fr " << c.fr;
   const double t = duration_scaled(c.d, c.fr), t_ref = test::reference_duration(c.d, c.fr);
-  EXPECT_NEAR(t / t_ref, 1.0, 1e-10)   // issue target for duration
+  EXPECT_NEAR(t / t_ref, 1.0, 1e-10)   // the design target for duration
       << "case " << i << " F " << c.d.F << " H " << c.d.H << " Z1 " << c.d.Z1 << " Fr " << c.fr;
   // The end of collision at v* (what the inversion's duration likelihood uses), held to the same
   // target: the paper's 1e-2, and 0.3, which moves the crossing from the end of the linear branch

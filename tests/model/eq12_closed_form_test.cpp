@@ -61,7 +61,7 @@ TEST(Eq12ClosedForm, TransitionBeyondDoubleRangeIsInfinityWithFiniteLog) {
 TEST(Eq12ClosedForm, MatchesHighPrecisionReferenceAtPaperFit) {
   for (double fr : {0.0, 0.5, 1.0, 1.5, 1.6, 2.0, 3.0, 6.0, 10.0, 15.0}) {
     const double ref = test::reference_depth(kPaperFit, fr);
-    EXPECT_NEAR(depth_scaled(kPaperFit, fr) / ref, 1.0, 1e-12) << "Fr " << fr;   // issue target
+    EXPECT_NEAR(depth_scaled(kPaperFit, fr) / ref, 1.0, 1e-12) << "Fr " << fr;   // the design target: 1e-12 relative
   }
 }
 

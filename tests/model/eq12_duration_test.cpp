@@ -15,7 +15,7 @@ const ScaledDrag kPaperFit{4.07, 1.66, 0.4};
 TEST(Eq12Duration, MatchesHighPrecisionReferenceAtPaperFit) {
   for (double fr : {0.0, 0.5, 1.0, 1.5, 1.6, 2.0, 3.0, 6.0, 10.0, 15.0}) {
     const double ref = test::reference_duration(kPaperFit, fr);
-    EXPECT_NEAR(duration_scaled(kPaperFit, fr) / ref, 1.0, 1e-10) << "Fr " << fr;   // issue target
+    EXPECT_NEAR(duration_scaled(kPaperFit, fr) / ref, 1.0, 1e-10) << "Fr " << fr;   // the design target: 1e-10 relative
   }
 }
 

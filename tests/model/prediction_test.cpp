@@ -25,7 +25,7 @@ void expect_rel(double a, double b, double tol, const std::string& what) {
 }
 
 TEST(Prediction, OdeAgreesWithClosedFormsAtDefaultTolerance) {
-  // The target: the integrator agrees with the closed forms to 1e-9 at its default.
+  // The target: the integrator agrees with the closed forms to 1e-9 at its default.
   std::mt19937_64 rng(99);
   PredictOptions ode;
   ode.method = Method::ode;

@@ -46,7 +46,7 @@ Measurement run(const SyntheticSpec& sp, bool give_velocity, unsigned vel_seed =
   return measure(tr, o);
 }
 
-// The acceptance case: every gravity, both signal forms, both signs, 1 % noise, 0.5 %
+// The acceptance case: every gravity, both signal forms, both signs, 1 % noise, 0.5 %
 // bias, grain-scale fluctuation; units read in ms and g for half of them.
 TEST(Measure, DepthWithinOnePercentAndDurationWithinThreePercentEverywhere) {
   int k = 0, runs = 0;
@@ -83,8 +83,8 @@ TEST(Measure, DepthWithinOnePercentAndDurationWithinThreePercentEverywhere) {
           // Each error inside three of its stated sigmas.
           EXPECT_LT(std::abs(*m.z_stop_m - s.z_stop_m), 3.0 * *m.z_stop_sigma_m);
           EXPECT_LT(std::abs(*m.t_stop_s - s.t_stop_vstar_s), 3.0 * *m.t_stop_sigma_s);
-          EXPECT_NEAR(*m.z_stop_m / s.z_stop_m, 1.0, 0.01);        // the 1 %
-          EXPECT_NEAR(*m.t_stop_s / s.t_stop_vstar_s, 1.0, 0.03);  // the 3 %
+          EXPECT_NEAR(*m.z_stop_m / s.z_stop_m, 1.0, 0.01);        // the depth is held to 1 % on clean synthetic traces
+          EXPECT_NEAR(*m.t_stop_s / s.t_stop_vstar_s, 1.0, 0.03);  // the duration to 3 %: its end is a threshold crossing
           // 2 %: the onset is located to a sample and the speed to the trace's noise.
           EXPECT_NEAR(m.v_c_mps / s.v_c_mps, 1.0, 0.02);
           // 15 %: the filtered peak is lower than the raw one (paper Appendix B) by about 5 %.
@@ -145,7 +145,7 @@ TEST(Measure, SpeedFromTheFreeFallOfADropFromRest) {
     o.released_at_start = true;
     const Measurement m = measure(parse_trace(s.csv(), "x", foreign(sp)), o);
     EXPECT_NE(m.v_c_method.find("free fall"), std::string::npos);
-    EXPECT_NEAR(*m.z_stop_m / s.z_stop_m, 1.0, 0.01);   // the 1 %
+    EXPECT_NEAR(*m.z_stop_m / s.z_stop_m, 1.0, 0.01);   // the depth is held to 1 % on clean synthetic traces
     inside += std::abs(m.v_c_mps - s.v_c_mps) <= m.v_c_sigma_mps;
   }
   std::printf("coverage of v_c from the free fall: %d of 40\n", inside);

@@ -10,7 +10,8 @@
 # Settings (environment): G [m/s^2] (required), SCENE (paper: the paper's 45 cm container with
 # 22 cm of 1 cm beads and its 1 kg, 10 cm sphere; or auto), FROUDE (list, default "0.5 1 3"),
 # POINTS (impact points per Froude number, default 3), STAGE_TIME (each settling stage's cap in
-# simulated seconds, default 5; give 60 at 0.001 m/s^2), WORK (default ./collapse-gG), REGOLITH
+# simulated seconds, default 2 sqrt(0.1 / G) and at least 1: 2 s at 0.1 m/s^2, 20 s at 0.001, as
+# tools/paper-collapse.sh and docs/dem.md), WORK (default ./collapse-gG), REGOLITH
 # (the binary, default regolith on PATH). Under Slurm the ranks are the job's (srun); elsewhere
 # NTASKS ranks (default 2) through mpirun. A step already done (its output present) is skipped,
 # so a job that ran out of time resumes where it stopped when submitted again.
@@ -24,7 +25,8 @@ set -euo pipefail
 SCENE=${SCENE:-paper}
 FROUDE=${FROUDE:-"0.5 1 3"}
 POINTS=${POINTS:-3}
-STAGE_TIME=${STAGE_TIME:-5}
+# The rule of tools/paper-collapse.sh, written here again: this job script runs on its own.
+STAGE_TIME=${STAGE_TIME:-$(python3 -c "import math, sys; print(max(1.0, round(2 * math.sqrt(0.1 / float(sys.argv[1])), 3)))" "$G")}
 W=${WORK:-$PWD/collapse-g$G}
 R=${REGOLITH:-regolith}
 if [[ -n ${SLURM_JOB_ID:-} ]] && command -v srun >/dev/null; then

@@ -180,6 +180,10 @@ SimulationState checkpoint_state(const ImpactCheckpoint& checkpoint);
 // a stage. Throws std::invalid_argument unless both gravities are > 0, the factor > 1 and the
 // stages at most 1000 (PrepareOptions::check).
 std::vector<double> preparation_stages(double settle_gravity_mps2, double gravity_mps2, double factor);
+// The least simulated time a relaxation stage at gravity g runs before its kinetic energy is
+// tested: three grain free-fall times sqrt(d / g), so that a momentarily still bed is not taken
+// as relaxed. A stage cap below it ends the stage untested.
+double relaxation_stage_min_s(const Scene& s, double gravity_mps2);
 
 Bed prepare_bed(const Scene& s, const PrepareOptions& opt);
 // Continues a preparation from its checkpoint: the bed is bitwise the one of the run never
