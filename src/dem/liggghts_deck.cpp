@@ -185,13 +185,9 @@ std::string prepare_deck(const Scene& s, const PrepareOptions& o, const DeckFile
     << "thermo_modify lost ignore norm no\n"
     << "thermo " << std::max<std::int64_t>(1, std::llround(0.05 / dt)) << "\n"
     << "variable ke_mean equal (ke+c_rot)/count(beads)\n";
-  // Stages: the settle gravity, then at most stage_factor down per stage to the target.
-  std::vector<double> gs{o.settle_gravity_mps2};
-  const double ratio = o.settle_gravity_mps2 / o.gravity_mps2;
-  if (std::abs(std::log(ratio)) > 1e-12) {
-    const int n = std::max(1, static_cast<int>(std::ceil(std::abs(std::log(ratio)) / std::log(o.stage_factor) - 1e-12)));
-    for (int i = 1; i <= n; ++i) gs.push_back(o.settle_gravity_mps2 * std::pow(ratio, -double(i) / n));
-  }
+  // Stages: the settle gravity, then at most stage_factor down per stage to the target, the
+  // embedded engine's stages.
+  const std::vector<double> gs = preparation_stages(o.settle_gravity_mps2, o.gravity_mps2, o.stage_factor);
   // Checks every 10 ms of simulated time (a stage lasts tenths of a second or more).
   const std::int64_t per_check = std::max<std::int64_t>(1, std::llround(0.01 / dt));
   const double m_bead = mean_bead_mass(s);
