@@ -545,7 +545,14 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   const Format fmt = format_flag(vm);
   util::OutputTransaction outputs;
   const std::string resume_path = resuming ? vm["resume"].as<std::string>() : "";
-  if (resuming) outputs.add_input("--resume", resume_path);
+  // The checkpoint is read before the outputs are checked, so that a --resume that is no file is
+  // named as itself, not as the --checkpoint it also defaults to.
+  std::optional<dem::PrepareCheckpoint> from;
+  if (resuming) {
+    outputs.add_input("--resume", resume_path);
+    from = parse_named(util::read_input_file(resume_path, "--resume"), resume_path, "--resume",
+                       dem::parse_prepare_checkpoint);
+  }
   outputs.declare("--out", out_path);
   const std::string checkpoint_path =
       vm.count("checkpoint") ? vm["checkpoint"].as<std::string>() : resuming ? resume_path : out_path + ".checkpoint";
@@ -554,11 +561,7 @@ int prepare(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
   dem::PrepareOptions o;
   std::optional<SceneChoice> sc;
-  std::optional<dem::PrepareCheckpoint> from;
-  if (resuming) {
-    from = parse_named(util::read_input_file(resume_path, "--resume"), resume_path, "--resume",
-                       dem::parse_prepare_checkpoint);
-  } else {
+  if (!resuming) {
     const double g = positive(vm, "gravity", "m/s^2");
     if (g > 100.0) throw InputError("--gravity = " + vm["gravity"].as<std::string>() + " is out of range: (0, 100] m/s^2");
     sc = scene_from_flags(vm, g);
@@ -760,9 +763,11 @@ int resume(const po::variables_map& vm, std::ostream& out, std::ostream& err) {
   const std::string path = vm["resume"].as<std::string>();
   util::OutputTransaction outputs;
   outputs.add_input("--resume", path);
-  declare_impact_outputs(vm, outputs);
+  // Read first: a --resume that is no file is named as itself, not as the --checkpoint it also
+  // defaults to.
   const dem::ImpactCheckpoint cp =
       parse_named(util::read_input_file(path, "--resume"), path, "--resume", dem::parse_checkpoint);
+  declare_impact_outputs(vm, outputs);
   dem::ImpactOptions o;
   o.threads = threads_flag(vm);
   const dem::ImpactProgress& p = cp.impact;

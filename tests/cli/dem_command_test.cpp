@@ -372,6 +372,16 @@ TEST(DemCommand, PrepareResumeRefusesWhatItsCheckpointCarriesAndWhatIsNotOne) {
   EXPECT_EQ(o.rc, kExitBadInput);
   EXPECT_NE(o.err.find("a bed being prepared, not a prepared bed: dem prepare --resume finishes it"), std::string::npos)
       << o.err;
+  // A directory given to --resume is named as --resume, not as the --checkpoint it defaults to.
+  const std::string dir = temp_path("resume_dir");
+  ASSERT_EQ(::mkdir(dir.c_str(), 0755), 0);
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"prepare", "--resume", dir, "--out", bed}, std::vector<std::string>{"impact", "--resume", dir}}) {
+    o = dem(args);
+    EXPECT_EQ(o.rc, kExitBadInput) << args[0];
+    EXPECT_NE(o.err.find("--resume = " + dir + " is a directory"), std::string::npos) << o.err;
+  }
+  ::rmdir(dir.c_str());
   EXPECT_FALSE(std::ifstream(bed).good());   // nothing written by any of them
 }
 
